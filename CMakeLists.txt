@@ -1,0 +1,37 @@
+cmake_minimum_required(VERSION 3.20)
+project(umbra VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
+endif()
+add_compile_options(-Wall -Wextra -Wpedantic)
+
+list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(embree 3 REQUIRED)
+find_package(TBB REQUIRED)
+find_package(OpenImageIO REQUIRED)
+find_package(OpenMesh CONFIG REQUIRED)
+find_package(CGAL REQUIRED)
+find_package(GeographicLib REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(Catch2 2 REQUIRED)
+
+# The real scenes live beside the project; tests that need them skip when absent.
+set(UMBRA_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH "Folder of real test scenes")
+
+add_subdirectory(lib)
+add_subdirectory(tools)
+add_subdirectory(samples)
+
+# Our own switch: BUILD_TESTING gets forced OFF in the cache by one of the packages' config files.
+option(UMBRA_TESTS "Build the tests" ON)
+if(UMBRA_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

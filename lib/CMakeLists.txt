@@ -1,0 +1,22 @@
+# One static library per concept; each names what it stands on.
+function(umbra_library name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_library(umbra_${name} STATIC ${ARG_SOURCES})
+  target_include_directories(umbra_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(umbra_${name} PUBLIC ${ARG_DEPS})
+  set_target_properties(umbra_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endfunction()
+
+umbra_library(core
+  SOURCES core/error.cpp core/atomic_file.cpp
+  DEPS Eigen3::Eigen nlohmann_json::nlohmann_json)
+umbra_library(geo
+  SOURCES geo/frame.cpp
+  DEPS umbra_core ${GeographicLib_LIBRARIES})
+target_include_directories(umbra_geo PUBLIC ${GeographicLib_INCLUDE_DIRS})
+umbra_library(camera
+  SOURCES camera/distortion.cpp camera/camera.cpp
+  DEPS umbra_core)
+umbra_library(io
+  SOURCES io/colmap_model.cpp io/colmap_binary.cpp io/colmap_text.cpp io/reprojection.cpp io/views.cpp io/image.cpp
+  DEPS umbra_camera OpenImageIO::OpenImageIO)

@@ -1,0 +1,94 @@
+#pragma once
+// Camera models behind one interface: project(point_in_cam) -> pixel or nothing, ray(pixel) -> unit direction
+// in the camera frame or nothing. The models, their names, ids and parameter orders are COLMAP 3.8's, and so is
+// the pixel convention: the centre of the upper-left pixel is at (0.5, 0.5); x right, y down, z forward.
+// To add a model: one entry in the table of camera.cpp and its parameter mapping in make_lens().
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "camera/distortion.hpp"
+
+namespace umbra::camera {
+
+enum class Model {
+  SimplePinhole,
+  Pinhole,
+  SimpleRadial,
+  Radial,
+  OpenCV,
+  OpenCVFisheye,
+  FullOpenCV,
+  FOV,
+  SimpleRadialFisheye,
+  RadialFisheye,
+  ThinPrismFisheye,
+};
+
+struct ModelInfo {
+  Model model;
+  int colmap_id;
+  const char* name;         // as COLMAP spells it
+  const char* params_info;  // COLMAP's parameter order
+  int num_params;
+};
+
+const std::vector<ModelInfo>& all_models();
+const ModelInfo* find_model(const std::string& name);
+const ModelInfo* find_model(int colmap_id);
+
+// How ideal normalised coordinates m relate to a direction in the camera frame.
+enum class Projection {
+  Perspective,  // m = (x/z, y/z), z > 0 only
+  Equidistant,  // m = θ·(x, y)/|(x, y)|, θ the angle to the optical axis, up to 180 degrees
+};
+
+// What ray() found, for reporting error against run time.
+struct RayReport {
+  Eigen::Vector3d direction;
+  int iterations = 0;
+  double residual_px = 0;
+};
+
+class Camera {
+ public:
+  // Throws umbra::Error naming the parameter when the parameters are not valid for the model.
+  Camera(Model model, int width, int height, std::vector<double> params);
+
+  Model model() const { return info_->model; }
+  const ModelInfo& info() const { return *info_; }
+  int width() const { return width_; }
+  int height() const { return height_; }
+  const std::vector<double>& params() const { return params_; }
+  Projection projection() const { return projection_; }
+
+  // Pixel coordinates of a point in the camera frame, or nothing where the model cannot image it
+  // (behind a perspective camera, beyond the fold of the distortion, beyond 180 degrees).
+  std::optional<Eigen::Vector2d> project(const Eigen::Vector3d& point_in_cam) const;
+  // Unit direction of the ray through a pixel position, or nothing where the distortion folds or the
+  // inverse does not converge.
+  std::optional<Eigen::Vector3d> ray(const Eigen::Vector2d& pixel) const;
+  std::optional<RayReport> ray_report(const Eigen::Vector2d& pixel) const;
+
+  // Largest ideal radius |m| that the model images without folding.
+  double fold_radius() const { return fold_radius_; }
+
+ private:
+  Eigen::Vector2d distort(const Eigen::Vector2d& m) const;
+  std::optional<UndistortResult> undistort(const Eigen::Vector2d& d) const;
+
+  const ModelInfo* info_;
+  int width_, height_;
+  std::vector<double> params_;
+  Projection projection_ = Projection::Perspective;
+  double fx_ = 0, fy_ = 0, cx_ = 0, cy_ = 0;
+  Distortion distortion_;
+  std::optional<double> fov_omega_;  // the FOV model's own radial law
+  double fold_radius_ = 0;
+};
+
+// Centre of pixel (column, row) in COLMAP's convention.
+inline Eigen::Vector2d pixel_center(int column, int row) { return {column + 0.5, row + 0.5}; }
+
+}  // namespace umbra::camera

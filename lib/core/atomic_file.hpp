@@ -1,0 +1,42 @@
+#pragma once
+// Outputs are written under a temporary name and renamed into place on commit, so a failed or killed run never
+// leaves a file that make would take for finished, and an existing file is only replaced by a complete one.
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <string>
+
+namespace umbra {
+
+class AtomicFile {
+ public:
+  explicit AtomicFile(std::filesystem::path target);
+  ~AtomicFile();  // removes the temporary when commit() was not reached
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+
+  // The name to write to (same folder as the target, so the rename is atomic).
+  const std::filesystem::path& temp_path() const { return temp_; }
+  const std::filesystem::path& target() const { return target_; }
+  void commit();
+
+ private:
+  std::filesystem::path target_;
+  std::filesystem::path temp_;
+  bool committed_ = false;
+};
+
+// Text output to a file (atomically) or to stdout when the path is empty or "-".
+class TextOutput {
+ public:
+  explicit TextOutput(const std::string& path);
+  std::ostream& stream();
+  void commit();
+
+ private:
+  bool to_stdout_;
+  std::unique_ptr<AtomicFile> file_;
+  std::ofstream out_;
+};
+
+}  // namespace umbra

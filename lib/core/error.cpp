@@ -1,0 +1,16 @@
+#include "core/error.hpp"
+
+namespace umbra {
+
+std::string located(const std::string& file, const std::string& record, const std::string& message) {
+  std::string out = file;
+  if (!record.empty()) out += (out.empty() ? "" : ":") + record;
+  if (!out.empty()) out += ": ";
+  return out + message;
+}
+
+void fail(const std::string& file, const std::string& record, const std::string& message) {
+  throw Error(located(file, record, message));
+}
+
+}  // namespace umbra

@@ -1,0 +1,19 @@
+#pragma once
+// Errors that reach the user name the file, the record and what was expected.
+#include <stdexcept>
+#include <string>
+
+namespace umbra {
+
+// Bad input data or a failed computation: tools report it and exit 1.
+class Error : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// "file:record: field: message", leaving out the parts that are empty.
+std::string located(const std::string& file, const std::string& record, const std::string& message);
+
+[[noreturn]] void fail(const std::string& file, const std::string& record, const std::string& message);
+
+}  // namespace umbra

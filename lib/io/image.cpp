@@ -1,0 +1,64 @@
+#include "io/image.hpp"
+
+#include <OpenImageIO/imageio.h>
+
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
+
+namespace umbra::io {
+
+namespace {
+
+template <typename T>
+Image<T> read_as(const std::string& path, OIIO::TypeDesc type) {
+  auto in = OIIO::ImageInput::open(path);
+  if (!in) fail(path, "", "cannot read image: " + OIIO::geterror());
+  const OIIO::ImageSpec& spec = in->spec();
+  Image<T> image(spec.width, spec.height, spec.nchannels);
+  if (!in->read_image(0, 0, 0, spec.nchannels, type, image.pixels.data()))
+    fail(path, "", "cannot read image pixels: " + in->geterror());
+  in->close();
+  return image;
+}
+
+template <typename T>
+void write_as(const std::string& path, const Image<T>& image, OIIO::TypeDesc type) {
+  if (image.width <= 0 || image.height <= 0) fail(path, "", "refusing to write an empty image");
+  AtomicFile file(path);
+  auto out = OIIO::ImageOutput::create(path);
+  if (!out) fail(path, "", "no image writer for this file name: " + OIIO::geterror());
+  OIIO::ImageSpec spec(image.width, image.height, image.channels, type);
+  if (type == OIIO::TypeDesc::UINT32 || type == OIIO::TypeDesc::FLOAT) spec.attribute("compression", "zip");
+  if (!out->open(file.temp_path().string(), spec)) fail(path, "", "cannot open for writing: " + out->geterror());
+  if (!out->write_image(type, image.pixels.data())) fail(path, "", "write failed: " + out->geterror());
+  if (!out->close()) fail(path, "", "close failed: " + out->geterror());
+  file.commit();
+}
+
+}  // namespace
+
+Image<float> read_image_float(const std::string& path) { return read_as<float>(path, OIIO::TypeDesc::FLOAT); }
+Image<std::uint8_t> read_image_u8(const std::string& path) { return read_as<std::uint8_t>(path, OIIO::TypeDesc::UINT8); }
+
+std::pair<int, int> image_size(const std::string& path) {
+  auto in = OIIO::ImageInput::open(path);
+  if (!in) fail(path, "", "cannot read image: " + OIIO::geterror());
+  return {in->spec().width, in->spec().height};
+}
+
+Image<float> to_gray(const Image<float>& image) {
+  if (image.channels == 1) return image;
+  Image<float> gray(image.width, image.height, 1);
+  for (int y = 0; y < image.height; ++y)
+    for (int x = 0; x < image.width; ++x)
+      gray.at(x, y) = image.channels >= 3
+                          ? 0.2126f * image.at(x, y, 0) + 0.7152f * image.at(x, y, 1) + 0.0722f * image.at(x, y, 2)
+                          : image.at(x, y, 0);
+  return gray;
+}
+
+void write_image(const std::string& path, const Image<float>& image) { write_as(path, image, OIIO::TypeDesc::FLOAT); }
+void write_image(const std::string& path, const Image<std::uint32_t>& image) { write_as(path, image, OIIO::TypeDesc::UINT32); }
+void write_image(const std::string& path, const Image<std::uint8_t>& image) { write_as(path, image, OIIO::TypeDesc::UINT8); }
+
+}  // namespace umbra::io

@@ -1,0 +1,34 @@
+#pragma once
+// Images and buffers through OpenImageIO. Outputs go through a temporary name (core/atomic_file).
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace umbra::io {
+
+template <typename T>
+struct Image {
+  int width = 0, height = 0, channels = 1;
+  std::vector<T> pixels;  // row-major, interleaved channels
+
+  Image() = default;
+  Image(int w, int h, int c, T fill = T{}) : width(w), height(h), channels(c), pixels(std::size_t(w) * h * c, fill) {}
+  T& at(int x, int y, int c = 0) { return pixels[(std::size_t(y) * width + x) * channels + c]; }
+  const T& at(int x, int y, int c = 0) const { return pixels[(std::size_t(y) * width + x) * channels + c]; }
+};
+
+// Reads any format OpenImageIO knows, converted to float (8-bit images scaled to 0..1).
+Image<float> read_image_float(const std::string& path);
+// Reads and converts to 8-bit, 1 to 4 channels as stored.
+Image<std::uint8_t> read_image_u8(const std::string& path);
+// Width and height without reading the pixels.
+std::pair<int, int> image_size(const std::string& path);
+
+// Luminance (Rec. 709) of an image with 1, 3 or 4 channels.
+Image<float> to_gray(const Image<float>& image);
+
+void write_image(const std::string& path, const Image<float>& image);
+void write_image(const std::string& path, const Image<std::uint32_t>& image);
+void write_image(const std::string& path, const Image<std::uint8_t>& image);
+
+}  // namespace umbra::io

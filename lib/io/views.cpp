@@ -1,0 +1,132 @@
+#include "io/views.hpp"
+
+#include <fstream>
+#include <iostream>
+
+#include "core/error.hpp"
+
+namespace umbra::io {
+
+using nlohmann::json;
+
+namespace {
+
+const json& field(const json& j, const char* name, const std::string& where) {
+  if (!j.is_object()) throw Error(located(where, "", "expected a JSON object"));
+  const auto it = j.find(name);
+  if (it == j.end()) throw Error(located(where, "", std::string(name) + ": missing"));
+  return *it;
+}
+
+std::vector<double> numbers(const json& j, const std::string& what, const std::string& where, std::size_t expected) {
+  if (!j.is_array()) throw Error(located(where, "", what + ": expected an array of numbers"));
+  if (expected && j.size() != expected)
+    throw Error(located(where, "", what + ": expected " + std::to_string(expected) + " values, got " + std::to_string(j.size())));
+  std::vector<double> out;
+  for (const auto& v : j) {
+    if (!v.is_number()) throw Error(located(where, "", what + ": expected numbers, got " + v.dump()));
+    out.push_back(v.get<double>());
+  }
+  return out;
+}
+
+int positive_int(const json& j, const std::string& what, const std::string& where) {
+  if (!j.is_number_integer() || j.get<long long>() <= 0)
+    throw Error(located(where, "", what + ": expected a positive integer, got " + j.dump()));
+  return j.get<int>();
+}
+
+}  // namespace
+
+json camera_to_json(const camera::Camera& camera) {
+  return {{"model", camera.info().name}, {"width", camera.width()}, {"height", camera.height()}, {"params", camera.params()}};
+}
+
+camera::Camera camera_from_json(const json& j, const std::string& where) {
+  const json& model = field(j, "model", where);
+  if (!model.is_string()) throw Error(located(where, "", "camera.model: expected a string"));
+  const camera::ModelInfo* info = camera::find_model(model.get<std::string>());
+  if (!info) throw Error(located(where, "", "camera.model: unknown model '" + model.get<std::string>() + "'"));
+  const int width = positive_int(field(j, "width", where), "camera.width", where);
+  const int height = positive_int(field(j, "height", where), "camera.height", where);
+  const auto params = numbers(field(j, "params", where), "camera.params", where, 0);
+  try {
+    return camera::Camera(info->model, width, height, params);
+  } catch (const Error& e) {
+    throw Error(located(where, "", std::string("camera.params: ") + e.what()));
+  }
+}
+
+json view_to_json(const View& view) {
+  const auto& q = view.cam_from_world.rotation;
+  const auto& t = view.cam_from_world.translation;
+  json j = {{"name", view.name},
+            {"image", view.image},
+            {"camera", camera_to_json(view.camera)},
+            {"cam_from_world", {{"rotation", {q.w(), q.x(), q.y(), q.z()}}, {"translation", {t.x(), t.y(), t.z()}}}}};
+  if (view.utc_time) j["utc_time"] = *view.utc_time;
+  return j;
+}
+
+View view_from_json(const json& j, const std::string& where) {
+  const json& name = field(j, "name", where);
+  if (!name.is_string()) throw Error(located(where, "", "name: expected a string"));
+  std::string image;
+  if (j.contains("image")) {
+    if (!j["image"].is_string()) throw Error(located(where, "", "image: expected a path string"));
+    image = j["image"].get<std::string>();
+  }
+  const json& pose = field(j, "cam_from_world", where);
+  const auto q = numbers(field(pose, "rotation", where), "cam_from_world.rotation", where, 4);
+  const auto t = numbers(field(pose, "translation", where), "cam_from_world.translation", where, 3);
+  Rigid3 cam_from_world{Eigen::Quaterniond(q[0], q[1], q[2], q[3]), Eigen::Vector3d(t[0], t[1], t[2])};
+  const double norm = cam_from_world.rotation.norm();
+  if (!std::isfinite(norm) || std::abs(norm - 1) > 1e-6 || !cam_from_world.translation.allFinite())
+    throw Error(located(where, "", "cam_from_world: expected a unit quaternion and a finite translation"));
+  cam_from_world.rotation.normalize();
+  View view{name.get<std::string>(), image, camera_from_json(field(j, "camera", where), where), cam_from_world, std::nullopt};
+  if (j.contains("utc_time")) view.utc_time = j["utc_time"].get<std::string>();
+  return view;
+}
+
+std::vector<View> read_views(const std::string& path) {
+  std::ifstream file;
+  std::istream* in = &std::cin;
+  const std::string label = path == "-" ? "<stdin>" : path;
+  if (path != "-") {
+    file.open(path);
+    if (!file) fail(path, "", "cannot open views file");
+    in = &file;
+  }
+  std::vector<View> views;
+  std::string line;
+  for (std::size_t line_no = 1; std::getline(*in, line); ++line_no) {
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    const std::string where = label + ":" + std::to_string(line_no);
+    json j;
+    try {
+      j = json::parse(line);
+    } catch (const json::parse_error& e) {
+      throw Error(located(where, "", std::string("not valid JSON: ") + e.what()));
+    }
+    views.push_back(view_from_json(j, where));
+  }
+  if (views.empty()) fail(label, "", "no views in the file");
+  return views;
+}
+
+void write_views(std::ostream& out, const std::vector<View>& views) {
+  for (const auto& v : views) out << view_to_json(v).dump() << '\n';
+}
+
+std::vector<View> views_from_colmap(const ColmapModel& model, const std::string& image_dir) {
+  std::vector<View> views;
+  for (const auto& [id, image] : model.images) {
+    const std::string path = image_dir.empty() ? image.name : image_dir + "/" + image.name;
+    views.push_back({image.name, path, model.cameras.at(image.camera_id).camera, image.cam_from_world, std::nullopt});
+  }
+  std::sort(views.begin(), views.end(), [](const View& a, const View& b) { return a.name < b.name; });
+  return views;
+}
+
+}  // namespace umbra::io
