@@ -8,8 +8,8 @@ function(umbra_library name)
 endfunction()
 
 umbra_library(core
-  SOURCES core/error.cpp core/atomic_file.cpp
-  DEPS Eigen3::Eigen nlohmann_json::nlohmann_json)
+  SOURCES core/error.cpp core/atomic_file.cpp core/tool.cpp
+  DEPS Eigen3::Eigen nlohmann_json::nlohmann_json CLI11::CLI11)
 umbra_library(geo
   SOURCES geo/frame.cpp
   DEPS umbra_core ${GeographicLib_LIBRARIES})
@@ -20,3 +20,12 @@ umbra_library(camera
 umbra_library(io
   SOURCES io/colmap_model.cpp io/colmap_binary.cpp io/colmap_text.cpp io/reprojection.cpp io/views.cpp io/image.cpp
   DEPS umbra_camera OpenImageIO::OpenImageIO)
+umbra_library(mesh
+  SOURCES mesh/mesh.cpp mesh/mesh_import.cpp mesh/mesh_repair.cpp mesh/mesh_export.cpp
+  DEPS umbra_core OpenMeshCore CGAL::CGAL)
+umbra_library(raycast
+  SOURCES raycast/scene.cpp raycast/item_buffer.cpp
+  DEPS umbra_camera umbra_io umbra_mesh embree TBB::tbb)
+umbra_library(register
+  SOURCES register/edges.cpp register/registration.cpp
+  DEPS umbra_raycast umbra_io)

@@ -1,1 +1,9 @@
+# One thin main per executable; the work is in lib/.
+function(umbra_tool name source)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE ${ARGN})
+endfunction()
 
+umbra_tool(umbra-import-colmap import_colmap.cpp umbra_io)
+umbra_tool(umbra-import-mesh import_mesh.cpp umbra_mesh)
+umbra_tool(umbra-itembuf itembuf.cpp umbra_register)

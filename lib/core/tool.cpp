@@ -1,0 +1,36 @@
+#include "core/tool.hpp"
+
+#include <iostream>
+
+#include "core/error.hpp"
+
+namespace umbra {
+
+namespace {
+std::string g_tool_name = "umbra";
+}
+
+void log(const std::string& message) { std::cerr << g_tool_name << ": " << message << '\n'; }
+
+int run_tool(CLI::App& app, int argc, char** argv, const std::function<void()>& body) {
+  g_tool_name = app.get_name();
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << g_tool_name << ": " << e.what() << "\n(run " << g_tool_name << " --help for usage)\n";
+    return 2;
+  }
+  try {
+    body();
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << g_tool_name << ": error: " << e.what() << '\n';
+    return 1;
+  }
+}
+
+}  // namespace umbra

@@ -1,0 +1,16 @@
+#pragma once
+// What every umbra executable shares: CLI11 parsing (exit 2 on a wrong command line), a catch-all that turns any
+// error into "umbra-x: error: ..." on stderr and exit 1, and logs on stderr.
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <string>
+
+namespace umbra {
+
+// Parses the command line, runs `body`, and returns the process exit code.
+int run_tool(CLI::App& app, int argc, char** argv, const std::function<void()>& body);
+
+// A line on stderr prefixed with the tool's name.
+void log(const std::string& message);
+
+}  // namespace umbra

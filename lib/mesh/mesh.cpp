@@ -1,0 +1,57 @@
+#include "mesh/mesh.hpp"
+
+#include <Eigen/Geometry>
+
+#include "core/error.hpp"
+
+namespace umbra::mesh {
+
+Eigen::Vector3d TriangleMesh::face_normal(std::size_t f) const {
+  const auto& t = faces[f];
+  return (vertices[t[1]] - vertices[t[0]]).cross(vertices[t[2]] - vertices[t[0]]).normalized();
+}
+
+double TriangleMesh::face_area(std::size_t f) const {
+  const auto& t = faces[f];
+  return 0.5 * (vertices[t[1]] - vertices[t[0]]).cross(vertices[t[2]] - vertices[t[0]]).norm();
+}
+
+std::pair<Eigen::Vector3d, Eigen::Vector3d> TriangleMesh::bounds() const {
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::Vector3d hi = -lo;
+  for (const auto& v : vertices) {
+    lo = lo.cwiseMin(v);
+    hi = hi.cwiseMax(v);
+  }
+  return {lo, hi};
+}
+
+void TriangleMesh::validate(const std::string& where) const {
+  if (object_ids.size() != faces.size() || source_faces.size() != faces.size())
+    fail(where, "", "per-face ids do not match the face count");
+  for (std::size_t i = 0; i < vertices.size(); ++i)
+    if (!vertices[i].allFinite()) fail(where, "vertex " + std::to_string(i), "coordinates are not finite");
+  for (std::size_t f = 0; f < faces.size(); ++f)
+    for (auto v : faces[f])
+      if (v >= vertices.size())
+        fail(where, "face " + std::to_string(f), "vertex index " + std::to_string(v) + " out of range (" +
+                                                     std::to_string(vertices.size()) + " vertices)");
+}
+
+nlohmann::json ImportReport::to_json() const {
+  return {{"format", format}, {"file_vertices", file_vertices}, {"file_faces", file_faces},
+          {"polygons_triangulated", polygons_triangulated}, {"triangles", triangles}, {"objects", object_source}};
+}
+
+nlohmann::json RepairReport::to_json() const {
+  return {{"input_vertices", input_vertices},
+          {"input_faces", input_faces},
+          {"degenerate_faces_removed", degenerate_faces_removed},
+          {"duplicate_faces_removed", duplicate_faces_removed},
+          {"duplicate_vertices_merged", duplicate_vertices_merged},
+          {"unreferenced_vertices_removed", unreferenced_vertices_removed},
+          {"output_vertices", output_vertices},
+          {"output_faces", output_faces}};
+}
+
+}  // namespace umbra::mesh

@@ -1,0 +1,150 @@
+#include <OpenMesh/Core/IO/MeshIO.hh>
+#include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "core/error.hpp"
+#include "mesh/mesh.hpp"
+
+namespace umbra::mesh {
+
+namespace {
+
+struct DoubleTraits : public OpenMesh::DefaultTraits {
+  typedef OpenMesh::Vec3d Point;
+};
+using PolyMesh = OpenMesh::PolyMesh_ArrayKernelT<DoubleTraits>;
+
+std::string lower_extension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext;
+}
+
+// Face count the file declares (PLY/OFF header) or holds (OBJ 'f' lines), to tell how many faces the reader
+// dropped (OpenMesh refuses faces that repeat a vertex). OBJ also yields each face's group.
+struct FileFaces {
+  std::size_t count = 0;
+  bool known = false;
+  std::vector<std::uint32_t> obj_groups;
+  std::vector<std::string> obj_group_names;
+};
+
+FileFaces scan_faces(const std::string& path, const std::string& ext) {
+  FileFaces out;
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  if (ext == ".ply") {
+    while (std::getline(in, line) && line.rfind("end_header", 0) != 0) {
+      std::istringstream ss(line);
+      std::string a, b;
+      std::size_t n = 0;
+      if (ss >> a >> b >> n && a == "element" && b == "face") {
+        out.count = n;
+        out.known = true;
+      }
+    }
+  } else if (ext == ".off") {
+    std::size_t nv = 0;
+    while (std::getline(in, line)) {
+      if (line.empty() || line[0] == '#' || line.rfind("OFF", 0) == 0) continue;
+      std::istringstream ss(line);
+      if (ss >> nv >> out.count) out.known = true;
+      break;
+    }
+  } else if (ext == ".obj") {
+    std::map<std::string, std::uint32_t> ids;
+    std::uint32_t current = 0;
+    out.obj_group_names.push_back("default");
+    while (std::getline(in, line)) {
+      if (line.size() < 2) continue;
+      if ((line[0] == 'g' || line[0] == 'o') && std::isspace(static_cast<unsigned char>(line[1]))) {
+        std::string name = line.substr(2);
+        while (!name.empty() && std::isspace(static_cast<unsigned char>(name.back()))) name.pop_back();
+        auto [it, inserted] = ids.emplace(name, std::uint32_t(out.obj_group_names.size()));
+        if (inserted) out.obj_group_names.push_back(name);
+        current = it->second;
+      } else if (line[0] == 'f' && std::isspace(static_cast<unsigned char>(line[1]))) {
+        out.obj_groups.push_back(current);
+      }
+    }
+    out.count = out.obj_groups.size();
+    out.known = true;
+  }
+  return out;
+}
+
+// Reads a PLY face property named object_id of whatever integer type the file used.
+bool ply_object_ids(PolyMesh& mesh, std::vector<std::uint32_t>& ids) {
+  auto try_type = [&](auto tag) {
+    using T = decltype(tag);
+    OpenMesh::FPropHandleT<T> prop;
+    if (!mesh.get_property_handle(prop, "object_id")) return false;
+    for (auto f : mesh.faces()) ids[f.idx()] = static_cast<std::uint32_t>(mesh.property(prop, f));
+    return true;
+  };
+  return try_type(std::int32_t{}) || try_type(std::uint32_t{}) || try_type(std::uint8_t{}) ||
+         try_type(std::int16_t{}) || try_type(std::uint16_t{}) || try_type(std::int8_t{});
+}
+
+}  // namespace
+
+TriangleMesh read_mesh(const std::string& path, ImportReport* report) {
+  if (!std::filesystem::is_regular_file(path)) fail(path, "", "mesh file not found");
+  const std::string ext = lower_extension(path);
+  if (ext != ".ply" && ext != ".obj" && ext != ".off" && ext != ".stl")
+    fail(path, "", "unsupported mesh format '" + ext + "' (expected .ply, .obj, .off or .stl)");
+  PolyMesh poly;
+  OpenMesh::IO::Options options;
+  if (ext == ".ply") options += OpenMesh::IO::Options::Custom;
+  if (!OpenMesh::IO::read_mesh(poly, path, options))
+    fail(path, "", "OpenMesh could not read this mesh (malformed or truncated file)");
+  if (poly.n_faces() == 0) fail(path, "", "the mesh has no faces");
+
+  const FileFaces file = scan_faces(path, ext);
+  std::vector<std::uint32_t> poly_objects(poly.n_faces(), 0);
+  TriangleMesh mesh;
+  std::string object_source = "none";
+  if (ext == ".ply" && ply_object_ids(poly, poly_objects)) object_source = "ply:object_id";
+  if (ext == ".obj" && file.obj_group_names.size() > 1) {
+    if (file.count == poly.n_faces()) {
+      poly_objects = file.obj_groups;
+      mesh.object_names = file.obj_group_names;
+      object_source = "obj:groups";
+    } else {
+      object_source = "none (OBJ groups dropped: the reader refused some faces, so groups cannot be matched)";
+    }
+  }
+
+  mesh.vertices.reserve(poly.n_vertices());
+  for (auto v : poly.vertices()) {
+    const auto& p = poly.point(v);
+    mesh.vertices.emplace_back(p[0], p[1], p[2]);
+  }
+  std::size_t triangulated = 0;
+  for (auto f : poly.faces()) {
+    std::vector<std::uint32_t> ring;
+    for (auto v : poly.fv_range(f)) ring.push_back(std::uint32_t(v.idx()));
+    if (ring.size() > 3) ++triangulated;
+    for (std::size_t k = 1; k + 1 < ring.size(); ++k) {
+      mesh.faces.push_back({ring[0], ring[k], ring[k + 1]});
+      mesh.object_ids.push_back(poly_objects[f.idx()]);
+      mesh.source_faces.push_back(std::uint32_t(f.idx()));
+    }
+  }
+  mesh.validate(path);
+  if (report) {
+    report->format = ext.substr(1);
+    report->file_vertices = poly.n_vertices();
+    report->file_faces = file.known ? file.count : poly.n_faces();
+    report->polygons_triangulated = triangulated;
+    report->triangles = mesh.faces.size();
+    report->object_source = object_source;
+  }
+  return mesh;
+}
+
+}  // namespace umbra::mesh

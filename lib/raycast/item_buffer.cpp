@@ -1,0 +1,113 @@
+#include "raycast/item_buffer.hpp"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+
+#include "core/error.hpp"
+
+namespace umbra::raycast {
+
+namespace {
+
+struct Sample {
+  std::uint32_t id = 0;
+  float depth = std::numeric_limits<float>::quiet_NaN();
+};
+
+}  // namespace
+
+ItemBuffer render_item_buffer(const Scene& scene, const camera::Camera& camera, const Rigid3& cam_from_world,
+                              const ItemBufferOptions& options) {
+  const int k = options.supersampling;
+  if (k < 1 || k > 16) throw Error("item buffer: supersampling must be 1..16, got " + std::to_string(k));
+  const auto start = std::chrono::steady_clock::now();
+  const int width = camera.width(), height = camera.height();
+  ItemBuffer out;
+  out.ids = io::Image<std::uint32_t>(width, height, 1, 0);
+  out.depth = io::Image<float>(width, height, 1, std::numeric_limits<float>::quiet_NaN());
+  const Rigid3 world_from_cam = cam_from_world.inverse();
+  const Eigen::Vector3d center = world_from_cam.translation;
+  const Eigen::Matrix3d world_from_cam_rotation = world_from_cam.rotation.toRotationMatrix();
+  std::atomic<std::size_t> without_ray{0};
+
+  tbb::parallel_for(tbb::blocked_range<int>(0, height), [&](const tbb::blocked_range<int>& rows) {
+    const int samples_per_row = width * k;
+    std::vector<Sample> samples(std::size_t(samples_per_row) * k);
+    std::vector<Eigen::Vector3d> cam_dirs(samples.size());
+    std::vector<bool> has_ray(samples.size());
+    std::size_t local_without_ray = 0;
+    for (int y = rows.begin(); y != rows.end(); ++y) {
+      // Rays of every sample of this pixel row, then packets of 16 consecutive samples.
+      for (int sy = 0; sy < k; ++sy)
+        for (int sx = 0; sx < samples_per_row; ++sx) {
+          const std::size_t i = std::size_t(sy) * samples_per_row + sx;
+          const Eigen::Vector2d pixel((sx + 0.5) / k, y + (sy + 0.5) / k);
+          const auto dir = camera.ray(pixel);
+          has_ray[i] = bool(dir);
+          if (dir) cam_dirs[i] = *dir;
+          samples[i] = Sample{};
+        }
+      for (std::size_t base = 0; base < samples.size(); base += 16) {
+        std::array<Eigen::Vector3d, 16> origins, dirs;
+        std::array<bool, 16> valid{};
+        std::array<std::optional<Hit>, 16> hits;
+        for (std::size_t l = 0; l < 16; ++l) {
+          const std::size_t i = base + l;
+          valid[l] = i < samples.size() && has_ray[i];
+          origins[l] = center;
+          dirs[l] = valid[l] ? Eigen::Vector3d(world_from_cam_rotation * cam_dirs[i]) : Eigen::Vector3d(0, 0, 1);
+        }
+        if (options.packets) {
+          scene.intersect16(origins, dirs, valid, hits);
+        } else {
+          for (std::size_t l = 0; l < 16; ++l)
+            if (valid[l]) hits[l] = scene.intersect(origins[l], dirs[l]);
+        }
+        for (std::size_t l = 0; l < 16 && base + l < samples.size(); ++l) {
+          if (!hits[l]) continue;
+          const double d = options.depth == DepthKind::Range ? hits[l]->distance : hits[l]->distance * cam_dirs[base + l].z();
+          samples[base + l] = Sample{hits[l]->face + 1, float(d)};
+        }
+      }
+      // Each pixel: the id most of its samples see (ties: the smallest id), depth averaged over those samples.
+      for (int x = 0; x < width; ++x) {
+        std::array<Sample, 256> own;
+        int n = 0;
+        for (int sy = 0; sy < k; ++sy)
+          for (int sx = 0; sx < k; ++sx) {
+            const std::size_t i = std::size_t(sy) * samples_per_row + std::size_t(x) * k + sx;
+            if (!has_ray[i]) ++local_without_ray;
+            own[n++] = samples[i];
+          }
+        std::uint32_t best_id = 0;
+        int best_count = 0;
+        for (int a = 0; a < n; ++a) {
+          int count = 0;
+          for (int b = 0; b < n; ++b) count += own[b].id == own[a].id;
+          if (count > best_count || (count == best_count && own[a].id < best_id)) {
+            best_count = count;
+            best_id = own[a].id;
+          }
+        }
+        out.ids.at(x, y) = best_id;
+        if (best_id != 0) {
+          double sum = 0;
+          for (int a = 0; a < n; ++a)
+            if (own[a].id == best_id) sum += own[a].depth;
+          out.depth.at(x, y) = float(sum / best_count);
+        }
+      }
+    }
+    without_ray += local_without_ray;
+  });
+  out.rays = std::size_t(width) * height * k * k;
+  out.pixels_without_ray = without_ray / std::size_t(k * k);
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return out;
+}
+
+}  // namespace umbra::raycast

@@ -1,0 +1,35 @@
+#pragma once
+// Item buffer and depth of one camera: per pixel the face seen through it (0 = nothing, else face index + 1,
+// as in the paper) and how far it is. Rays from any camera model, TBB over rows, Embree packets of 16 rays.
+#include <cstdint>
+
+#include "camera/camera.hpp"
+#include "core/rigid.hpp"
+#include "io/image.hpp"
+#include "raycast/scene.hpp"
+
+namespace umbra::raycast {
+
+enum class DepthKind {
+  Range,  // distance from the camera centre along the ray (defined for every model, fisheye beyond 90 degrees too)
+  Z,      // z in the camera frame (the depth maps of stereo and MVS for perspective cameras)
+};
+
+struct ItemBufferOptions {
+  int supersampling = 1;  // k: k x k samples per pixel; the pixel gets the face most samples see
+  DepthKind depth = DepthKind::Range;
+  bool packets = true;  // Embree 16-ray packets; off: one ray at a time (for benchmarks)
+};
+
+struct ItemBuffer {
+  io::Image<std::uint32_t> ids;  // face index + 1, 0 where nothing is visible
+  io::Image<float> depth;        // NaN where nothing is visible
+  std::size_t rays = 0;
+  std::size_t pixels_without_ray = 0;  // pixels the camera model cannot invert (beyond a fold)
+  double seconds = 0;
+};
+
+ItemBuffer render_item_buffer(const Scene& scene, const camera::Camera& camera, const Rigid3& cam_from_world,
+                              const ItemBufferOptions& options = {});
+
+}  // namespace umbra::raycast

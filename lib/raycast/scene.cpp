@@ -1,0 +1,155 @@
+#include "raycast/scene.hpp"
+
+#include <embree3/rtcore.h>
+
+#include <string>
+
+#include "core/error.hpp"
+
+namespace umbra::raycast {
+
+namespace {
+
+const char* error_name(RTCError code) {
+  switch (code) {
+    case RTC_ERROR_NONE: return "no error";
+    case RTC_ERROR_INVALID_ARGUMENT: return "invalid argument";
+    case RTC_ERROR_INVALID_OPERATION: return "invalid operation";
+    case RTC_ERROR_OUT_OF_MEMORY: return "out of memory";
+    case RTC_ERROR_UNSUPPORTED_CPU: return "unsupported CPU";
+    case RTC_ERROR_CANCELLED: return "cancelled";
+    default: return "unknown error";
+  }
+}
+
+// Embree reports through a callback; keep the last message and throw after the call that failed.
+struct ErrorState {
+  std::string message;
+};
+
+void on_error(void* user, RTCError code, const char* text) {
+  auto* state = static_cast<ErrorState*>(user);
+  state->message = std::string("Embree: ") + error_name(code) + (text ? std::string(": ") + text : "");
+}
+
+}  // namespace
+
+struct Scene::Impl {
+  ErrorState errors;
+  RTCDevice device = nullptr;
+  RTCScene scene = nullptr;
+
+  void check(const char* what) {
+    const RTCError code = rtcGetDeviceError(device);
+    if (code != RTC_ERROR_NONE || !errors.message.empty()) {
+      const std::string message = errors.message.empty() ? std::string("Embree: ") + error_name(code) : errors.message;
+      throw Error(std::string(what) + ": " + message);
+    }
+  }
+  ~Impl() {
+    if (scene) rtcReleaseScene(scene);
+    if (device) rtcReleaseDevice(device);
+  }
+};
+
+Scene::Scene(const mesh::TriangleMesh& mesh) : impl_(std::make_unique<Impl>()), mesh_(mesh) {
+  mesh.validate("scene");
+  if (mesh.faces.empty()) throw Error("scene: the mesh has no faces");
+  const auto [lo, hi] = mesh.bounds();
+  origin_.origin = 0.5 * (lo + hi);
+
+  impl_->device = rtcNewDevice(nullptr);
+  if (!impl_->device) throw Error(std::string("Embree: cannot create a device: ") + error_name(rtcGetDeviceError(nullptr)));
+  rtcSetDeviceErrorFunction(impl_->device, on_error, &impl_->errors);
+  impl_->scene = rtcNewScene(impl_->device);
+  rtcSetSceneFlags(impl_->scene, RTC_SCENE_FLAG_ROBUST);
+  RTCGeometry geometry = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_TRIANGLE);
+  // Embree reads vertex buffers 16 bytes at a time: one float of padding at the end.
+  auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                                               3 * sizeof(float), mesh.vertices.size() + 1));
+  auto* indices = static_cast<std::uint32_t*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                                                      3 * sizeof(std::uint32_t), mesh.faces.size()));
+  impl_->check("scene: allocating geometry buffers");
+  for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
+    const Eigen::Vector3f p = origin_.to_local(mesh.vertices[i]);
+    vertices[3 * i] = p.x();
+    vertices[3 * i + 1] = p.y();
+    vertices[3 * i + 2] = p.z();
+  }
+  for (std::size_t f = 0; f < mesh.faces.size(); ++f)
+    for (int k = 0; k < 3; ++k) indices[3 * f + k] = mesh.faces[f][k];
+  rtcCommitGeometry(geometry);
+  rtcAttachGeometry(impl_->scene, geometry);
+  rtcReleaseGeometry(geometry);
+  rtcCommitScene(impl_->scene);
+  impl_->check("scene: building the BVH");
+}
+
+Scene::~Scene() = default;
+
+namespace {
+
+void fill_ray(RTCRayHit& rh, const Eigen::Vector3f& o, const Eigen::Vector3d& d, double t_near, double t_far) {
+  rh.ray.org_x = o.x();
+  rh.ray.org_y = o.y();
+  rh.ray.org_z = o.z();
+  rh.ray.dir_x = float(d.x());
+  rh.ray.dir_y = float(d.y());
+  rh.ray.dir_z = float(d.z());
+  rh.ray.tnear = float(t_near);
+  rh.ray.tfar = std::isinf(t_far) ? std::numeric_limits<float>::infinity() : float(t_far);
+  rh.ray.mask = 0xFFFFFFFFu;
+  rh.ray.flags = 0;
+  rh.ray.time = 0;
+  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
+}
+
+}  // namespace
+
+std::optional<Hit> Scene::intersect(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double t_near,
+                                    double t_far) const {
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  RTCRayHit rh;
+  fill_ray(rh, origin_.to_local(origin), direction, t_near, t_far);
+  rtcIntersect1(impl_->scene, &context, &rh);
+  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
+  return Hit{rh.hit.primID, double(rh.ray.tfar), mesh_.face_normal(rh.hit.primID)};
+}
+
+void Scene::intersect16(const std::array<Eigen::Vector3d, 16>& origins, const std::array<Eigen::Vector3d, 16>& directions,
+                        const std::array<bool, 16>& valid, std::array<std::optional<Hit>, 16>& hits) const {
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  alignas(64) RTCRayHit16 packet;
+  alignas(64) int lanes[16];
+  for (int i = 0; i < 16; ++i) {
+    lanes[i] = valid[i] ? -1 : 0;
+    const Eigen::Vector3f o = origin_.to_local(origins[i]);
+    packet.ray.org_x[i] = o.x();
+    packet.ray.org_y[i] = o.y();
+    packet.ray.org_z[i] = o.z();
+    packet.ray.dir_x[i] = float(directions[i].x());
+    packet.ray.dir_y[i] = float(directions[i].y());
+    packet.ray.dir_z[i] = float(directions[i].z());
+    packet.ray.tnear[i] = 0;
+    packet.ray.tfar[i] = std::numeric_limits<float>::infinity();
+    packet.ray.mask[i] = 0xFFFFFFFFu;
+    packet.ray.flags[i] = 0;
+    packet.ray.time[i] = 0;
+    packet.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+  }
+  rtcIntersect16(lanes, impl_->scene, &context, &packet);
+  for (int i = 0; i < 16; ++i) {
+    if (!valid[i] || packet.hit.geomID[i] == RTC_INVALID_GEOMETRY_ID) {
+      hits[i].reset();
+      continue;
+    }
+    const std::uint32_t face = packet.hit.primID[i];
+    hits[i] = Hit{face, double(packet.ray.tfar[i]), mesh_.face_normal(face)};
+  }
+}
+
+}  // namespace umbra::raycast

@@ -1,0 +1,44 @@
+#pragma once
+// The Embree scene of a triangle mesh. Geometry stays in double in the mesh; Embree gets float coordinates
+// relative to a local origin (the centre of the mesh's bounds), so that UTM or ECEF magnitudes lose no precision.
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <optional>
+
+#include "core/rigid.hpp"
+#include "mesh/mesh.hpp"
+
+namespace umbra::raycast {
+
+struct Hit {
+  std::uint32_t face;  // index into the mesh's faces
+  double distance;     // along the unit ray direction, world units
+  Eigen::Vector3d geometric_normal;  // unit, from the triangle's winding
+};
+
+class Scene {
+ public:
+  explicit Scene(const mesh::TriangleMesh& mesh);
+  ~Scene();
+  Scene(const Scene&) = delete;
+  Scene& operator=(const Scene&) = delete;
+
+  // First hit of the ray origin + t·direction (direction unit, world frame), t in [t_near, t_far].
+  std::optional<Hit> intersect(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double t_near = 0,
+                               double t_far = std::numeric_limits<double>::infinity()) const;
+  // Up to 16 rays at once (Embree's packet path); `valid` marks the lanes in use.
+  void intersect16(const std::array<Eigen::Vector3d, 16>& origins, const std::array<Eigen::Vector3d, 16>& directions,
+                   const std::array<bool, 16>& valid, std::array<std::optional<Hit>, 16>& hits) const;
+
+  const LocalOrigin& local_origin() const { return origin_; }
+  const mesh::TriangleMesh& mesh() const { return mesh_; }
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  const mesh::TriangleMesh& mesh_;
+  LocalOrigin origin_;
+};
+
+}  // namespace umbra::raycast

@@ -1,0 +1,72 @@
+#include "register/edges.hpp"
+
+#include <tbb/parallel_for.h>
+
+#include <cmath>
+
+namespace umbra::registration {
+
+io::Image<float> model_boundaries(const io::Image<std::uint32_t>& ids, const io::Image<float>& depth,
+                                  const mesh::TriangleMesh& mesh, const BoundaryOptions& options) {
+  const int w = ids.width, h = ids.height;
+  io::Image<float> out(w, h, 1, 0.f);
+  const double cos_crease = std::cos(options.crease_deg * M_PI / 180);
+  auto differs = [&](int x0, int y0, int x1, int y1) {
+    const std::uint32_t a = ids.at(x0, y0), b = ids.at(x1, y1);
+    if (a == b) return false;
+    if (a == 0 || b == 0) return true;
+    const double da = depth.at(x0, y0), db = depth.at(x1, y1);
+    if (std::abs(da - db) > options.depth_jump * std::min(da, db)) return true;
+    if (mesh.object_ids[a - 1] != mesh.object_ids[b - 1]) return true;
+    return mesh.face_normal(a - 1).dot(mesh.face_normal(b - 1)) < cos_crease;
+  };
+  tbb::parallel_for(0, h, [&](int y) {
+    for (int x = 0; x < w; ++x) {
+      // Both pixels either side of a change are marked, so the line is centred on the true boundary.
+      if ((x + 1 < w && differs(x, y, x + 1, y)) || (y + 1 < h && differs(x, y, x, y + 1)) ||
+          (x > 0 && differs(x - 1, y, x, y)) || (y > 0 && differs(x, y - 1, x, y)))
+        out.at(x, y) = 1;
+    }
+  });
+  return out;
+}
+
+io::Image<float> gradient_magnitude(const io::Image<float>& g) {
+  const int w = g.width, h = g.height;
+  io::Image<float> out(w, h, 1, 0.f);
+  tbb::parallel_for(1, h - 1, [&](int y) {
+    for (int x = 1; x < w - 1; ++x) {
+      const float gx = (g.at(x + 1, y - 1) + 2 * g.at(x + 1, y) + g.at(x + 1, y + 1)) -
+                       (g.at(x - 1, y - 1) + 2 * g.at(x - 1, y) + g.at(x - 1, y + 1));
+      const float gy = (g.at(x - 1, y + 1) + 2 * g.at(x, y + 1) + g.at(x + 1, y + 1)) -
+                       (g.at(x - 1, y - 1) + 2 * g.at(x, y - 1) + g.at(x + 1, y - 1));
+      out.at(x, y) = std::sqrt(gx * gx + gy * gy) / 8;
+    }
+  });
+  return out;
+}
+
+io::Image<float> blur(const io::Image<float>& image, int passes) {
+  io::Image<float> a = image, b = image;
+  const int w = image.width, h = image.height;
+  constexpr float kKernel[5] = {1 / 16.f, 4 / 16.f, 6 / 16.f, 4 / 16.f, 1 / 16.f};
+  for (int p = 0; p < passes; ++p) {
+    tbb::parallel_for(0, h, [&](int y) {
+      for (int x = 0; x < w; ++x) {
+        float s = 0;
+        for (int k = -2; k <= 2; ++k) s += kKernel[k + 2] * a.at(std::clamp(x + k, 0, w - 1), y);
+        b.at(x, y) = s;
+      }
+    });
+    tbb::parallel_for(0, h, [&](int y) {
+      for (int x = 0; x < w; ++x) {
+        float s = 0;
+        for (int k = -2; k <= 2; ++k) s += kKernel[k + 2] * b.at(x, std::clamp(y + k, 0, h - 1));
+        a.at(x, y) = s;
+      }
+    });
+  }
+  return a;
+}
+
+}  // namespace umbra::registration

@@ -1,0 +1,26 @@
+#pragma once
+// Edge maps on both sides of the model/photo comparison: the model's visible boundaries from an item buffer,
+// and the photo's gradient magnitude.
+#include <cstdint>
+
+#include "io/image.hpp"
+#include "mesh/mesh.hpp"
+
+namespace umbra::registration {
+
+struct BoundaryOptions {
+  double crease_deg = 25;       // faces meeting at a larger angle draw a line; 0 draws every face boundary
+  double depth_jump = 0.02;     // relative depth step between neighbours that counts as an occlusion boundary
+};
+
+// 1 where the pixel lies on a silhouette, an occlusion boundary, a crease or an object change; else 0.
+io::Image<float> model_boundaries(const io::Image<std::uint32_t>& ids, const io::Image<float>& depth,
+                                  const mesh::TriangleMesh& mesh, const BoundaryOptions& options = {});
+
+// Sobel gradient magnitude of a grey image.
+io::Image<float> gradient_magnitude(const io::Image<float>& gray);
+
+// Separable binomial blur [1 4 6 4 1]/16, `passes` times.
+io::Image<float> blur(const io::Image<float>& image, int passes = 1);
+
+}  // namespace umbra::registration

@@ -1,0 +1,111 @@
+// umbra-itembuf: item buffer (face id + 1) and depth of real or virtual views, with the paper's model check.
+#include <filesystem>
+#include <iostream>
+
+#include "core/error.hpp"
+#include "core/tool.hpp"
+#include "io/views.hpp"
+#include "mesh/mesh.hpp"
+#include "raycast/item_buffer.hpp"
+#include "register/edges.hpp"
+#include "register/registration.hpp"
+
+namespace {
+
+using namespace umbra;
+
+std::string stem_of(const std::string& name) { return std::filesystem::path(name).stem().string(); }
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "Casts one ray per pixel (or k x k) of each view into the mesh and writes the item buffer (uint32 TIFF:\n"
+      "0 = nothing, else face index + 1) and the depth (float32 TIFF, NaN = nothing). With --register it scores\n"
+      "how the model's boundaries meet the photo's edges at small shifts (JSON on stdout, a line per view).\n"
+      "Example:\n"
+      "  umbra-itembuf --views views.jsonl --mesh scene.ply --out-dir buffers --register --overlays\n"
+      "  umbra-itembuf --views views.jsonl --mesh scene.ply --view 100_7100.JPG --out-dir b --overlay o.png",
+      "umbra-itembuf"};
+  std::string views_path, mesh_path, out_dir, only_view, overlay_path, depth_kind = "range";
+  int supersampling = 1, radius = 6;
+  bool do_register = false, overlays = false, no_packets = false;
+  registration::BoundaryOptions boundary;
+  app.add_option("--views", views_path, "views file (JSON Lines; '-' for stdin)")->required();
+  app.add_option("--mesh", mesh_path, "triangle mesh (umbra-import-mesh output or any mesh it reads)")->required();
+  app.add_option("--out-dir", out_dir, "folder for NAME.ids.tif and NAME.depth.tif")->required();
+  app.add_option("--view", only_view, "only the view with this name");
+  app.add_option("-k,--supersample", supersampling, "k x k samples per pixel")->check(CLI::Range(1, 16));
+  app.add_option("--depth", depth_kind, "range (along the ray) or z (camera frame)")->check(CLI::IsMember({"range", "z"}));
+  app.add_flag("--register", do_register, "score model boundaries against the photo's gradients");
+  app.add_option("--radius", radius, "largest shift tried by --register, pixels")->check(CLI::Range(1, 50));
+  app.add_option("--crease-deg", boundary.crease_deg, "angle between faces that draws a boundary");
+  app.add_option("--overlay", overlay_path, "PNG of the photo with the model's boundaries (needs --view)");
+  app.add_flag("--overlays", overlays, "write OUT_DIR/NAME.overlay.png for every view");
+  app.add_flag("--no-packets", no_packets, "trace one ray at a time (benchmark baseline)");
+
+  return run_tool(app, argc, argv, [&] {
+    if (!overlay_path.empty() && only_view.empty()) throw Error("--overlay needs --view (or use --overlays)");
+    std::vector<io::View> views = io::read_views(views_path);
+    if (!only_view.empty()) {
+      std::vector<io::View> selected;
+      for (auto& v : views)
+        if (v.name == only_view) selected.push_back(v);
+      if (selected.empty()) fail(views_path, "", "no view named '" + only_view + "'");
+      views = selected;
+    }
+    const mesh::TriangleMesh mesh = mesh::read_mesh(mesh_path);
+    const raycast::Scene scene(mesh);
+    std::filesystem::create_directories(out_dir);
+    raycast::ItemBufferOptions options;
+    options.supersampling = supersampling;
+    options.depth = depth_kind == "z" ? raycast::DepthKind::Z : raycast::DepthKind::Range;
+    options.packets = !no_packets;
+
+    for (const auto& view : views) {
+      const raycast::ItemBuffer buffer = raycast::render_item_buffer(scene, view.camera, view.cam_from_world, options);
+      const std::string base = out_dir + "/" + stem_of(view.name);
+      std::size_t visible = 0;
+      for (auto id : buffer.ids.pixels) visible += id != 0;
+      nlohmann::json line = {{"name", view.name},
+                             {"ids", base + ".ids.tif"},
+                             {"depth", base + ".depth.tif"},
+                             {"width", view.camera.width()},
+                             {"height", view.camera.height()},
+                             {"supersampling", supersampling},
+                             {"rays", buffer.rays},
+                             {"seconds", buffer.seconds},
+                             {"visible_fraction", double(visible) / double(buffer.ids.pixels.size())},
+                             {"pixels_without_ray", buffer.pixels_without_ray}};
+      const bool wants_overlay = overlays || !overlay_path.empty();
+      if (do_register || wants_overlay) {
+        if (view.image.empty()) fail(views_path, view.name, "the view has no image to compare with");
+        const io::Image<float> boundaries = registration::model_boundaries(buffer.ids, buffer.depth, mesh, boundary);
+        if (do_register) {
+          const io::Image<float> photo = io::to_gray(io::read_image_float(view.image));
+          if (photo.width != view.camera.width() || photo.height != view.camera.height())
+            fail(view.image, "", "image is " + std::to_string(photo.width) + "x" + std::to_string(photo.height) +
+                                     " but its camera is " + std::to_string(view.camera.width()) + "x" +
+                                     std::to_string(view.camera.height()));
+          io::Image<float> footprint(buffer.ids.width, buffer.ids.height, 1, 0.f);
+          for (std::size_t i = 0; i < footprint.pixels.size(); ++i) footprint.pixels[i] = buffer.ids.pixels[i] != 0;
+          footprint = registration::blur(footprint, 3);
+          const auto result = registration::register_edges(registration::gradient_magnitude(registration::blur(photo)),
+                                                           registration::blur(boundaries), footprint, radius);
+          line["registration"] = {{"score_at_zero", result.score_at_zero},
+                                  {"best_shift_px", {result.best_dx, result.best_dy}},
+                                  {"best_score", result.best_score},
+                                  {"search_radius_px", result.search_radius}};
+        }
+        if (wants_overlay) {
+          const std::string path = overlay_path.empty() ? base + ".overlay.png" : overlay_path;
+          io::write_image(path, registration::overlay(io::read_image_u8(view.image), boundaries));
+          line["overlay"] = path;
+        }
+      }
+      io::write_image(base + ".ids.tif", buffer.ids);
+      io::write_image(base + ".depth.tif", buffer.depth);
+      std::cout << line.dump() << std::endl;
+    }
+  });
+}
