@@ -13,3 +13,13 @@ add_library(umbra_test_main STATIC test_main.cpp)
 target_link_libraries(umbra_test_main PUBLIC Catch2::Catch2)
 
 umbra_test(test_camera SOURCES camera/test_camera.cpp DEPS umbra_camera umbra_test_main)
+umbra_test(test_colmap_model SOURCES io/test_colmap_model.cpp DEPS umbra_io umbra_test_main)
+umbra_test(test_mesh SOURCES mesh/test_mesh.cpp DEPS umbra_mesh umbra_test_main)
+umbra_test(test_item_buffer SOURCES raycast/test_item_buffer.cpp DEPS umbra_raycast umbra_test_main)
+umbra_test(test_frame SOURCES geo/test_frame.cpp DEPS umbra_geo umbra_test_main)
+target_include_directories(test_colmap_model PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(test_mesh PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(test_item_buffer PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+
+add_test(NAME tools_end_to_end
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_tools.sh ${CMAKE_BINARY_DIR} ${CMAKE_BINARY_DIR}/test-scratch/tools)

@@ -1,0 +1,34 @@
+# The geometric core on the real Sceaux castle scene (../shared/data/sceaux): views, repaired meshes, full
+# resolution item buffers, registration scores and overlays for all 11 photos. -j safe; `make -n` is a dry run.
+#   make -f pipelines/sceaux.mk MESH=refine
+SHELL := bash
+.SHELLFLAGS := -eu -o pipefail -c
+.DELETE_ON_ERROR:
+MAKEFLAGS += --warn-undefined-variables --no-builtin-rules
+.SUFFIXES:
+
+BIN ?= build
+DATA ?= ../shared/data/sceaux
+OUT ?= sceaux-out
+MESH ?= coarse
+MESH_FILE := $(if $(filter refine,$(MESH)),$(DATA)/mesh/scene_mesh_refine.ply,$(DATA)/mesh/scene_mesh.ply)
+
+.PHONY: all
+all: $(OUT)/itembuf-$(MESH).jsonl $(OUT)/check-text.json
+
+$(OUT)/views.jsonl $(OUT)/check-binary.json &:
+	mkdir -p $(OUT)
+	$(BIN)/tools/umbra-import-colmap $(DATA)/colmap/sparse --images $(DATA)/images -o $(OUT)/views.jsonl --check-output $(OUT)/check-binary.json
+
+$(OUT)/check-text.json:
+	mkdir -p $(OUT)
+	$(BIN)/tools/umbra-import-colmap $(DATA)/colmap/text --images $(DATA)/images -o $(OUT)/views-text.jsonl --check-output $@
+	cmp $(OUT)/views-text.jsonl $(OUT)/views.jsonl
+
+$(OUT)/mesh-$(MESH).ply:
+	mkdir -p $(OUT)
+	$(BIN)/tools/umbra-import-mesh $(MESH_FILE) -o $@ --report $(OUT)/mesh-$(MESH).json
+
+$(OUT)/itembuf-$(MESH).jsonl: $(OUT)/views.jsonl $(OUT)/mesh-$(MESH).ply
+	$(BIN)/tools/umbra-itembuf --views $(OUT)/views.jsonl --mesh $(OUT)/mesh-$(MESH).ply --out-dir $(OUT)/buffers-$(MESH) --register --overlays > $@.tmp
+	mv $@.tmp $@

@@ -1,0 +1,72 @@
+#include <catch2/catch.hpp>
+#include <fstream>
+
+#include "core/error.hpp"
+#include "mesh/mesh.hpp"
+#include "test_data.hpp"
+
+using namespace umbra;
+
+TEST_CASE("OBJ with groups, polygons and defects: triangulated, repaired, ids kept", "[mesh]") {
+  const auto dir = scratch_dir("mesh_obj");
+  std::ofstream(dir / "in.obj") << "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nv 3 0 0\nv 9 9 9\n"
+                                   "g ground\nf 1 2 3 4\n"     // quad -> 2 triangles
+                                   "g wall\nf 1 2 5\n"         // collinear: zero area
+                                   "f 2 3 6\n"                 // a real triangle
+                                   "f 6 3 2\n";                // the same triangle, other winding
+  mesh::ImportReport imported;
+  auto m = mesh::read_mesh((dir / "in.obj").string(), &imported);
+  CHECK(imported.polygons_triangulated == 1);
+  CHECK(imported.triangles == 5);
+  CHECK(imported.object_source == "obj:groups");
+  const auto report = mesh::repair_mesh(m);
+  CHECK(report.degenerate_faces_removed == 1);
+  CHECK(report.duplicate_faces_removed == 1);
+  CHECK(report.unreferenced_vertices_removed == 2);  // vertex 7 and vertex 5 (only used by the degenerate face)
+  REQUIRE(m.num_faces() == 3);
+  CHECK(m.object_names[m.object_ids[0]] == "ground");
+  CHECK(m.object_names[m.object_ids[1]] == "ground");
+  CHECK(m.object_names[m.object_ids[2]] == "wall");
+  CHECK(m.source_faces == std::vector<std::uint32_t>{0, 0, 2});
+  CHECK(m.vertices.size() == 5);
+  CHECK(m.face_area(0) + m.face_area(1) == Approx(1.0));
+
+  mesh::write_ply((dir / "out.ply").string(), m);
+  mesh::ImportReport again;
+  const auto back = mesh::read_mesh((dir / "out.ply").string(), &again);
+  CHECK(back.num_faces() == 3);
+  CHECK(again.object_source == "ply:object_id");
+  CHECK(back.object_ids == m.object_ids);
+  for (std::size_t f = 0; f < 3; ++f)
+    for (int k = 0; k < 3; ++k) CHECK((back.vertices[back.faces[f][k]] - m.vertices[m.faces[f][k]]).norm() < 1e-6);
+}
+
+TEST_CASE("OFF and ascii PLY are read", "[mesh]") {
+  const auto dir = scratch_dir("mesh_formats");
+  std::ofstream(dir / "t.off") << "OFF\n4 2 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n3 0 1 2\n3 0 2 3\n";
+  CHECK(mesh::read_mesh((dir / "t.off").string()).num_faces() == 2);
+  std::ofstream(dir / "t.ply") << "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                                  "property float z\nelement face 1\nproperty list uchar int vertex_indices\n"
+                                  "end_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+  CHECK(mesh::read_mesh((dir / "t.ply").string()).num_faces() == 1);
+}
+
+TEST_CASE("bad mesh input", "[mesh]") {
+  const auto dir = scratch_dir("mesh_bad");
+  CHECK_THROWS_WITH(mesh::read_mesh((dir / "missing.ply").string()), Catch::Contains("missing.ply") && Catch::Contains("not found"));
+  std::ofstream(dir / "x.dae") << "nothing";
+  CHECK_THROWS_WITH(mesh::read_mesh((dir / "x.dae").string()), Catch::Contains("unsupported mesh format"));
+  std::ofstream(dir / "garbage.ply") << "ply\nformat binary_little_endian 1.0\nelement vertex 1000\nproperty float x\nend_header\n";
+  CHECK_THROWS_AS(mesh::read_mesh((dir / "garbage.ply").string()), Error);
+}
+
+TEST_CASE("Sceaux meshes import with every face", "[mesh][real]") {
+  REQUIRE_DATA("sceaux/mesh/scene_mesh.ply");
+  mesh::ImportReport imported;
+  auto m = mesh::read_mesh(data_path("sceaux/mesh/scene_mesh.ply"), &imported);
+  CHECK(imported.file_faces == 14709);
+  CHECK(m.num_faces() == 14709);
+  CHECK(m.vertices.size() == 7378);
+  const auto report = mesh::repair_mesh(m);
+  CHECK(report.output_faces + report.degenerate_faces_removed + report.duplicate_faces_removed == 14709);
+}

@@ -1,0 +1,137 @@
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "raycast/item_buffer.hpp"
+#include "test_data.hpp"
+
+using namespace umbra;
+using Eigen::Vector3d;
+
+namespace {
+
+mesh::TriangleMesh quad(const std::array<Vector3d, 4>& c) {
+  mesh::TriangleMesh m;
+  m.vertices.assign(c.begin(), c.end());
+  m.faces = {{0, 1, 2}, {0, 2, 3}};
+  m.object_ids = {0, 0};
+  m.source_faces = {0, 0};
+  return m;
+}
+
+mesh::TriangleMesh unit_cube() {
+  mesh::TriangleMesh m;
+  for (int i = 0; i < 8; ++i) m.vertices.emplace_back(i & 1, (i >> 1) & 1, (i >> 2) & 1);
+  // Outward counter-clockwise faces: -z, +z, -y, +y, -x, +x.
+  m.faces = {{0, 2, 3}, {0, 3, 1}, {4, 5, 7}, {4, 7, 6}, {0, 1, 5}, {0, 5, 4},
+             {2, 6, 7}, {2, 7, 3}, {0, 4, 6}, {0, 6, 2}, {1, 3, 7}, {1, 7, 5}};
+  m.object_ids.assign(12, 0);
+  m.source_faces = {0, 0, 1, 1, 2, 2, 3, 3, 4, 4, 5, 5};
+  return m;
+}
+
+Rigid3 pose_looking_down_z(const Vector3d& center) { return Rigid3{Eigen::Quaterniond::Identity(), -center}; }
+
+}  // namespace
+
+TEST_CASE("unit cube seen along its axis: analytic depth and the front face's ids", "[raycast]") {
+  const auto cube = unit_cube();
+  const raycast::Scene scene(cube);
+  const camera::Camera cam(camera::Model::Pinhole, 64, 64, {200, 200, 32, 32});
+  // Camera at (0.5, 0.5, -4) looking along +z: it sees the z = 0 face (ids 1 and 2) at z-depth exactly 4.
+  const Rigid3 cam_from_world = pose_looking_down_z({0.5, 0.5, -4});
+  raycast::ItemBufferOptions options;
+  options.depth = raycast::DepthKind::Z;
+  const auto buffer = raycast::render_item_buffer(scene, cam, cam_from_world, options);
+  int seen = 0;
+  for (int y = 0; y < 64; ++y)
+    for (int x = 0; x < 64; ++x) {
+      const auto id = buffer.ids.at(x, y);
+      const Eigen::Vector2d m((x + 0.5 - 32) / 200, (y + 0.5 - 32) / 200);  // ideal coordinates of the pixel centre
+      const bool inside = std::abs(m.x() * 4) < 0.5 && std::abs(m.y() * 4) < 0.5;
+      if (std::abs(std::abs(m.x() * 4) - 0.5) < 0.02 || std::abs(std::abs(m.y() * 4) - 0.5) < 0.02) continue;
+      CHECK((id != 0) == inside);
+      if (!inside) continue;
+      ++seen;
+      CHECK((id == 1 || id == 2));
+      CHECK(buffer.depth.at(x, y) == Approx(4.0).epsilon(1e-4));
+    }
+  CHECK(seen > 100);
+  options.depth = raycast::DepthKind::Range;
+  const auto ranged = raycast::render_item_buffer(scene, cam, cam_from_world, options);
+  const Eigen::Vector3d dir = cam.ray({10.5, 20.5})->normalized();
+  CHECK(ranged.depth.at(10, 20) == Approx(4.0 / dir.z()).epsilon(1e-4));
+}
+
+TEST_CASE("tilted plane: every pixel's depth is analytic; pixel centres at +0.5", "[raycast]") {
+  // Plane through (0, 0, 5) with normal n; a big quad of it.
+  const Vector3d n = Vector3d(0.3, -0.2, -1).normalized();
+  const Vector3d p0(0, 0, 5);
+  const Vector3d u = n.cross(Vector3d::UnitX()).normalized(), v = n.cross(u);
+  const auto plane = quad({p0 - 20 * u - 20 * v, p0 + 20 * u - 20 * v, p0 + 20 * u + 20 * v, p0 - 20 * u + 20 * v});
+  const raycast::Scene scene(plane);
+  const camera::Camera cam(camera::Model::OpenCV, 120, 90, {100, 101, 60, 45, -0.1, 0.01, 0.001, -0.001});
+  const auto buffer = raycast::render_item_buffer(scene, cam, Rigid3{}, {});
+  double worst = 0;
+  for (int y = 0; y < 90; ++y)
+    for (int x = 0; x < 120; ++x) {
+      const Vector3d d = *cam.ray(camera::pixel_center(x, y));
+      const double t = n.dot(p0) / n.dot(d);  // ray from the origin
+      REQUIRE(buffer.ids.at(x, y) != 0);
+      worst = std::max(worst, std::abs(buffer.depth.at(x, y) - t) / t);
+    }
+  CHECK(worst < 1e-4);
+
+  // A half plane x >= 0 at z = 5 seen by a pinhole with cx = 60: column 60 (centre 60.5) sees it, column 59 not.
+  const auto half = quad({Vector3d(0, -10, 5), {10, -10, 5}, {10, 10, 5}, {0, 10, 5}});
+  const raycast::Scene half_scene(half);
+  const camera::Camera pinhole(camera::Model::Pinhole, 120, 90, {100, 100, 60, 45});
+  const auto edge = raycast::render_item_buffer(half_scene, pinhole, Rigid3{}, {});
+  for (int y = 0; y < 90; ++y) {
+    CHECK(edge.ids.at(59, y) == 0);
+    CHECK(edge.ids.at(60, y) != 0);
+  }
+}
+
+TEST_CASE("a scene 6,000 km from its origin gives the same item buffer", "[raycast]") {
+  const auto cube = unit_cube();
+  const camera::Camera cam(camera::Model::SimpleRadial, 160, 120, {150, 80, 60, -0.05});
+  const Eigen::Quaterniond q = Eigen::AngleAxisd(0.3, Vector3d(1, 2, 0.5).normalized()) * Eigen::Quaterniond::Identity();
+  const Vector3d center(0.2, -0.4, -3.2);
+  const Rigid3 cam_from_world{q, -(q * center)};
+  const auto near = raycast::render_item_buffer(raycast::Scene(cube), cam, cam_from_world, {});
+
+  const Vector3d offset(3.5e6, 3.5e6, 3.5e6);  // |offset| = 6,062 km, an ECEF magnitude
+  auto far_cube = cube;
+  for (auto& p : far_cube.vertices) p += offset;
+  const Rigid3 far_pose{q, -(q * (center + offset))};
+  const auto far = raycast::render_item_buffer(raycast::Scene(far_cube), cam, far_pose, {});
+  std::size_t differing = 0, visible = 0;
+  double worst_depth = 0;
+  for (std::size_t i = 0; i < near.ids.pixels.size(); ++i) {
+    differing += near.ids.pixels[i] != far.ids.pixels[i];
+    if (near.ids.pixels[i] && near.ids.pixels[i] == far.ids.pixels[i]) {
+      ++visible;
+      worst_depth = std::max(worst_depth, double(std::abs(near.depth.pixels[i] - far.depth.pixels[i])));
+    }
+  }
+  CHECK(visible > 1000);
+  CHECK(differing == 0);
+  CHECK(worst_depth < 1e-5);
+}
+
+TEST_CASE("supersampling keeps the majority face and counts its rays", "[raycast]") {
+  const auto cube = unit_cube();
+  const raycast::Scene scene(cube);
+  const camera::Camera cam(camera::Model::Pinhole, 32, 32, {100, 100, 16, 16});
+  raycast::ItemBufferOptions options;
+  options.supersampling = 4;
+  const auto buffer = raycast::render_item_buffer(scene, cam, pose_looking_down_z({0.5, 0.5, -4}), options);
+  CHECK(buffer.rays == 32 * 32 * 16);
+  CHECK((buffer.ids.at(16, 16) == 1 || buffer.ids.at(16, 16) == 2));
+  CHECK(buffer.ids.at(0, 0) == 0);
+  options.packets = false;
+  const auto single = raycast::render_item_buffer(scene, cam, pose_looking_down_z({0.5, 0.5, -4}), options);
+  // Samples exactly on the diagonal shared by a face's two triangles may go either way: compare cube faces.
+  auto cube_face = [&](std::uint32_t id) { return id == 0 ? -1 : int(cube.source_faces[id - 1]); };
+  for (std::size_t i = 0; i < buffer.ids.pixels.size(); ++i) CHECK(cube_face(single.ids.pixels[i]) == cube_face(buffer.ids.pixels[i]));
+}

@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# Runs the executables as a user would: the sample scene end to end, then bad input (exit 1, a message naming
+# the file, no output left behind) and a wrong command line (exit 2).
+set -euo pipefail
+bin=$1; out=$2
+rm -rf "$out"; mkdir -p "$out"
+fail() { echo "FAILED: $*" >&2; exit 1; }
+
+"$bin/samples/umbra-make-sample" "$out/scene"
+"$bin/tools/umbra-import-colmap" "$out/scene/sparse" --images "$out/scene/images" -o "$out/views.jsonl" --check-output "$out/check.json"
+[ "$(wc -l < "$out/views.jsonl")" -eq 4 ] || fail "expected 4 views"
+jq -e '.max_difference_to_colmap_error_px < 1e-6 and .failed_projections == 0' "$out/check.json" > /dev/null || fail "reprojection check"
+# stdout carries the views, so the tool works in a pipe
+"$bin/tools/umbra-import-colmap" "$out/scene/sparse" --images "$out/scene/images" | jq -e -s 'length == 4' > /dev/null || fail "pipe"
+
+"$bin/tools/umbra-import-mesh" "$out/scene/mesh.obj" -o "$out/mesh.ply" --report "$out/mesh.json"
+jq -e '.faces == 32 and .import.objects == "obj:groups"' "$out/mesh.json" > /dev/null || fail "mesh report"
+
+"$bin/tools/umbra-itembuf" --views "$out/views.jsonl" --mesh "$out/mesh.ply" --out-dir "$out/buffers" --register --overlays > "$out/itembuf.jsonl"
+[ "$(wc -l < "$out/itembuf.jsonl")" -eq 4 ] || fail "expected 4 item buffers"
+jq -e -s 'all(.[]; (.registration.best_shift_px[0] | fabs) < 1 and (.registration.best_shift_px[1] | fabs) < 1)' "$out/itembuf.jsonl" > /dev/null \
+  || fail "registration shift of the sample scene should be within 1 px of zero"
+for f in "$out"/buffers/view1.ids.tif "$out"/buffers/view1.depth.tif "$out"/buffers/view1.overlay.png; do
+  [ -s "$f" ] || fail "missing $f"
+done
+iinfo -v "$out/buffers/view1.ids.tif" | grep -q "uint" || fail "item buffer should be an unsigned integer TIFF"
+
+# Bad input: exit 1, the file named, nothing written.
+set +e
+"$bin/tools/umbra-import-colmap" "$out/nowhere" -o "$out/bad.jsonl" 2> "$out/err.txt"; rc=$?
+set -e
+[ $rc -eq 1 ] || fail "missing model: exit $rc, expected 1"
+grep -q "nowhere" "$out/err.txt" || fail "error should name the folder"
+[ ! -e "$out/bad.jsonl" ] || fail "partial output left behind"
+
+printf '{"name":"x"}\n' > "$out/broken.jsonl"
+set +e
+"$bin/tools/umbra-itembuf" --views "$out/broken.jsonl" --mesh "$out/mesh.ply" --out-dir "$out/b2" 2> "$out/err.txt"; rc=$?
+set -e
+[ $rc -eq 1 ] || fail "broken views: exit $rc, expected 1"
+grep -q "broken.jsonl:1" "$out/err.txt" || fail "error should name file and line: $(cat "$out/err.txt")"
+
+set +e
+"$bin/tools/umbra-itembuf" --no-such-option 2> /dev/null; rc=$?
+set -e
+[ $rc -eq 2 ] || fail "wrong command line: exit $rc, expected 2"
+"$bin/tools/umbra-itembuf" --help | grep -q "Example" || fail "--help shows an example"
+echo "tool tests passed"
