@@ -91,7 +91,8 @@ int main(int argc, char** argv) {
           for (std::size_t i = 0; i < footprint.pixels.size(); ++i) footprint.pixels[i] = buffer.ids.pixels[i] != 0;
           footprint = registration::blur(footprint, 3);
           const auto result = registration::register_edges(registration::gradient_magnitude(registration::blur(photo)),
-                                                           registration::blur(boundaries), footprint, radius);
+                                                           registration::blur(registration::model_edge_strength(buffer.ids, buffer.depth, mesh, boundary)),
+                                                           footprint, radius);
           line["registration"] = {{"score_at_zero", result.score_at_zero},
                                   {"best_shift_px", {result.best_dx, result.best_dy}},
                                   {"best_score", result.best_score},

@@ -31,6 +31,33 @@ io::Image<float> model_boundaries(const io::Image<std::uint32_t>& ids, const io:
   return out;
 }
 
+io::Image<float> model_edge_strength(const io::Image<std::uint32_t>& ids, const io::Image<float>& depth,
+                                     const mesh::TriangleMesh& mesh, const BoundaryOptions& options) {
+  const int w = ids.width, h = ids.height;
+  io::Image<float> out(w, h, 1, 0.f);
+  const double crease_chord = std::max(2 * std::sin(options.crease_deg * M_PI / 360), 1e-3);
+  auto strength = [&](int x0, int y0, int x1, int y1) -> float {
+    const std::uint32_t a = ids.at(x0, y0), b = ids.at(x1, y1);
+    if (a == b) return 0;
+    if (a == 0 || b == 0) return 1;
+    const double da = depth.at(x0, y0), db = depth.at(x1, y1);
+    if (std::abs(da - db) > options.depth_jump * std::min(da, db)) return 1;
+    if (mesh.object_ids[a - 1] != mesh.object_ids[b - 1]) return 1;
+    return float(std::min(1.0, (mesh.face_normal(a - 1) - mesh.face_normal(b - 1)).norm() / crease_chord));
+  };
+  tbb::parallel_for(0, h, [&](int y) {
+    for (int x = 0; x < w; ++x) {
+      float s = 0;
+      if (x + 1 < w) s = std::max(s, strength(x, y, x + 1, y));
+      if (y + 1 < h) s = std::max(s, strength(x, y, x, y + 1));
+      if (x > 0) s = std::max(s, strength(x - 1, y, x, y));
+      if (y > 0) s = std::max(s, strength(x, y - 1, x, y));
+      out.at(x, y) = s;
+    }
+  });
+  return out;
+}
+
 io::Image<float> gradient_magnitude(const io::Image<float>& g) {
   const int w = g.width, h = g.height;
   io::Image<float> out(w, h, 1, 0.f);

@@ -17,6 +17,12 @@ struct BoundaryOptions {
 io::Image<float> model_boundaries(const io::Image<std::uint32_t>& ids, const io::Image<float>& depth,
                                   const mesh::TriangleMesh& mesh, const BoundaryOptions& options = {});
 
+// Soft version for registration: 1 on silhouettes and occlusion steps, else the chord |n_a - n_b| between the
+// neighbouring faces' normals relative to the chord at crease_deg, clamped to 1. Every fold of the surface
+// counts in proportion to how much it would change the shading, so noisy meshes give no hard threshold effects.
+io::Image<float> model_edge_strength(const io::Image<std::uint32_t>& ids, const io::Image<float>& depth,
+                                     const mesh::TriangleMesh& mesh, const BoundaryOptions& options = {});
+
 // Sobel gradient magnitude of a grey image.
 io::Image<float> gradient_magnitude(const io::Image<float>& gray);
 
