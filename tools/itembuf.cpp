@@ -80,7 +80,7 @@ int main(int argc, char** argv) {
       const bool wants_overlay = overlays || !overlay_path.empty();
       if (do_register || wants_overlay) {
         if (view.image.empty()) fail(views_path, view.name, "the view has no image to compare with");
-        const io::Image<float> boundaries = registration::model_boundaries(buffer.ids, buffer.depth, mesh, boundary);
+        const io::Image<float> strength = registration::model_edge_strength(buffer.ids, buffer.depth, mesh, boundary);
         if (do_register) {
           const io::Image<float> photo = io::to_gray(io::read_image_float(view.image));
           if (photo.width != view.camera.width() || photo.height != view.camera.height())
@@ -91,7 +91,7 @@ int main(int argc, char** argv) {
           for (std::size_t i = 0; i < footprint.pixels.size(); ++i) footprint.pixels[i] = buffer.ids.pixels[i] != 0;
           footprint = registration::blur(footprint, 3);
           const auto result = registration::register_edges(registration::gradient_magnitude(registration::blur(photo)),
-                                                           registration::blur(registration::model_edge_strength(buffer.ids, buffer.depth, mesh, boundary)),
+                                                           registration::blur(strength),
                                                            footprint, radius);
           line["registration"] = {{"score_at_zero", result.score_at_zero},
                                   {"best_shift_px", {result.best_dx, result.best_dy}},
@@ -100,7 +100,7 @@ int main(int argc, char** argv) {
         }
         if (wants_overlay) {
           const std::string path = overlay_path.empty() ? base + ".overlay.png" : overlay_path;
-          io::write_image(path, registration::overlay(io::read_image_u8(view.image), boundaries));
+          io::write_image(path, registration::overlay(io::read_image_u8(view.image), registration::model_boundaries(strength)));
           line["overlay"] = path;
         }
       }

@@ -6,31 +6,6 @@
 
 namespace umbra::registration {
 
-io::Image<float> model_boundaries(const io::Image<std::uint32_t>& ids, const io::Image<float>& depth,
-                                  const mesh::TriangleMesh& mesh, const BoundaryOptions& options) {
-  const int w = ids.width, h = ids.height;
-  io::Image<float> out(w, h, 1, 0.f);
-  const double cos_crease = std::cos(options.crease_deg * M_PI / 180);
-  auto differs = [&](int x0, int y0, int x1, int y1) {
-    const std::uint32_t a = ids.at(x0, y0), b = ids.at(x1, y1);
-    if (a == b) return false;
-    if (a == 0 || b == 0) return true;
-    const double da = depth.at(x0, y0), db = depth.at(x1, y1);
-    if (std::abs(da - db) > options.depth_jump * std::min(da, db)) return true;
-    if (mesh.object_ids[a - 1] != mesh.object_ids[b - 1]) return true;
-    return mesh.face_normal(a - 1).dot(mesh.face_normal(b - 1)) < cos_crease;
-  };
-  tbb::parallel_for(0, h, [&](int y) {
-    for (int x = 0; x < w; ++x) {
-      // Both pixels either side of a change are marked, so the line is centred on the true boundary.
-      if ((x + 1 < w && differs(x, y, x + 1, y)) || (y + 1 < h && differs(x, y, x, y + 1)) ||
-          (x > 0 && differs(x - 1, y, x, y)) || (y > 0 && differs(x, y - 1, x, y)))
-        out.at(x, y) = 1;
-    }
-  });
-  return out;
-}
-
 io::Image<float> model_edge_strength(const io::Image<std::uint32_t>& ids, const io::Image<float>& depth,
                                      const mesh::TriangleMesh& mesh, const BoundaryOptions& options) {
   const int w = ids.width, h = ids.height;
@@ -55,6 +30,12 @@ io::Image<float> model_edge_strength(const io::Image<std::uint32_t>& ids, const 
       out.at(x, y) = s;
     }
   });
+  return out;
+}
+
+io::Image<float> model_boundaries(const io::Image<float>& strength) {
+  io::Image<float> out = strength;
+  for (auto& v : out.pixels) v = v >= 1 ? 1.f : 0.f;
   return out;
 }
 

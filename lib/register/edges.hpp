@@ -13,15 +13,15 @@ struct BoundaryOptions {
   double depth_jump = 0.02;     // relative depth step between neighbours that counts as an occlusion boundary
 };
 
-// 1 where the pixel lies on a silhouette, an occlusion boundary, a crease or an object change; else 0.
-io::Image<float> model_boundaries(const io::Image<std::uint32_t>& ids, const io::Image<float>& depth,
-                                  const mesh::TriangleMesh& mesh, const BoundaryOptions& options = {});
-
-// Soft version for registration: 1 on silhouettes and occlusion steps, else the chord |n_a - n_b| between the
+// Edge strength of the model seen through a camera: 1 on silhouettes and occlusion steps, else the chord |n_a - n_b| between the
 // neighbouring faces' normals relative to the chord at crease_deg, clamped to 1. Every fold of the surface
 // counts in proportion to how much it would change the shading, so noisy meshes give no hard threshold effects.
 io::Image<float> model_edge_strength(const io::Image<std::uint32_t>& ids, const io::Image<float>& depth,
                                      const mesh::TriangleMesh& mesh, const BoundaryOptions& options = {});
+
+// The hard boundaries drawn on overlays: silhouettes, occlusion steps, object changes and creases sharper than
+// crease_deg (strength 1). Both pixels either side of a change are marked, so lines are centred on the edge.
+io::Image<float> model_boundaries(const io::Image<float>& strength);
 
 // Sobel gradient magnitude of a grey image.
 io::Image<float> gradient_magnitude(const io::Image<float>& gray);
