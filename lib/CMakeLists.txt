@@ -27,5 +27,5 @@ umbra_library(raycast
   SOURCES raycast/scene.cpp raycast/item_buffer.cpp
   DEPS umbra_camera umbra_io umbra_mesh embree TBB::tbb)
 umbra_library(register
-  SOURCES register/edges.cpp register/registration.cpp
+  SOURCES register/edges.cpp register/registration.cpp register/model_alignment.cpp register/keypoint_transfer.cpp
   DEPS umbra_raycast umbra_io)

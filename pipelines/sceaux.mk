@@ -14,7 +14,7 @@ MESH ?= coarse
 MESH_FILE := $(if $(filter refine,$(MESH)),$(DATA)/mesh/scene_mesh_refine.ply,$(DATA)/mesh/scene_mesh.ply)
 
 .PHONY: all
-all: $(OUT)/itembuf-$(MESH).jsonl $(OUT)/check-text.json
+all: $(OUT)/itembuf-$(MESH).jsonl $(OUT)/itembuf-$(MESH)-aligned.jsonl $(OUT)/check-text.json
 
 $(OUT)/views.jsonl $(OUT)/check-binary.json &:
 	mkdir -p $(OUT)
@@ -31,4 +31,14 @@ $(OUT)/mesh-$(MESH).ply:
 
 $(OUT)/itembuf-$(MESH).jsonl: $(OUT)/views.jsonl $(OUT)/mesh-$(MESH).ply
 	$(BIN)/tools/umbra-itembuf --views $(OUT)/views.jsonl --mesh $(OUT)/mesh-$(MESH).ply --out-dir $(OUT)/buffers-$(MESH) --register --overlays > $@.tmp
+	mv $@.tmp $@
+
+# The data's model was put in the mesh frame from camera centres only; fitting COLMAP's own points to the mesh
+# removes the rest (report: motion, point-to-mesh distances, keypoint transfer through the mesh before/after).
+$(OUT)/views-aligned-$(MESH).jsonl $(OUT)/align-$(MESH).json &: $(OUT)/mesh-$(MESH).ply
+	$(BIN)/tools/umbra-align $(DATA)/colmap/sparse --mesh $(OUT)/mesh-$(MESH).ply --images $(DATA)/images \
+	  -o $(OUT)/views-aligned-$(MESH).jsonl --report $(OUT)/align-$(MESH).json
+
+$(OUT)/itembuf-$(MESH)-aligned.jsonl: $(OUT)/views-aligned-$(MESH).jsonl $(OUT)/mesh-$(MESH).ply
+	$(BIN)/tools/umbra-itembuf --views $< --mesh $(OUT)/mesh-$(MESH).ply --out-dir $(OUT)/buffers-$(MESH)-aligned --register --overlays > $@.tmp
 	mv $@.tmp $@

@@ -23,3 +23,5 @@ target_include_directories(test_item_buffer PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
 add_test(NAME tools_end_to_end
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_tools.sh ${CMAKE_BINARY_DIR} ${CMAKE_BINARY_DIR}/test-scratch/tools)
+umbra_test(test_model_alignment SOURCES register/test_model_alignment.cpp DEPS umbra_register umbra_test_main)
+target_include_directories(test_model_alignment PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

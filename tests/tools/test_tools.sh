@@ -25,7 +25,23 @@ for f in "$out"/buffers/view1.ids.tif "$out"/buffers/view1.depth.tif "$out"/buff
 done
 iinfo -v "$out/buffers/view1.ids.tif" | grep -q "uint" || fail "item buffer should be an unsigned integer TIFF"
 
+# The sample's points lie on its mesh: the alignment converges and moves nothing measurable.
+"$bin/tools/umbra-align" "$out/scene/sparse" --mesh "$out/mesh.ply" --images "$out/scene/images" -o "$out/aligned.jsonl" \
+  --report "$out/align.json" --model-out "$out/aligned-model"
+jq -e '.converged and (.mesh_from_model.translation | map(fabs) | max) < 1e-4 and (.mesh_from_model.scale - 1 | fabs) < 1e-5' \
+  "$out/align.json" > /dev/null || fail "alignment of the sample scene: $(jq -c '.mesh_from_model' "$out/align.json")"
+[ -s "$out/aligned-model/points3D.txt" ] || fail "aligned model not written"
+"$bin/tools/umbra-align" "$out/scene/sparse" --mesh "$out/mesh.ply" --check-only | jq -e '.keypoint_transfer.overall.median_error_px < 1' > /dev/null \
+  || fail "keypoint transfer check"
+
 # Bad input: exit 1, the file named, nothing written.
+set +e
+"$bin/tools/umbra-align" "$out/scene/sparse" --mesh "$out/no-mesh.ply" -o "$out/bad-aligned.jsonl" 2> "$out/err.txt"; rc=$?
+set -e
+[ $rc -eq 1 ] || fail "missing mesh: exit $rc, expected 1"
+grep -q "no-mesh.ply" "$out/err.txt" || fail "error should name the mesh: $(cat "$out/err.txt")"
+[ ! -e "$out/bad-aligned.jsonl" ] || fail "partial output left behind by umbra-align"
+
 set +e
 "$bin/tools/umbra-import-colmap" "$out/nowhere" -o "$out/bad.jsonl" 2> "$out/err.txt"; rc=$?
 set -e
