@@ -45,7 +45,8 @@ struct RepairReport {
   nlohmann::json to_json() const;
 };
 
-// Reads PLY (ascii, binary), OBJ, OFF or STL with OpenMesh; polygons become triangle fans.
+// Reads PLY (ascii, binary), OBJ, OFF or STL in double precision (CGAL polygon soups; PLY face property
+// object_id through OpenMesh); polygons become triangle fans, faces keep file order.
 TriangleMesh read_mesh(const std::string& path, ImportReport* report = nullptr);
 // Removes degenerate and duplicate faces and unreferenced vertices with CGAL's polygon-mesh-processing, keeping
 // the faces in input order and their object and source ids.

@@ -1,5 +1,5 @@
-#include <OpenMesh/Core/IO/MeshIO.hh>
-#include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
+#include <cstring>
+#include <fstream>
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
@@ -8,40 +8,54 @@
 namespace umbra::mesh {
 
 namespace {
-struct DoubleTraits : public OpenMesh::DefaultTraits {
-  typedef OpenMesh::Vec3d Point;
-};
-using TriMesh = OpenMesh::TriMesh_ArrayKernelT<DoubleTraits>;
+
+template <typename T>
+void put(std::ostream& out, T value) {
+  static_assert(std::is_trivially_copyable_v<T>);
+  char bytes[sizeof(T)];
+  std::memcpy(bytes, &value, sizeof(T));
+  out.write(bytes, sizeof(T));
+}
+
+bool little_endian() {
+  const std::uint16_t one = 1;
+  unsigned char first;
+  std::memcpy(&first, &one, 1);
+  return first == 1;
+}
+
 }  // namespace
 
+// Written here rather than through OpenMesh because OpenMesh 9's PLY writer stores positions as float, which
+// loses centimetres at UTM and metres at ECEF magnitudes; the format itself is a header and packed records
+// (OpenMesh reads it back).
 void write_ply(const std::string& path, const TriangleMesh& mesh) {
   mesh.validate(path);
-  TriMesh tri;
-  std::vector<TriMesh::VertexHandle> handles;
-  handles.reserve(mesh.vertices.size());
-  for (const auto& v : mesh.vertices) handles.push_back(tri.add_vertex({v.x(), v.y(), v.z()}));
-  OpenMesh::FPropHandleT<std::int32_t> object_prop, source_prop;
-  tri.add_property(object_prop, "object_id");
-  tri.add_property(source_prop, "source_face");
-  tri.property(object_prop).set_persistent(true);
-  tri.property(source_prop).set_persistent(true);
-  for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
-    const auto& t = mesh.faces[f];
-    auto fh = tri.add_face(handles[t[0]], handles[t[1]], handles[t[2]]);
-    if (!fh.is_valid()) {
-      // Non-manifold faces: give them their own copies of the corners, as OpenMesh's importer does.
-      fh = tri.add_face(tri.add_vertex(tri.point(handles[t[0]])), tri.add_vertex(tri.point(handles[t[1]])),
-                        tri.add_vertex(tri.point(handles[t[2]])));
-    }
-    if (!fh.is_valid() || std::size_t(fh.idx()) != f) fail(path, "face " + std::to_string(f), "cannot be stored in order");
-    tri.property(object_prop, fh) = std::int32_t(mesh.object_ids[f]);
-    tri.property(source_prop, fh) = std::int32_t(mesh.source_faces[f]);
-  }
   AtomicFile file(path);
-  OpenMesh::IO::Options options = OpenMesh::IO::Options::Binary | OpenMesh::IO::Options::Custom;
-  if (!OpenMesh::IO::write_mesh(tri, file.temp_path().string() + ".ply", options))
-    fail(path, "", "OpenMesh could not write the PLY file");
-  std::filesystem::rename(file.temp_path().string() + ".ply", file.temp_path());
+  {
+    std::ofstream out(file.temp_path(), std::ios::binary);
+    if (!out) fail(path, "", "cannot open for writing");
+    out << "ply\nformat " << (little_endian() ? "binary_little_endian" : "binary_big_endian") << " 1.0\n"
+        << "comment written by umbra\n"
+        << "element vertex " << mesh.vertices.size() << "\n"
+        << "property double x\nproperty double y\nproperty double z\n"
+        << "element face " << mesh.faces.size() << "\n"
+        << "property list uchar int vertex_indices\nproperty int object_id\nproperty int source_face\n"
+        << "end_header\n";
+    for (const auto& v : mesh.vertices) {
+      put(out, v.x());
+      put(out, v.y());
+      put(out, v.z());
+    }
+    for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
+      put(out, std::uint8_t(3));
+      for (const auto index : mesh.faces[f]) put(out, std::int32_t(index));
+      put(out, std::int32_t(mesh.object_ids[f]));
+      put(out, std::int32_t(mesh.source_faces[f]));
+    }
+    out.flush();
+    if (!out) fail(path, "", "write failed (disk full?)");
+  }
   file.commit();
 }
 

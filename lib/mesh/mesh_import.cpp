@@ -1,3 +1,5 @@
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/IO/polygon_soup_io.h>
 #include <OpenMesh/Core/IO/MeshIO.hh>
 #include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
 #include <algorithm>
@@ -29,6 +31,7 @@ std::string lower_extension(const std::string& path) {
 struct FileFaces {
   std::size_t count = 0;
   bool known = false;
+  bool ply_object_id = false;  // the PLY header declares a face property object_id
   std::vector<std::uint32_t> obj_groups;
   std::vector<std::string> obj_group_names;
 };
@@ -46,6 +49,8 @@ FileFaces scan_faces(const std::string& path, const std::string& ext) {
         out.count = n;
         out.known = true;
       }
+      if (out.known && line.rfind("property", 0) == 0 && line.find(" object_id") != std::string::npos)
+        out.ply_object_id = true;
     }
   } else if (ext == ".off") {
     std::size_t nv = 0;
@@ -97,49 +102,65 @@ TriangleMesh read_mesh(const std::string& path, ImportReport* report) {
   const std::string ext = lower_extension(path);
   if (ext != ".ply" && ext != ".obj" && ext != ".off" && ext != ".stl")
     fail(path, "", "unsupported mesh format '" + ext + "' (expected .ply, .obj, .off or .stl)");
-  PolyMesh poly;
-  OpenMesh::IO::Options options;
-  if (ext == ".ply") options += OpenMesh::IO::Options::Custom;
-  if (!OpenMesh::IO::read_mesh(poly, path, options))
-    fail(path, "", "OpenMesh could not read this mesh (malformed or truncated file)");
-  if (poly.n_faces() == 0) fail(path, "", "the mesh has no faces");
+  // Positions through CGAL's polygon-soup readers, which keep doubles and every face in file order (OpenMesh 9's
+  // readers round positions to float, a metre at ECEF magnitudes, and refuse faces that break its connectivity).
+  std::vector<CGAL::Epick::Point_3> points;
+  std::vector<std::vector<std::size_t>> polygons;
+  if (!CGAL::IO::read_polygon_soup(path, points, polygons))
+    fail(path, "", "could not read this mesh (malformed or truncated file)");
+  if (polygons.empty()) fail(path, "", "the mesh has no faces");
 
   const FileFaces file = scan_faces(path, ext);
-  std::vector<std::uint32_t> poly_objects(poly.n_faces(), 0);
+  std::vector<std::uint32_t> polygon_objects(polygons.size(), 0);
   TriangleMesh mesh;
   std::string object_source = "none";
-  if (ext == ".ply" && ply_object_ids(poly, poly_objects)) object_source = "ply:object_id";
+  if (ext == ".ply" && file.ply_object_id) {
+    // CGAL's soup reader skips extra face properties; OpenMesh reads them.
+    PolyMesh poly;
+    OpenMesh::IO::Options options = OpenMesh::IO::Options::Custom;
+    std::vector<std::uint32_t> ids;
+    if (OpenMesh::IO::read_mesh(poly, path, options) && poly.n_faces() == polygons.size()) {
+      ids.assign(poly.n_faces(), 0);
+      if (ply_object_ids(poly, ids)) {
+        polygon_objects = ids;
+        object_source = "ply:object_id";
+      }
+    } else {
+      object_source = "none (PLY object_id dropped: OpenMesh refused some faces, so ids cannot be matched)";
+    }
+  }
   if (ext == ".obj" && file.obj_group_names.size() > 1) {
-    if (file.count == poly.n_faces()) {
-      poly_objects = file.obj_groups;
+    if (file.count == polygons.size()) {
+      polygon_objects = file.obj_groups;
       mesh.object_names = file.obj_group_names;
       object_source = "obj:groups";
     } else {
-      object_source = "none (OBJ groups dropped: the reader refused some faces, so groups cannot be matched)";
+      object_source = "none (OBJ groups dropped: " + std::to_string(file.count) + " 'f' lines but " +
+                      std::to_string(polygons.size()) + " faces read)";
     }
   }
 
-  mesh.vertices.reserve(poly.n_vertices());
-  for (auto v : poly.vertices()) {
-    const auto& p = poly.point(v);
-    mesh.vertices.emplace_back(p[0], p[1], p[2]);
-  }
+  mesh.vertices.reserve(points.size());
+  for (const auto& p : points) mesh.vertices.emplace_back(p.x(), p.y(), p.z());
   std::size_t triangulated = 0;
-  for (auto f : poly.faces()) {
-    std::vector<std::uint32_t> ring;
-    for (auto v : poly.fv_range(f)) ring.push_back(std::uint32_t(v.idx()));
+  for (std::size_t f = 0; f < polygons.size(); ++f) {
+    const auto& ring = polygons[f];
+    if (ring.size() < 3) fail(path, "face " + std::to_string(f), "has fewer than 3 vertices");
+    for (const auto index : ring)
+      if (index >= points.size())
+        fail(path, "face " + std::to_string(f), "refers to vertex " + std::to_string(index) + " of " + std::to_string(points.size()));
     if (ring.size() > 3) ++triangulated;
     for (std::size_t k = 1; k + 1 < ring.size(); ++k) {
-      mesh.faces.push_back({ring[0], ring[k], ring[k + 1]});
-      mesh.object_ids.push_back(poly_objects[f.idx()]);
-      mesh.source_faces.push_back(std::uint32_t(f.idx()));
+      mesh.faces.push_back({std::uint32_t(ring[0]), std::uint32_t(ring[k]), std::uint32_t(ring[k + 1])});
+      mesh.object_ids.push_back(polygon_objects[f]);
+      mesh.source_faces.push_back(std::uint32_t(f));
     }
   }
   mesh.validate(path);
   if (report) {
     report->format = ext.substr(1);
-    report->file_vertices = poly.n_vertices();
-    report->file_faces = file.known ? file.count : poly.n_faces();
+    report->file_vertices = points.size();
+    report->file_faces = file.known ? file.count : polygons.size();
     report->polygons_triangulated = triangulated;
     report->triangles = mesh.faces.size();
     report->object_source = object_source;

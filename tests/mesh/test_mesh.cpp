@@ -70,3 +70,21 @@ TEST_CASE("Sceaux meshes import with every face", "[mesh][real]") {
   const auto report = mesh::repair_mesh(m);
   CHECK(report.output_faces + report.degenerate_faces_removed + report.duplicate_faces_removed == 14709);
 }
+
+TEST_CASE("PLY export keeps double precision at UTM and ECEF magnitudes", "[mesh]") {
+  const auto dir = scratch_dir("mesh_precision");
+  mesh::TriangleMesh m;
+  // A 1 mm triangle at ECEF magnitude: float would round every coordinate to about 0.5 m.
+  const Eigen::Vector3d base(4'789'123.4567, 176'543.2109, 4'195'876.5432);
+  m.vertices = {base, base + Eigen::Vector3d(0.001, 0, 0), base + Eigen::Vector3d(0, 0.001, 0.0003)};
+  m.faces = {{0, 1, 2}};
+  m.object_ids = {7};
+  m.source_faces = {3};
+  mesh::write_ply((dir / "far.ply").string(), m);
+  mesh::ImportReport report;
+  const auto back = mesh::read_mesh((dir / "far.ply").string(), &report);
+  REQUIRE(back.num_faces() == 1);
+  for (int k = 0; k < 3; ++k) CHECK((back.vertices[back.faces[0][k]] - m.vertices[m.faces[0][k]]).norm() == 0);
+  CHECK(back.object_ids.size() == 1);
+  CHECK(back.face_area(0) == Approx(m.face_area(0)).epsilon(1e-6));
+}
