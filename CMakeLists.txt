@@ -28,6 +28,7 @@ set(UMBRA_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH "Folder of re
 add_subdirectory(lib)
 add_subdirectory(tools)
 add_subdirectory(samples)
+add_subdirectory(benchmarks)
 
 # Our own switch: BUILD_TESTING gets forced OFF in the cache by one of the packages' config files.
 option(UMBRA_TESTS "Build the tests" ON)

@@ -9,7 +9,7 @@ BUILD ?= build
 JOBS ?= $(shell nproc)
 DEMO ?= demo-out
 
-.PHONY: all deps build test demo clean
+.PHONY: all deps build test demo bench clean
 all: build
 
 deps:
@@ -24,6 +24,11 @@ test: build
 
 demo: build
 	$(MAKE) -f pipelines/sample.mk BIN=$(BUILD) OUT=$(DEMO)
+
+# Error against run time of the geometric core (JSON lines); BENCH_ARGS='--views V --mesh M' for a real scene.
+BENCH_ARGS ?=
+bench: build
+	$(BUILD)/benchmarks/umbra-bench $(BENCH_ARGS)
 
 clean:
 	rm -rf $(BUILD) $(DEMO)

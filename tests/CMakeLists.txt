@@ -25,3 +25,5 @@ add_test(NAME tools_end_to_end
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_tools.sh ${CMAKE_BINARY_DIR} ${CMAKE_BINARY_DIR}/test-scratch/tools)
 umbra_test(test_model_alignment SOURCES register/test_model_alignment.cpp DEPS umbra_register umbra_test_main)
 target_include_directories(test_model_alignment PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# The benchmark must keep running (its numbers are not checked here: timings belong to `make bench`).
+add_test(NAME benchmark_runs COMMAND umbra-bench --reference-k 2 --repeat 1)

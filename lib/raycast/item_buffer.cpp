@@ -73,23 +73,32 @@ ItemBuffer render_item_buffer(const Scene& scene, const camera::Camera& camera, 
           samples[base + l] = Sample{hits[l]->face + 1, float(d)};
         }
       }
-      // Each pixel: the id most of its samples see (ties: the smallest id), depth averaged over those samples.
+      // Each pixel: the id most of its samples see; ties go to the id with a sample nearest the pixel centre (a tie
+      // to the smallest id would favour the background on every silhouette), then to the smallest id.
       for (int x = 0; x < width; ++x) {
         std::array<Sample, 256> own;
+        std::array<int, 256> off_centre;  // squared distance to the centre, in (1/2k)^2 units
         int n = 0;
         for (int sy = 0; sy < k; ++sy)
           for (int sx = 0; sx < k; ++sx) {
             const std::size_t i = std::size_t(sy) * samples_per_row + std::size_t(x) * k + sx;
             if (!has_ray[i]) ++local_without_ray;
+            off_centre[n] = (2 * sx + 1 - k) * (2 * sx + 1 - k) + (2 * sy + 1 - k) * (2 * sy + 1 - k);
             own[n++] = samples[i];
           }
         std::uint32_t best_id = 0;
-        int best_count = 0;
+        int best_count = 0, best_off = std::numeric_limits<int>::max();
         for (int a = 0; a < n; ++a) {
-          int count = 0;
-          for (int b = 0; b < n; ++b) count += own[b].id == own[a].id;
-          if (count > best_count || (count == best_count && own[a].id < best_id)) {
+          int count = 0, nearest = std::numeric_limits<int>::max();
+          for (int b = 0; b < n; ++b)
+            if (own[b].id == own[a].id) {
+              ++count;
+              nearest = std::min(nearest, off_centre[b]);
+            }
+          if (count > best_count || (count == best_count && nearest < best_off) ||
+              (count == best_count && nearest == best_off && own[a].id < best_id)) {
             best_count = count;
+            best_off = nearest;
             best_id = own[a].id;
           }
         }
