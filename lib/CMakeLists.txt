@@ -15,7 +15,7 @@ umbra_library(geo
   DEPS umbra_core ${GeographicLib_LIBRARIES})
 target_include_directories(umbra_geo PUBLIC ${GeographicLib_INCLUDE_DIRS})
 umbra_library(camera
-  SOURCES camera/distortion.cpp camera/camera.cpp
+  SOURCES camera/distortion.cpp camera/camera.cpp camera/rpc.cpp
   DEPS umbra_core)
 umbra_library(io
   SOURCES io/colmap_model.cpp io/colmap_binary.cpp io/colmap_text.cpp io/reprojection.cpp io/views.cpp io/image.cpp

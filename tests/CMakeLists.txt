@@ -13,6 +13,8 @@ add_library(umbra_test_main STATIC test_main.cpp)
 target_link_libraries(umbra_test_main PUBLIC Catch2::Catch2)
 
 umbra_test(test_camera SOURCES camera/test_camera.cpp DEPS umbra_camera umbra_test_main)
+umbra_test(test_rpc SOURCES camera/test_rpc.cpp DEPS umbra_camera umbra_test_main)
+target_include_directories(test_rpc PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 umbra_test(test_colmap_model SOURCES io/test_colmap_model.cpp DEPS umbra_io umbra_test_main)
 umbra_test(test_mesh SOURCES mesh/test_mesh.cpp DEPS umbra_mesh umbra_test_main)
 umbra_test(test_item_buffer SOURCES raycast/test_item_buffer.cpp DEPS umbra_raycast umbra_test_main)

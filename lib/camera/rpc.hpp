@@ -1,0 +1,81 @@
+#pragma once
+// The rational polynomial camera of satellite imagery (RPC00B term order): normalised (lon, lat, height) ->
+// (column, row) as ratios of cubic polynomials. Geodetic WGS84 degrees and metres above the ellipsoid.
+// Pixels follow umbra's convention (centre of the upper-left pixel at 0.5, 0.5) in the image at hand: a crop's
+// offset in the full product and the RPC file's own pixel convention are applied here, once.
+#include <Eigen/Core>
+#include <array>
+#include <optional>
+#include <string>
+
+namespace umbra::camera {
+
+struct RpcCoefficients {
+  std::array<double, 20> line_num{}, line_den{}, samp_num{}, samp_den{};
+  double line_off = 0, line_scale = 1, samp_off = 0, samp_scale = 1;
+  double lat_off = 0, lat_scale = 1, lon_off = 0, lon_scale = 1, height_off = 0, height_scale = 1;
+};
+
+// Reads an OSSIM keyword list (ossimRpcModel, polynomial_format B). Throws umbra::Error naming the file and the
+// keyword for a missing, repeated, extra or non-numeric coefficient, a zero scale, or another polynomial format.
+RpcCoefficients read_ossim_geom(const std::string& path);
+
+struct GroundPoint {
+  double lon_deg, lat_deg, height_m;
+};
+
+// Whether the normalised coordinates lie in the box the RPC was fitted on ([-1, 1] plus a margin).
+enum class RpcValidity { Inside, Outside };
+
+struct RpcPixel {
+  Eigen::Vector2d pixel;
+  RpcValidity validity;
+};
+
+struct RpcLocalization {
+  GroundPoint ground;
+  RpcValidity validity;
+  int iterations;
+  double residual_px;  // |project(ground) - pixel| at the solution
+};
+
+class RpcCamera {
+ public:
+  // crop_offset: column and row of the image's upper-left pixel in the full product (0 for a full product).
+  // centre_at_integer: the RPC's pixel coordinates put pixel centres at integers (OSSIM, GDAL) rather than +0.5.
+  RpcCamera(RpcCoefficients rpc, int width, int height, Eigen::Vector2d crop_offset = {0, 0},
+            bool centre_at_integer = true);
+
+  int width() const { return width_; }
+  int height() const { return height_; }
+  const RpcCoefficients& coefficients() const { return rpc_; }
+  const Eigen::Vector2d& crop_offset() const { return crop_offset_; }
+  double min_height() const { return rpc_.height_off - rpc_.height_scale; }
+  double max_height() const { return rpc_.height_off + rpc_.height_scale; }
+
+  // Nothing where a denominator vanishes or the point lies beyond twice the validity box (extrapolating a cubic
+  // that far is meaningless); flagged Outside beyond the box plus `margin` (normalised units).
+  std::optional<RpcPixel> project(const GroundPoint& ground) const;
+  // Newton on (lon, lat) at a fixed height: at most max_iterations, converged when the step moves the
+  // projection by less than tolerance_px; nothing when it does not converge or leaves the extrapolation limit.
+  std::optional<RpcLocalization> localize(const Eigen::Vector2d& pixel, double height_m, int max_iterations = 30,
+                                          double tolerance_px = 1e-9) const;
+
+  static constexpr double margin = 0.1;
+
+ private:
+  struct Evaluation {
+    Eigen::Vector2d pixel;        // umbra convention, this image
+    Eigen::Matrix2d d_pixel_d_ll; // d(col,row)/d(lon_deg, lat_deg)
+    bool finite;
+  };
+  Evaluation evaluate(double lon, double lat, double height, bool with_jacobian) const;
+  RpcValidity validity(double lon, double lat, double height) const;
+
+  RpcCoefficients rpc_;
+  int width_, height_;
+  Eigen::Vector2d crop_offset_;
+  double convention_shift_;  // added to RPC pixel coordinates to get umbra's convention
+};
+
+}  // namespace umbra::camera

@@ -1,0 +1,167 @@
+#include <catch2/catch.hpp>
+#include <fstream>
+#include <sstream>
+
+#include "camera/rpc.hpp"
+#include "core/error.hpp"
+#include "test_data.hpp"
+
+using namespace umbra;
+using camera::GroundPoint;
+using camera::RpcCamera;
+
+namespace {
+
+// A small RPC whose columns grow with longitude and rows fall with latitude, with mild cubic and rational terms.
+std::string synthetic_geom(const std::string& extra = "", const std::string& drop = "") {
+  std::ostringstream s;
+  s << "type:  ossimRpcModel\npolynomial_format:  B\n";
+  const double samp_num[20] = {0.01, 1.0, 0.02, 0.05, 0.001, 0, 0, 0.002, 0, 0, 0, 0.0005};
+  const double line_num[20] = {-0.02, 0.03, -1.0, 0.04, 0, 0.001, 0, 0, 0.003, 0, 0, 0, 0, 0, 0.0004};
+  const double den[20] = {1, 0.001, -0.002, 0.0005};
+  for (int i = 0; i < 20; ++i) {
+    char key[32];
+    auto put = [&](const char* name, double v) {
+      std::snprintf(key, sizeof key, "%s_coeff_%02d", name, i);
+      s << key << ":  " << v << "\n";
+    };
+    put("samp_num", samp_num[i]);
+    put("line_num", line_num[i]);
+    put("samp_den", den[i]);
+    put("line_den", den[i]);
+  }
+  s << "line_off:  500\nline_scale:  500\nsamp_off:  600\nsamp_scale:  600\nlat_off:  45.0\nlat_scale:  0.01\n"
+       "long_off:  7.0\nlong_scale:  0.015\nheight_off:  300\nheight_scale:  400\n"
+    << extra;
+  std::string text = s.str();
+  if (!drop.empty()) {
+    const auto at = text.find("\n" + drop + ":");
+    if (at != std::string::npos) text.erase(at + 1, text.find('\n', at + 1) - at);
+  }
+  return text;
+}
+
+std::string write(const std::string& name, const std::string& text) {
+  const auto path = scratch_dir("rpc_" + name) / (name + ".geom");
+  std::ofstream(path) << text;
+  return path.string();
+}
+
+void round_trips(const RpcCamera& rpc, double& worst, int& failures, int& checked) {
+  for (int j = 0; j <= 20; ++j)
+    for (int i = 0; i <= 20; ++i)
+      for (int k = 0; k <= 4; ++k) {
+        const Eigen::Vector2d pixel(rpc.width() * i / 20.0, rpc.height() * j / 20.0);
+        const double h = rpc.min_height() + (rpc.max_height() - rpc.min_height()) * k / 4.0;
+        const auto ground = rpc.localize(pixel, h);
+        ++checked;
+        if (!ground) {
+          ++failures;
+          continue;
+        }
+        const auto back = rpc.project(ground->ground);
+        REQUIRE(back);
+        worst = std::max(worst, (back->pixel - pixel).norm());
+      }
+}
+
+}  // namespace
+
+TEST_CASE("RPC: synthetic model round trips and validity", "[camera][rpc]") {
+  const RpcCamera rpc(camera::read_ossim_geom(write("synthetic", synthetic_geom())), 1200, 1000);
+  double worst = 0;
+  int failures = 0, checked = 0;
+  round_trips(rpc, worst, failures, checked);
+  CHECK(failures == 0);
+  CHECK(worst < 1e-6);
+  // The centre of the box maps to the offsets (plus the half-pixel of the convention).
+  const auto centre = rpc.project({7.0, 45.0, 300});
+  REQUIRE(centre);
+  CHECK(centre->pixel.x() == Approx(600 + 0.01 * 600 + 0.5));
+  CHECK(centre->validity == camera::RpcValidity::Inside);
+  // Slightly outside the fitted box: computed but flagged; far outside: refused.
+  const auto outside = rpc.project({7.0 + 1.5 * 0.015, 45.0, 300});
+  REQUIRE(outside);
+  CHECK(outside->validity == camera::RpcValidity::Outside);
+  CHECK_FALSE(rpc.project({8.0, 45.0, 300}));
+  CHECK_FALSE(rpc.project({7.0, 45.0, 5000}));
+  CHECK_FALSE(rpc.localize({600, 500}, 5000));
+  CHECK_FALSE(rpc.localize({1e7, 500}, 300));
+}
+
+TEST_CASE("RPC: bad keyword lists", "[camera][rpc]") {
+  CHECK_THROWS_WITH(camera::read_ossim_geom(write("missing", synthetic_geom("", "samp_den_coeff_07"))),
+                    Catch::Contains("samp_den_coeff_07") && Catch::Contains("missing"));
+  CHECK_THROWS_WITH(camera::read_ossim_geom(write("extra", synthetic_geom("line_num_coeff_20:  1\n"))),
+                    Catch::Contains("line_num_coeff_20"));
+  CHECK_THROWS_WITH(camera::read_ossim_geom(write("nan", synthetic_geom("", "lat_scale") + "lat_scale:  abc\n")),
+                    Catch::Contains("lat_scale") && Catch::Contains("abc"));
+  CHECK_THROWS_WITH(camera::read_ossim_geom(write("zero", synthetic_geom("", "height_scale") + "height_scale:  0\n")),
+                    Catch::Contains("height_scale"));
+  CHECK_THROWS_WITH(camera::read_ossim_geom(write("repeat", synthetic_geom("lat_off:  1\n"))), Catch::Contains("repeated"));
+  CHECK_THROWS_WITH(camera::read_ossim_geom(write("format", "polynomial_format:  A\n" + synthetic_geom())),
+                    Catch::Contains("polynomial_format"));
+  CHECK_THROWS_WITH(camera::read_ossim_geom("/nonexistent/x.geom"), Catch::Contains("x.geom"));
+}
+
+TEST_CASE("RPC: Giza crops round trip over the image and the height range", "[camera][rpc][data]") {
+  REQUIRE_DATA("giza/img1.geom");
+  // Sizes and crop offsets as gdalinfo reports them (the TIFF's ModelTransformation origin).
+  struct Crop { const char* name; int width, height; Eigen::Vector2d offset; };
+  for (const Crop& crop : {Crop{"giza/img1.geom", 800, 801, {20500, 5000}}, Crop{"giza/img2.geom", 795, 801, {20501, 5476}}}) {
+    const char* name = crop.name;
+    const RpcCamera rpc(camera::read_ossim_geom(data_path(name)), crop.width, crop.height, crop.offset);
+    double worst = 0;
+    int failures = 0, checked = 0;
+    round_trips(rpc, worst, failures, checked);
+    CAPTURE(name, worst, checked);
+    CHECK(failures == 0);
+    CHECK(worst < 1e-4);
+    // The pyramid's apex (about 60 m + 138.5 m above the ellipsoid) lands in the crop, a few tens of px off-centre.
+    const auto apex = rpc.project({31.13417, 29.97917, 60 + 138.5});
+    REQUIRE(apex);
+    CHECK(apex->validity == camera::RpcValidity::Inside);
+    CHECK(apex->pixel.x() > 100);
+    CHECK(apex->pixel.x() < 700);
+    CHECK(apex->pixel.y() > 100);
+    CHECK(apex->pixel.y() < 700);
+  }
+}
+
+TEST_CASE("RPC: the two Giza views triangulate ground points back to themselves", "[camera][rpc][data]") {
+  REQUIRE_DATA("giza/img1.geom");
+  const RpcCamera one(camera::read_ossim_geom(data_path("giza/img1.geom")), 800, 801, {20500, 5000});
+  const RpcCamera two(camera::read_ossim_geom(data_path("giza/img2.geom")), 795, 801, {20501, 5476});
+  for (const GroundPoint truth : {GroundPoint{31.1342, 29.9792, 198.5}, GroundPoint{31.1300, 29.9770, 60},
+                                  GroundPoint{31.1370, 29.9810, 120}}) {
+    const auto p1 = one.project(truth), p2 = two.project(truth);
+    REQUIRE(p1);
+    REQUIRE(p2);
+    // Height where the ray of p1 meets view 2 at p2: secant on the row/column disagreement along the ray.
+    auto mismatch = [&](double h) {
+      const auto g = one.localize(p1->pixel, h);
+      REQUIRE(g);
+      const auto q = two.project(g->ground);
+      REQUIRE(q);
+      const Eigen::Vector2d d = q->pixel - p2->pixel;
+      return std::pair{g->ground, d};
+    };
+    double h0 = 0, h1 = 250;
+    auto [g0, d0] = mismatch(h0);
+    auto [g1, d1] = mismatch(h1);
+    const Eigen::Vector2d along = (d1 - d0).normalized();
+    double f0 = d0.dot(along), f1 = d1.dot(along);
+    for (int i = 0; i < 30 && std::abs(f1) > 1e-9; ++i) {
+      const double h2 = h1 - f1 * (h1 - h0) / (f1 - f0);
+      h0 = h1;
+      f0 = f1;
+      h1 = h2;
+      std::tie(g1, d1) = mismatch(h1);
+      f1 = d1.dot(along);
+    }
+    CHECK(h1 == Approx(truth.height_m).margin(1e-3));
+    CHECK(g1.lon_deg == Approx(truth.lon_deg).margin(1e-8));
+    CHECK(g1.lat_deg == Approx(truth.lat_deg).margin(1e-8));
+    CHECK(d1.norm() < 1e-4);  // the two rays meet: the views agree
+  }
+}
