@@ -19,6 +19,7 @@ umbra_test(test_colmap_model SOURCES io/test_colmap_model.cpp DEPS umbra_io umbr
 umbra_test(test_mesh SOURCES mesh/test_mesh.cpp DEPS umbra_mesh umbra_test_main)
 umbra_test(test_item_buffer SOURCES raycast/test_item_buffer.cpp DEPS umbra_raycast umbra_test_main)
 umbra_test(test_frame SOURCES geo/test_frame.cpp DEPS umbra_geo umbra_test_main)
+target_include_directories(test_frame PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(test_colmap_model PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(test_mesh PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(test_item_buffer PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -1,0 +1,21 @@
+#pragma once
+// GeoTIFF tags of an image (libtiff + libgeotiff): where a raster lies in its model space, and the RPC that a
+// satellite product carries (TIFFTAG_RPCCOEFFICIENT, 50844, GDAL's layout).
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+
+#include "camera/rpc.hpp"
+
+namespace umbra::geo {
+
+// A crop of a sensor-geometry product: its ModelTransformation (or tie point with pixel scale 1) is a pure
+// translation, whose value is the column and row of the crop's upper-left corner in the full product.
+// Throws umbra::Error naming the file when there is no such tag or the transform scales or rotates.
+Eigen::Vector2d sensor_crop_offset(const std::string& tiff_path);
+
+// The RPC stored in the TIFF, or nothing when the tag is absent; throws on a tag of the wrong length or with
+// non-finite values.
+std::optional<camera::RpcCoefficients> read_tiff_rpc(const std::string& tiff_path);
+
+}  // namespace umbra::geo
