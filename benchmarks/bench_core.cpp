@@ -48,7 +48,7 @@ mesh::TriangleMesh built_scene() {
 }
 
 io::View built_view() {
-  io::View v{"built", "", camera::Camera(camera::Model::OpenCV, 1280, 960, {1100, 1100, 640, 480, -0.2, 0.05, 0.001, -0.001}), {}, {}};
+  io::View v{"built", "", camera::Camera(camera::Model::OpenCV, 1280, 960, {1100, 1100, 640, 480, -0.2, 0.05, 0.001, -0.001}), {}, {}, {0, 0}, {}};
   const Eigen::Vector3d eye(-25, -25, 15), target(0, 0, 0);
   const Eigen::Vector3d z = (target - eye).normalized(), x = z.cross(Eigen::Vector3d::UnitZ()).normalized(), y = z.cross(x);
   Eigen::Matrix3d r;
@@ -121,6 +121,7 @@ int main(int argc, char** argv) {
       const auto views = io::read_views(views_path);
       if (views.empty()) fail(views_path, "", "no views");
       view = views.front();
+      if (!view.camera) fail(views_path, view.name, "the benchmark takes central cameras");
       for (const auto& v : views)
         if (v.name == only_view) view = v;
     }
@@ -130,7 +131,7 @@ int main(int argc, char** argv) {
       double fastest = 1e300;
       for (int r = 0; r < repeat; ++r) {
         const auto t0 = Clock::now();
-        auto buffer = raycast::render_item_buffer(scene, view.camera, view.cam_from_world, options);
+        auto buffer = raycast::render_item_buffer(scene, *view.camera, view.cam_from_world, options);
         const double s = seconds_since(t0);
         if (s < fastest) { fastest = s; best = std::move(buffer); }
       }
@@ -142,7 +143,7 @@ int main(int argc, char** argv) {
     const auto [baseline, baseline_s] = timed(single);
     const auto [packets, packets_s] = timed({});
     std::cout << nlohmann::json{{"bench", "item_buffer_packets"}, {"view", scene_name}, {"faces", mesh.num_faces()},
-                                {"width", view.camera.width()}, {"height", view.camera.height()},
+                                {"width", view.width()}, {"height", view.height()},
                                 {"single_s", baseline_s}, {"packets_s", packets_s}, {"speedup", baseline_s / packets_s},
                                 {"mrays_per_s", double(packets.rays) / packets_s / 1e6},
                                 {"identical", differing_fraction(baseline.ids, packets.ids) == 0}}
@@ -150,7 +151,7 @@ int main(int argc, char** argv) {
               << std::endl;
     raycast::ItemBufferOptions reference_options;
     reference_options.supersampling = reference_k;
-    const auto reference = raycast::render_item_buffer(scene, view.camera, view.cam_from_world, reference_options);
+    const auto reference = raycast::render_item_buffer(scene, *view.camera, view.cam_from_world, reference_options);
     for (int k = 1; k < reference_k; ++k) {
       raycast::ItemBufferOptions options;
       options.supersampling = k;

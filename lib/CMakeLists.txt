@@ -23,9 +23,12 @@ umbra_library(io
 umbra_library(mesh
   SOURCES mesh/mesh.cpp mesh/mesh_import.cpp mesh/mesh_repair.cpp mesh/mesh_export.cpp
   DEPS umbra_core OpenMeshCore CGAL::CGAL)
+umbra_library(sensor
+  SOURCES sensor/sensor.cpp sensor/view_sensor.cpp
+  DEPS umbra_camera umbra_geo umbra_io)
 umbra_library(raycast
   SOURCES raycast/scene.cpp raycast/item_buffer.cpp
-  DEPS umbra_camera umbra_io umbra_mesh embree TBB::tbb)
+  DEPS umbra_sensor umbra_mesh embree TBB::tbb)
 umbra_library(register
   SOURCES register/edges.cpp register/registration.cpp register/model_alignment.cpp register/keypoint_transfer.cpp
   DEPS umbra_raycast umbra_io)

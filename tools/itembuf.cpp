@@ -9,6 +9,7 @@
 #include "raycast/item_buffer.hpp"
 #include "register/edges.hpp"
 #include "register/registration.hpp"
+#include "sensor/view_sensor.hpp"
 
 namespace {
 
@@ -27,7 +28,7 @@ int main(int argc, char** argv) {
       "  umbra-itembuf --views views.jsonl --mesh scene.ply --out-dir buffers --register --overlays\n"
       "  umbra-itembuf --views views.jsonl --mesh scene.ply --view 100_7100.JPG --out-dir b --overlay o.png",
       "umbra-itembuf"};
-  std::string views_path, mesh_path, out_dir, only_view, overlay_path, depth_kind = "range";
+  std::string views_path, mesh_path, out_dir, only_view, overlay_path, depth_kind = "range", frame_path;
   int supersampling = 1, radius = 6;
   bool do_register = false, overlays = false, no_packets = false;
   registration::BoundaryOptions boundary;
@@ -35,6 +36,7 @@ int main(int argc, char** argv) {
   app.add_option("--mesh", mesh_path, "triangle mesh (umbra-import-mesh output or any mesh it reads)")->required();
   app.add_option("--out-dir", out_dir, "folder for NAME.ids.tif and NAME.depth.tif")->required();
   app.add_option("--view", only_view, "only the view with this name");
+  app.add_option("--frame", frame_path, "the scene's frame file (needed by RPC views)");
   app.add_option("-k,--supersample", supersampling, "k x k samples per pixel")->check(CLI::Range(1, 16));
   app.add_option("--depth", depth_kind, "range (along the ray) or z (camera frame)")->check(CLI::IsMember({"range", "z"}));
   app.add_flag("--register", do_register, "score model boundaries against the photo's gradients");
@@ -54,6 +56,8 @@ int main(int argc, char** argv) {
       if (selected.empty()) fail(views_path, "", "no view named '" + only_view + "'");
       views = selected;
     }
+    std::optional<geo::Frame> frame;
+    if (!frame_path.empty()) frame = geo::Frame::read(frame_path);
     const mesh::TriangleMesh mesh = mesh::read_mesh(mesh_path);
     const raycast::Scene scene(mesh);
     std::filesystem::create_directories(out_dir);
@@ -63,15 +67,16 @@ int main(int argc, char** argv) {
     options.packets = !no_packets;
 
     for (const auto& view : views) {
-      const raycast::ItemBuffer buffer = raycast::render_item_buffer(scene, view.camera, view.cam_from_world, options);
+      const auto sensor = sensor::make_sensor(view, frame);
+      const raycast::ItemBuffer buffer = raycast::render_item_buffer(scene, *sensor, options);
       const std::string base = out_dir + "/" + stem_of(view.name);
       std::size_t visible = 0;
       for (auto id : buffer.ids.pixels) visible += id != 0;
       nlohmann::json line = {{"name", view.name},
                              {"ids", base + ".ids.tif"},
                              {"depth", base + ".depth.tif"},
-                             {"width", view.camera.width()},
-                             {"height", view.camera.height()},
+                             {"width", view.width()},
+                             {"height", view.height()},
                              {"supersampling", supersampling},
                              {"rays", buffer.rays},
                              {"seconds", buffer.seconds},
@@ -83,10 +88,10 @@ int main(int argc, char** argv) {
         const io::Image<float> strength = registration::model_edge_strength(buffer.ids, buffer.depth, mesh, boundary);
         if (do_register) {
           const io::Image<float> photo = io::to_gray(io::read_image_float(view.image));
-          if (photo.width != view.camera.width() || photo.height != view.camera.height())
+          if (photo.width != view.width() || photo.height != view.height())
             fail(view.image, "", "image is " + std::to_string(photo.width) + "x" + std::to_string(photo.height) +
-                                     " but its camera is " + std::to_string(view.camera.width()) + "x" +
-                                     std::to_string(view.camera.height()));
+                                     " but its camera is " + std::to_string(view.width()) + "x" +
+                                     std::to_string(view.height()));
           io::Image<float> footprint(buffer.ids.width, buffer.ids.height, 1, 0.f);
           for (std::size_t i = 0; i < footprint.pixels.size(); ++i) footprint.pixels[i] = buffer.ids.pixels[i] != 0;
           footprint = registration::blur(footprint, 3);

@@ -50,6 +50,7 @@ class RpcCamera {
   int height() const { return height_; }
   const RpcCoefficients& coefficients() const { return rpc_; }
   const Eigen::Vector2d& crop_offset() const { return crop_offset_; }
+  bool centre_at_integer() const { return convention_shift_ != 0; }
   double min_height() const { return rpc_.height_off - rpc_.height_scale; }
   double max_height() const { return rpc_.height_off + rpc_.height_scale; }
 

@@ -57,13 +57,77 @@ camera::Camera camera_from_json(const json& j, const std::string& where) {
   }
 }
 
+json rpc_to_json(const camera::RpcCamera& camera, const Eigen::Vector2d& image_shift) {
+  const auto& c = camera.coefficients();
+  return {{"model", "RPC"},
+          {"width", camera.width()},
+          {"height", camera.height()},
+          {"crop_offset", {camera.crop_offset().x(), camera.crop_offset().y()}},
+          {"pixel_centre", camera.centre_at_integer() ? "integer" : "half"},
+          {"image_shift", {image_shift.x(), image_shift.y()}},
+          {"rpc",
+           {{"line_off", c.line_off}, {"line_scale", c.line_scale}, {"samp_off", c.samp_off}, {"samp_scale", c.samp_scale},
+            {"lat_off", c.lat_off}, {"lat_scale", c.lat_scale}, {"lon_off", c.lon_off}, {"lon_scale", c.lon_scale},
+            {"height_off", c.height_off}, {"height_scale", c.height_scale}, {"line_num", c.line_num},
+            {"line_den", c.line_den}, {"samp_num", c.samp_num}, {"samp_den", c.samp_den}}}};
+}
+
+namespace {
+
+camera::RpcCamera rpc_from_json(const json& j, const std::string& where, Eigen::Vector2d& image_shift) {
+  const int width = positive_int(field(j, "width", where), "camera.width", where);
+  const int height = positive_int(field(j, "height", where), "camera.height", where);
+  const auto offset = numbers(field(j, "crop_offset", where), "camera.crop_offset", where, 2);
+  const json& centre = field(j, "pixel_centre", where);
+  if (!centre.is_string() || (centre != "integer" && centre != "half"))
+    throw Error(located(where, "", "camera.pixel_centre: expected \"integer\" or \"half\""));
+  image_shift = {0, 0};
+  if (j.contains("image_shift")) {
+    const auto shift = numbers(j["image_shift"], "camera.image_shift", where, 2);
+    image_shift = {shift[0], shift[1]};
+  }
+  const json& r = field(j, "rpc", where);
+  camera::RpcCoefficients c;
+  auto scalar = [&](const char* name) {
+    const auto v = numbers(json::array({field(r, name, where)}), std::string("camera.rpc.") + name, where, 1)[0];
+    if (!std::isfinite(v)) throw Error(located(where, "", std::string("camera.rpc.") + name + ": not finite"));
+    return v;
+  };
+  auto polynomial = [&](const char* name, std::array<double, 20>& out) {
+    const auto v = numbers(field(r, name, where), std::string("camera.rpc.") + name, where, 20);
+    std::copy(v.begin(), v.end(), out.begin());
+  };
+  c.line_off = scalar("line_off");
+  c.line_scale = scalar("line_scale");
+  c.samp_off = scalar("samp_off");
+  c.samp_scale = scalar("samp_scale");
+  c.lat_off = scalar("lat_off");
+  c.lat_scale = scalar("lat_scale");
+  c.lon_off = scalar("lon_off");
+  c.lon_scale = scalar("lon_scale");
+  c.height_off = scalar("height_off");
+  c.height_scale = scalar("height_scale");
+  polynomial("line_num", c.line_num);
+  polynomial("line_den", c.line_den);
+  polynomial("samp_num", c.samp_num);
+  polynomial("samp_den", c.samp_den);
+  for (const double scale : {c.line_scale, c.samp_scale, c.lat_scale, c.lon_scale, c.height_scale})
+    if (!(std::abs(scale) > 0)) throw Error(located(where, "", "camera.rpc: a scale is zero"));
+  return camera::RpcCamera(c, width, height, {offset[0], offset[1]}, centre == "integer");
+}
+
+}  // namespace
+
 json view_to_json(const View& view) {
-  const auto& q = view.cam_from_world.rotation;
-  const auto& t = view.cam_from_world.translation;
-  json j = {{"name", view.name},
-            {"image", view.image},
-            {"camera", camera_to_json(view.camera)},
-            {"cam_from_world", {{"rotation", {q.w(), q.x(), q.y(), q.z()}}, {"translation", {t.x(), t.y(), t.z()}}}}};
+  json j = {{"name", view.name}, {"image", view.image}};
+  if (view.rpc) {
+    j["camera"] = rpc_to_json(*view.rpc, view.rpc_image_shift);
+  } else {
+    const auto& q = view.cam_from_world.rotation;
+    const auto& t = view.cam_from_world.translation;
+    j["camera"] = camera_to_json(*view.camera);
+    j["cam_from_world"] = {{"rotation", {q.w(), q.x(), q.y(), q.z()}}, {"translation", {t.x(), t.y(), t.z()}}};
+  }
   if (view.utc_time) j["utc_time"] = *view.utc_time;
   return j;
 }
@@ -76,6 +140,13 @@ View view_from_json(const json& j, const std::string& where) {
     if (!j["image"].is_string()) throw Error(located(where, "", "image: expected a path string"));
     image = j["image"].get<std::string>();
   }
+  const json& camera_json = field(j, "camera", where);
+  if (camera_json.is_object() && camera_json.contains("model") && camera_json["model"] == "RPC") {
+    View view{name.get<std::string>(), image, std::nullopt, Rigid3{}, std::nullopt, {0, 0}, std::nullopt};
+    view.rpc = rpc_from_json(camera_json, where, view.rpc_image_shift);
+    if (j.contains("utc_time")) view.utc_time = j["utc_time"].get<std::string>();
+    return view;
+  }
   const json& pose = field(j, "cam_from_world", where);
   const auto q = numbers(field(pose, "rotation", where), "cam_from_world.rotation", where, 4);
   const auto t = numbers(field(pose, "translation", where), "cam_from_world.translation", where, 3);
@@ -84,7 +155,7 @@ View view_from_json(const json& j, const std::string& where) {
   if (!std::isfinite(norm) || std::abs(norm - 1) > 1e-6 || !cam_from_world.translation.allFinite())
     throw Error(located(where, "", "cam_from_world: expected a unit quaternion and a finite translation"));
   cam_from_world.rotation.normalize();
-  View view{name.get<std::string>(), image, camera_from_json(field(j, "camera", where), where), cam_from_world, std::nullopt};
+  View view{name.get<std::string>(), image, camera_from_json(camera_json, where), cam_from_world, std::nullopt, {0, 0}, std::nullopt};
   if (j.contains("utc_time")) view.utc_time = j["utc_time"].get<std::string>();
   return view;
 }
@@ -123,7 +194,8 @@ std::vector<View> views_from_colmap(const ColmapModel& model, const std::string&
   std::vector<View> views;
   for (const auto& [id, image] : model.images) {
     const std::string path = image_dir.empty() ? image.name : image_dir + "/" + image.name;
-    views.push_back({image.name, path, model.cameras.at(image.camera_id).camera, image.cam_from_world, std::nullopt});
+    views.push_back({image.name, path, model.cameras.at(image.camera_id).camera, image.cam_from_world, std::nullopt, {0, 0},
+                     std::nullopt});
   }
   std::sort(views.begin(), views.end(), [](const View& a, const View& b) { return a.name < b.name; });
   return views;

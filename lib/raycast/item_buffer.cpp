@@ -22,22 +22,25 @@ struct Sample {
 
 ItemBuffer render_item_buffer(const Scene& scene, const camera::Camera& camera, const Rigid3& cam_from_world,
                               const ItemBufferOptions& options) {
+  return render_item_buffer(scene, sensor::CentralSensor(camera, cam_from_world), options);
+}
+
+ItemBuffer render_item_buffer(const Scene& scene, const sensor::Sensor& sensor, const ItemBufferOptions& options) {
   const int k = options.supersampling;
   if (k < 1 || k > 16) throw Error("item buffer: supersampling must be 1..16, got " + std::to_string(k));
   const auto start = std::chrono::steady_clock::now();
-  const int width = camera.width(), height = camera.height();
+  const int width = sensor.width(), height = sensor.height();
+  if (options.depth == DepthKind::Z && !sensor.axial_depth({Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ()}, 1))
+    throw Error("item buffer: z depth needs a central camera; use range depth for this sensor");
   ItemBuffer out;
   out.ids = io::Image<std::uint32_t>(width, height, 1, 0);
   out.depth = io::Image<float>(width, height, 1, std::numeric_limits<float>::quiet_NaN());
-  const Rigid3 world_from_cam = cam_from_world.inverse();
-  const Eigen::Vector3d center = world_from_cam.translation;
-  const Eigen::Matrix3d world_from_cam_rotation = world_from_cam.rotation.toRotationMatrix();
   std::atomic<std::size_t> without_ray{0};
 
   tbb::parallel_for(tbb::blocked_range<int>(0, height), [&](const tbb::blocked_range<int>& rows) {
     const int samples_per_row = width * k;
     std::vector<Sample> samples(std::size_t(samples_per_row) * k);
-    std::vector<Eigen::Vector3d> cam_dirs(samples.size());
+    std::vector<sensor::WorldRay> rays(samples.size());
     std::vector<bool> has_ray(samples.size());
     std::size_t local_without_ray = 0;
     for (int y = rows.begin(); y != rows.end(); ++y) {
@@ -46,9 +49,9 @@ ItemBuffer render_item_buffer(const Scene& scene, const camera::Camera& camera, 
         for (int sx = 0; sx < samples_per_row; ++sx) {
           const std::size_t i = std::size_t(sy) * samples_per_row + sx;
           const Eigen::Vector2d pixel((sx + 0.5) / k, y + (sy + 0.5) / k);
-          const auto dir = camera.ray(pixel);
-          has_ray[i] = bool(dir);
-          if (dir) cam_dirs[i] = *dir;
+          const auto ray = sensor.ray(pixel);
+          has_ray[i] = bool(ray);
+          if (ray) rays[i] = *ray;
           samples[i] = Sample{};
         }
       for (std::size_t base = 0; base < samples.size(); base += 16) {
@@ -58,8 +61,8 @@ ItemBuffer render_item_buffer(const Scene& scene, const camera::Camera& camera, 
         for (std::size_t l = 0; l < 16; ++l) {
           const std::size_t i = base + l;
           valid[l] = i < samples.size() && has_ray[i];
-          origins[l] = center;
-          dirs[l] = valid[l] ? Eigen::Vector3d(world_from_cam_rotation * cam_dirs[i]) : Eigen::Vector3d(0, 0, 1);
+          origins[l] = valid[l] ? rays[i].origin : Eigen::Vector3d::Zero();
+          dirs[l] = valid[l] ? rays[i].direction : Eigen::Vector3d(0, 0, 1);
         }
         if (options.packets) {
           scene.intersect16(origins, dirs, valid, hits);
@@ -69,7 +72,8 @@ ItemBuffer render_item_buffer(const Scene& scene, const camera::Camera& camera, 
         }
         for (std::size_t l = 0; l < 16 && base + l < samples.size(); ++l) {
           if (!hits[l]) continue;
-          const double d = options.depth == DepthKind::Range ? hits[l]->distance : hits[l]->distance * cam_dirs[base + l].z();
+          const double d = options.depth == DepthKind::Range ? hits[l]->distance
+                                                             : *sensor.axial_depth(rays[base + l], hits[l]->distance);
           samples[base + l] = Sample{hits[l]->face + 1, float(d)};
         }
       }

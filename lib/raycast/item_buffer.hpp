@@ -7,12 +7,13 @@
 #include "core/rigid.hpp"
 #include "io/image.hpp"
 #include "raycast/scene.hpp"
+#include "sensor/sensor.hpp"
 
 namespace umbra::raycast {
 
 enum class DepthKind {
   Range,  // distance from the camera centre along the ray (defined for every model, fisheye beyond 90 degrees too)
-  Z,      // z in the camera frame (the depth maps of stereo and MVS for perspective cameras)
+  Z,      // z in the camera frame (the depth maps of stereo and MVS for perspective cameras; central sensors only)
 };
 
 struct ItemBufferOptions {
@@ -29,6 +30,7 @@ struct ItemBuffer {
   double seconds = 0;
 };
 
+ItemBuffer render_item_buffer(const Scene& scene, const sensor::Sensor& sensor, const ItemBufferOptions& options = {});
 ItemBuffer render_item_buffer(const Scene& scene, const camera::Camera& camera, const Rigid3& cam_from_world,
                               const ItemBufferOptions& options = {});
 

@@ -135,7 +135,8 @@ TEST_CASE("bad COLMAP input: clear errors naming the file and the record", "[io]
 TEST_CASE("views file: round trip and errors with line numbers", "[io]") {
   const auto dir = scratch_dir("views");
   const io::View view{"v.png", "images/v.png", camera::Camera(camera::Model::OpenCVFisheye, 100, 80, {50, 51, 50, 40, 0.1, 0.01, 0.001, 0.0001}),
-                      {Eigen::Quaterniond(0.5, 0.5, -0.5, 0.5), {1e6, 2e6, 3.5}}, std::string("2013-02-08T08:36:09.1Z")};
+                      {Eigen::Quaterniond(0.5, 0.5, -0.5, 0.5), {1e6, 2e6, 3.5}}, std::nullopt, {0, 0},
+                      std::string("2013-02-08T08:36:09.1Z")};
   {
     std::ofstream out(dir / "views.jsonl");
     io::write_views(out, {view, view});

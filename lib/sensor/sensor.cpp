@@ -1,0 +1,54 @@
+#include "sensor/sensor.hpp"
+
+#include "core/error.hpp"
+
+namespace umbra::sensor {
+
+CentralSensor::CentralSensor(camera::Camera camera, const Rigid3& cam_from_world)
+    : camera_(std::move(camera)), cam_from_world_(cam_from_world) {
+  const Rigid3 world_from_cam = cam_from_world.inverse();
+  world_from_cam_rotation_ = world_from_cam.rotation.toRotationMatrix();
+  centre_ = world_from_cam.translation;
+}
+
+std::optional<WorldRay> CentralSensor::ray(const Eigen::Vector2d& pixel) const {
+  const auto direction = camera_.ray(pixel);
+  if (!direction) return std::nullopt;
+  return WorldRay{centre_, world_from_cam_rotation_ * *direction};
+}
+
+std::optional<Eigen::Vector2d> CentralSensor::project(const Eigen::Vector3d& x_world) const {
+  return camera_.project(cam_from_world_ * x_world);
+}
+
+std::optional<double> CentralSensor::axial_depth(const WorldRay& ray, double range) const {
+  return range * (world_from_cam_rotation_.transpose() * ray.direction).z();
+}
+
+RpcSensor::RpcSensor(camera::RpcCamera rpc, geo::Frame frame, Eigen::Vector2d image_shift)
+    : rpc_(std::move(rpc)), frame_(std::move(frame)), image_shift_(image_shift) {
+  if (frame_.kind() != geo::Frame::Kind::Enu)
+    throw Error("RPC sensor: the scene's frame must be georeferenced (an ENU frame file), not a local frame");
+}
+
+std::optional<WorldRay> RpcSensor::ray(const Eigen::Vector2d& pixel) const {
+  const Eigen::Vector2d at = pixel - image_shift_;
+  const auto top = rpc_.localize(at, rpc_.max_height());
+  const auto bottom = rpc_.localize(at, rpc_.min_height());
+  if (!top || !bottom) return std::nullopt;
+  const Eigen::Vector3d a = frame_.local_from_geodetic({top->ground.lat_deg, top->ground.lon_deg, top->ground.height_m});
+  const Eigen::Vector3d b =
+      frame_.local_from_geodetic({bottom->ground.lat_deg, bottom->ground.lon_deg, bottom->ground.height_m});
+  const Eigen::Vector3d d = b - a;
+  if (!(d.norm() > 0)) return std::nullopt;
+  return WorldRay{a, d.normalized()};
+}
+
+std::optional<Eigen::Vector2d> RpcSensor::project(const Eigen::Vector3d& x_world) const {
+  const geo::Geodetic g = frame_.geodetic_from_local(x_world);
+  const auto p = rpc_.project({g.lon_deg, g.lat_deg, g.h_m});
+  if (!p || p->validity != camera::RpcValidity::Inside) return std::nullopt;
+  return Eigen::Vector2d(p->pixel + image_shift_);
+}
+
+}  // namespace umbra::sensor

@@ -1,0 +1,67 @@
+#pragma once
+// A camera model placed in the scene's frame: what every ray caster and renderer works with. A central camera
+// (COLMAP model + pose) has one centre; an RPC sensor has none, its rays come from localizations at two heights.
+#include <Eigen/Core>
+#include <memory>
+#include <optional>
+
+#include "camera/camera.hpp"
+#include "camera/rpc.hpp"
+#include "core/rigid.hpp"
+#include "geo/frame.hpp"
+
+namespace umbra::sensor {
+
+struct WorldRay {
+  Eigen::Vector3d origin;     // in the scene's frame
+  Eigen::Vector3d direction;  // unit
+};
+
+class Sensor {
+ public:
+  virtual ~Sensor() = default;
+  virtual int width() const = 0;
+  virtual int height() const = 0;
+  // The ray seen through a pixel position (umbra's convention), or nothing where the model has none.
+  virtual std::optional<WorldRay> ray(const Eigen::Vector2d& pixel) const = 0;
+  // The pixel a scene point images to, or nothing (behind, beyond a fold, outside an RPC's validity box).
+  virtual std::optional<Eigen::Vector2d> project(const Eigen::Vector3d& x_world) const = 0;
+  // Depth along the optical axis for a hit at `range` along `ray`; nothing for sensors without an axis.
+  virtual std::optional<double> axial_depth(const WorldRay& ray, double range) const = 0;
+};
+
+class CentralSensor final : public Sensor {
+ public:
+  CentralSensor(camera::Camera camera, const Rigid3& cam_from_world);
+  int width() const override { return camera_.width(); }
+  int height() const override { return camera_.height(); }
+  std::optional<WorldRay> ray(const Eigen::Vector2d& pixel) const override;
+  std::optional<Eigen::Vector2d> project(const Eigen::Vector3d& x_world) const override;
+  std::optional<double> axial_depth(const WorldRay& ray, double range) const override;
+
+ private:
+  camera::Camera camera_;
+  Rigid3 cam_from_world_;
+  Eigen::Matrix3d world_from_cam_rotation_;
+  Eigen::Vector3d centre_;
+};
+
+// An RPC camera over a georeferenced (ENU) frame. Rays start at the top of the RPC's height range and pass
+// through the localization at its bottom; `image_shift` moves the image (a bias correction, pixels).
+class RpcSensor final : public Sensor {
+ public:
+  RpcSensor(camera::RpcCamera rpc, geo::Frame frame, Eigen::Vector2d image_shift = {0, 0});
+  int width() const override { return rpc_.width(); }
+  int height() const override { return rpc_.height(); }
+  std::optional<WorldRay> ray(const Eigen::Vector2d& pixel) const override;
+  std::optional<Eigen::Vector2d> project(const Eigen::Vector3d& x_world) const override;
+  std::optional<double> axial_depth(const WorldRay&, double) const override { return std::nullopt; }
+  const camera::RpcCamera& rpc() const { return rpc_; }
+
+ private:
+  camera::RpcCamera rpc_;
+  geo::Frame frame_;
+  Eigen::Vector2d image_shift_;
+};
+
+}  // namespace umbra::sensor
