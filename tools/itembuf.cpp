@@ -7,6 +7,7 @@
 #include "io/views.hpp"
 #include "mesh/mesh.hpp"
 #include "raycast/item_buffer.hpp"
+#include "register/edge_alignment.hpp"
 #include "register/edges.hpp"
 #include "register/registration.hpp"
 #include "sensor/view_sensor.hpp"
@@ -28,7 +29,7 @@ int main(int argc, char** argv) {
       "  umbra-itembuf --views views.jsonl --mesh scene.ply --out-dir buffers --register --overlays\n"
       "  umbra-itembuf --views views.jsonl --mesh scene.ply --view 100_7100.JPG --out-dir b --overlay o.png",
       "umbra-itembuf"};
-  std::string views_path, mesh_path, out_dir, only_view, overlay_path, depth_kind = "range", frame_path;
+  std::string views_path, mesh_path, out_dir, only_view, overlay_path, depth_kind = "range", frame_path, score = "oriented";
   int supersampling = 1, radius = 6;
   bool do_register = false, overlays = false, no_packets = false;
   registration::BoundaryOptions boundary;
@@ -40,7 +41,10 @@ int main(int argc, char** argv) {
   app.add_option("-k,--supersample", supersampling, "k x k samples per pixel")->check(CLI::Range(1, 16));
   app.add_option("--depth", depth_kind, "range (along the ray) or z (camera frame)")->check(CLI::IsMember({"range", "z"}));
   app.add_flag("--register", do_register, "score model boundaries against the photo's gradients");
-  app.add_option("--radius", radius, "largest shift tried by --register, pixels")->check(CLI::Range(1, 50));
+  app.add_option("--radius", radius, "largest shift tried by --register, pixels")->check(CLI::Range(1, 100));
+  app.add_option("--score", score, "registration score: oriented (photo gradient across the model's boundaries) or "
+                                   "ncc (correlation of gradient magnitude and edge strength over the footprint)")
+      ->check(CLI::IsMember({"oriented", "ncc"}));
   app.add_option("--crease-deg", boundary.crease_deg, "angle between faces that draws a boundary");
   app.add_option("--overlay", overlay_path, "PNG of the photo with the model's boundaries (needs --view)");
   app.add_flag("--overlays", overlays, "write OUT_DIR/NAME.overlay.png for every view");
@@ -92,20 +96,32 @@ int main(int argc, char** argv) {
             fail(view.image, "", "image is " + std::to_string(photo.width) + "x" + std::to_string(photo.height) +
                                      " but its camera is " + std::to_string(view.width()) + "x" +
                                      std::to_string(view.height()));
-          io::Image<float> footprint(buffer.ids.width, buffer.ids.height, 1, 0.f);
-          for (std::size_t i = 0; i < footprint.pixels.size(); ++i) footprint.pixels[i] = buffer.ids.pixels[i] != 0;
-          footprint = registration::blur(footprint, 3);
-          const auto result = registration::register_edges(registration::gradient_magnitude(registration::blur(photo)),
-                                                           registration::blur(strength),
-                                                           footprint, radius);
-          line["registration"] = {{"score_at_zero", result.score_at_zero},
-                                  {"best_shift_px", {result.best_dx, result.best_dy}},
-                                  {"best_score", result.best_score},
-                                  {"search_radius_px", result.search_radius}};
+          if (score == "oriented") {
+            const auto r = registration::align_edges(photo, registration::model_boundaries(strength), radius);
+            line["registration"] = {{"score", "oriented"},
+                                    {"score_at_zero", r.score_at_zero},
+                                    {"best_shift_px", {r.best_dx, r.best_dy}},
+                                    {"sigma_px", {r.sigma_dx, r.sigma_dy}},
+                                    {"best_score", r.best_score},
+                                    {"peak_ratio", r.peak_ratio},
+                                    {"edge_pixels", r.edge_pixels},
+                                    {"search_radius_px", r.search_radius}};
+          } else {
+            io::Image<float> footprint(buffer.ids.width, buffer.ids.height, 1, 0.f);
+            for (std::size_t i = 0; i < footprint.pixels.size(); ++i) footprint.pixels[i] = buffer.ids.pixels[i] != 0;
+            footprint = registration::blur(footprint, 3);
+            const auto result = registration::register_edges(registration::gradient_magnitude(registration::blur(photo)),
+                                                             registration::blur(strength), footprint, radius);
+            line["registration"] = {{"score", "ncc"},
+                                    {"score_at_zero", result.score_at_zero},
+                                    {"best_shift_px", {result.best_dx, result.best_dy}},
+                                    {"best_score", result.best_score},
+                                    {"search_radius_px", result.search_radius}};
+          }
         }
         if (wants_overlay) {
           const std::string path = overlay_path.empty() ? base + ".overlay.png" : overlay_path;
-          io::write_image(path, registration::overlay(io::read_image_u8(view.image), registration::model_boundaries(strength)));
+          io::write_image(path, registration::overlay(io::read_image_preview(view.image), registration::model_boundaries(strength)));
           line["overlay"] = path;
         }
       }

@@ -1,5 +1,8 @@
 #include "io/image.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 #include <OpenImageIO/imageio.h>
 
 #include "core/atomic_file.hpp"
@@ -39,6 +42,32 @@ void write_as(const std::string& path, const Image<T>& image, OIIO::TypeDesc typ
 
 Image<float> read_image_float(const std::string& path) { return read_as<float>(path, OIIO::TypeDesc::FLOAT); }
 Image<std::uint8_t> read_image_u8(const std::string& path) { return read_as<std::uint8_t>(path, OIIO::TypeDesc::UINT8); }
+
+Image<std::uint8_t> read_image_preview(const std::string& path) {
+  {
+    auto in = OIIO::ImageInput::open(path);
+    if (!in) fail(path, "", "cannot read image: " + OIIO::geterror());
+    if (in->spec().format == OIIO::TypeDesc::UINT8) return read_image_u8(path);
+  }
+  const Image<float> image = read_image_float(path);
+  // Satellite radiances and 16-bit photos: stretch the 0.5-99.5 percentile range of the values to 0..255.
+  std::vector<float> values;
+  for (const float v : image.pixels)
+    if (std::isfinite(v)) values.push_back(v);
+  if (values.empty()) fail(path, "", "the image has no finite value");
+  auto percentile = [&](double q) {
+    const auto at = values.begin() + std::ptrdiff_t(q * double(values.size() - 1));
+    std::nth_element(values.begin(), at, values.end());
+    return *at;
+  };
+  const float lo = percentile(0.005), hi = std::max(percentile(0.995), lo + 1e-6f);
+  Image<std::uint8_t> out(image.width, image.height, image.channels);
+  for (std::size_t i = 0; i < image.pixels.size(); ++i) {
+    const float v = std::isfinite(image.pixels[i]) ? (image.pixels[i] - lo) / (hi - lo) : 0.f;
+    out.pixels[i] = std::uint8_t(std::lround(255 * std::clamp(v, 0.f, 1.f)));
+  }
+  return out;
+}
 
 std::pair<int, int> image_size(const std::string& path) {
   auto in = OIIO::ImageInput::open(path);

@@ -22,6 +22,8 @@ Image<float> read_image_float(const std::string& path);
 // Reads and converts to 8-bit, 1 to 4 channels as stored.
 Image<std::uint8_t> read_image_u8(const std::string& path);
 // Width and height without reading the pixels.
+// For looking at: 8-bit images as they are, others (float, 16-bit) stretched over their 0.5-99.5 percentiles.
+Image<std::uint8_t> read_image_preview(const std::string& path);
 std::pair<int, int> image_size(const std::string& path);
 
 // Luminance (Rec. 709) of an image with 1, 3 or 4 channels.

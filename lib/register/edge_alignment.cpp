@@ -1,0 +1,189 @@
+#include "register/edge_alignment.hpp"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/error.hpp"
+#include "register/edges.hpp"
+
+namespace umbra::registration {
+
+namespace {
+
+constexpr double kSaturation = 4;  // in median gradient magnitudes
+
+struct EdgePixel {
+  int x, y;
+  float nx, ny;  // unit normal of the model boundary
+};
+
+double parabola_peak(double left, double centre, double right) {
+  const double denominator = left - 2 * centre + right;
+  if (!(denominator < 0)) return 0;
+  return std::clamp(0.5 * (left - right) / denominator, -0.5, 0.5);
+}
+
+struct Gradient {
+  io::Image<float> gx, gy;
+  double unit = 1;  // median magnitude
+};
+
+// Boundary pixels with the normal of their line, from the structure tensor of the blurred boundary map (lines
+// have no sign, tensors do not need one); corners and crossings, where no single normal holds, are left out.
+std::vector<EdgePixel> boundary_pixels(const io::Image<float>& boundaries, int border) {
+  const int w = boundaries.width, h = boundaries.height;
+  const io::Image<float> soft = blur(boundaries, 2);
+  io::Image<float> jxx(w, h, 1, 0.f), jxy(w, h, 1, 0.f), jyy(w, h, 1, 0.f);
+  for (int y = 1; y + 1 < h; ++y)
+    for (int x = 1; x + 1 < w; ++x) {
+      const float gx = 0.5f * (soft.at(x + 1, y) - soft.at(x - 1, y)), gy = 0.5f * (soft.at(x, y + 1) - soft.at(x, y - 1));
+      jxx.at(x, y) = gx * gx;
+      jxy.at(x, y) = gx * gy;
+      jyy.at(x, y) = gy * gy;
+    }
+  jxx = blur(jxx, 2);
+  jxy = blur(jxy, 2);
+  jyy = blur(jyy, 2);
+  std::vector<EdgePixel> edges;
+  for (int y = border + 1; y + border + 1 < h; ++y)
+    for (int x = border + 1; x + border + 1 < w; ++x) {
+      if (boundaries.at(x, y) <= 0) continue;
+      const double a = jxx.at(x, y), b = jxy.at(x, y), c = jyy.at(x, y);
+      if (!(a + c > 0)) continue;
+      const double coherence = std::sqrt((a - c) * (a - c) + 4 * b * b) / (a + c);
+      if (coherence < 0.5) continue;
+      const double angle = 0.5 * std::atan2(2 * b, a - c);
+      edges.push_back({x, y, float(std::cos(angle)), float(std::sin(angle))});
+    }
+  return edges;
+}
+
+// Sobel gradient of a lightly blurred photo, with its median magnitude as the unit of scores.
+Gradient photo_gradient(const io::Image<float>& photo) {
+  const int w = photo.width, h = photo.height;
+  const io::Image<float> g = blur(photo, 1);
+  Gradient out{io::Image<float>(w, h, 1, 0.f), io::Image<float>(w, h, 1, 0.f), 1};
+  std::vector<float> magnitudes;
+  for (int y = 1; y + 1 < h; ++y)
+    for (int x = 1; x + 1 < w; ++x) {
+      out.gx.at(x, y) = ((g.at(x + 1, y - 1) + 2 * g.at(x + 1, y) + g.at(x + 1, y + 1)) -
+                         (g.at(x - 1, y - 1) + 2 * g.at(x - 1, y) + g.at(x - 1, y + 1))) / 8;
+      out.gy.at(x, y) = ((g.at(x - 1, y + 1) + 2 * g.at(x, y + 1) + g.at(x + 1, y + 1)) -
+                         (g.at(x - 1, y - 1) + 2 * g.at(x, y - 1) + g.at(x + 1, y - 1))) / 8;
+      magnitudes.push_back(std::hypot(out.gx.at(x, y), out.gy.at(x, y)));
+    }
+  if (!magnitudes.empty()) {
+    auto mid = magnitudes.begin() + std::ptrdiff_t(magnitudes.size() / 2);
+    std::nth_element(magnitudes.begin(), mid, magnitudes.end());
+    out.unit = std::max(double(*mid), 1e-12);
+  }
+  return out;
+}
+
+float bilinear(const io::Image<float>& im, double x, double y) {
+  const int x0 = std::clamp(int(std::floor(x)), 0, im.width - 2), y0 = std::clamp(int(std::floor(y)), 0, im.height - 2);
+  const double fx = x - x0, fy = y - y0;
+  return float((1 - fy) * ((1 - fx) * im.at(x0, y0) + fx * im.at(x0 + 1, y0)) +
+               fy * ((1 - fx) * im.at(x0, y0 + 1) + fx * im.at(x0 + 1, y0 + 1)));
+}
+
+}  // namespace
+
+EdgeResiduals edge_residuals(const io::Image<float>& photo, const io::Image<float>& boundaries, int reach) {
+  if (photo.width != boundaries.width || photo.height != boundaries.height)
+    throw Error("edge residuals: the photo and the model's boundary map differ in size");
+  const auto edges = boundary_pixels(boundaries, reach + 1);
+  const Gradient g = photo_gradient(photo);
+  EdgeResiduals out;
+  out.edge_pixels = edges.size();
+  std::vector<double> offsets;
+  for (const auto& e : edges) {
+    // Response across the boundary at quarter-pixel steps along its normal.
+    const int steps = 4 * reach;
+    std::vector<double> response(std::size_t(2 * steps + 1));
+    for (int k = -steps; k <= steps; ++k) {
+      const double t = k / 4.0, x = e.x + t * e.nx, y = e.y + t * e.ny;
+      response[std::size_t(k + steps)] = std::abs(bilinear(g.gx, x, y) * e.nx + bilinear(g.gy, x, y) * e.ny) / g.unit;
+    }
+    const auto best = std::size_t(std::max_element(response.begin(), response.end()) - response.begin());
+    // A peak at the end of the reach is no peak, and a weak one is texture.
+    if (best == 0 || best + 1 == response.size() || response[best] < 2) continue;
+    const double t = (double(best) - steps + parabola_peak(response[best - 1], response[best], response[best + 1])) / 4.0;
+    offsets.push_back(std::abs(t));
+  }
+  out.with_peak = offsets.size();
+  if (!offsets.empty()) {
+    std::size_t within = 0;
+    for (const double o : offsets) within += o <= 1;
+    out.within_1px = double(within) / double(offsets.size());
+    auto mid = offsets.begin() + std::ptrdiff_t(offsets.size() / 2);
+    std::nth_element(offsets.begin(), mid, offsets.end());
+    out.median_abs_px = *mid;
+  }
+  return out;
+}
+
+EdgeAlignment align_edges(const io::Image<float>& photo, const io::Image<float>& boundaries, int radius) {
+  if (photo.width != boundaries.width || photo.height != boundaries.height)
+    throw Error("edge alignment: the photo and the model's boundary map differ in size");
+  EdgeAlignment result;
+  result.search_radius = radius;
+
+  const std::vector<EdgePixel> edges = boundary_pixels(boundaries, radius);
+  result.edge_pixels = edges.size();
+  if (edges.size() < 20) throw Error("edge alignment: the model shows only " + std::to_string(edges.size()) +
+                                     " boundary pixels in this view; nothing to register");
+
+  const Gradient g = photo_gradient(photo);
+  const auto& gx = g.gx;
+  const auto& gy = g.gy;
+  const double unit = g.unit;
+
+  const int side = 2 * radius + 1;
+  std::vector<double> grid(std::size_t(side) * side, 0), spread(grid.size(), 0);
+  tbb::parallel_for(0, side * side, [&](int cell) {
+    const int dx = cell % side - radius, dy = cell / side - radius;
+    double sum = 0, sum2 = 0;
+    for (const auto& e : edges) {
+      // Saturated, so that a few very strong edges of things the model lacks (roads, walls, shadows) cannot
+      // outvote the model's outline: each boundary pixel counts as met or not, about.
+      const double r = std::min(std::abs(gx.at(e.x + dx, e.y + dy) * e.nx + gy.at(e.x + dx, e.y + dy) * e.ny) / unit, kSaturation);
+      sum += r;
+      sum2 += r * r;
+    }
+    const double n = double(edges.size());
+    grid[std::size_t(cell)] = sum / n;
+    spread[std::size_t(cell)] = std::sqrt(std::max(sum2 / n - (sum / n) * (sum / n), 0.0));
+  });
+  std::size_t best = 0;
+  for (std::size_t i = 1; i < grid.size(); ++i)
+    if (grid[i] > grid[best]) best = i;
+  const int bx = int(best % side), by = int(best / side);
+  result.best_score = grid[best];
+  result.score_at_zero = grid[std::size_t(radius) * side + radius];
+  double rival = 0;
+  for (std::size_t i = 0; i < grid.size(); ++i) {
+    const int x = int(i % side), y = int(i / side);
+    if (std::max(std::abs(x - bx), std::abs(y - by)) > 3) rival = std::max(rival, grid[i]);
+  }
+  result.peak_ratio = rival > 0 ? result.best_score / rival : 0;
+  result.best_dx = bx - radius;
+  result.best_dy = by - radius;
+  // Standard error of the mean response per unit of curvature: sigma² ≈ var(mean) / |d²score/ds²|².
+  const double standard_error = spread[best] / std::sqrt(double(edges.size()));
+  if (bx > 0 && bx < side - 1) {
+    result.best_dx += parabola_peak(grid[best - 1], grid[best], grid[best + 1]);
+    const double curvature = -(grid[best - 1] - 2 * grid[best] + grid[best + 1]);
+    result.sigma_dx = curvature > 0 ? std::sqrt(2 * standard_error / curvature) : INFINITY;
+  }
+  if (by > 0 && by < side - 1) {
+    result.best_dy += parabola_peak(grid[best - side], grid[best], grid[best + side]);
+    const double curvature = -(grid[best - side] - 2 * grid[best] + grid[best + side]);
+    result.sigma_dy = curvature > 0 ? std::sqrt(2 * standard_error / curvature) : INFINITY;
+  }
+  return result;
+}
+
+}  // namespace umbra::registration

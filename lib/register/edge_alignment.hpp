@@ -1,0 +1,34 @@
+#pragma once
+// Registration by oriented edges: how strongly the photo's gradient, taken across each model boundary, responds
+// along the model's boundaries, at every shift of the model in a window. Unlike a correlation over the whole
+// footprint it ignores texture inside faces and edges of things the model does not have (shadows, buildings
+// left out), as long as they do not run parallel to a model boundary close by.
+#include <vector>
+
+#include "io/image.hpp"
+
+namespace umbra::registration {
+
+struct EdgeAlignment {
+  double best_dx = 0, best_dy = 0;  // where the model's boundaries must move to meet the photo's edges (px)
+  double score_at_zero = 0, best_score = 0;  // mean |gradient across the boundary|, in units of the photo's median
+  double peak_ratio = 0;    // best score over the best score farther than 3 px from it: > 1.2 is a clear peak
+  double sigma_dx = 0, sigma_dy = 0;  // from the peak's curvature and the spread of the edge responses (px)
+  std::size_t edge_pixels = 0;
+  int search_radius = 0;
+};
+
+// boundaries: the model's boundary map (non-zero on boundary pixels) seen through the camera; photo: grey.
+EdgeAlignment align_edges(const io::Image<float>& photo, const io::Image<float>& boundaries, int radius);
+
+// How far the photo's edges lie from the model's boundaries: per boundary pixel, the offset along its normal
+// (within ±reach px, sub-pixel) where the photo's gradient across it peaks.
+struct EdgeResiduals {
+  std::size_t edge_pixels = 0;   // boundary pixels with a clear normal
+  std::size_t with_peak = 0;     // of those, how many have a photo edge within reach
+  double median_abs_px = 0;      // median |offset| over those
+  double within_1px = 0;         // fraction of them with |offset| <= 1 px
+};
+EdgeResiduals edge_residuals(const io::Image<float>& photo, const io::Image<float>& boundaries, int reach = 5);
+
+}  // namespace umbra::registration

@@ -1,0 +1,59 @@
+// umbra-import-rpc: satellite images with RPC cameras -> views file (one JSON line per image).
+#include <filesystem>
+#include <iostream>
+
+#include "camera/rpc.hpp"
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
+#include "core/tool.hpp"
+#include "geo/geotiff.hpp"
+#include "io/image.hpp"
+#include "io/views.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "Reads satellite images (GeoTIFF) and their RPC (an OSSIM .geom beside the image, or the TIFF's RPC tag)\n"
+      "and writes the views file. A crop's offset in its full product comes from the TIFF's ModelTransformation\n"
+      "or tie point. Example:\n"
+      "  umbra-import-rpc img1.tif img2.tif -o views.jsonl\n"
+      "  umbra-import-rpc img1.tif --geom img1.geom --utc 2013-02-08T08:36:09.1Z",
+      "umbra-import-rpc"};
+  std::vector<std::string> images, geoms;
+  std::string output = "-";
+  std::vector<std::string> times;
+  bool full_product = false;
+  app.add_option("IMAGES", images, "satellite images (TIFF)")->required();
+  app.add_option("--geom", geoms, "OSSIM keyword lists, one per image (default: IMAGE with .geom, else the TIFF tag)");
+  app.add_option("--utc", times, "acquisition time per image (ISO 8601), written to the views");
+  app.add_flag("--full-product", full_product, "the images are whole products: no crop offset");
+  app.add_option("-o,--output", output, "views file ('-' for stdout)");
+  return umbra::run_tool(app, argc, argv, [&] {
+    using namespace umbra;
+    if (!geoms.empty() && geoms.size() != images.size()) throw Error("--geom: give one per image or none");
+    if (!times.empty() && times.size() != images.size()) throw Error("--utc: give one per image or none");
+    std::vector<io::View> views;
+    for (std::size_t i = 0; i < images.size(); ++i) {
+      const std::string& image = images[i];
+      if (!std::filesystem::exists(image)) fail(image, "", "image not found");
+      std::string geom = geoms.empty() ? std::filesystem::path(image).replace_extension(".geom").string() : geoms[i];
+      std::optional<camera::RpcCoefficients> rpc;
+      if (std::filesystem::exists(geom)) {
+        rpc = camera::read_ossim_geom(geom);
+      } else {
+        if (!geoms.empty()) fail(geom, "", "RPC file not found");
+        rpc = geo::read_tiff_rpc(image);
+        if (!rpc) fail(image, "", "no RPC: neither " + geom + " nor an RPC tag in the TIFF");
+      }
+      const auto [width, height] = io::image_size(image);
+      const Eigen::Vector2d offset = full_product ? Eigen::Vector2d(0, 0) : geo::sensor_crop_offset(image);
+      io::View view{std::filesystem::path(image).filename().string(), image, std::nullopt, Rigid3{},
+                    camera::RpcCamera(*rpc, width, height, offset, true), {0, 0}, std::nullopt};
+      if (!times.empty()) view.utc_time = times[i];
+      views.push_back(view);
+    }
+    TextOutput out(output);
+    io::write_views(out.stream(), views);
+    out.commit();
+    log("wrote " + std::to_string(views.size()) + " RPC views");
+  });
+}
