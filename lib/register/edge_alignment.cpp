@@ -27,7 +27,8 @@ double parabola_peak(double left, double centre, double right) {
 
 struct Gradient {
   io::Image<float> gx, gy;
-  double unit = 1;  // median magnitude
+  double unit = 1;        // median magnitude
+  double saturation = kSaturation;  // in units
 };
 
 // Boundary pixels with the normal of their line, from the structure tensor of the blurred boundary map (lines
@@ -78,6 +79,10 @@ Gradient photo_gradient(const io::Image<float>& photo) {
     auto mid = magnitudes.begin() + std::ptrdiff_t(magnitudes.size() / 2);
     std::nth_element(magnitudes.begin(), mid, magnitudes.end());
     out.unit = std::max(double(*mid), 1e-12);
+    auto high = magnitudes.begin() + std::ptrdiff_t(magnitudes.size() * 9 / 10);
+    std::nth_element(magnitudes.begin(), high, magnitudes.end());
+    // Images of mostly flat regions (synthetic ones) have a tiny median: saturate no lower than their edges.
+    out.saturation = std::max(kSaturation, double(*high) / out.unit);
   }
   return out;
 }
@@ -139,7 +144,7 @@ EdgeAlignment align_edges(const io::Image<float>& photo, const io::Image<float>&
   const Gradient g = photo_gradient(photo);
   const auto& gx = g.gx;
   const auto& gy = g.gy;
-  const double unit = g.unit;
+  const double unit = g.unit, saturation = g.saturation;
 
   const int side = 2 * radius + 1;
   std::vector<double> grid(std::size_t(side) * side, 0), spread(grid.size(), 0);
@@ -149,7 +154,7 @@ EdgeAlignment align_edges(const io::Image<float>& photo, const io::Image<float>&
     for (const auto& e : edges) {
       // Saturated, so that a few very strong edges of things the model lacks (roads, walls, shadows) cannot
       // outvote the model's outline: each boundary pixel counts as met or not, about.
-      const double r = std::min(std::abs(gx.at(e.x + dx, e.y + dy) * e.nx + gy.at(e.x + dx, e.y + dy) * e.ny) / unit, kSaturation);
+      const double r = std::min(std::abs(gx.at(e.x + dx, e.y + dy) * e.nx + gy.at(e.x + dx, e.y + dy) * e.ny) / unit, saturation);
       sum += r;
       sum2 += r * r;
     }
@@ -157,6 +162,25 @@ EdgeAlignment align_edges(const io::Image<float>& photo, const io::Image<float>&
     grid[std::size_t(cell)] = sum / n;
     spread[std::size_t(cell)] = std::sqrt(std::max(sum2 / n - (sum / n) * (sum / n), 0.0));
   });
+  // Edges blurred wider than the saturation give plateaus: smooth the score surface ([1 2 1]² twice) so that the
+  // peak is the plateau's centre, not one of its corners.
+  for (int pass = 0; pass < 2; ++pass) {
+    std::vector<double> smooth(grid.size(), 0);
+    for (int y = 0; y < side; ++y)
+      for (int x = 0; x < side; ++x) {
+        double sum = 0, weight = 0;
+        for (int j = -1; j <= 1; ++j)
+          for (int i = -1; i <= 1; ++i) {
+            const int xx = x + i, yy = y + j;
+            if (xx < 0 || yy < 0 || xx >= side || yy >= side) continue;
+            const double k = (2 - std::abs(i)) * (2 - std::abs(j));
+            sum += k * grid[std::size_t(yy * side + xx)];
+            weight += k;
+          }
+        smooth[std::size_t(y * side + x)] = sum / weight;
+      }
+    grid.swap(smooth);
+  }
   std::size_t best = 0;
   for (std::size_t i = 1; i < grid.size(); ++i)
     if (grid[i] > grid[best]) best = i;
