@@ -11,7 +11,7 @@ umbra_library(core
   SOURCES core/error.cpp core/atomic_file.cpp core/tool.cpp
   DEPS Eigen3::Eigen nlohmann_json::nlohmann_json CLI11::CLI11)
 umbra_library(geo
-  SOURCES geo/frame.cpp geo/geotiff.cpp
+  SOURCES geo/frame.cpp geo/crs.cpp geo/geotiff.cpp
   DEPS umbra_core umbra_camera ${GeographicLib_LIBRARIES} geotiff TIFF::TIFF)
 target_include_directories(umbra_geo PUBLIC ${GeographicLib_INCLUDE_DIRS})
 umbra_library(camera
@@ -32,3 +32,6 @@ umbra_library(raycast
 umbra_library(register
   SOURCES register/edges.cpp register/registration.cpp register/model_alignment.cpp register/keypoint_transfer.cpp register/edge_alignment.cpp
   DEPS umbra_raycast umbra_io umbra_sensor)
+umbra_library(ortho
+  SOURCES ortho/ortho.cpp
+  DEPS umbra_raycast umbra_geo)

@@ -1,11 +1,14 @@
 #include "geo/geotiff.hpp"
 
+#include <geotiff/geo_normalize.h>
+#include <geotiff/geotiffio.h>
 #include <geotiff/xtiffio.h>
 #include <tiffio.h>
 
 #include <cmath>
 #include <memory>
 
+#include "core/atomic_file.hpp"
 #include "core/error.hpp"
 
 namespace umbra::geo {
@@ -25,7 +28,96 @@ TiffHandle open(const std::string& path) {
   return tif;
 }
 
+constexpr ttag_t kGdalNoData = 42113;
+
+// libtiff does not know GDAL's nodata tag; register it once (chained to libgeotiff's own extender).
+TIFFExtendProc previous_extender = nullptr;
+void extend_tags(TIFF* tif) {
+  static const TIFFFieldInfo fields[] = {
+      {kGdalNoData, -1, -1, TIFF_ASCII, FIELD_CUSTOM, 1, 0, const_cast<char*>("GDALNoDataValue")}};
+  TIFFMergeFieldInfo(tif, fields, 1);
+  if (previous_extender) previous_extender(tif);
+}
+void register_tags() {
+  static const bool once = [] {
+    previous_extender = TIFFSetTagExtender(extend_tags);
+    return true;
+  }();
+  (void)once;
+}
+
+// Writes a float32 single-band image with whatever tags `tag` sets, atomically.
+template <typename Tag>
+void write_float_tiff(const std::string& path, const io::Image<float>& image, double nodata, Tag tag) {
+  if (image.channels != 1) fail(path, "", "GeoTIFF output takes one band");
+  register_tags();
+  AtomicFile file(path);
+  {
+    TiffHandle tif(XTIFFOpen(file.temp_path().c_str(), "w"));
+    if (!tif) fail(path, "", "cannot create the TIFF");
+    TIFFSetField(tif.get(), TIFFTAG_IMAGEWIDTH, std::uint32_t(image.width));
+    TIFFSetField(tif.get(), TIFFTAG_IMAGELENGTH, std::uint32_t(image.height));
+    TIFFSetField(tif.get(), TIFFTAG_SAMPLESPERPIXEL, std::uint16_t(1));
+    TIFFSetField(tif.get(), TIFFTAG_BITSPERSAMPLE, std::uint16_t(32));
+    TIFFSetField(tif.get(), TIFFTAG_SAMPLEFORMAT, SAMPLEFORMAT_IEEEFP);
+    TIFFSetField(tif.get(), TIFFTAG_PHOTOMETRIC, PHOTOMETRIC_MINISBLACK);
+    TIFFSetField(tif.get(), TIFFTAG_PLANARCONFIG, PLANARCONFIG_CONTIG);
+    TIFFSetField(tif.get(), TIFFTAG_COMPRESSION, COMPRESSION_DEFLATE);
+    TIFFSetField(tif.get(), TIFFTAG_ROWSPERSTRIP, std::uint32_t(16));
+    char nodata_text[64];
+    std::snprintf(nodata_text, sizeof nodata_text, "%.17g", nodata);
+    TIFFSetField(tif.get(), kGdalNoData, nodata_text);
+    tag(tif.get());
+    std::vector<float> row(std::size_t(image.width));
+    for (int y = 0; y < image.height; ++y) {
+      for (int x = 0; x < image.width; ++x) row[std::size_t(x)] = std::isfinite(image.at(x, y)) ? image.at(x, y) : float(nodata);
+      if (TIFFWriteScanline(tif.get(), row.data(), std::uint32_t(y), 0) < 0) fail(path, "row " + std::to_string(y), "write failed");
+    }
+  }
+  file.commit();
+}
+
 }  // namespace
+
+void write_geotiff(const std::string& path, const io::Image<float>& image, const MapGrid& grid, double nodata) {
+  if (grid.width != image.width || grid.height != image.height) fail(path, "", "grid and image sizes differ");
+  write_float_tiff(path, image, nodata, [&](TIFF* tif) {
+    const double tie[6] = {0, 0, 0, grid.x0, grid.y0, 0};
+    const double scale[3] = {grid.cell, grid.cell, 0};
+    TIFFSetField(tif, TIFFTAG_GEOTIEPOINTS, 6, tie);
+    TIFFSetField(tif, TIFFTAG_GEOPIXELSCALE, 3, scale);
+    GTIF* gtif = GTIFNew(tif);
+    if (!gtif) fail(path, "", "libgeotiff could not attach its keys");
+    const bool projected = grid.crs.kind == Crs::Kind::Utm;
+    GTIFKeySet(gtif, GTModelTypeGeoKey, TYPE_SHORT, 1, projected ? ModelTypeProjected : ModelTypeGeographic);
+    GTIFKeySet(gtif, GTRasterTypeGeoKey, TYPE_SHORT, 1, RasterPixelIsArea);
+    if (projected) {
+      GTIFKeySet(gtif, ProjectedCSTypeGeoKey, TYPE_SHORT, 1, grid.crs.epsg());
+      GTIFKeySet(gtif, ProjLinearUnitsGeoKey, TYPE_SHORT, 1, Linear_Meter);
+    } else {
+      GTIFKeySet(gtif, GeographicTypeGeoKey, TYPE_SHORT, 1, GCS_WGS_84);
+      GTIFKeySet(gtif, GeogAngularUnitsGeoKey, TYPE_SHORT, 1, Angular_Degree);
+    }
+    GTIFKeySet(gtif, GTCitationGeoKey, TYPE_ASCII, 0, grid.crs.name().c_str());
+    GTIFWriteKeys(gtif);
+    GTIFFree(gtif);
+  });
+}
+
+void write_rpc_tiff(const std::string& path, const io::Image<float>& image, const camera::RpcCoefficients& rpc,
+                    double nodata) {
+  write_float_tiff(path, image, nodata, [&](TIFF* tif) {
+    double v[92] = {-1, -1, rpc.line_off, rpc.samp_off, rpc.lat_off, rpc.lon_off, rpc.height_off, rpc.line_scale,
+                    rpc.samp_scale, rpc.lat_scale, rpc.lon_scale, rpc.height_scale};
+    for (int i = 0; i < 20; ++i) {
+      v[12 + i] = rpc.line_num[std::size_t(i)];
+      v[32 + i] = rpc.line_den[std::size_t(i)];
+      v[52 + i] = rpc.samp_num[std::size_t(i)];
+      v[72 + i] = rpc.samp_den[std::size_t(i)];
+    }
+    TIFFSetField(tif, TIFFTAG_RPCCOEFFICIENT, 92, v);
+  });
+}
 
 Eigen::Vector2d sensor_crop_offset(const std::string& path) {
   const auto tif = open(path);

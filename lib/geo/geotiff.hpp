@@ -6,6 +6,8 @@
 #include <string>
 
 #include "camera/rpc.hpp"
+#include "geo/crs.hpp"
+#include "io/image.hpp"
 
 namespace umbra::geo {
 
@@ -17,5 +19,14 @@ Eigen::Vector2d sensor_crop_offset(const std::string& tiff_path);
 // The RPC stored in the TIFF, or nothing when the tag is absent; throws on a tag of the wrong length or with
 // non-finite values.
 std::optional<camera::RpcCoefficients> read_tiff_rpc(const std::string& tiff_path);
+
+// A single-band float32 GeoTIFF: north-up grid in its CRS (EPSG code, tie point, pixel scale, pixel-is-area),
+// nodata written as GDAL's GDAL_NODATA tag. Atomic: nothing is left behind on failure.
+void write_geotiff(const std::string& path, const io::Image<float>& image, const MapGrid& grid, double nodata);
+
+// A float32 image in sensor geometry that keeps its RPC (RPCCoefficientTag, GDAL's layout), so GIS tools can
+// orthorectify it; `rpc` must already refer to this image's pixels (no crop offset left).
+void write_rpc_tiff(const std::string& path, const io::Image<float>& image, const camera::RpcCoefficients& rpc,
+                    double nodata);
 
 }  // namespace umbra::geo

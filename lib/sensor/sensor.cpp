@@ -51,4 +51,23 @@ std::optional<Eigen::Vector2d> RpcSensor::project(const Eigen::Vector3d& x_world
   return Eigen::Vector2d(p->pixel + image_shift_);
 }
 
+OrthoSensor::OrthoSensor(geo::MapGrid grid, geo::Frame frame, double top_m, double bottom_m)
+    : grid_(grid), frame_(std::move(frame)), top_(top_m), bottom_(bottom_m) {
+  if (frame_.kind() != geo::Frame::Kind::Enu) throw Error("ortho camera: the scene's frame must be an ENU frame file");
+  if (!(top_m > bottom_m)) throw Error("ortho camera: the top height must lie above the bottom height");
+  if (grid.width <= 0 || grid.height <= 0 || !(grid.cell > 0)) throw Error("ortho camera: empty grid");
+}
+
+std::optional<WorldRay> OrthoSensor::ray(const Eigen::Vector2d& pixel) const {
+  const Eigen::Vector2d xy(grid_.x0 + pixel.x() * grid_.cell, grid_.y0 - pixel.y() * grid_.cell);
+  const Eigen::Vector3d a = frame_.local_from_geodetic(grid_.crs.to_geodetic(xy, top_));
+  const Eigen::Vector3d b = frame_.local_from_geodetic(grid_.crs.to_geodetic(xy, bottom_));
+  return WorldRay{a, (b - a).normalized()};
+}
+
+std::optional<Eigen::Vector2d> OrthoSensor::project(const Eigen::Vector3d& x_world) const {
+  const Eigen::Vector2d xy = grid_.crs.from_geodetic(frame_.geodetic_from_local(x_world));
+  return Eigen::Vector2d((xy.x() - grid_.x0) / grid_.cell, (grid_.y0 - xy.y()) / grid_.cell);
+}
+
 }  // namespace umbra::sensor

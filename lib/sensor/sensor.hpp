@@ -8,6 +8,7 @@
 #include "camera/camera.hpp"
 #include "camera/rpc.hpp"
 #include "core/rigid.hpp"
+#include "geo/crs.hpp"
 #include "geo/frame.hpp"
 
 namespace umbra::sensor {
@@ -62,6 +63,24 @@ class RpcSensor final : public Sensor {
   camera::RpcCamera rpc_;
   geo::Frame frame_;
   Eigen::Vector2d image_shift_;
+};
+
+// A nadir orthographic camera over a map grid: each cell looks straight down (along the ellipsoid normal) from
+// top_m to bottom_m above the ellipsoid. Pixel (u, v) is map position x0 + u·cell, y0 - v·cell.
+class OrthoSensor final : public Sensor {
+ public:
+  OrthoSensor(geo::MapGrid grid, geo::Frame frame, double top_m, double bottom_m);
+  int width() const override { return grid_.width; }
+  int height() const override { return grid_.height; }
+  std::optional<WorldRay> ray(const Eigen::Vector2d& pixel) const override;
+  std::optional<Eigen::Vector2d> project(const Eigen::Vector3d& x_world) const override;
+  std::optional<double> axial_depth(const WorldRay&, double range) const override { return range; }
+  const geo::MapGrid& grid() const { return grid_; }
+
+ private:
+  geo::MapGrid grid_;
+  geo::Frame frame_;
+  double top_, bottom_;
 };
 
 }  // namespace umbra::sensor

@@ -1,0 +1,71 @@
+// umbra-ortho: DSM and orthoimage GeoTIFFs of a georeferenced model over a UTM or geographic grid.
+#include <iostream>
+
+#include "core/error.hpp"
+#include "core/tool.hpp"
+#include "geo/geotiff.hpp"
+#include "io/views.hpp"
+#include "ortho/ortho.hpp"
+#include "sensor/view_sensor.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "Looks straight down on a georeferenced model through a map grid and writes the DSM (float32 GeoTIFF, height\n"
+      "above the WGS84 ellipsoid of the highest surface per cell) and, from a real view, the orthoimage (the view's\n"
+      "pixel where it sees the cell's surface; nodata where it does not). Example:\n"
+      "  umbra-ortho --mesh pyramid.ply --frame frame.json --cell 0.5 --dsm dsm.tif \\\n"
+      "      --views registered.jsonl --view img1.tif --ortho ortho1.tif",
+      "umbra-ortho"};
+  std::string mesh_path, frame_path, crs_name = "utm", dsm_path, ortho_path, views_path, view_name;
+  double cell = 1, nodata = -9999;
+  int zone = 0;
+  std::string hemisphere;
+  app.add_option("--mesh", mesh_path, "the model")->required();
+  app.add_option("--frame", frame_path, "its frame file (ENU)")->required();
+  app.add_option("--crs", crs_name, "utm or geographic")->check(CLI::IsMember({"utm", "geographic"}));
+  app.add_option("--zone", zone, "UTM zone (default: the frame origin's)")->check(CLI::Range(1, 60));
+  app.add_option("--hemisphere", hemisphere, "UTM hemisphere with --zone: north or south")->check(CLI::IsMember({"north", "south"}));
+  app.add_option("--cell", cell, "cell size: metres (utm) or degrees (geographic)")->check(CLI::PositiveNumber);
+  app.add_option("--nodata", nodata, "value of cells without data");
+  app.add_option("--dsm", dsm_path, "DSM GeoTIFF to write");
+  app.add_option("--ortho", ortho_path, "orthoimage GeoTIFF to write (needs --views and --view)");
+  app.add_option("--views", views_path, "views file with the source view");
+  app.add_option("--view", view_name, "name of the source view");
+  return umbra::run_tool(app, argc, argv, [&] {
+    using namespace umbra;
+    if (dsm_path.empty() && ortho_path.empty()) throw Error("nothing to write: give --dsm and/or --ortho");
+    if (!ortho_path.empty() && (views_path.empty() || view_name.empty())) throw Error("--ortho needs --views and --view");
+    const geo::Frame frame = geo::Frame::read(frame_path);
+    if (frame.kind() != geo::Frame::Kind::Enu) fail(frame_path, "type", "products need a georeferenced (enu) frame");
+    geo::Crs crs = geo::Crs::geographic();
+    if (crs_name == "utm")
+      crs = zone ? geo::Crs::utm(zone, hemisphere.empty() ? frame.origin().lat_deg >= 0 : hemisphere == "north")
+                 : geo::Crs::utm_for(frame.origin());
+    const mesh::TriangleMesh mesh = mesh::read_mesh(mesh_path);
+    const raycast::Scene scene(mesh);
+    const geo::MapGrid grid = ortho::grid_over(mesh, frame, crs, cell);
+
+    std::unique_ptr<sensor::Sensor> source_sensor;
+    io::Image<float> source_image;
+    std::optional<ortho::Source> source;
+    if (!ortho_path.empty()) {
+      for (const auto& v : io::read_views(views_path))
+        if (v.name == view_name) {
+          source_sensor = sensor::make_sensor(v, frame);
+          source_image = io::to_gray(io::read_image_float(v.image));
+          if (source_image.width != v.width() || source_image.height != v.height())
+            fail(v.image, "", "image size differs from its camera's");
+        }
+      if (!source_sensor) fail(views_path, "", "no view named '" + view_name + "'");
+      source = ortho::Source{source_sensor.get(), &source_image};
+    }
+    const auto products = ortho::render_products(scene, mesh, frame, grid, source);
+    if (!dsm_path.empty()) geo::write_geotiff(dsm_path, products.dsm, grid, nodata);
+    if (!ortho_path.empty()) geo::write_geotiff(ortho_path, products.ortho, grid, nodata);
+    std::cout << nlohmann::json{{"crs", crs.name()}, {"epsg", crs.epsg()}, {"width", grid.width}, {"height", grid.height},
+                                {"x0", grid.x0}, {"y0", grid.y0}, {"cell", grid.cell}, {"seconds", products.seconds},
+                                {"cells_seen_by_source", products.cells_seen}, {"cells_hidden_from_source", products.cells_hidden}}
+                     .dump()
+              << std::endl;
+  });
+}
