@@ -20,6 +20,8 @@ umbra_test(test_mesh SOURCES mesh/test_mesh.cpp DEPS umbra_mesh umbra_test_main)
 umbra_test(test_item_buffer SOURCES raycast/test_item_buffer.cpp DEPS umbra_raycast umbra_test_main)
 umbra_test(test_frame SOURCES geo/test_frame.cpp DEPS umbra_geo umbra_test_main)
 target_include_directories(test_frame PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+umbra_test(test_geotiff SOURCES geo/test_geotiff.cpp DEPS umbra_geo umbra_test_main)
+target_include_directories(test_geotiff PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(test_colmap_model PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(test_mesh PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(test_item_buffer PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -30,3 +32,4 @@ umbra_test(test_model_alignment SOURCES register/test_model_alignment.cpp DEPS u
 target_include_directories(test_model_alignment PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # The benchmark must keep running (its numbers are not checked here: timings belong to `make bench`).
 add_test(NAME benchmark_runs COMMAND umbra-bench --reference-k 2 --repeat 1)
+umbra_test(test_ortho SOURCES ortho/test_ortho.cpp DEPS umbra_ortho umbra_test_main)

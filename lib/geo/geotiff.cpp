@@ -20,22 +20,17 @@ struct TiffCloser {
 };
 using TiffHandle = std::unique_ptr<TIFF, TiffCloser>;
 
-TiffHandle open(const std::string& path) {
-  TIFFSetWarningHandler(nullptr);  // unknown private tags are normal in products
-  TIFFSetErrorHandler(nullptr);    // libtiff would print; the failure is reported below with the file named
-  TiffHandle tif(XTIFFOpen(path.c_str(), "r"));
-  if (!tif) fail(path, "", "cannot open as TIFF");
-  return tif;
-}
-
 constexpr ttag_t kGdalNoData = 42113;
 
-// libtiff does not know GDAL's nodata tag; register it once (chained to libgeotiff's own extender).
+// libtiff does not know GDAL's nodata and RPC tags; register them once (chained to libgeotiff's own extender).
 TIFFExtendProc previous_extender = nullptr;
 void extend_tags(TIFF* tif) {
+  // Both as GDAL declares them: the RPC tag has a 16-bit count of doubles.
   static const TIFFFieldInfo fields[] = {
-      {kGdalNoData, -1, -1, TIFF_ASCII, FIELD_CUSTOM, 1, 0, const_cast<char*>("GDALNoDataValue")}};
-  TIFFMergeFieldInfo(tif, fields, 1);
+      {kGdalNoData, -1, -1, TIFF_ASCII, FIELD_CUSTOM, 1, 0, const_cast<char*>("GDALNoDataValue")},
+      {TIFFTAG_RPCCOEFFICIENT, TIFF_VARIABLE, TIFF_VARIABLE, TIFF_DOUBLE, FIELD_CUSTOM, 1, 1,
+       const_cast<char*>("RPCCoefficientTag")}};
+  TIFFMergeFieldInfo(tif, fields, 2);
   if (previous_extender) previous_extender(tif);
 }
 void register_tags() {
@@ -44,6 +39,15 @@ void register_tags() {
     return true;
   }();
   (void)once;
+}
+
+TiffHandle open(const std::string& path) {
+  register_tags();
+  TIFFSetWarningHandler(nullptr);  // unknown private tags are normal in products
+  TIFFSetErrorHandler(nullptr);    // libtiff would print; the failure is reported below with the file named
+  TiffHandle tif(XTIFFOpen(path.c_str(), "r"));
+  if (!tif) fail(path, "", "cannot open as TIFF");
+  return tif;
 }
 
 // Writes a float32 single-band image with whatever tags `tag` sets, atomically.
@@ -62,7 +66,7 @@ void write_float_tiff(const std::string& path, const io::Image<float>& image, do
     TIFFSetField(tif.get(), TIFFTAG_SAMPLEFORMAT, SAMPLEFORMAT_IEEEFP);
     TIFFSetField(tif.get(), TIFFTAG_PHOTOMETRIC, PHOTOMETRIC_MINISBLACK);
     TIFFSetField(tif.get(), TIFFTAG_PLANARCONFIG, PLANARCONFIG_CONTIG);
-    TIFFSetField(tif.get(), TIFFTAG_COMPRESSION, COMPRESSION_DEFLATE);
+    TIFFSetField(tif.get(), TIFFTAG_COMPRESSION, COMPRESSION_ADOBE_DEFLATE);
     TIFFSetField(tif.get(), TIFFTAG_ROWSPERSTRIP, std::uint32_t(16));
     char nodata_text[64];
     std::snprintf(nodata_text, sizeof nodata_text, "%.17g", nodata);
@@ -115,7 +119,7 @@ void write_rpc_tiff(const std::string& path, const io::Image<float>& image, cons
       v[52 + i] = rpc.samp_num[std::size_t(i)];
       v[72 + i] = rpc.samp_den[std::size_t(i)];
     }
-    TIFFSetField(tif, TIFFTAG_RPCCOEFFICIENT, 92, v);
+    TIFFSetField(tif, TIFFTAG_RPCCOEFFICIENT, std::uint16_t(92), v);
   });
 }
 
@@ -145,7 +149,7 @@ Eigen::Vector2d sensor_crop_offset(const std::string& path) {
 
 std::optional<camera::RpcCoefficients> read_tiff_rpc(const std::string& path) {
   const auto tif = open(path);
-  std::uint32_t count = 0;
+  std::uint16_t count = 0;
   double* v = nullptr;
   if (!TIFFGetField(tif.get(), TIFFTAG_RPCCOEFFICIENT, &count, &v)) return std::nullopt;
   if (count != 92) fail(path, "RPCCoefficientTag", "expected 92 values, found " + std::to_string(count));

@@ -36,35 +36,3 @@ TEST_CASE("frame files: JSON round trip and clear errors", "[geo]") {
   CHECK_THROWS_WITH(local.ecef_from_local({0, 0, 0}), Catch::Contains("not georeferenced"));
 }
 
-#include <tiffio.h>
-
-#include "geo/geotiff.hpp"
-#include "test_data.hpp"
-
-TEST_CASE("GeoTIFF: the Giza crops' offsets in their products; no RPC tag in them", "[geo][data]") {
-  REQUIRE_DATA("giza/img1.tif");
-  const Eigen::Vector2d one = umbra::geo::sensor_crop_offset(data_path("giza/img1.tif"));
-  const Eigen::Vector2d two = umbra::geo::sensor_crop_offset(data_path("giza/img2.tif"));
-  CHECK(one == Eigen::Vector2d(20500, 5000));  // gdalinfo: Origin = (20500, 5000)
-  CHECK(two == Eigen::Vector2d(20501, 5476));
-  CHECK_FALSE(umbra::geo::read_tiff_rpc(data_path("giza/img1.tif")));
-}
-
-TEST_CASE("GeoTIFF: a TIFF without georeferencing is a clear error", "[geo]") {
-  const auto dir = scratch_dir("geotiff_plain");
-  const std::string plain = (dir / "plain.tif").string();
-  {
-    TIFF* t = TIFFOpen(plain.c_str(), "w");
-    REQUIRE(t);
-    TIFFSetField(t, TIFFTAG_IMAGEWIDTH, 4);
-    TIFFSetField(t, TIFFTAG_IMAGELENGTH, 1);
-    TIFFSetField(t, TIFFTAG_BITSPERSAMPLE, 8);
-    TIFFSetField(t, TIFFTAG_SAMPLESPERPIXEL, 1);
-    unsigned char row[4] = {1, 2, 3, 4};
-    TIFFWriteScanline(t, row, 0, 0);
-    TIFFClose(t);
-  }
-  CHECK_THROWS_WITH(umbra::geo::sensor_crop_offset(plain), Catch::Contains("plain.tif") && Catch::Contains("ModelTransformation"));
-  CHECK_FALSE(umbra::geo::read_tiff_rpc(plain));
-  CHECK_THROWS_WITH(umbra::geo::sensor_crop_offset((dir / "none.tif").string()), Catch::Contains("none.tif"));
-}
