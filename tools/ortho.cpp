@@ -36,13 +36,18 @@ int main(int argc, char** argv) {
     if (dsm_path.empty() && ortho_path.empty()) throw Error("nothing to write: give --dsm and/or --ortho");
     if (!ortho_path.empty() && (views_path.empty() || view_name.empty())) throw Error("--ortho needs --views and --view");
     const geo::Frame frame = geo::Frame::read(frame_path);
-    if (frame.kind() != geo::Frame::Kind::Enu) fail(frame_path, "type", "products need a georeferenced (enu) frame");
-    geo::Crs crs = geo::Crs::geographic();
-    if (crs_name == "utm")
-      crs = zone ? geo::Crs::utm(zone, hemisphere.empty() ? frame.origin().lat_deg >= 0 : hemisphere == "north")
-                 : geo::Crs::utm_for(frame.origin());
+    if (!frame.georeferenced() || !frame.cartesian())
+      fail(frame_path, "type", "products need a georeferenced Cartesian frame (enu or ecef); convert with umbra-georef");
     const mesh::TriangleMesh mesh = mesh::read_mesh(mesh_path);
     const raycast::Scene scene(mesh);
+    auto mesh_centre = [&] {
+      const auto [lo, hi] = mesh.bounds();
+      return Eigen::Vector3d(0.5 * (lo + hi));
+    };
+    geo::Crs crs = geo::Crs::geographic();
+    if (crs_name == "utm")
+      crs = zone ? geo::Crs::utm(zone, hemisphere.empty() ? frame.geodetic_from_local({0, 0, 0}).lat_deg >= 0 : hemisphere == "north")
+                 : geo::Crs::utm_for(frame.geodetic_from_local(mesh_centre()));
     const geo::MapGrid grid = ortho::grid_over(mesh, frame, crs, cell);
 
     std::unique_ptr<sensor::Sensor> source_sensor;

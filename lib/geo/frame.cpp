@@ -2,6 +2,8 @@
 
 #include <GeographicLib/Geocentric.hpp>
 #include <GeographicLib/LocalCartesian.hpp>
+#include <GeographicLib/UTMUPS.hpp>
+#include <Eigen/SVD>
 #include <cmath>
 #include <fstream>
 
@@ -26,9 +28,6 @@ double number(const json& j, const char* name, const std::string& where) {
   return j[name].get<double>();
 }
 
-GeographicLib::LocalCartesian local_cartesian(const Geodetic& g) {
-  return GeographicLib::LocalCartesian(g.lat_deg, g.lon_deg, g.h_m, GeographicLib::Geocentric::WGS84());
-}
 
 }  // namespace
 
@@ -48,12 +47,31 @@ Frame Frame::enu(const Geodetic& origin) {
   f.origin_ = origin;
   f.unit_ = "metre";
   f.up_ = {0, 0, 1};
+  f.enu_ = std::make_shared<GeographicLib::LocalCartesian>(origin.lat_deg, origin.lon_deg, origin.h_m,
+                                                           GeographicLib::Geocentric::WGS84());
+  return f;
+}
+
+Frame Frame::utm(int zone, bool north) {
+  if (zone < 1 || zone > 60) throw Error("frame: UTM zone must be 1..60, got " + std::to_string(zone));
+  Frame f;
+  f.kind_ = Kind::Utm;
+  f.zone_ = zone;
+  f.north_ = north;
+  f.unit_ = "metre";
+  return f;
+}
+
+Frame Frame::ecef() {
+  Frame f;
+  f.kind_ = Kind::Ecef;
+  f.unit_ = "metre";
   return f;
 }
 
 Frame Frame::from_json(const json& j, const std::string& where) {
   if (!j.is_object() || !j.contains("type") || !j["type"].is_string())
-    throw Error(located(where, "", "type: expected \"enu\" or \"local\""));
+    throw Error(located(where, "", "type: expected \"enu\", \"utm\", \"ecef\" or \"local\""));
   const std::string type = j["type"].get<std::string>();
   if (type == "enu") {
     if (!j.contains("origin")) throw Error(located(where, "", "origin: missing"));
@@ -62,6 +80,15 @@ Frame Frame::from_json(const json& j, const std::string& where) {
     check_geodetic(g, where);
     return enu(g);
   }
+  if (type == "utm") {
+    const double zone = number(j, "zone", where);
+    if (zone != std::floor(zone) || zone < 1 || zone > 60) throw Error(located(where, "", "zone: expected 1..60"));
+    if (!j.contains("hemisphere") || !j["hemisphere"].is_string() ||
+        (j["hemisphere"] != "north" && j["hemisphere"] != "south"))
+      throw Error(located(where, "", "hemisphere: expected \"north\" or \"south\""));
+    return utm(int(zone), j["hemisphere"] == "north");
+  }
+  if (type == "ecef") return ecef();
   if (type == "local") {
     Eigen::Vector3d up(0, 0, 1);
     if (j.contains("up")) {
@@ -75,7 +102,7 @@ Frame Frame::from_json(const json& j, const std::string& where) {
     if (j.contains("unit") && j["unit"].is_string()) unit = j["unit"].get<std::string>();
     return local(up, unit);
   }
-  throw Error(located(where, "", "type: expected \"enu\" or \"local\", got \"" + type + "\""));
+  throw Error(located(where, "", "type: expected \"enu\", \"utm\", \"ecef\" or \"local\", got \"" + type + "\""));
 }
 
 Frame Frame::read(const std::string& path) {
@@ -93,6 +120,8 @@ Frame Frame::read(const std::string& path) {
 json Frame::to_json() const {
   if (kind_ == Kind::Enu)
     return {{"type", "enu"}, {"origin", {{"lat", origin_.lat_deg}, {"lon", origin_.lon_deg}, {"h", origin_.h_m}}}, {"unit", "metre"}};
+  if (kind_ == Kind::Utm) return {{"type", "utm"}, {"zone", zone_}, {"hemisphere", north_ ? "north" : "south"}, {"unit", "metre"}};
+  if (kind_ == Kind::Ecef) return {{"type", "ecef"}, {"unit", "metre"}};
   return {{"type", "local"}, {"up", {up_.x(), up_.y(), up_.z()}}, {"unit", unit_}};
 }
 
@@ -102,33 +131,76 @@ void Frame::write(const std::string& path) const {
   out.commit();
 }
 
-void Frame::require_enu(const char* what) const {
-  if (kind_ != Kind::Enu) throw Error(std::string(what) + ": the frame is local (not georeferenced)");
+void Frame::require_georeferenced(const char* what) const {
+  if (kind_ == Kind::Local) throw Error(std::string(what) + ": the frame is local (not georeferenced)");
 }
 
 Eigen::Vector3d Frame::ecef_from_local(const Eigen::Vector3d& x) const {
-  require_enu("ecef_from_local");
+  require_georeferenced("ecef_from_local");
+  if (kind_ == Kind::Ecef) return x;
   return ecef_from_geodetic(geodetic_from_local(x));
 }
 
 Eigen::Vector3d Frame::local_from_ecef(const Eigen::Vector3d& ecef) const {
-  require_enu("local_from_ecef");
-  const Geodetic g = geodetic_from_ecef(ecef);
-  return local_from_geodetic(g);
+  require_georeferenced("local_from_ecef");
+  if (kind_ == Kind::Ecef) return ecef;
+  return local_from_geodetic(geodetic_from_ecef(ecef));
 }
 
 Geodetic Frame::geodetic_from_local(const Eigen::Vector3d& x) const {
-  require_enu("geodetic_from_local");
+  require_georeferenced("geodetic_from_local");
   Geodetic g;
-  local_cartesian(origin_).Reverse(x.x(), x.y(), x.z(), g.lat_deg, g.lon_deg, g.h_m);
+  if (kind_ == Kind::Enu) {
+    enu_->Reverse(x.x(), x.y(), x.z(), g.lat_deg, g.lon_deg, g.h_m);
+  } else if (kind_ == Kind::Ecef) {
+    g = geodetic_from_ecef(x);
+  } else {
+    try {
+      GeographicLib::UTMUPS::Reverse(zone_, north_, x.x(), x.y(), g.lat_deg, g.lon_deg);
+    } catch (const GeographicLib::GeographicErr& e) {
+      throw Error(std::string("UTM: ") + e.what());
+    }
+    g.h_m = x.z();
+  }
   return g;
 }
 
 Eigen::Vector3d Frame::local_from_geodetic(const Geodetic& g) const {
-  require_enu("local_from_geodetic");
+  require_georeferenced("local_from_geodetic");
   Eigen::Vector3d x;
-  local_cartesian(origin_).Forward(g.lat_deg, g.lon_deg, g.h_m, x.x(), x.y(), x.z());
+  if (kind_ == Kind::Enu) {
+    enu_->Forward(g.lat_deg, g.lon_deg, g.h_m, x.x(), x.y(), x.z());
+  } else if (kind_ == Kind::Ecef) {
+    x = ecef_from_geodetic(g);
+  } else {
+    int zone = 0;
+    bool north = true;
+    try {
+      GeographicLib::UTMUPS::Forward(g.lat_deg, g.lon_deg, zone, north, x.x(), x.y(), zone_);
+    } catch (const GeographicLib::GeographicErr& e) {
+      throw Error(std::string("UTM: ") + e.what());
+    }
+    if (north != north_) x.y() += north_ ? -1e7 : 1e7;
+    x.z() = g.h_m;
+  }
   return x;
+}
+
+Eigen::Vector3d convert(const Frame& from, const Frame& to, const Eigen::Vector3d& x) {
+  if (from.kind() == Frame::Kind::Utm || to.kind() == Frame::Kind::Utm)
+    return to.local_from_geodetic(from.geodetic_from_local(x));
+  return to.local_from_ecef(from.ecef_from_local(x));
+}
+
+std::optional<Rigid3> rigid_between(const Frame& from, const Frame& to) {
+  if (!from.georeferenced() || !to.georeferenced() || !from.cartesian() || !to.cartesian()) return std::nullopt;
+  // Both maps are rigid, so the images of the origin and the unit axes give the motion exactly (in double).
+  const Eigen::Vector3d origin = convert(from, to, Eigen::Vector3d::Zero());
+  Eigen::Matrix3d rotation;
+  for (int axis = 0; axis < 3; ++axis) rotation.col(axis) = convert(from, to, Eigen::Vector3d::Unit(axis)) - origin;
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(rotation, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  rotation = svd.matrixU() * svd.matrixV().transpose();  // the nearest rotation: removes rounding of the axes
+  return Rigid3{Eigen::Quaterniond(rotation).normalized(), origin};
 }
 
 Eigen::Vector3d ecef_from_geodetic(const Geodetic& g) {

@@ -27,8 +27,9 @@ std::optional<double> CentralSensor::axial_depth(const WorldRay& ray, double ran
 
 RpcSensor::RpcSensor(camera::RpcCamera rpc, geo::Frame frame, Eigen::Vector2d image_shift)
     : rpc_(std::move(rpc)), frame_(std::move(frame)), image_shift_(image_shift) {
-  if (frame_.kind() != geo::Frame::Kind::Enu)
-    throw Error("RPC sensor: the scene's frame must be georeferenced (an ENU frame file), not a local frame");
+  if (!frame_.georeferenced() || !frame_.cartesian())
+    throw Error("RPC sensor: the scene's frame must be a georeferenced Cartesian frame (enu or ecef); convert UTM or "
+                "other data with umbra-georef");
 }
 
 std::optional<WorldRay> RpcSensor::ray(const Eigen::Vector2d& pixel) const {
@@ -53,7 +54,8 @@ std::optional<Eigen::Vector2d> RpcSensor::project(const Eigen::Vector3d& x_world
 
 OrthoSensor::OrthoSensor(geo::MapGrid grid, geo::Frame frame, double top_m, double bottom_m)
     : grid_(grid), frame_(std::move(frame)), top_(top_m), bottom_(bottom_m) {
-  if (frame_.kind() != geo::Frame::Kind::Enu) throw Error("ortho camera: the scene's frame must be an ENU frame file");
+  if (!frame_.georeferenced() || !frame_.cartesian())
+    throw Error("ortho camera: the scene's frame must be a georeferenced Cartesian frame (enu or ecef)");
   if (!(top_m > bottom_m)) throw Error("ortho camera: the top height must lie above the bottom height");
   if (grid.width <= 0 || grid.height <= 0 || !(grid.cell > 0)) throw Error("ortho camera: empty grid");
 }

@@ -32,7 +32,39 @@ TEST_CASE("frame files: JSON round trip and clear errors", "[geo]") {
   CHECK((back.up() - Eigen::Vector3d(0, -1, 0)).norm() < 1e-15);
   CHECK_THROWS_WITH(geo::Frame::from_json({{"type", "enu"}, {"origin", {{"lat", 95}, {"lon", 0}, {"h", 0}}}}, "f.json"),
                     Catch::Contains("f.json") && Catch::Contains("origin.lat"));
-  CHECK_THROWS_WITH(geo::Frame::from_json({{"type", "utm"}}, "f.json"), Catch::Contains("type"));
+  CHECK_THROWS_WITH(geo::Frame::from_json({{"type", "mercator"}}, "f.json"), Catch::Contains("type"));
+  CHECK_THROWS_WITH(geo::Frame::from_json({{"type", "utm"}}, "f.json"), Catch::Contains("zone"));
+  CHECK_THROWS_WITH(geo::Frame::from_json({{"type", "utm"}, {"zone", 36}, {"hemisphere", "up"}}, "f.json"),
+                    Catch::Contains("hemisphere"));
+  const auto utm = geo::Frame::from_json({{"type", "utm"}, {"zone", 36}, {"hemisphere", "north"}}, "f.json");
+  CHECK(utm.kind() == geo::Frame::Kind::Utm);
+  CHECK(geo::Frame::from_json(utm.to_json(), "f.json").utm_zone() == 36);
+  CHECK(geo::Frame::from_json({{"type", "ecef"}}, "f.json").kind() == geo::Frame::Kind::Ecef);
   CHECK_THROWS_WITH(local.ecef_from_local({0, 0, 0}), Catch::Contains("not georeferenced"));
 }
 
+
+TEST_CASE("conversions between ENU, UTM and ECEF frames; rigid motions where they exist", "[geo]") {
+  const auto enu = geo::Frame::enu({29.97917, 31.13417, 75});
+  const auto other = geo::Frame::enu({29.98, 31.14, 20});
+  const auto utm = geo::Frame::utm(36, true);
+  const auto ecef = geo::Frame::ecef();
+  for (const Eigen::Vector3d& x : {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(115.15, -115.15, 138.5), Eigen::Vector3d(-350, 350, -2)}) {
+    // ENU -> UTM -> ENU and ENU -> ECEF -> other ENU -> ENU are exact to rounding.
+    CHECK((geo::convert(utm, enu, geo::convert(enu, utm, x)) - x).norm() < 1e-6);
+    CHECK((geo::convert(other, enu, geo::convert(ecef, other, geo::convert(enu, ecef, x))) - x).norm() < 1e-6);
+    // Heights in a UTM frame are ellipsoidal heights.
+    CHECK(geo::convert(enu, utm, x).z() == Approx(enu.geodetic_from_local(x).h_m).margin(1e-9));
+  }
+  // The apex of the Great Pyramid in UTM zone 36N as PROJ gives it (gdaltransform -s_srs EPSG:4326
+  // -t_srs EPSG:32636): an independent implementation agrees to well under a millimetre.
+  const Eigen::Vector3d apex = geo::convert(enu, utm, {0, 0, 0});
+  CHECK(apex.x() == Approx(319991.398102721).margin(1e-4));
+  CHECK(apex.y() == Approx(3317942.11724948).margin(1e-4));
+  const auto motion = geo::rigid_between(enu, other);
+  REQUIRE(motion);
+  const Eigen::Vector3d x(100, -40, 55);
+  CHECK(((*motion) * x - geo::convert(enu, other, x)).norm() < 1e-6);
+  CHECK_FALSE(geo::rigid_between(enu, utm));
+  CHECK_FALSE(geo::rigid_between(enu, geo::Frame::local({0, 0, 1})));
+}

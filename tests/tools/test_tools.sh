@@ -34,6 +34,28 @@ jq -e '.converged and (.mesh_from_model.translation | map(fabs) | max) < 1e-4 an
 "$bin/tools/umbra-align" "$out/scene/sparse" --mesh "$out/mesh.ply" --check-only | jq -e '.keypoint_transfer.overall.median_error_px < 1' > /dev/null \
   || fail "keypoint transfer check"
 
+# A georeferenced model made from figures, its DSM as a GeoTIFF that GIS tools read, and frame conversions.
+"$bin/tools/umbra-make-pyramid" --lat 29.97917 --lon 31.13417 --base-height 75 --side 230.3 --height 138.5 \
+  --slope-deg 51.84 --ground 400 -o "$out/pyramid.ply" --frame-out "$out/pyramid-frame.json"
+"$bin/tools/umbra-ortho" --mesh "$out/pyramid.ply" --frame "$out/pyramid-frame.json" --cell 2 --dsm "$out/dsm.tif" > "$out/ortho.json"
+gdalinfo -json -stats "$out/dsm.tif" > "$out/dsm-info.json"
+jq -e '(.coordinateSystem.wkt | test("UTM zone 36N")) and (.bands[0].noDataValue == -9999)
+       and ((.bands[0].maximum - 213.5) | fabs) < 0.01 and ((.bands[0].minimum - 75) | fabs) < 0.05' "$out/dsm-info.json" > /dev/null \
+  || fail "DSM GeoTIFF: $(jq -c '[.coordinateSystem.wkt[0:40], .bands[0].minimum, .bands[0].maximum]' "$out/dsm-info.json")"
+printf '{"type": "utm", "zone": 36, "hemisphere": "north"}\n' > "$out/utm.json"
+"$bin/tools/umbra-georef" --from "$out/pyramid-frame.json" --to "$out/utm.json" --mesh "$out/pyramid.ply" -o "$out/pyramid-utm.ply"
+"$bin/tools/umbra-georef" --from "$out/utm.json" --to-enu-centre --frame-out "$out/back-frame.json" --mesh "$out/pyramid-utm.ply" -o "$out/pyramid-back.ply"
+jq -e '.type == "enu" and ((.origin.lat - 29.97917) | fabs) < 1e-6' "$out/back-frame.json" > /dev/null || fail "frame of the converted mesh"
+set +e
+"$bin/tools/umbra-georef" --from "$out/utm.json" --to "$out/pyramid-frame.json" --views "$out/views.jsonl" -o "$out/bad-views.jsonl" 2> "$out/err.txt"; rc=$?
+set -e
+[ $rc -eq 1 ] && grep -q "rigid" "$out/err.txt" && [ ! -e "$out/bad-views.jsonl" ] || fail "views through UTM must be refused: $(cat "$out/err.txt")"
+cp "$out/dsm.tif" "$out/no-rpc.tif"
+set +e
+"$bin/tools/umbra-import-rpc" "$out/no-rpc.tif" -o "$out/bad-rpc.jsonl" 2> "$out/err.txt"; rc=$?
+set -e
+[ $rc -eq 1 ] && grep -q "no-rpc" "$out/err.txt" && [ ! -e "$out/bad-rpc.jsonl" ] || fail "TIFF without RPC: $(cat "$out/err.txt")"
+
 # Bad input: exit 1, the file named, nothing written.
 set +e
 "$bin/tools/umbra-align" "$out/scene/sparse" --mesh "$out/no-mesh.ply" -o "$out/bad-aligned.jsonl" 2> "$out/err.txt"; rc=$?
