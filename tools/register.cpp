@@ -17,19 +17,29 @@ namespace {
 
 using namespace umbra;
 
-struct Boundaries {
-  io::Image<float> map;
-};
+constexpr int kMaxRefinements = 8;
+constexpr double kRefinementTolerancePx = 0.05;
 
-io::Image<float> boundaries_of(const raycast::Scene& scene, const mesh::TriangleMesh& mesh, const sensor::Sensor& s) {
+io::Image<float> boundaries_of(const raycast::Scene& scene, const mesh::TriangleMesh& mesh, const sensor::Sensor& s,
+                               const registration::BoundaryOptions& kinds = {}) {
   const auto buffer = raycast::render_item_buffer(scene, s);
-  return registration::model_boundaries(registration::model_edge_strength(buffer.ids, buffer.depth, mesh));
+  return registration::model_boundaries(registration::model_edge_strength(buffer.ids, buffer.depth, mesh, kinds));
 }
 
-nlohmann::json residuals_json(const registration::EdgeResiduals& r) {
-  return {{"edge_pixels", r.edge_pixels}, {"with_photo_edge", r.with_peak}, {"median_abs_px", r.median_abs_px},
-          {"within_1px", r.within_1px}};
+// Edge residuals over all boundaries, and separately over creases (an object's own folds) and outlines.
+nlohmann::json residuals_by_kind(const raycast::Scene& scene, const mesh::TriangleMesh& mesh, const sensor::Sensor& s,
+                                 const io::Image<float>& photo) {
+  registration::BoundaryOptions creases, outlines;
+  creases.silhouettes = creases.object_changes = false;
+  outlines.creases = false;
+  auto json_of = [&](const registration::BoundaryOptions& kinds) {
+    const auto r = registration::edge_residuals(photo, boundaries_of(scene, mesh, s, kinds));
+    return nlohmann::json{{"edge_pixels", r.edge_pixels}, {"with_photo_edge", r.with_peak},
+                          {"median_abs_px", r.median_abs_px}, {"within_1px", r.within_1px}};
+  };
+  return {{"all", json_of({})}, {"creases", json_of(creases)}, {"outlines", json_of(outlines)}};
 }
+
 
 }  // namespace
 
@@ -75,8 +85,30 @@ int main(int argc, char** argv) {
         fail(view.image, "", "image size differs from its camera's");
       const auto s = sensor::make_sensor(view, frame);
       const auto map = boundaries_of(scene, mesh, *s);
-      const auto alignment = registration::align_edges(photo, map, radius);
-      const auto before = registration::edge_residuals(photo, map);
+      auto alignment = registration::align_edges(photo, map, radius);
+      const nlohmann::json before = residuals_by_kind(scene, mesh, *s, photo);
+      // RPC views can take a sub-pixel shift: refine by re-rendering at the estimate until the update is small.
+      int refinements = 0;
+      double last_update = 0;
+      if (view.rpc) {
+        io::View trial = view;
+        Eigen::Vector2d total(alignment.best_dx, alignment.best_dy);
+        for (; refinements < kMaxRefinements; ++refinements) {
+          trial.rpc_image_shift = view.rpc_image_shift + total;
+          const auto refined = registration::align_edges(photo, boundaries_of(scene, mesh, *sensor::make_sensor(trial, frame)), 3);
+          const Eigen::Vector2d update(refined.best_dx, refined.best_dy);
+          last_update = update.norm();
+          total += update;
+          alignment.sigma_dx = refined.sigma_dx;
+          alignment.sigma_dy = refined.sigma_dy;
+          if (last_update < kRefinementTolerancePx) break;
+        }
+        if (last_update >= kRefinementTolerancePx)
+          log(view.name + ": the shift refinement did not settle below " + std::to_string(kRefinementTolerancePx) +
+              " px (last update " + std::to_string(last_update) + " px)");
+        alignment.best_dx = total.x();
+        alignment.best_dy = total.y();
+      }
       // How the image of the model's centre moves per unit translation of the model.
       const auto p0 = s->project(centre);
       if (!p0) fail(view.name, "", "the model's centre does not project into this view");
@@ -99,9 +131,11 @@ int main(int argc, char** argv) {
                           {"shift_px", {shift.x(), shift.y()}},
                           {"sigma_px", {alignment.sigma_dx, alignment.sigma_dy}},
                           {"peak_ratio", alignment.peak_ratio},
+                          {"refinements", refinements},
+                          {"last_refinement_px", last_update},
                           {"score_at_zero", alignment.score_at_zero},
                           {"best_score", alignment.best_score},
-                          {"edge_residuals_before", residuals_json(before)}});
+                          {"edge_residuals_before", before}});
       if (view.rpc) view.rpc_image_shift += shift;
     }
     // One view constrains two directions only: keep the translation horizontal (minimum norm) then.
@@ -121,13 +155,12 @@ int main(int argc, char** argv) {
       per_view[i]["disagreement_px"] = (shifts[i] - explained).norm();
       if (views[i].rpc) {
         const auto shifted = sensor::make_sensor(views[i], frame);
-        per_view[i]["edge_residuals_after_shift"] = residuals_json(registration::edge_residuals(photos[i], boundaries_of(scene, mesh, *shifted)));
+        per_view[i]["edge_residuals_after_shift"] = residuals_by_kind(scene, mesh, *shifted, photos[i]);
       }
       io::View original = views[i];
       if (original.rpc) original.rpc_image_shift -= shifts[i];
       const auto s = sensor::make_sensor(original, frame);
-      per_view[i]["edge_residuals_after_translation"] =
-          residuals_json(registration::edge_residuals(photos[i], boundaries_of(moved_scene, moved, *s)));
+      per_view[i]["edge_residuals_after_translation"] = residuals_by_kind(moved_scene, moved, *s, photos[i]);
     }
     const nlohmann::json report = {{"model_translation", {translation.x(), translation.y(), translation.z()}},
                                    {"condition", largest / std::max(svd.singularValues()(2), 1e-300)},

@@ -3,6 +3,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "core/error.hpp"
@@ -101,6 +102,9 @@ EdgeResiduals edge_residuals(const io::Image<float>& photo, const io::Image<floa
     throw Error("edge residuals: the photo and the model's boundary map differ in size");
   const auto edges = boundary_pixels(boundaries, reach + 1);
   const Gradient g = photo_gradient(photo);
+  // Boundary pixels come in pairs either side of the model's edge: measure from the edge itself, the peak of
+  // the blurred boundary map across the pair.
+  const io::Image<float> soft = blur(boundaries, 1);
   EdgeResiduals out;
   out.edge_pixels = edges.size();
   std::vector<double> offsets;
@@ -116,7 +120,12 @@ EdgeResiduals edge_residuals(const io::Image<float>& photo, const io::Image<floa
     // A peak at the end of the reach is no peak, and a weak one is texture.
     if (best == 0 || best + 1 == response.size() || response[best] < 2) continue;
     const double t = (double(best) - steps + parabola_peak(response[best - 1], response[best], response[best + 1])) / 4.0;
-    offsets.push_back(std::abs(t));
+    std::array<double, 9> line{};
+    for (int k = -4; k <= 4; ++k) line[std::size_t(k + 4)] = bilinear(soft, e.x + 0.25 * k * e.nx, e.y + 0.25 * k * e.ny);
+    const auto top = std::size_t(std::max_element(line.begin(), line.end()) - line.begin());
+    double model_t = (double(top) - 4) / 4.0;
+    if (top > 0 && top + 1 < line.size()) model_t += parabola_peak(line[top - 1], line[top], line[top + 1]) / 4.0;
+    offsets.push_back(std::abs(t - model_t));
   }
   out.with_peak = offsets.size();
   if (!offsets.empty()) {

@@ -14,10 +14,11 @@ io::Image<float> model_edge_strength(const io::Image<std::uint32_t>& ids, const 
   auto strength = [&](int x0, int y0, int x1, int y1) -> float {
     const std::uint32_t a = ids.at(x0, y0), b = ids.at(x1, y1);
     if (a == b) return 0;
-    if (a == 0 || b == 0) return 1;
+    if (a == 0 || b == 0) return options.silhouettes ? 1.f : 0.f;
     const double da = depth.at(x0, y0), db = depth.at(x1, y1);
-    if (std::abs(da - db) > options.depth_jump * std::min(da, db)) return 1;
-    if (mesh.object_ids[a - 1] != mesh.object_ids[b - 1]) return 1;
+    if (std::abs(da - db) > options.depth_jump * std::min(da, db)) return options.silhouettes ? 1.f : 0.f;
+    if (mesh.object_ids[a - 1] != mesh.object_ids[b - 1]) return options.object_changes ? 1.f : 0.f;
+    if (!options.creases) return 0.f;
     return float(std::min(1.0, (mesh.face_normal(a - 1) - mesh.face_normal(b - 1)).norm() / crease_chord));
   };
   tbb::parallel_for(0, h, [&](int y) {

@@ -11,6 +11,11 @@ namespace umbra::registration {
 struct BoundaryOptions {
   double crease_deg = 25;       // faces meeting at a larger angle draw a line; 0 draws every face boundary
   double depth_jump = 0.02;     // relative depth step between neighbours that counts as an occlusion boundary
+  // Which kinds of boundary count (residuals are reported per kind: an object's outline against unmodelled
+  // ground is a weaker edge in a photo than a crease between two of its own faces).
+  bool silhouettes = true;      // model against nothing, and occlusion steps
+  bool object_changes = true;   // faces of different objects side by side
+  bool creases = true;          // folds between faces of one object
 };
 
 // Edge strength of the model seen through a camera: 1 on silhouettes and occlusion steps, else the chord |n_a - n_b| between the
