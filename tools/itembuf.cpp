@@ -4,6 +4,7 @@
 
 #include "core/error.hpp"
 #include "core/tool.hpp"
+#include "geo/geotiff.hpp"
 #include "io/views.hpp"
 #include "mesh/mesh.hpp"
 #include "raycast/item_buffer.hpp"
@@ -29,7 +30,7 @@ int main(int argc, char** argv) {
       "  umbra-itembuf --views views.jsonl --mesh scene.ply --out-dir buffers --register --overlays\n"
       "  umbra-itembuf --views views.jsonl --mesh scene.ply --view 100_7100.JPG --out-dir b --overlay o.png",
       "umbra-itembuf"};
-  std::string views_path, mesh_path, out_dir, only_view, overlay_path, depth_kind = "range", frame_path, score = "oriented";
+  std::string views_path, mesh_path, out_dir, only_view, overlay_path, depth_kind = "range", frame_path, score = "oriented", kinds = "all";
   int supersampling = 1, radius = 6;
   bool do_register = false, overlays = false, no_packets = false;
   registration::BoundaryOptions boundary;
@@ -45,6 +46,9 @@ int main(int argc, char** argv) {
   app.add_option("--score", score, "registration score: oriented (photo gradient across the model's boundaries) or "
                                    "ncc (correlation of gradient magnitude and edge strength over the footprint)")
       ->check(CLI::IsMember({"oriented", "ncc"}));
+  app.add_option("--boundaries", kinds, "which model boundaries --register uses: all, creases (folds of one object) or "
+                                        "outlines (silhouettes, occlusions, object changes)")
+      ->check(CLI::IsMember({"all", "creases", "outlines"}));
   app.add_option("--crease-deg", boundary.crease_deg, "angle between faces that draws a boundary");
   app.add_option("--overlay", overlay_path, "PNG of the photo with the model's boundaries (needs --view)");
   app.add_flag("--overlays", overlays, "write OUT_DIR/NAME.overlay.png for every view");
@@ -69,6 +73,9 @@ int main(int argc, char** argv) {
     options.supersampling = supersampling;
     options.depth = depth_kind == "z" ? raycast::DepthKind::Z : raycast::DepthKind::Range;
     options.packets = !no_packets;
+    registration::BoundaryOptions scored = boundary;
+    if (kinds == "creases") scored.silhouettes = scored.object_changes = false;
+    if (kinds == "outlines") scored.creases = false;
 
     for (const auto& view : views) {
       const auto sensor = sensor::make_sensor(view, frame);
@@ -97,7 +104,9 @@ int main(int argc, char** argv) {
                                      " but its camera is " + std::to_string(view.width()) + "x" +
                                      std::to_string(view.height()));
           if (score == "oriented") {
-            const auto r = registration::align_edges(photo, registration::model_boundaries(strength), radius);
+            const auto scored_strength =
+                kinds == "all" ? strength : registration::model_edge_strength(buffer.ids, buffer.depth, mesh, scored);
+            const auto r = registration::align_edges(photo, registration::model_boundaries(scored_strength), radius);
             line["registration"] = {{"score", "oriented"},
                                     {"score_at_zero", r.score_at_zero},
                                     {"best_shift_px", {r.best_dx, r.best_dy}},
@@ -105,6 +114,7 @@ int main(int argc, char** argv) {
                                     {"best_score", r.best_score},
                                     {"peak_ratio", r.peak_ratio},
                                     {"edge_pixels", r.edge_pixels},
+                                    {"boundaries", kinds},
                                     {"search_radius_px", r.search_radius}};
           } else {
             io::Image<float> footprint(buffer.ids.width, buffer.ids.height, 1, 0.f);
@@ -126,7 +136,13 @@ int main(int argc, char** argv) {
         }
       }
       io::write_image(base + ".ids.tif", buffer.ids);
-      io::write_image(base + ".depth.tif", buffer.depth);
+      if (view.rpc) {
+        // Simulated through an RPC camera: the depth keeps the RPC (for this image's pixels), so GIS tools can
+        // orthorectify it.
+        geo::write_rpc_tiff(base + ".depth.tif", buffer.depth, view.rpc->image_coefficients(view.rpc_image_shift), NAN);
+      } else {
+        io::write_image(base + ".depth.tif", buffer.depth);
+      }
       std::cout << line.dump() << std::endl;
     }
   });

@@ -2,6 +2,7 @@
 // boundaries against the images' edges: an image shift per view and one 3D translation of the model for all.
 #include <Eigen/Dense>
 #include <iostream>
+#include <tuple>
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
@@ -32,10 +33,17 @@ nlohmann::json residuals_by_kind(const raycast::Scene& scene, const mesh::Triang
   registration::BoundaryOptions creases, outlines;
   creases.silhouettes = creases.object_changes = false;
   outlines.creases = false;
+  // Two readings: any image edge within 5 px (texture included), and strong edges (above the score's
+  // saturation, 4 median gradients) within 3 px, which is where the model's edge has a counterpart at all.
   auto json_of = [&](const registration::BoundaryOptions& kinds) {
-    const auto r = registration::edge_residuals(photo, boundaries_of(scene, mesh, s, kinds));
-    return nlohmann::json{{"edge_pixels", r.edge_pixels}, {"with_photo_edge", r.with_peak},
-                          {"median_abs_px", r.median_abs_px}, {"within_1px", r.within_1px}};
+    const auto map = boundaries_of(scene, mesh, s, kinds);
+    nlohmann::json j;
+    for (const auto& [name, reach, strength] : {std::tuple{"any_within_5px", 5, 2.0}, std::tuple{"strong_within_3px", 3, 4.0}}) {
+      const auto r = registration::edge_residuals(photo, map, reach, strength);
+      j[name] = {{"edge_pixels", r.edge_pixels}, {"with_photo_edge", r.with_peak},
+                 {"median_abs_px", r.median_abs_px}, {"within_1px", r.within_1px}};
+    }
+    return j;
   };
   return {{"all", json_of({})}, {"creases", json_of(creases)}, {"outlines", json_of(outlines)}};
 }

@@ -104,6 +104,13 @@ RpcCamera::RpcCamera(RpcCoefficients rpc, int width, int height, Eigen::Vector2d
   if (width <= 0 || height <= 0) throw Error("RPC camera: image size must be positive");
 }
 
+RpcCoefficients RpcCamera::image_coefficients(const Eigen::Vector2d& image_shift) const {
+  RpcCoefficients c = rpc_;
+  c.samp_off += convention_shift_ - 0.5 - crop_offset_.x() + image_shift.x();
+  c.line_off += convention_shift_ - 0.5 - crop_offset_.y() + image_shift.y();
+  return c;
+}
+
 RpcCamera::Evaluation RpcCamera::evaluate(double lon, double lat, double h, bool with_jacobian) const {
   const double l = (lon - rpc_.lon_off) / rpc_.lon_scale, p = (lat - rpc_.lat_off) / rpc_.lat_scale,
                z = (h - rpc_.height_off) / rpc_.height_scale;

@@ -62,6 +62,10 @@ class RpcCamera {
   std::optional<RpcLocalization> localize(const Eigen::Vector2d& pixel, double height_m, int max_iterations = 30,
                                           double tolerance_px = 1e-9) const;
 
+  // The RPC as it applies to this image's own pixels (pixel centres at integers, as GDAL reads the RPC tag), with
+  // the crop offset and an image shift (bias correction) folded into the line and sample offsets.
+  RpcCoefficients image_coefficients(const Eigen::Vector2d& image_shift = {0, 0}) const;
+
   static constexpr double margin = 0.1;
 
  private:

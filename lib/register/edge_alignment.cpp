@@ -97,7 +97,8 @@ float bilinear(const io::Image<float>& im, double x, double y) {
 
 }  // namespace
 
-EdgeResiduals edge_residuals(const io::Image<float>& photo, const io::Image<float>& boundaries, int reach) {
+EdgeResiduals edge_residuals(const io::Image<float>& photo, const io::Image<float>& boundaries, int reach,
+                             double min_strength) {
   if (photo.width != boundaries.width || photo.height != boundaries.height)
     throw Error("edge residuals: the photo and the model's boundary map differ in size");
   const auto edges = boundary_pixels(boundaries, reach + 1);
@@ -118,7 +119,7 @@ EdgeResiduals edge_residuals(const io::Image<float>& photo, const io::Image<floa
     }
     const auto best = std::size_t(std::max_element(response.begin(), response.end()) - response.begin());
     // A peak at the end of the reach is no peak, and a weak one is texture.
-    if (best == 0 || best + 1 == response.size() || response[best] < 2) continue;
+    if (best == 0 || best + 1 == response.size() || response[best] < min_strength) continue;
     const double t = (double(best) - steps + parabola_peak(response[best - 1], response[best], response[best + 1])) / 4.0;
     std::array<double, 9> line{};
     for (int k = -4; k <= 4; ++k) line[std::size_t(k + 4)] = bilinear(soft, e.x + 0.25 * k * e.nx, e.y + 0.25 * k * e.ny);

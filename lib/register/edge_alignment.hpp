@@ -29,6 +29,8 @@ struct EdgeResiduals {
   double median_abs_px = 0;      // median |offset| over those
   double within_1px = 0;         // fraction of them with |offset| <= 1 px
 };
-EdgeResiduals edge_residuals(const io::Image<float>& photo, const io::Image<float>& boundaries, int reach = 5);
+// min_strength: the least peak response (in median gradient magnitudes) that counts as an image edge.
+EdgeResiduals edge_residuals(const io::Image<float>& photo, const io::Image<float>& boundaries, int reach = 5,
+                             double min_strength = 2);
 
 }  // namespace umbra::registration

@@ -89,6 +89,19 @@ TEST_CASE("RPC: synthetic model round trips and validity", "[camera][rpc]") {
   CHECK_FALSE(rpc.localize({1e7, 500}, 300));
 }
 
+TEST_CASE("RPC: coefficients for the image's own pixels fold in the crop and a shift", "[camera][rpc]") {
+  const auto coefficients = camera::read_ossim_geom(write("crop", synthetic_geom()));
+  const RpcCamera crop(coefficients, 300, 200, {250, 100});
+  const Eigen::Vector2d shift(1.25, -2.5);
+  const RpcCamera own(crop.image_coefficients(shift), 300, 200);  // no crop left, pixel centres at integers
+  for (const GroundPoint g : {GroundPoint{7.001, 45.002, 300}, GroundPoint{6.995, 44.999, 100}}) {
+    const auto a = crop.project(g), b = own.project(g);
+    REQUIRE(a);
+    REQUIRE(b);
+    CHECK((b->pixel - (a->pixel + shift)).norm() < 1e-9);
+  }
+}
+
 TEST_CASE("RPC: bad keyword lists", "[camera][rpc]") {
   CHECK_THROWS_WITH(camera::read_ossim_geom(write("missing", synthetic_geom("", "samp_den_coeff_07"))),
                     Catch::Contains("samp_den_coeff_07") && Catch::Contains("missing"));

@@ -153,3 +153,30 @@ TEST_CASE("GeoTIFF: a TIFF without georeferencing is a clear error", "[geo]") {
   CHECK_FALSE(umbra::geo::read_tiff_rpc(plain));
   CHECK_THROWS_WITH(umbra::geo::sensor_crop_offset((dir / "none.tif").string()), Catch::Contains("none.tif"));
 }
+
+TEST_CASE("RPC written by umbra: GDAL's own RPC transformer agrees with umbra's projection", "[geo][data]") {
+  REQUIRE_DATA("giza/img1.geom");
+  // The crop as umbra-import-rpc sees it, an image shift as umbra-register leaves it, written for GIS tools.
+  const camera::RpcCamera crop(camera::read_ossim_geom(data_path("giza/img1.geom")), 800, 801,
+                               geo::sensor_crop_offset(data_path("giza/img1.tif")));
+  const Eigen::Vector2d shift(3.5, -3.8);
+  const auto dir = scratch_dir("geotiff_gdal_rpc");
+  const std::string path = (dir / "view.tif").string();
+  geo::write_rpc_tiff(path, io::Image<float>(800, 801, 1, 0.f), crop.image_coefficients(shift), -9999);
+  for (const camera::GroundPoint g : {camera::GroundPoint{31.13417, 29.97917, 213.5}, camera::GroundPoint{31.1320, 29.9770, 75},
+                                      camera::GroundPoint{31.1360, 29.9805, 120}}) {
+    const auto ours = crop.project(g);
+    REQUIRE(ours);
+    char point[128];
+    std::snprintf(point, sizeof point, "%.12f %.12f %.6f", g.lon_deg, g.lat_deg, g.height_m);
+    const std::string command = "echo '" + std::string(point) + "' | gdaltransform -i -rpc '" + path + "' 2>/dev/null";
+    FILE* pipe = popen(command.c_str(), "r");
+    REQUIRE(pipe);
+    double x = 0, y = 0;
+    REQUIRE(std::fscanf(pipe, "%lf %lf", &x, &y) == 2);
+    pclose(pipe);
+    // GDAL's raster coordinates put the upper-left pixel's centre at (0.5, 0.5), as umbra does.
+    CHECK(x == Approx(ours->pixel.x() + shift.x()).margin(1e-3));
+    CHECK(y == Approx(ours->pixel.y() + shift.y()).margin(1e-3));
+  }
+}
