@@ -35,3 +35,6 @@ umbra_library(register
 umbra_library(ortho
   SOURCES ortho/ortho.cpp
   DEPS umbra_raycast umbra_geo)
+umbra_library(sun
+  SOURCES sun/sun.cpp
+  DEPS umbra_geo erfa)

@@ -33,3 +33,4 @@ target_include_directories(test_model_alignment PRIVATE ${CMAKE_CURRENT_SOURCE_D
 # The benchmark must keep running (its numbers are not checked here: timings belong to `make bench`).
 add_test(NAME benchmark_runs COMMAND umbra-bench --reference-k 2 --repeat 1)
 umbra_test(test_ortho SOURCES ortho/test_ortho.cpp DEPS umbra_ortho umbra_test_main)
+umbra_test(test_sun SOURCES sun/test_sun.cpp DEPS umbra_sun umbra_test_main)

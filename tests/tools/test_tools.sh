@@ -56,6 +56,17 @@ set +e
 set -e
 [ $rc -eq 1 ] && grep -q "no-rpc" "$out/err.txt" && [ ! -e "$out/bad-rpc.jsonl" ] || fail "TIFF without RPC: $(cat "$out/err.txt")"
 
+# The sun: NREL's SPA test case through the tool, and a place without a north refused.
+"$bin/tools/umbra-sun" --time 2003-10-17T12:30:30-07:00 --lat 39.742476 --lon -105.1786 --height 1830.14 \
+  --pressure 820 --temperature 11 --delta-t 67 > "$out/sun.json"
+jq -e '((.azimuth_deg - 194.340241) | fabs) < 0.001 and ((.apparent_zenith_deg - 50.111622) | fabs) < 0.001' "$out/sun.json" > /dev/null \
+  || fail "umbra-sun on SPA's test case: $(jq -c . "$out/sun.json")"
+printf '{"type": "local", "up": [0, 0, 1]}\n' > "$out/local-frame.json"
+set +e
+"$bin/tools/umbra-sun" --time 2010-10-12T12:43:07Z --frame "$out/local-frame.json" 2> "$out/err.txt"; rc=$?
+set -e
+[ $rc -eq 1 ] && grep -q "north" "$out/err.txt" || fail "umbra-sun with a local frame: $(cat "$out/err.txt")"
+
 # Bad input: exit 1, the file named, nothing written.
 set +e
 "$bin/tools/umbra-align" "$out/scene/sparse" --mesh "$out/no-mesh.ply" -o "$out/bad-aligned.jsonl" 2> "$out/err.txt"; rc=$?

@@ -1,0 +1,43 @@
+#pragma once
+// Where the sun is, seen from a place on WGS84 at a UTC instant: topocentric azimuth (from north, clockwise) and
+// elevation, geometric and apparent (with atmospheric refraction for a pressure and temperature). Ephemeris,
+// precession-nutation, Earth rotation and annual aberration from ERFA (IAU 2006/2000A); diurnal parallax from the
+// observer's geocentric position; refraction as NREL's SPA has it, so that SPA's published test case is met.
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+
+#include "geo/frame.hpp"
+
+namespace umbra::sun {
+
+// A UTC instant, parsed from ISO 8601 with a time zone: 2003-10-17T12:30:30-07:00, ...Z, ...+02:00, and EXIF's
+// 2010:10:12 14:43:07 with an explicit zone argument.
+struct UtcTime {
+  int year, month, day, hour, minute;
+  double second;  // UTC fields after applying the zone
+  std::string text() const;  // ISO 8601 in UTC, "Z"
+};
+// Throws umbra::Error naming the text on a malformed or out-of-range time, or a missing zone.
+UtcTime parse_time(const std::string& text);
+
+struct SunOptions {
+  double pressure_mbar = 1010;
+  double temperature_c = 10;
+  std::optional<double> delta_t_s;  // TT - UT1; default: from ERFA's leap seconds (TT - UTC) and dut1
+  double dut1_s = 0;                // UT1 - UTC
+};
+
+struct SunPosition {
+  double azimuth_deg;             // topocentric, from north, clockwise (east = 90)
+  double elevation_deg;           // topocentric, geometric (no refraction)
+  double apparent_elevation_deg;  // with refraction
+  double refraction_deg;
+  double distance_au;
+  bool above_horizon;             // the apparent upper limb is above the horizon
+  Eigen::Vector3d toward_sun_enu;  // unit, apparent, in the observer's east-north-up axes
+};
+
+SunPosition sun_position(const UtcTime& time, const geo::Geodetic& where, const SunOptions& options = {});
+
+}  // namespace umbra::sun
