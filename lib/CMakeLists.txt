@@ -38,3 +38,6 @@ umbra_library(ortho
 umbra_library(sun
   SOURCES sun/sun.cpp
   DEPS umbra_geo erfa)
+umbra_library(shadow
+  SOURCES shadow/shadow_buffer.cpp shadow/shadow_check.cpp
+  DEPS umbra_raycast)

@@ -34,3 +34,4 @@ target_include_directories(test_model_alignment PRIVATE ${CMAKE_CURRENT_SOURCE_D
 add_test(NAME benchmark_runs COMMAND umbra-bench --reference-k 2 --repeat 1)
 umbra_test(test_ortho SOURCES ortho/test_ortho.cpp DEPS umbra_ortho umbra_test_main)
 umbra_test(test_sun SOURCES sun/test_sun.cpp DEPS umbra_sun umbra_test_main)
+umbra_test(test_shadow_buffer SOURCES shadow/test_shadow_buffer.cpp DEPS umbra_shadow umbra_test_main)

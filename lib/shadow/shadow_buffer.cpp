@@ -1,0 +1,63 @@
+#include "shadow/shadow_buffer.hpp"
+
+#include <tbb/parallel_for.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+
+#include "core/error.hpp"
+
+namespace umbra::shadow {
+
+ShadowBuffer render_shadow_buffer(const raycast::Scene& scene, const sensor::Sensor& sensor,
+                                  const Eigen::Vector3d& toward_sun, const ShadowOptions& options) {
+  if (!(std::abs(toward_sun.norm() - 1) < 1e-6)) throw Error("shadow buffer: the sun direction must be a unit vector");
+  const auto start = std::chrono::steady_clock::now();
+  const int w = sensor.width(), h = sensor.height();
+  ShadowBuffer out;
+  out.delta_cos = io::Image<float>(w, h, 1, 1.f);
+  out.cos_incidence = io::Image<float>(w, h, 1, NAN);
+  out.mask = io::Image<std::uint8_t>(w, h, 1, kNoModel);
+  const auto& mesh = scene.mesh();
+  const auto [lo, hi] = mesh.bounds();
+  // The offset scales with the scene, and with the magnitude of its coordinates around the ray caster's origin.
+  const double extent = std::max((hi - lo).norm(), 1e-12);
+  out.offset = options.relative_offset * extent;
+  std::atomic<std::size_t> rays{0};
+  tbb::parallel_for(0, h, [&](int y) {
+    std::size_t local_rays = 0;
+    for (int x = 0; x < w; ++x) {
+      const auto ray = sensor.ray({x + 0.5, y + 0.5});
+      if (!ray) continue;
+      const auto hit = scene.intersect(ray->origin, ray->direction);
+      if (!hit) continue;
+      // The normal that faces the viewer: a face seen from behind is lit from the side the viewer sees.
+      Eigen::Vector3d normal = hit->geometric_normal;
+      if (normal.dot(ray->direction) > 0) normal = -normal;
+      const double cosine = normal.dot(toward_sun);
+      out.cos_incidence.at(x, y) = float(cosine);
+      if (cosine <= 0) {
+        out.delta_cos.at(x, y) = 0;
+        out.mask.at(x, y) = kAttached;
+        continue;
+      }
+      const Eigen::Vector3d point = ray->origin + hit->distance * ray->direction;
+      ++local_rays;
+      const auto blocker = scene.intersect(point + out.offset * normal, toward_sun, out.offset);
+      if (blocker) {
+        out.delta_cos.at(x, y) = 0;
+        out.mask.at(x, y) = kCast;
+      } else {
+        out.delta_cos.at(x, y) = float(cosine);
+        out.mask.at(x, y) = kLit;
+      }
+    }
+    rays += local_rays;
+  });
+  out.shadow_rays = rays;
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return out;
+}
+
+}  // namespace umbra::shadow

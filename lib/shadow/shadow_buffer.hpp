@@ -1,0 +1,37 @@
+#pragma once
+// The paper's shadow buffer (section 3.1): per pixel of an image, δ·cosθ (0 in shade, 1 where there is no model,
+// the cosine of the sun's incidence otherwise), from one ray toward the sun per visible point. Faces turned
+// away from the sun are in their own (attached) shadow without a ray; cast shadow needs the ray.
+#include <cstdint>
+
+#include "io/image.hpp"
+#include "mesh/mesh.hpp"
+#include "raycast/item_buffer.hpp"
+#include "raycast/scene.hpp"
+#include "sensor/sensor.hpp"
+
+namespace umbra::shadow {
+
+enum Mask : std::uint8_t { kLit = 0, kAttached = 1, kCast = 2, kNoModel = 3 };
+
+struct ShadowBuffer {
+  io::Image<float> delta_cos;        // δ·cosθ
+  io::Image<float> cos_incidence;    // cosθ (NaN without model), whether lit or not
+  io::Image<std::uint8_t> mask;      // Mask per pixel
+  std::size_t shadow_rays = 0;
+  double offset = 0;                 // how far shadow rays start off the surface (scene units)
+  double seconds = 0;
+};
+
+struct ShadowOptions {
+  // Shadow rays start this far off the surface, relative to the scene's extent: far enough that float hits of
+  // the surface itself (about 1e-7 of the coordinates' magnitude around the local origin) are not taken for a
+  // shadow (acne), near enough that thin gaps still let light through (leaks).
+  double relative_offset = 1e-5;
+};
+
+// toward_sun: unit direction toward the sun in the scene's frame.
+ShadowBuffer render_shadow_buffer(const raycast::Scene& scene, const sensor::Sensor& sensor,
+                                  const Eigen::Vector3d& toward_sun, const ShadowOptions& options = {});
+
+}  // namespace umbra::shadow

@@ -1,0 +1,113 @@
+#include <catch2/catch.hpp>
+
+#include "shadow/shadow_check.hpp"
+
+using namespace umbra;
+using Eigen::Vector3d;
+
+namespace {
+
+// Ground 200 m square at z = 0, a 10 m cube on it centred at the origin, everything moved by `offset`.
+mesh::TriangleMesh cube_on_ground(const Vector3d& offset) {
+  mesh::TriangleMesh m;
+  m.vertices = {{-100, -100, 0}, {100, -100, 0}, {100, 100, 0}, {-100, 100, 0}};
+  m.faces = {{0, 1, 2}, {0, 2, 3}};
+  for (int i = 0; i < 8; ++i) m.vertices.emplace_back(i & 1 ? 5 : -5, i & 2 ? 5 : -5, i & 4 ? 10 : 0);
+  const std::uint32_t faces[10][3] = {{4, 5, 7}, {4, 7, 6}, {0, 1, 5}, {0, 5, 4}, {2, 6, 7},
+                                      {2, 7, 3}, {0, 4, 6}, {0, 6, 2}, {1, 3, 7}, {1, 7, 5}};
+  for (const auto& f : faces) m.faces.push_back({4 + f[0], 4 + f[1], 4 + f[2]});
+  // The cube's faces above were written for a unit cube's corner order: flip the side faces' winding to face
+  // outward (the buffer turns normals toward the viewer anyway, so only the top matters here).
+  for (auto& v : m.vertices) v += offset;
+  m.object_ids.assign(m.faces.size(), 1);
+  m.object_ids[0] = m.object_ids[1] = 0;
+  m.source_faces.resize(m.faces.size());
+  for (std::size_t i = 0; i < m.faces.size(); ++i) m.source_faces[i] = std::uint32_t(i);
+  return m;
+}
+
+// A camera 200 m above the origin looking straight down, 1 px = 0.1 m on the ground, north up in the image.
+sensor::CentralSensor nadir(const Vector3d& offset) {
+  Eigen::Matrix3d r;
+  r << 1, 0, 0, 0, -1, 0, 0, 0, -1;  // x east, y south (image down), z down
+  const Vector3d eye = offset + Vector3d(0, 0, 200);
+  return sensor::CentralSensor(camera::Camera(camera::Model::SimplePinhole, 600, 600, {2000, 300, 300}),
+                               Rigid3{Eigen::Quaterniond(r), -(r * eye)});
+}
+
+// Pixel of a ground point (x east, y north) in that camera.
+std::pair<int, int> pixel_of(double x, double y) { return {int(300 + x * 10), int(300 - y * 10)}; }
+
+}  // namespace
+
+TEST_CASE("shadow buffer of a cube: analytic cast shadow, δ·cosθ, no acne or leaks far from the origin", "[shadow]") {
+  // Sun due south at 45 degrees: the cube's shadow reaches 10 m north of its north face (y from 5 to 15).
+  const Vector3d toward_sun = Vector3d(0, -1, 1).normalized();
+  for (const Vector3d& offset : {Vector3d(0, 0, 0), Vector3d(4'000'000, 3'000'000, 3'500'000)}) {
+    const auto mesh = cube_on_ground(offset);
+    const raycast::Scene scene(mesh);
+    const auto camera = nadir(offset);
+    const auto buffer = shadow::render_shadow_buffer(scene, camera, toward_sun);
+    CAPTURE(offset.norm());
+    // Top of the cube and open ground: lit at cos 45.
+    auto [tx, ty] = pixel_of(0, 0);
+    CHECK(buffer.mask.at(tx, ty) == shadow::kLit);
+    CHECK(buffer.delta_cos.at(tx, ty) == Approx(std::sqrt(0.5)).margin(1e-5));
+    auto [gx, gy] = pixel_of(20, -20);
+    CHECK(buffer.delta_cos.at(gx, gy) == Approx(std::sqrt(0.5)).margin(1e-5));
+    // In the shadow, right against the cube (no leak: the first ground the camera sees past the cube's top,
+    // which hides the ground up to y = 5 * 200 / 190 = 5.26), and just before and beyond its tip.
+    for (const double y : {5.32, 10.0, 14.8}) {
+      auto [x, row] = pixel_of(0, y);
+      CHECK(buffer.mask.at(x, row) == shadow::kCast);
+      CHECK(buffer.delta_cos.at(x, row) == 0);
+    }
+    auto [bx, by] = pixel_of(0, 15.3);
+    CHECK(buffer.mask.at(bx, by) == shadow::kLit);
+    auto [sx, sy] = pixel_of(5.3, 10);
+    CHECK(buffer.mask.at(sx, sy) == shadow::kLit);
+    // The visible shadow on the ground: 10 m wide, from y = 5.26 to 15: 9,740 pixels of 0.1 m, within a row of edges.
+    std::size_t cast = 0, acne = 0;
+    for (int y = 0; y < 600; ++y)
+      for (int x = 0; x < 600; ++x) {
+        cast += buffer.mask.at(x, y) == shadow::kCast;
+        const double east = (x + 0.5 - 300) / 10, north = (300 - (y + 0.5)) / 10;
+        const bool analytic = std::abs(east) < 5 && north > 5.26 && north < 15;
+        const bool under_cube = std::abs(east) < 5 && std::abs(north) < 5;
+        if (!analytic && !under_cube && buffer.mask.at(x, y) == shadow::kCast) ++acne;
+      }
+    CHECK(cast == Approx(9740).margin(120));
+    CHECK(acne < 60);  // only pixels on the shadow's edges
+  }
+}
+
+TEST_CASE("shadow buffer: faces turned from the sun are in attached shadow without a ray", "[shadow]") {
+  const auto mesh = cube_on_ground({0, 0, 0});
+  const raycast::Scene scene(mesh);
+  // An oblique camera from the north sees the cube's north face, which a southern sun cannot light.
+  const Vector3d eye(0, 60, 30), target(0, 0, 5);
+  const Vector3d z = (target - eye).normalized(), x = z.cross(Vector3d::UnitZ()).normalized(), y = z.cross(x);
+  Eigen::Matrix3d r;
+  r << x.transpose(), y.transpose(), z.transpose();
+  const sensor::CentralSensor camera(camera::Camera(camera::Model::SimplePinhole, 400, 300, {500, 200, 150}),
+                                     Rigid3{Eigen::Quaterniond(r), -(r * eye)});
+  const auto buffer = shadow::render_shadow_buffer(scene, camera, Vector3d(0, -1, 1).normalized());
+  const auto centre = camera.project({0, 5, 5});  // middle of the north face
+  REQUIRE(centre);
+  const int u = int(centre->x()), v = int(centre->y());
+  CHECK(buffer.mask.at(u, v) == shadow::kAttached);
+  CHECK(buffer.delta_cos.at(u, v) == 0);
+  CHECK(buffer.cos_incidence.at(u, v) == Approx(-std::sqrt(0.5)).margin(1e-5));
+  CHECK(buffer.shadow_rays < std::size_t(400 * 300));  // no rays for attached shadow or the sky
+  CHECK_THROWS(shadow::render_shadow_buffer(scene, camera, Vector3d(0, 0, 2)));
+}
+
+TEST_CASE("Otsu's threshold splits two populations", "[shadow]") {
+  std::vector<float> values;
+  for (int i = 0; i < 1000; ++i) values.push_back(100 + float(i % 7));
+  for (int i = 0; i < 3000; ++i) values.push_back(900 + float(i % 11));
+  const double t = shadow::otsu_threshold(values);
+  CHECK(t > 106);
+  CHECK(t < 900);
+  CHECK_THROWS(shadow::otsu_threshold(std::vector<float>(10, 5.f)));
+}
