@@ -12,11 +12,13 @@ BIN ?= build
 DATA ?= ../shared/data/giza
 OUT ?= giza-out
 # Khufu: base centre below the apex, side, present height, face slope; the base's ellipsoidal height is a
-# first guess (about 60 m above sea level + 15 m of geoid) that the registration corrects.
+# first guess (about 60 m above sea level + 15 m of geoid) that the registration corrects. The side is 227.5 m,
+# not the textbook 230.3 m (the original, cased base): `make side-sweep` registers pyramids of several sides and
+# 227.5 gives the best crease residuals and shadow agreement in both views (the casing is gone today).
 LAT ?= 29.97917
 LON ?= 31.13417
 BASE_HEIGHT ?= 75
-SIDE ?= 230.3
+SIDE ?= 227.5
 HEIGHT ?= 138.5
 SLOPE_DEG ?= 51.84
 GROUND ?= 700
@@ -25,8 +27,8 @@ CELL ?= 0.5
 UTC1 ?= 2013-02-08T08:36:09.1Z
 UTC2 ?= 2013-02-08T08:36:00Z
 
-.PHONY: all
-all: $(OUT)/itembuf.jsonl $(OUT)/dsm.tif $(OUT)/ortho-img1.tif $(OUT)/ortho-img2.tif
+.PHONY: all side-sweep
+all: $(OUT)/itembuf.jsonl $(OUT)/dsm.tif $(OUT)/ortho-img1.tif $(OUT)/ortho-img2.tif $(OUT)/shadows.jsonl
 
 $(OUT)/views.jsonl:
 	mkdir -p $(OUT)
@@ -53,3 +55,24 @@ $(OUT)/dsm.tif: $(OUT)/pyramid-registered.ply $(OUT)/frame.json
 $(OUT)/ortho-%.tif: $(OUT)/pyramid-registered.ply $(OUT)/frame.json $(OUT)/views.jsonl
 	$(BIN)/tools/umbra-ortho --mesh $< --frame $(OUT)/frame.json --cell $(CELL) \
 	  --views $(OUT)/views.jsonl --view $*.tif --ortho $@ > $(OUT)/ortho-$*.json
+
+# Shadow buffers under the acquisition's sun (from the views' times) and the pyramid's cast shadow on the ground
+# against each image's dark region.
+$(OUT)/shadows.jsonl: $(OUT)/registered.jsonl $(OUT)/pyramid.ply $(OUT)/frame.json
+	$(BIN)/tools/umbra-shadowbuf --views $< --mesh $(OUT)/pyramid.ply --frame $(OUT)/frame.json \
+	  --out-dir $(OUT)/shadows --compare 0 > $@.tmp
+	mv $@.tmp $@
+
+# Registration score, crease residuals (strong edges, px) and shadow IoU per view for pyramids of several sides.
+SIDES ?= 223 225.5 226.5 227.5 228.5 230.3
+side-sweep: $(OUT)/views.jsonl
+	for side in $(SIDES); do \
+	  d=$(OUT)/sweep/$$side; mkdir -p $$d; \
+	  $(BIN)/tools/umbra-make-pyramid --lat $(LAT) --lon $(LON) --base-height $(BASE_HEIGHT) --side $$side \
+	    --height $(HEIGHT) --slope-deg $(SLOPE_DEG) --ground $(GROUND) -o $$d/p.ply --frame-out $$d/f.json 2>/dev/null; \
+	  $(BIN)/tools/umbra-register --views $(OUT)/views.jsonl --mesh $$d/p.ply --frame $$d/f.json --radius $(RADIUS) \
+	    -o $$d/r.jsonl --report $$d/r.json 2>/dev/null; \
+	  $(BIN)/tools/umbra-shadowbuf --views $$d/r.jsonl --mesh $$d/p.ply --frame $$d/f.json --out-dir $$d/sh \
+	    --compare 0 > $$d/shadows.jsonl; \
+	  echo "$$side $$(jq -r '[.views[] | .best_score, .edge_residuals_after_translation.creases.strong_within_3px.median_abs_px] | @tsv' $$d/r.json) $$(jq -r .compare.iou $$d/shadows.jsonl | paste -sd' ')"; \
+	done | tee $(OUT)/side-sweep.txt
