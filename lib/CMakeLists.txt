@@ -41,3 +41,6 @@ umbra_library(sun
 umbra_library(shadow
   SOURCES shadow/shadow_buffer.cpp shadow/shadow_check.cpp
   DEPS umbra_raycast)
+umbra_library(light
+  SOURCES light/light.cpp
+  DEPS umbra_shadow)

@@ -7,6 +7,7 @@ SHELL := bash
 .DELETE_ON_ERROR:
 MAKEFLAGS += --warn-undefined-variables --no-builtin-rules
 .SUFFIXES:
+.SECONDARY:
 
 BIN ?= build
 DATA ?= ../shared/data/giza
@@ -28,7 +29,8 @@ UTC1 ?= 2013-02-08T08:36:09.1Z
 UTC2 ?= 2013-02-08T08:36:00Z
 
 .PHONY: all side-sweep
-all: $(OUT)/itembuf.jsonl $(OUT)/dsm.tif $(OUT)/ortho-img1.tif $(OUT)/ortho-img2.tif $(OUT)/shadows.jsonl
+all: $(OUT)/itembuf.jsonl $(OUT)/dsm.tif $(OUT)/ortho-img1.tif $(OUT)/ortho-img2.tif $(OUT)/shadows.jsonl \
+     $(OUT)/albedo-img1.json $(OUT)/albedo-img2.json
 
 $(OUT)/views.jsonl:
 	mkdir -p $(OUT)
@@ -76,3 +78,13 @@ side-sweep: $(OUT)/views.jsonl
 	    --compare 0 > $$d/shadows.jsonl; \
 	  echo "$$side $$(jq -r '[.views[] | .best_score, .edge_residuals_after_translation.creases.strong_within_3px.median_abs_px] | @tsv' $$d/r.json) $$(jq -r .compare.iou $$d/shadows.jsonl | paste -sd' ')"; \
 	done | tee $(OUT)/side-sweep.txt
+
+# Lighting coefficients fitted on each image (sunlit and shady sand next to each other), then the pseudo-albedo
+# with the shadows removed, its check (shaded against sunlit ground and faces) and PNG previews on one stretch.
+$(OUT)/light-%.json: $(OUT)/registered.jsonl $(OUT)/pyramid.ply $(OUT)/frame.json
+	$(BIN)/tools/umbra-fit-light --views $< --view $*.tif --mesh $(OUT)/pyramid.ply --frame $(OUT)/frame.json -o $@
+
+$(OUT)/albedo-%.json: $(OUT)/light-%.json $(OUT)/registered.jsonl $(OUT)/pyramid.ply $(OUT)/frame.json
+	$(BIN)/tools/umbra-albedo --views $(OUT)/registered.jsonl --view $*.tif --mesh $(OUT)/pyramid.ply --frame $(OUT)/frame.json \
+	  --light $< --out-dir $(OUT)/albedo --check --sky-view > $@.tmp
+	mv $@.tmp $@

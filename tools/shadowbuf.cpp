@@ -51,12 +51,8 @@ int main(int argc, char** argv) {
       if (fixed_sun) {
         sun_direction = *fixed_sun;
       } else {
-        if (!view.utc_time) fail(views_path, view.name, "no utc_time: give --toward-sun");
-        if (!frame || frame->kind() != geo::Frame::Kind::Enu)
-          fail(views_path, view.name, "the sun from a time needs an enu frame (--frame); or give --toward-sun");
+        sun_direction = sun::toward_sun_of_view(view.name, view.utc_time, frame);
         const auto position = sun::sun_position(sun::parse_time(*view.utc_time), frame->origin());
-        if (!position.above_horizon) fail(views_path, view.name, "the sun is below the horizon at " + *view.utc_time);
-        sun_direction = position.toward_sun_enu;
         line["sun"] = {{"azimuth_deg", position.azimuth_deg}, {"apparent_elevation_deg", position.apparent_elevation_deg}};
       }
       const auto sensor = sensor::make_sensor(view, frame);

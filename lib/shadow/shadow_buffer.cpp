@@ -19,6 +19,8 @@ ShadowBuffer render_shadow_buffer(const raycast::Scene& scene, const sensor::Sen
   out.delta_cos = io::Image<float>(w, h, 1, 1.f);
   out.cos_incidence = io::Image<float>(w, h, 1, NAN);
   out.mask = io::Image<std::uint8_t>(w, h, 1, kNoModel);
+  out.cos_up = io::Image<float>(w, h, 1, NAN);
+  const Eigen::Vector3d up = options.up.normalized();
   const auto& mesh = scene.mesh();
   const auto [lo, hi] = mesh.bounds();
   // The offset scales with the scene, and with the magnitude of its coordinates around the ray caster's origin.
@@ -37,6 +39,7 @@ ShadowBuffer render_shadow_buffer(const raycast::Scene& scene, const sensor::Sen
       if (normal.dot(ray->direction) > 0) normal = -normal;
       const double cosine = normal.dot(toward_sun);
       out.cos_incidence.at(x, y) = float(cosine);
+      out.cos_up.at(x, y) = float(normal.dot(up));
       if (cosine <= 0) {
         out.delta_cos.at(x, y) = 0;
         out.mask.at(x, y) = kAttached;

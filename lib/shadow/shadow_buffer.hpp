@@ -17,6 +17,7 @@ enum Mask : std::uint8_t { kLit = 0, kAttached = 1, kCast = 2, kNoModel = 3 };
 struct ShadowBuffer {
   io::Image<float> delta_cos;        // δ·cosθ
   io::Image<float> cos_incidence;    // cosθ (NaN without model), whether lit or not
+  io::Image<float> cos_up;           // cosine between the seen face's normal and up (NaN without model)
   io::Image<std::uint8_t> mask;      // Mask per pixel
   std::size_t shadow_rays = 0;
   double offset = 0;                 // how far shadow rays start off the surface (scene units)
@@ -28,6 +29,7 @@ struct ShadowOptions {
   // the surface itself (about 1e-7 of the coordinates' magnitude around the local origin) are not taken for a
   // shadow (acne), near enough that thin gaps still let light through (leaks).
   double relative_offset = 1e-5;
+  Eigen::Vector3d up{0, 0, 1};  // the scene's up, for cos_up
 };
 
 // toward_sun: unit direction toward the sun in the scene's frame.

@@ -129,4 +129,15 @@ SunPosition sun_position(const UtcTime& time, const geo::Geodetic& where, const 
   return out;
 }
 
+Eigen::Vector3d toward_sun_of_view(const std::string& view_name, const std::optional<std::string>& utc_time,
+                                   const std::optional<geo::Frame>& frame, const SunOptions& options) {
+  if (!utc_time) throw Error("view '" + view_name + "': no utc_time to place the sun (give the sun's direction)");
+  if (!frame || frame->kind() != geo::Frame::Kind::Enu)
+    throw Error("view '" + view_name + "': the sun from a time needs an enu frame file (a local frame has no north)");
+  const auto position = sun_position(parse_time(*utc_time), frame->origin(), options);
+  if (!position.above_horizon)
+    throw Error("view '" + view_name + "': the sun is below the horizon at " + *utc_time + ": no direct light");
+  return position.toward_sun_enu;
+}
+
 }  // namespace umbra::sun

@@ -40,4 +40,9 @@ struct SunPosition {
 
 SunPosition sun_position(const UtcTime& time, const geo::Geodetic& where, const SunOptions& options = {});
 
+// The sun of a view: from its utc_time at the (ENU) frame's origin, as a unit direction in the frame. Throws
+// umbra::Error naming the view without a time, with a frame that has no north, or with the sun below the horizon.
+Eigen::Vector3d toward_sun_of_view(const std::string& view_name, const std::optional<std::string>& utc_time,
+                                   const std::optional<geo::Frame>& frame, const SunOptions& options = {});
+
 }  // namespace umbra::sun
