@@ -1,10 +1,15 @@
 // umbra-sun: where the sun is, from a UTC time and a place, in azimuth/elevation and in the scene's frame.
+#include <fstream>
 #include <iostream>
 
 #include "core/error.hpp"
 #include "core/tool.hpp"
 #include "geo/frame.hpp"
 #include "io/views.hpp"
+#include "mesh/mesh.hpp"
+#include "raycast/scene.hpp"
+#include "sensor/view_sensor.hpp"
+#include "shadow/sun_from_shadows.hpp"
 #include "sun/sun.hpp"
 
 namespace {
@@ -36,6 +41,85 @@ nlohmann::json sun_json(const sun::SunPosition& p, const std::optional<geo::Fram
   return j;
 }
 
+Eigen::Vector3d vector3(const nlohmann::json& j, const std::string& where, const std::string& what) {
+  if (!j.is_array() || j.size() != 3 || !j[0].is_number() || !j[1].is_number() || !j[2].is_number())
+    throw Error(where + ": " + what + ": expected [x, y, z]");
+  return {j[0].get<double>(), j[1].get<double>(), j[2].get<double>()};
+}
+
+Eigen::Vector2d pixel2(const nlohmann::json& j, const std::string& where, const std::string& what) {
+  if (!j.is_array() || j.size() != 2 || !j[0].is_number() || !j[1].is_number())
+    throw Error(where + ": " + what + ": expected [column, row] (pixels, centre of the upper-left pixel at 0.5)");
+  return {j[0].get<double>(), j[1].get<double>()};
+}
+
+// Measured sun: corner/shadow-tip pairs picked in the views, put in 3D through each view's ray and the mesh.
+nlohmann::json sun_from_shadows(const std::string& pairs_path, const std::vector<io::View>& views, const std::string& mesh_path,
+                                const std::optional<geo::Frame>& frame) {
+  std::ifstream in(pairs_path);
+  if (!in) fail(pairs_path, "", "cannot open the pairs file");
+  nlohmann::json j;
+  try {
+    in >> j;
+  } catch (const nlohmann::json::exception& e) {
+    fail(pairs_path, "", std::string("not valid JSON: ") + e.what());
+  }
+  if (!j.contains("pairs") || !j["pairs"].is_array()) fail(pairs_path, "pairs", "expected an array of pairs");
+  const mesh::TriangleMesh mesh = mesh::read_mesh(mesh_path);
+  const raycast::Scene scene(mesh);
+  std::vector<shadow::ShadowPair> pairs;
+  nlohmann::json used = nlohmann::json::array();
+  for (std::size_t i = 0; i < j["pairs"].size(); ++i) {
+    const auto& p = j["pairs"][i];
+    const std::string where = pairs_path + ": pair " + std::to_string(i);
+    if (!p.contains("view") || !p["view"].is_string()) throw Error(where + ": view: expected a view name");
+    const io::View* view = nullptr;
+    for (const auto& v : views)
+      if (v.name == p["view"]) view = &v;
+    if (!view) throw Error(where + ": no view named " + p["view"].dump());
+    const auto sensor = sensor::make_sensor(*view, frame);
+    auto surface = [&](const Eigen::Vector2d& pixel, const char* what) {
+      const auto ray = sensor->ray(pixel);
+      const auto hit = ray ? scene.intersect(ray->origin, ray->direction) : std::nullopt;
+      if (!hit) throw Error(where + ": " + what + " pixel sees no model");
+      return Eigen::Vector3d(ray->origin + hit->distance * ray->direction);
+    };
+    shadow::ShadowPair pair;
+    if (p.contains("corner")) {
+      pair.corner = vector3(p["corner"], where, "corner");
+    } else if (p.contains("corner_pixel")) {
+      pair.corner = surface(pixel2(p["corner_pixel"], where, "corner_pixel"), "the corner");
+    } else {
+      throw Error(where + ": give corner [x, y, z] or corner_pixel [column, row]");
+    }
+    if (!p.contains("tip_pixel")) throw Error(where + ": tip_pixel: missing");
+    pair.tip = surface(pixel2(p["tip_pixel"], where, "tip_pixel"), "the shadow tip");
+    pairs.push_back(pair);
+    used.push_back({{"view", view->name}, {"corner", {pair.corner.x(), pair.corner.y(), pair.corner.z()}},
+                    {"tip", {pair.tip.x(), pair.tip.y(), pair.tip.z()}}});
+  }
+  const auto estimate = shadow::estimate_sun(pairs);
+  Eigen::Vector3d up = frame ? frame->up() : Eigen::Vector3d::UnitZ();
+  std::string up_from = frame ? "frame" : "default z";
+  if (j.contains("up")) {
+    up = vector3(j["up"], pairs_path, "up").normalized();
+    up_from = "pairs file";
+  }
+  const Eigen::Vector3d& s = estimate.toward_sun;
+  nlohmann::json out = {{"toward_sun_frame", {s.x(), s.y(), s.z()}},
+                        {"elevation_above_ground_deg", std::asin(std::clamp(s.dot(up), -1.0, 1.0)) * 180 / M_PI},
+                        {"up", {up.x(), up.y(), up.z()}},
+                        {"up_from", up_from},
+                        {"residuals_deg", estimate.residuals_deg},
+                        {"rms_deg", estimate.rms_deg},
+                        {"uncertainty_deg", std::isfinite(estimate.uncertainty_deg) ? nlohmann::json(estimate.uncertainty_deg)
+                                                                                    : nlohmann::json("needs 3 pairs")},
+                        {"pairs", used}};
+  if (frame && frame->kind() == geo::Frame::Kind::Enu)
+    out["azimuth_deg"] = std::fmod(std::atan2(s.x(), s.y()) * 180 / M_PI + 360, 360);
+  return out;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -47,7 +131,7 @@ int main(int argc, char** argv) {
       "      --pressure 820 --temperature 11 --delta-t 67\n"
       "  umbra-sun --views views.jsonl --frame frame.json        (each view's utc_time, at the frame's origin)",
       "umbra-sun"};
-  std::string time_text, views_path, frame_path;
+  std::string time_text, views_path, frame_path, pairs_path, mesh_path;
   std::optional<double> lat, lon;
   double height = 0;
   sun::SunOptions options;
@@ -62,9 +146,30 @@ int main(int argc, char** argv) {
   app.add_option("--dut1", options.dut1_s, "UT1 - UTC in seconds")->check(CLI::Range(-1.0, 1.0));
   app.add_option("--views", views_path, "views file: one line per view with a utc_time");
   app.add_option("--frame", frame_path, "the scene's frame file (enu): the direction in its axes");
+  app.add_option("--from-shadows", pairs_path, "measure the sun from corner/shadow-tip pairs (JSON; needs --views, --mesh)");
+  app.add_option("--mesh", mesh_path, "the model, for --from-shadows");
   return run_tool(app, argc, argv, [&] {
     options.delta_t_s = delta_t;
     std::optional<geo::Frame> frame;
+    if (!pairs_path.empty()) {
+      if (views_path.empty() || mesh_path.empty()) throw Error("--from-shadows needs --views and --mesh");
+      if (!frame_path.empty()) frame = geo::Frame::read(frame_path);
+      nlohmann::json j = sun_from_shadows(pairs_path, io::read_views(views_path), mesh_path, frame);
+      // Beside the measured sun, the one the views' time gives, where the frame knows north.
+      if (frame && frame->kind() == geo::Frame::Kind::Enu) {
+        for (const auto& v : io::read_views(views_path))
+          if (v.utc_time) {
+            const auto p = sun::sun_position(sun::parse_time(*v.utc_time), frame->origin(), options);
+            const Eigen::Vector3d measured(j["toward_sun_frame"][0], j["toward_sun_frame"][1], j["toward_sun_frame"][2]);
+            j["from_time"] = {{"view", v.name}, {"azimuth_deg", p.azimuth_deg},
+                              {"apparent_elevation_deg", p.apparent_elevation_deg},
+                              {"angle_to_measured_deg", std::acos(std::clamp(measured.dot(p.toward_sun_enu), -1.0, 1.0)) * 180 / M_PI}};
+            break;
+          }
+      }
+      std::cout << j.dump(2) << '\n';
+      return;
+    }
     if (!frame_path.empty()) {
       frame = geo::Frame::read(frame_path);
       if (!frame->georeferenced() || !frame->cartesian())

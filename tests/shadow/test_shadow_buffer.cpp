@@ -111,3 +111,30 @@ TEST_CASE("Otsu's threshold splits two populations", "[shadow]") {
   CHECK(t < 900);
   CHECK_THROWS(shadow::otsu_threshold(std::vector<float>(10, 5.f)));
 }
+
+#include "shadow/sun_from_shadows.hpp"
+
+TEST_CASE("sun from corner/shadow-tip pairs: exact, noisy, and refused", "[shadow]") {
+  const Vector3d sun = Vector3d(0.38, -0.66, 0.64).normalized();
+  std::vector<shadow::ShadowPair> pairs;
+  for (const Vector3d& corner : {Vector3d(0, 0, 138.5), Vector3d(10, 5, 30), Vector3d(-20, 40, 12), Vector3d(5, -5, 60)})
+    pairs.push_back({corner, corner - (corner.z() / sun.z()) * sun});  // its shadow on the ground z = 0
+  const auto exact = shadow::estimate_sun(pairs);
+  CHECK((exact.toward_sun - sun).norm() < 1e-12);
+  CHECK(exact.rms_deg < 1e-9);
+  // Tips picked a pixel off (0.5 m) scatter the estimate by a fraction of a degree, and the uncertainty says so.
+  auto noisy = pairs;
+  noisy[1].tip += Vector3d(0.5, 0, 0);
+  noisy[2].tip += Vector3d(0, -0.5, 0);
+  noisy[3].tip += Vector3d(-0.5, 0.5, 0);
+  const auto estimate = shadow::estimate_sun(noisy);
+  const double error_deg = std::acos(std::clamp(estimate.toward_sun.dot(sun), -1.0, 1.0)) * 180 / M_PI;
+  CHECK(error_deg < 1.5);
+  CHECK(estimate.rms_deg > 0.1);
+  CHECK(std::isfinite(estimate.uncertainty_deg));
+  CHECK(error_deg < 3 * estimate.uncertainty_deg + 0.1);
+  CHECK_THROWS_WITH(shadow::estimate_sun({pairs[0]}), Catch::Contains("at least 2"));
+  CHECK_THROWS_WITH(shadow::estimate_sun({pairs[0], {pairs[1].corner, pairs[1].corner}}), Catch::Contains("tip on its corner"));
+  CHECK_THROWS_WITH(shadow::estimate_sun({pairs[0], pairs[1], {pairs[2].tip, pairs[2].corner}}), Catch::Contains("90 degrees"));
+  CHECK(std::isinf(shadow::estimate_sun({pairs[0], pairs[1]}).uncertainty_deg));
+}
