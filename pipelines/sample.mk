@@ -11,7 +11,7 @@ OUT ?= demo-out
 SCENE := $(OUT)/scene
 
 .PHONY: all
-all: $(OUT)/itembuf.jsonl
+all: $(OUT)/itembuf.jsonl $(OUT)/albedo.jsonl
 
 $(SCENE)/sparse/points3D.txt $(SCENE)/mesh.obj &:
 	$(BIN)/samples/umbra-make-sample $(SCENE)
@@ -27,3 +27,20 @@ $(OUT)/itembuf.jsonl: $(OUT)/views.jsonl $(OUT)/mesh.ply
 	$(BIN)/tools/umbra-itembuf --views $(OUT)/views.jsonl --mesh $(OUT)/mesh.ply --out-dir $(OUT)/buffers --register --overlays > $@.tmp
 	mv $@.tmp $@
 	@echo "demo: outputs in $(OUT)/ (overlays: $(OUT)/buffers/*.overlay.png)"
+
+# The real shadows removed: shadow buffers under the sample's sun, the light fitted on view2 (textured ground:
+# one pair per face and 12 px block), its pseudo-albedo with previews (albedo/view2.original.png, .albedo.png).
+SUN := -0.5 -0.7 0.6
+$(OUT)/shadows.jsonl: $(OUT)/views.jsonl $(OUT)/mesh.ply
+	$(BIN)/tools/umbra-shadowbuf --views $(OUT)/views.jsonl --mesh $(OUT)/mesh.ply --toward-sun $(SUN) --out-dir $(OUT)/shadows > $@.tmp
+	mv $@.tmp $@
+
+$(OUT)/light.json: $(OUT)/views.jsonl $(OUT)/mesh.ply
+	$(BIN)/tools/umbra-fit-light --views $(OUT)/views.jsonl --view view2.png --mesh $(OUT)/mesh.ply --toward-sun $(SUN) \
+	  --block 12 --min-pixels 8 --gap 2 -o $@
+
+$(OUT)/albedo.jsonl: $(OUT)/light.json $(OUT)/shadows.jsonl
+	$(BIN)/tools/umbra-albedo --views $(OUT)/views.jsonl --view view2.png --mesh $(OUT)/mesh.ply --toward-sun $(SUN) \
+	  --light $< --out-dir $(OUT)/albedo > $@.tmp
+	mv $@.tmp $@
+	@echo "demo: shadows in $(OUT)/shadows/, pseudo-albedo previews in $(OUT)/albedo/"

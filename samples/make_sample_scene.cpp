@@ -99,12 +99,21 @@ Vector3d albedo(std::uint32_t object, const Vector3d& p, const Vector3d& n) {
   return window ? Vector3d(0.15, 0.18, 0.25) : base;
 }
 
-std::uint8_t to_u8(double v) { return std::uint8_t(std::clamp(std::lround(255 * std::pow(std::clamp(v, 0.0, 1.0), 1 / 2.2)), 0L, 255L)); }
+// The light of the photos: I = albedo · (ambient + direct · δ·cosθ), sRGB-encoded.
+constexpr double kAmbient = 0.35, kDirect = 0.65;
+
+// sRGB encoding, as cameras write 8-bit photos.
+std::uint8_t to_u8(double v) {
+  v = std::clamp(v, 0.0, 1.0);
+  const double encoded = v <= 0.0031308 ? 12.92 * v : 1.055 * std::pow(v, 1 / 2.4) - 0.055;
+  return std::uint8_t(std::clamp(std::lround(255 * encoded), 0L, 255L));
+}
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"Writes umbra's sample scene: OUT/mesh.obj, OUT/images/*.png, OUT/sparse/{cameras,images,points3D}.txt.\n"
+  CLI::App app{"Writes umbra's sample scene: OUT/mesh.obj, OUT/images/*.png, OUT/sparse/{cameras,images,points3D}.txt,\n"
+               "OUT/truth/viewN.albedo.tif (the albedo behind each photo; light: 0.35 + 0.65 δ·cosθ, sun toward -0.5 -0.7 0.6).\n"
                "Example:\n  umbra-make-sample demo-out/scene",
                "umbra-make-sample"};
   std::string out_dir;
@@ -116,6 +125,7 @@ int main(int argc, char** argv) {
     namespace fs = std::filesystem;
     fs::create_directories(fs::path(out_dir) / "images");
     fs::create_directories(fs::path(out_dir) / "sparse");
+    fs::create_directories(fs::path(out_dir) / "truth");
     const mesh::TriangleMesh mesh = build_scene();
     write_obj(out_dir + "/mesh.obj", mesh);
     const raycast::Scene scene(mesh);
@@ -133,6 +143,7 @@ int main(int argc, char** argv) {
       const Rigid3 cam_from_world = look_at(eyes[i], {0, 0, 2});
       const Rigid3 world_from_cam = cam_from_world.inverse();
       io::Image<std::uint8_t> photo(width, height, 3);
+      io::Image<float> truth_albedo(width, height, 3, NAN);  // ground truth beside the photo: NaN on the sky
       for (int y = 0; y < height; ++y)
         for (int x = 0; x < width; ++x) {
           Vector3d colour(0.55, 0.7, 0.9);  // sky
@@ -143,13 +154,16 @@ int main(int argc, char** argv) {
               const Vector3d n = hit->geometric_normal;
               const double cos_sun = n.dot(sun);
               const bool lit = cos_sun > 0 && !scene.intersect(p + 1e-4 * n, sun);
-              colour = albedo(mesh.object_ids[hit->face], p, n) * (0.35 + 0.65 * (lit ? cos_sun : 0.0));
+              const Vector3d a = albedo(mesh.object_ids[hit->face], p, n);
+              colour = a * (kAmbient + kDirect * (lit ? cos_sun : 0.0));
+              for (int c = 0; c < 3; ++c) truth_albedo.at(x, y, c) = float(a[c]);
             }
           }
           for (int c = 0; c < 3; ++c) photo.at(x, y, c) = to_u8(colour[c]);
         }
       const std::string name = "view" + std::to_string(i + 1) + ".png";
       io::write_image(out_dir + "/images/" + name, photo);
+      io::write_image(out_dir + "/truth/view" + std::to_string(i + 1) + ".albedo.tif", truth_albedo);
       model.images.emplace(image_id, io::ColmapImage{image_id, cam_from_world, 1, name, {}});
     }
 

@@ -25,6 +25,15 @@ io::Image<std::uint8_t> preview(const io::Image<float>& image, double lo, double
 
 }  // namespace
 
+// The sun given on the command line, or the one of the view's time.
+Eigen::Vector3d sun_direction(const std::vector<double>& toward, const umbra::io::View& view,
+                              const std::optional<umbra::geo::Frame>& frame) {
+  if (toward.empty()) return umbra::sun::toward_sun_of_view(view.name, view.utc_time, frame);
+  const Eigen::Vector3d d(toward[0], toward[1], toward[2]);
+  if (!(d.norm() > 0)) throw umbra::Error("--toward-sun must not be zero");
+  return d.normalized();
+}
+
 int main(int argc, char** argv) {
   CLI::App app{
       "Removes the real shadows: A = I / (a + b·δ·cosθ) where lit, (I - u) / v in shade, per channel, from the\n"
@@ -35,12 +44,17 @@ int main(int argc, char** argv) {
       "  umbra-albedo --views registered.jsonl --view img1.tif --mesh pyramid.ply --frame frame.json \\\n"
       "      --light light1.json --out-dir albedo --check",
       "umbra-albedo"};
+  std::string encoding = "auto";
   std::string views_path, view_name, mesh_path, frame_path, light_path, out_dir;
   bool check = false, sky_view = false;
   int ground = 0, object = 1;
   app.add_option("--views", views_path, "views file")->required();
+  app.add_option("--encoding", encoding, "image values: auto (8-bit files are sRGB), srgb or linear")
+      ->check(CLI::IsMember({"auto", "srgb", "linear"}));
   app.add_option("--view", view_name, "the view")->required();
   app.add_option("--mesh", mesh_path, "the model")->required();
+  std::vector<double> toward;
+  app.add_option("--toward-sun", toward, "direction toward the sun in the frame (x y z), instead of the view's time")->expected(3);
   app.add_option("--frame", frame_path, "the scene's frame file");
   app.add_option("--light", light_path, "light file (umbra-fit-light)")->required();
   app.add_option("--out-dir", out_dir, "output folder")->required();
@@ -56,14 +70,17 @@ int main(int argc, char** argv) {
     for (const auto& v : io::read_views(views_path))
       if (v.name == view_name) view = v;
     if (!view) fail(views_path, "", "no view named '" + view_name + "'");
-    const io::Image<float> image = io::read_image_float(view->image);
+    io::Image<float> image = io::read_image_float(view->image);
+    // The model is linear in light: undo a photo's sRGB encoding (8-bit files), leave radiances as they are.
+    const bool linearize = encoding == "srgb" || (encoding == "auto" && io::is_8bit(view->image));
+    if (linearize) io::srgb_to_linear(image);
     const mesh::TriangleMesh mesh = mesh::read_mesh(mesh_path);
     const raycast::Scene scene(mesh);
     const auto sensor = sensor::make_sensor(*view, frame);
     shadow::ShadowOptions shadow_options;
     if (frame) shadow_options.up = frame->up();
     const auto shadow =
-        shadow::render_shadow_buffer(scene, *sensor, sun::toward_sun_of_view(view->name, view->utc_time, frame), shadow_options);
+        shadow::render_shadow_buffer(scene, *sensor, sun_direction(toward, *view, frame), shadow_options);
     const auto result = light::pseudo_albedo(image, shadow, model, sky_view);
     std::filesystem::create_directories(out_dir);
     const std::string base = out_dir + "/" + std::filesystem::path(view->name).stem().string();
@@ -77,7 +94,7 @@ int main(int argc, char** argv) {
     io::write_image(base + ".albedo.png", preview(result.filtered, lo, hi));
     std::size_t rejected = 0;
     for (const auto m : result.out_of_range.pixels) rejected += m != 0;
-    nlohmann::json line = {{"name", view->name}, {"sky_view", sky_view}, {"normal_range", {result.low, result.high}},
+    nlohmann::json line = {{"name", view->name}, {"sky_view", sky_view}, {"linearized_srgb", linearize}, {"normal_range", {result.low, result.high}},
                            {"out_of_range_px", rejected}, {"albedo", base + ".albedo.tif"}};
     if (check) {
       const auto grey = io::to_gray(image);

@@ -42,6 +42,15 @@ std::vector<double> region_median(const io::Image<float>& image, const Box& b) {
 
 }  // namespace
 
+// The sun given on the command line, or the one of the view's time.
+Eigen::Vector3d sun_direction(const std::vector<double>& toward, const umbra::io::View& view,
+                              const std::optional<umbra::geo::Frame>& frame) {
+  if (toward.empty()) return umbra::sun::toward_sun_of_view(view.name, view.utc_time, frame);
+  const Eigen::Vector3d d(toward[0], toward[1], toward[2]);
+  if (!(d.norm() > 0)) throw umbra::Error("--toward-sun must not be zero");
+  return d.normalized();
+}
+
 int main(int argc, char** argv) {
   CLI::App app{
       "Fits the paper's lighting coefficients per channel and writes the light file (JSON): a = I_shadow / I_sun\n"
@@ -51,16 +60,24 @@ int main(int argc, char** argv) {
       "from regions you give (--sunlit/--shady, one pair each; two pairs of different albedo also fit u and v). Example:\n"
       "  umbra-fit-light --views registered.jsonl --view img1.tif --mesh pyramid.ply --frame frame.json -o light1.json",
       "umbra-fit-light"};
+  std::string encoding = "auto";
   std::string views_path, view_name, mesh_path, frame_path, output = "-";
   std::vector<std::string> sunlit, shady;
   light::FitOptions options;
   app.add_option("--views", views_path, "views file")->required();
+  app.add_option("--encoding", encoding, "image values: auto (8-bit files are sRGB), srgb or linear")
+      ->check(CLI::IsMember({"auto", "srgb", "linear"}));
   app.add_option("--view", view_name, "the view to fit")->required();
   app.add_option("--mesh", mesh_path, "the model")->required();
+  std::vector<double> toward;
+  app.add_option("--toward-sun", toward, "direction toward the sun in the frame (x y z), instead of the view's time")->expected(3);
   app.add_option("--frame", frame_path, "the scene's frame file (the sun comes from the view's time there)");
   app.add_option("--sunlit", sunlit, "sunlit region x0,y0,x1,y1 (pixels); repeat for a second pair");
   app.add_option("--shady", shady, "shady region of the same surface, x0,y0,x1,y1; one per --sunlit");
   app.add_option("--saturation", options.saturation, "image values at or above this are left out");
+  app.add_option("--block", options.block, "one pair per face and image block of this size (textured surfaces); 0: per face")
+      ->check(CLI::Range(0, 1024));
+  app.add_option("--min-pixels", options.min_pixels, "sunlit and shady pixels a pair needs, each")->check(CLI::Range(1, 1000000));
   app.add_option("--band", options.band, "sunlit pixels within this many pixels of the shade pair with it")->check(CLI::Range(2, 500));
   app.add_option("--gap", options.boundary_gap, "pixels left out either side of shadow edges")->check(CLI::Range(0, 32));
   app.add_option("-o,--output", output, "light file ('-' for stdout)");
@@ -73,11 +90,14 @@ int main(int argc, char** argv) {
       if (v.name == view_name) view = v;
     if (!view) fail(views_path, "", "no view named '" + view_name + "'");
     if (view->image.empty()) fail(views_path, view_name, "the view has no image");
-    const io::Image<float> image = io::read_image_float(view->image);
+    io::Image<float> image = io::read_image_float(view->image);
+    // The model is linear in light: undo a photo's sRGB encoding (8-bit files), leave radiances as they are.
+    const bool linearize = encoding == "srgb" || (encoding == "auto" && io::is_8bit(view->image));
+    if (linearize) io::srgb_to_linear(image);
     const mesh::TriangleMesh mesh = mesh::read_mesh(mesh_path);
     const raycast::Scene scene(mesh);
     const auto sensor = sensor::make_sensor(*view, frame);
-    const Eigen::Vector3d toward_sun = sun::toward_sun_of_view(view->name, view->utc_time, frame);
+    const Eigen::Vector3d toward_sun = sun_direction(toward, *view, frame);
     const Eigen::Vector3d up = frame ? frame->up() : Eigen::Vector3d::UnitZ();
     const double cos_theta1 = up.dot(toward_sun);
     std::vector<light::SamplePair> pairs;
@@ -94,6 +114,7 @@ int main(int argc, char** argv) {
     const auto model = light::fit_light(pairs, cos_theta1, options);
     nlohmann::json j = model.to_json();
     j["view"] = view->name;
+    j["linearized_srgb"] = linearize;
     j["pairs_from"] = source;
     j["toward_sun"] = {toward_sun.x(), toward_sun.y(), toward_sun.z()};
     nlohmann::json samples = nlohmann::json::array();

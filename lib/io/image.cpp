@@ -69,6 +69,16 @@ Image<std::uint8_t> read_image_preview(const std::string& path) {
   return out;
 }
 
+bool is_8bit(const std::string& path) {
+  auto in = OIIO::ImageInput::open(path);
+  if (!in) fail(path, "", "cannot read image: " + OIIO::geterror());
+  return in->spec().format == OIIO::TypeDesc::UINT8;
+}
+
+void srgb_to_linear(Image<float>& image) {
+  for (auto& v : image.pixels) v = v <= 0.04045f ? v / 12.92f : std::pow((v + 0.055f) / 1.055f, 2.4f);
+}
+
 std::pair<int, int> image_size(const std::string& path) {
   auto in = OIIO::ImageInput::open(path);
   if (!in) fail(path, "", "cannot read image: " + OIIO::geterror());

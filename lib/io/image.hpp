@@ -25,6 +25,10 @@ Image<std::uint8_t> read_image_u8(const std::string& path);
 // For looking at: 8-bit images as they are, others (float, 16-bit) stretched over their 0.5-99.5 percentiles.
 Image<std::uint8_t> read_image_preview(const std::string& path);
 std::pair<int, int> image_size(const std::string& path);
+// Whether the file stores 8-bit values (photos: sRGB-encoded, not proportional to light).
+bool is_8bit(const std::string& path);
+// The sRGB transfer function undone, in place (values in 0..1): what a radiometric model needs from a photo.
+void srgb_to_linear(Image<float>& image);
 
 // Luminance (Rec. 709) of an image with 1, 3 or 4 channels.
 Image<float> to_gray(const Image<float>& image);

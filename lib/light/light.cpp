@@ -5,6 +5,7 @@
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <tuple>
 
 #include "core/error.hpp"
 
@@ -144,13 +145,16 @@ std::vector<SamplePair> sample_pairs(const io::Image<float>& image, const io::Im
     std::vector<std::vector<double>> sun, shade;
     long sx = 0, sy = 0;
   };
-  std::map<std::uint32_t, Samples> faces;
+  // Key: the face, and with options.block > 0 the block of the image within it (textured ground: each block
+  // holds one albedo where a whole face would mix several).
+  std::map<std::tuple<std::uint32_t, int, int>, Samples> faces;
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       if (!clean.at(x, y)) continue;
       const auto s = state.at(x, y);
       if (s == kSunHorizontal && !near.at(x, y)) continue;
-      auto& f = faces[ids.at(x, y)];
+      const int bx = options.block > 0 ? x / options.block : 0, by = options.block > 0 ? y / options.block : 0;
+      auto& f = faces[{ids.at(x, y), bx, by}];
       if (f.sun.empty()) f.sun.resize(std::size_t(channels)), f.shade.resize(std::size_t(channels));
       for (int c = 0; c < channels; ++c) (s == kSunHorizontal ? f.sun : f.shade)[std::size_t(c)].push_back(image.at(x, y, c));
       if (s == kShadeHorizontal) {

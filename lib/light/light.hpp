@@ -39,6 +39,7 @@ struct SamplePair {
 struct FitOptions {
   double horizontal_deg = 10;  // faces within this of horizontal count as horizontal
   int band = 20;               // sunlit pixels within this many pixels of the shade pair with it
+  int block = 0;               // 0: one pair per face; else one per face and image block of this size
   int min_pixels = 50;         // of each kind on a face
   int boundary_gap = 4;        // pixels dropped either side of a shadow edge (penumbra: 0.5 deg of sun over 200 m)
   double saturation = INFINITY;  // image values at or above this are left out

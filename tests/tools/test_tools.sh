@@ -67,6 +67,22 @@ set +e
 set -e
 [ $rc -eq 1 ] && grep -q "north" "$out/err.txt" || fail "umbra-sun with a local frame: $(cat "$out/err.txt")"
 
+# Shadows, light and pseudo-albedo on the sample's colour photos, whose light and albedo are known: the light is
+# 0.35 + 0.65·δ·cosθ, so a = 0.35 / (0.35 + 0.65·cosθ1) = 0.4849 and A / albedo = 0.35 + 0.65·cosθ1 = 0.7218.
+sun="-0.5 -0.7 0.6"
+"$bin/tools/umbra-shadowbuf" --views "$out/views.jsonl" --mesh "$out/mesh.ply" --toward-sun $sun --out-dir "$out/shadows" > "$out/shadows.jsonl"
+jq -e -s 'length == 4 and .[1].cast > 1000 and .[1].attached > 1000' "$out/shadows.jsonl" > /dev/null || fail "shadow buffers of the sample"
+"$bin/tools/umbra-fit-light" --views "$out/views.jsonl" --view view2.png --mesh "$out/mesh.ply" --toward-sun $sun \
+  --block 12 --min-pixels 8 --gap 2 -o "$out/light.json"
+jq -e '.linearized_srgb and (.channels | length == 3) and all(.channels[]; ((.a - 0.4849) | fabs) < 0.015)' "$out/light.json" > /dev/null \
+  || fail "light of the sample: $(jq -c '[.channels[].a]' "$out/light.json")"
+"$bin/tools/umbra-albedo" --views "$out/views.jsonl" --view view2.png --mesh "$out/mesh.ply" --toward-sun $sun \
+  --light "$out/light.json" --out-dir "$out/albedo" > "$out/albedo.jsonl"
+oiiotool "$out/albedo/view2.albedo-filtered.tif" "$out/scene/truth/view2.albedo.tif" --div --printstats > "$out/ratio.txt"
+awk '/Stats Avg/ { for (i = 3; i <= 5; i++) if ($i < 0.7218 * 0.98 || $i > 0.7218 * 1.02) bad = 1 }
+     /Stats StdDev/ { for (i = 3; i <= 5; i++) if ($i > 0.01) bad = 1 } END { exit bad }' "$out/ratio.txt" \
+  || fail "pseudo-albedo against the sample's true albedo: $(grep -E 'Avg|StdDev' "$out/ratio.txt")"
+
 # Bad input: exit 1, the file named, nothing written.
 set +e
 "$bin/tools/umbra-align" "$out/scene/sparse" --mesh "$out/no-mesh.ply" -o "$out/bad-aligned.jsonl" 2> "$out/err.txt"; rc=$?
