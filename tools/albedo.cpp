@@ -13,12 +13,14 @@ namespace {
 
 using namespace umbra;
 
-// 8-bit preview with a fixed stretch, so that the original and the albedo compare by eye.
-io::Image<std::uint8_t> preview(const io::Image<float>& image, double lo, double hi) {
+// 8-bit preview with a fixed stretch, so that the original and the albedo compare by eye; sRGB-encoded again
+// when the source was a photo, so that it looks like one.
+io::Image<std::uint8_t> preview(const io::Image<float>& image, double lo, double hi, bool srgb) {
   io::Image<std::uint8_t> out(image.width, image.height, image.channels);
   for (std::size_t i = 0; i < image.pixels.size(); ++i) {
-    const double v = std::isfinite(image.pixels[i]) ? (image.pixels[i] - lo) / (hi - lo) : 0;
-    out.pixels[i] = std::uint8_t(std::lround(255 * std::clamp(v, 0.0, 1.0)));
+    double v = std::isfinite(image.pixels[i]) ? std::clamp((image.pixels[i] - lo) / (hi - lo), 0.0, 1.0) : 0;
+    if (srgb) v = v <= 0.0031308 ? 12.92 * v : 1.055 * std::pow(v, 1 / 2.4) - 0.055;
+    out.pixels[i] = std::uint8_t(std::lround(255 * v));
   }
   return out;
 }
@@ -86,12 +88,14 @@ int main(int argc, char** argv) {
     const std::string base = out_dir + "/" + std::filesystem::path(view->name).stem().string();
     std::vector<double> values(image.pixels.begin(), image.pixels.end());
     std::sort(values.begin(), values.end());
-    const double lo = values[values.size() / 200], hi = values[values.size() - 1 - values.size() / 200];
+    // Photos keep their 0..1 range; radiances are stretched over their 0.5-99.5 percentiles.
+    const double lo = linearize ? 0.0 : values[values.size() / 200];
+    const double hi = linearize ? 1.0 : values[values.size() - 1 - values.size() / 200];
     io::write_image(base + ".albedo.tif", result.albedo);
     io::write_image(base + ".albedo-filtered.tif", result.filtered);
     io::write_image(base + ".out-of-range.png", result.out_of_range);
-    io::write_image(base + ".original.png", preview(image, lo, hi));
-    io::write_image(base + ".albedo.png", preview(result.filtered, lo, hi));
+    io::write_image(base + ".original.png", preview(image, lo, hi, linearize));
+    io::write_image(base + ".albedo.png", preview(result.filtered, lo, hi, linearize));
     std::size_t rejected = 0;
     for (const auto m : result.out_of_range.pixels) rejected += m != 0;
     nlohmann::json line = {{"name", view->name}, {"sky_view", sky_view}, {"linearized_srgb", linearize}, {"normal_range", {result.low, result.high}},
