@@ -36,3 +36,7 @@ umbra_test(test_ortho SOURCES ortho/test_ortho.cpp DEPS umbra_ortho umbra_test_m
 umbra_test(test_sun SOURCES sun/test_sun.cpp DEPS umbra_sun umbra_test_main)
 umbra_test(test_shadow_buffer SOURCES shadow/test_shadow_buffer.cpp DEPS umbra_shadow umbra_test_main)
 umbra_test(test_light SOURCES light/test_light.cpp DEPS umbra_light umbra_test_main)
+add_test(NAME giza_pipeline
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_giza.sh ${CMAKE_BINARY_DIR} ${UMBRA_DATA_DIR}
+                 ${CMAKE_BINARY_DIR}/test-scratch/giza ${CMAKE_SOURCE_DIR})
+set_tests_properties(giza_pipeline PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:")
