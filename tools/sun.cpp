@@ -89,8 +89,23 @@ nlohmann::json sun_from_shadows(const std::string& pairs_path, const std::vector
       pair.corner = vector3(p["corner"], where, "corner");
     } else if (p.contains("corner_pixel")) {
       pair.corner = surface(pixel2(p["corner_pixel"], where, "corner_pixel"), "the corner");
+    } else if (p.contains("corner_pixels")) {
+      // A corner the mesh lacks (a post, a bollard): triangulated from its pixel in two or more views.
+      if (!p["corner_pixels"].is_array()) throw Error(where + ": corner_pixels: expected [{\"view\", \"pixel\"}, ...]");
+      std::vector<sensor::WorldRay> rays;
+      for (const auto& c : p["corner_pixels"]) {
+        if (!c.contains("view") || !c.contains("pixel")) throw Error(where + ": corner_pixels: each needs view and pixel");
+        const io::View* other = nullptr;
+        for (const auto& v : views)
+          if (v.name == c["view"]) other = &v;
+        if (!other) throw Error(where + ": corner_pixels: no view named " + c["view"].dump());
+        const auto ray = sensor::make_sensor(*other, frame)->ray(pixel2(c["pixel"], where, "corner_pixels.pixel"));
+        if (!ray) throw Error(where + ": corner_pixels: no ray through that pixel of " + other->name);
+        rays.push_back(*ray);
+      }
+      pair.corner = sensor::triangulate(rays).point;
     } else {
-      throw Error(where + ": give corner [x, y, z] or corner_pixel [column, row]");
+      throw Error(where + ": give corner [x, y, z], corner_pixel [column, row], or corner_pixels (two or more views)");
     }
     if (!p.contains("tip_pixel")) throw Error(where + ": tip_pixel: missing");
     pair.tip = surface(pixel2(p["tip_pixel"], where, "tip_pixel"), "the shadow tip");

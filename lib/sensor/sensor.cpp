@@ -1,5 +1,9 @@
 #include "sensor/sensor.hpp"
 
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <cmath>
+
 #include "core/error.hpp"
 
 namespace umbra::sensor {
@@ -70,6 +74,35 @@ std::optional<WorldRay> OrthoSensor::ray(const Eigen::Vector2d& pixel) const {
 std::optional<Eigen::Vector2d> OrthoSensor::project(const Eigen::Vector3d& x_world) const {
   const Eigen::Vector2d xy = grid_.crs.from_geodetic(frame_.geodetic_from_local(x_world));
   return Eigen::Vector2d((xy.x() - grid_.x0) / grid_.cell, (grid_.y0 - xy.y()) / grid_.cell);
+}
+
+Triangulated triangulate(const std::vector<WorldRay>& rays) {
+  if (rays.size() < 2) throw Error("triangulation: a point needs rays from at least two views");
+  // Minimise sum |(I - d dᵀ)(x - o)|²: the normal equations sum (I - d dᵀ) x = sum (I - d dᵀ) o.
+  Eigen::Matrix3d normal = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
+  double widest = 0;
+  for (std::size_t i = 0; i < rays.size(); ++i) {
+    const Eigen::Vector3d d = rays[i].direction.normalized();
+    const Eigen::Matrix3d p = Eigen::Matrix3d::Identity() - d * d.transpose();
+    normal += p;
+    rhs += p * rays[i].origin;
+    for (std::size_t j = 0; j < i; ++j)
+      widest = std::max(widest, std::acos(std::clamp(d.dot(rays[j].direction.normalized()), -1.0, 1.0)));
+  }
+  if (widest < 1e-3)
+    throw Error("triangulation: the rays are nearly parallel (" + std::to_string(widest * 180 / M_PI) +
+                " degrees apart): pick the point in views further apart");
+  Triangulated out;
+  out.point = normal.ldlt().solve(rhs);
+  double sum = 0;
+  for (const auto& r : rays) {
+    const Eigen::Vector3d d = r.direction.normalized(), v = out.point - r.origin;
+    sum += (v - d * d.dot(v)).squaredNorm();
+  }
+  out.rms_distance = std::sqrt(sum / double(rays.size()));
+  out.max_angle_deg = widest * 180 / M_PI;
+  return out;
 }
 
 }  // namespace umbra::sensor

@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 #include <memory>
 #include <optional>
+#include <vector>
 
 #include "camera/camera.hpp"
 #include "camera/rpc.hpp"
@@ -82,5 +83,14 @@ class OrthoSensor final : public Sensor {
   geo::Frame frame_;
   double top_, bottom_;
 };
+
+// The point closest (least squares) to two or more rays: a feature picked in several views. Throws
+// umbra::Error with fewer than two rays or rays that are nearly parallel (no depth).
+struct Triangulated {
+  Eigen::Vector3d point;
+  double rms_distance;  // of the point from the rays
+  double max_angle_deg; // the widest angle between the rays (the baseline's strength)
+};
+Triangulated triangulate(const std::vector<WorldRay>& rays);
 
 }  // namespace umbra::sensor

@@ -138,3 +138,19 @@ TEST_CASE("sun from corner/shadow-tip pairs: exact, noisy, and refused", "[shado
   CHECK_THROWS_WITH(shadow::estimate_sun({pairs[0], pairs[1], {pairs[2].tip, pairs[2].corner}}), Catch::Contains("90 degrees"));
   CHECK(std::isinf(shadow::estimate_sun({pairs[0], pairs[1]}).uncertainty_deg));
 }
+
+TEST_CASE("triangulation of a corner seen in several views", "[shadow][sensor]") {
+  const Vector3d corner(3, -2, 7);
+  std::vector<sensor::WorldRay> rays;
+  for (const Vector3d& eye : {Vector3d(20, 0, 5), Vector3d(0, 25, 8), Vector3d(-15, -15, 3)})
+    rays.push_back({eye, (corner - eye).normalized()});
+  const auto t = sensor::triangulate(rays);
+  CHECK((t.point - corner).norm() < 1e-9);
+  CHECK(t.rms_distance < 1e-9);
+  CHECK(t.max_angle_deg > 30);
+  rays[1].direction = (corner + Vector3d(0, 0, 0.1) - rays[1].origin).normalized();  // a pick 0.1 off
+  CHECK((sensor::triangulate(rays).point - corner).norm() < 0.1);
+  CHECK_THROWS_WITH(sensor::triangulate({rays[0]}), Catch::Contains("two views"));
+  CHECK_THROWS_WITH(sensor::triangulate({rays[0], {rays[0].origin + Vector3d(0, 0, 1e-6), rays[0].direction}}),
+                    Catch::Contains("parallel"));
+}
