@@ -11,8 +11,8 @@ umbra_library(core
   SOURCES core/error.cpp core/atomic_file.cpp core/tool.cpp
   DEPS Eigen3::Eigen nlohmann_json::nlohmann_json CLI11::CLI11)
 umbra_library(geo
-  SOURCES geo/frame.cpp geo/crs.cpp geo/geotiff.cpp
-  DEPS umbra_core umbra_camera ${GeographicLib_LIBRARIES} geotiff TIFF::TIFF)
+  SOURCES geo/frame.cpp geo/crs.cpp geo/geotiff.cpp geo/up_estimate.cpp
+  DEPS umbra_core umbra_camera umbra_mesh ${GeographicLib_LIBRARIES} geotiff TIFF::TIFF)
 target_include_directories(umbra_geo PUBLIC ${GeographicLib_INCLUDE_DIRS})
 umbra_library(camera
   SOURCES camera/distortion.cpp camera/camera.cpp camera/rpc.cpp

@@ -68,3 +68,37 @@ TEST_CASE("conversions between ENU, UTM and ECEF frames; rigid motions where the
   CHECK_FALSE(geo::rigid_between(enu, utm));
   CHECK_FALSE(geo::rigid_between(enu, geo::Frame::local({0, 0, 1})));
 }
+
+#include "geo/up_estimate.hpp"
+
+TEST_CASE("up from level cameras and from the ground", "[geo]") {
+  using Eigen::Vector3d;
+  const Vector3d up = Vector3d(0.1, -0.2, 1).normalized();
+  // Level cameras (no roll, no pitch) looking in several horizontal directions about `up`.
+  const Vector3d east = up.cross(Vector3d::UnitX()).normalized(), north = up.cross(east);
+  std::vector<umbra::Rigid3> cameras;
+  for (int k = 0; k < 5; ++k) {
+    const double yaw = 1.3 * k;
+    const Vector3d z = std::cos(yaw) * east + std::sin(yaw) * north;  // forward, horizontal
+    const Vector3d y = -up, x = y.cross(z);                           // image down is world down
+    Eigen::Matrix3d r;
+    r << x.transpose(), y.transpose(), z.transpose();
+    cameras.push_back({Eigen::Quaterniond(r), Vector3d(k, 0, 0)});
+  }
+  const auto from_cameras = umbra::geo::up_from_cameras(cameras);
+  CHECK((from_cameras.up - up).norm() < 1e-12);
+  CHECK(from_cameras.spread_deg < 1e-6);
+  // A ground plane perpendicular to `up` with a box on it, the first estimate 10 degrees off.
+  umbra::mesh::TriangleMesh m;
+  m.vertices = {-50 * east - 50 * north, 50 * east - 50 * north, 50 * east + 50 * north, -50 * east + 50 * north,
+                5 * up, 5 * up + 3 * east, 5 * up + 3 * north, 3 * east};
+  m.faces = {{0, 1, 2}, {0, 2, 3}, {4, 5, 6}, {4, 5, 7}};  // ground, the box's top, one of its walls
+  m.object_ids.assign(4, 0);
+  m.source_faces = {0, 1, 2, 3};
+  const Vector3d tilted = (up + 0.17 * east).normalized();
+  const auto from_ground = umbra::geo::up_from_ground(m, tilted);
+  CHECK((from_ground.up - up).norm() < 1e-9);
+  CHECK(from_ground.area_fraction > 0.99);
+  CHECK_THROWS(umbra::geo::up_from_cameras({}));
+  CHECK_THROWS_WITH(umbra::geo::up_from_ground(m, east), Catch::Contains("no face"));
+}
