@@ -27,15 +27,6 @@ io::Image<std::uint8_t> preview(const io::Image<float>& image, double lo, double
 
 }  // namespace
 
-// The sun given on the command line, or the one of the view's time.
-Eigen::Vector3d sun_direction(const std::vector<double>& toward, const umbra::io::View& view,
-                              const std::optional<umbra::geo::Frame>& frame) {
-  if (toward.empty()) return umbra::sun::toward_sun_of_view(view.name, view.utc_time, frame);
-  const Eigen::Vector3d d(toward[0], toward[1], toward[2]);
-  if (!(d.norm() > 0)) throw umbra::Error("--toward-sun must not be zero");
-  return d.normalized();
-}
-
 int main(int argc, char** argv) {
   CLI::App app{
       "Removes the real shadows: A = I / (a + b·δ·cosθ) where lit, (I - u) / v in shade, per channel, from the\n"
@@ -68,21 +59,17 @@ int main(int argc, char** argv) {
     std::optional<geo::Frame> frame;
     if (!frame_path.empty()) frame = geo::Frame::read(frame_path);
     const light::LightModel model = light::LightModel::read(light_path);
-    std::optional<io::View> view;
-    for (const auto& v : io::read_views(views_path))
-      if (v.name == view_name) view = v;
-    if (!view) fail(views_path, "", "no view named '" + view_name + "'");
-    io::Image<float> image = io::read_image_float(view->image);
+    const std::optional<io::View> view = io::find_view(views_path, view_name);
     // The model is linear in light: undo a photo's sRGB encoding (8-bit files), leave radiances as they are.
-    const bool linearize = encoding == "srgb" || (encoding == "auto" && io::is_8bit(view->image));
-    if (linearize) io::srgb_to_linear(image);
+    bool linearize = false;
+    const io::Image<float> image = io::read_image_linear(view->image, encoding, &linearize);
     const mesh::TriangleMesh mesh = mesh::read_mesh(mesh_path);
     const raycast::Scene scene(mesh);
     const auto sensor = sensor::make_sensor(*view, frame);
     shadow::ShadowOptions shadow_options;
     if (frame) shadow_options.up = frame->up();
     const auto shadow =
-        shadow::render_shadow_buffer(scene, *sensor, sun_direction(toward, *view, frame), shadow_options);
+        shadow::render_shadow_buffer(scene, *sensor, sun::toward_sun_given_or_of_view(toward, view->name, view->utc_time, frame), shadow_options);
     const auto result = light::pseudo_albedo(image, shadow, model, sky_view);
     std::filesystem::create_directories(out_dir);
     const std::string base = out_dir + "/" + std::filesystem::path(view->name).stem().string();
@@ -102,8 +89,7 @@ int main(int argc, char** argv) {
                            {"out_of_range_px", rejected}, {"albedo", base + ".albedo.tif"}};
     if (check) {
       const auto grey = io::to_gray(image);
-      const auto c = light::check_albedo(grey, io::to_gray(result.albedo), raycast::render_item_buffer(scene, *sensor).ids,
-                                         mesh, shadow, std::uint32_t(ground), std::uint32_t(object));
+      const auto c = light::check_albedo(grey, io::to_gray(result.albedo), mesh, shadow, std::uint32_t(ground), std::uint32_t(object));
       line["check"] = {
           {"ground_shadow_over_sun_original", c.ground_shadow_original / c.ground_sun_original},
           {"ground_shadow_over_sun_albedo", c.ground_shadow_albedo / c.ground_sun_albedo},

@@ -121,13 +121,7 @@ int main(int argc, char** argv) {
       io::write_colmap_text(model, model_out);
     }
     out.commit();
-    if (report_path.empty()) {
-      std::cerr << json.dump(2) << '\n';
-    } else {
-      TextOutput report_out(report_path);
-      report_out.stream() << json.dump(2) << '\n';
-      report_out.commit();
-    }
+    write_report(report_path, json);
     log("aligned " + std::to_string(views.size()) + " views: median point-to-mesh distance " +
         std::to_string(report.median_before) + " -> " + std::to_string(report.median_after));
   });

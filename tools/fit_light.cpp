@@ -42,15 +42,6 @@ std::vector<double> region_median(const io::Image<float>& image, const Box& b) {
 
 }  // namespace
 
-// The sun given on the command line, or the one of the view's time.
-Eigen::Vector3d sun_direction(const std::vector<double>& toward, const umbra::io::View& view,
-                              const std::optional<umbra::geo::Frame>& frame) {
-  if (toward.empty()) return umbra::sun::toward_sun_of_view(view.name, view.utc_time, frame);
-  const Eigen::Vector3d d(toward[0], toward[1], toward[2]);
-  if (!(d.norm() > 0)) throw umbra::Error("--toward-sun must not be zero");
-  return d.normalized();
-}
-
 int main(int argc, char** argv) {
   CLI::App app{
       "Fits the paper's lighting coefficients per channel and writes the light file (JSON): a = I_shadow / I_sun\n"
@@ -85,19 +76,15 @@ int main(int argc, char** argv) {
     if (sunlit.size() != shady.size()) throw Error("give one --shady region for each --sunlit region");
     std::optional<geo::Frame> frame;
     if (!frame_path.empty()) frame = geo::Frame::read(frame_path);
-    std::optional<io::View> view;
-    for (const auto& v : io::read_views(views_path))
-      if (v.name == view_name) view = v;
-    if (!view) fail(views_path, "", "no view named '" + view_name + "'");
+    const std::optional<io::View> view = io::find_view(views_path, view_name);
     if (view->image.empty()) fail(views_path, view_name, "the view has no image");
-    io::Image<float> image = io::read_image_float(view->image);
     // The model is linear in light: undo a photo's sRGB encoding (8-bit files), leave radiances as they are.
-    const bool linearize = encoding == "srgb" || (encoding == "auto" && io::is_8bit(view->image));
-    if (linearize) io::srgb_to_linear(image);
+    bool linearize = false;
+    const io::Image<float> image = io::read_image_linear(view->image, encoding, &linearize);
     const mesh::TriangleMesh mesh = mesh::read_mesh(mesh_path);
     const raycast::Scene scene(mesh);
     const auto sensor = sensor::make_sensor(*view, frame);
-    const Eigen::Vector3d toward_sun = sun_direction(toward, *view, frame);
+    const Eigen::Vector3d toward_sun = sun::toward_sun_given_or_of_view(toward, view->name, view->utc_time, frame);
     const Eigen::Vector3d up = frame ? frame->up() : Eigen::Vector3d::UnitZ();
     const double cos_theta1 = up.dot(toward_sun);
     std::vector<light::SamplePair> pairs;
@@ -107,9 +94,8 @@ int main(int argc, char** argv) {
         pairs.push_back({region_median(image, parse_box(sunlit[i])), region_median(image, parse_box(shady[i])), 0, 0});
     } else {
       source = "item and shadow buffers";
-      const auto ids = raycast::render_item_buffer(scene, *sensor).ids;
       const auto shadow = shadow::render_shadow_buffer(scene, *sensor, toward_sun);
-      pairs = light::sample_pairs(image, ids, mesh, shadow, up, options);
+      pairs = light::sample_pairs(image, mesh, shadow, up, options);
     }
     const auto model = light::fit_light(pairs, cos_theta1, options);
     nlohmann::json j = model.to_json();

@@ -29,12 +29,6 @@ int main(int argc, char** argv) {
     report["faces"] = mesh.num_faces();
     report["vertices"] = mesh.vertices.size();
     umbra::mesh::write_ply(output, mesh);
-    if (report_path.empty()) {
-      std::cerr << report.dump(2) << '\n';
-    } else {
-      umbra::TextOutput out(report_path);
-      out.stream() << report.dump(2) << '\n';
-      out.commit();
-    }
+    umbra::write_report(report_path, report);
   });
 }

@@ -54,14 +54,11 @@ int main(int argc, char** argv) {
     io::Image<float> source_image;
     std::optional<ortho::Source> source;
     if (!ortho_path.empty()) {
-      for (const auto& v : io::read_views(views_path))
-        if (v.name == view_name) {
-          source_sensor = sensor::make_sensor(v, frame);
-          source_image = io::to_gray(io::read_image_float(v.image));
-          if (source_image.width != v.width() || source_image.height != v.height())
-            fail(v.image, "", "image size differs from its camera's");
-        }
-      if (!source_sensor) fail(views_path, "", "no view named '" + view_name + "'");
+      const io::View v = io::find_view(views_path, view_name);
+      source_sensor = sensor::make_sensor(v, frame);
+      source_image = io::to_gray(io::read_image_float(v.image));
+      if (source_image.width != v.width() || source_image.height != v.height())
+        fail(v.image, "", "image size differs from its camera's");
       source = ortho::Source{source_sensor.get(), &source_image};
     }
     const auto products = ortho::render_products(scene, mesh, frame, grid, source);

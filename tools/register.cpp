@@ -21,10 +21,9 @@ using namespace umbra;
 constexpr int kMaxRefinements = 8;
 constexpr double kRefinementTolerancePx = 0.05;
 
-io::Image<float> boundaries_of(const raycast::Scene& scene, const mesh::TriangleMesh& mesh, const sensor::Sensor& s,
-                               const registration::BoundaryOptions& kinds = {}) {
+io::Image<float> boundaries_of(const raycast::Scene& scene, const mesh::TriangleMesh& mesh, const sensor::Sensor& s) {
   const auto buffer = raycast::render_item_buffer(scene, s);
-  return registration::model_boundaries(registration::model_edge_strength(buffer.ids, buffer.depth, mesh, kinds));
+  return registration::model_boundaries(registration::model_edge_strength(buffer.ids, buffer.depth, mesh));
 }
 
 // Edge residuals over all boundaries, and separately over creases (an object's own folds) and outlines.
@@ -35,8 +34,10 @@ nlohmann::json residuals_by_kind(const raycast::Scene& scene, const mesh::Triang
   outlines.creases = false;
   // Two readings: any image edge within 5 px (texture included), and strong edges (above the score's
   // saturation, 4 median gradients) within 3 px, which is where the model's edge has a counterpart at all.
+  // One item buffer serves the three kinds of boundary.
+  const auto buffer = raycast::render_item_buffer(scene, s);
   auto json_of = [&](const registration::BoundaryOptions& kinds) {
-    const auto map = boundaries_of(scene, mesh, s, kinds);
+    const auto map = registration::model_boundaries(registration::model_edge_strength(buffer.ids, buffer.depth, mesh, kinds));
     nlohmann::json j;
     for (const auto& [name, reach, strength] : {std::tuple{"any_within_5px", 5, 2.0}, std::tuple{"strong_within_3px", 3, 4.0}}) {
       const auto r = registration::edge_residuals(photo, map, reach, strength);
@@ -177,12 +178,6 @@ int main(int argc, char** argv) {
     io::write_views(out.stream(), views);
     if (!mesh_out.empty()) mesh::write_ply(mesh_out, moved);
     out.commit();
-    if (report_path.empty()) {
-      std::cerr << report.dump(2) << '\n';
-    } else {
-      TextOutput r(report_path);
-      r.stream() << report.dump(2) << '\n';
-      r.commit();
-    }
+    write_report(report_path, report);
   });
 }

@@ -33,12 +33,6 @@ int main(int argc, char** argv) {
     using namespace umbra;
     std::optional<geo::Frame> frame;
     if (!frame_path.empty()) frame = geo::Frame::read(frame_path);
-    std::optional<Eigen::Vector3d> fixed_sun;
-    if (!toward.empty()) {
-      const Eigen::Vector3d d(toward[0], toward[1], toward[2]);
-      if (!(d.norm() > 0)) throw Error("--toward-sun must not be zero");
-      fixed_sun = d.normalized();
-    }
     const mesh::TriangleMesh mesh = mesh::read_mesh(mesh_path);
     const raycast::Scene scene(mesh);
     std::filesystem::create_directories(out_dir);
@@ -46,15 +40,11 @@ int main(int argc, char** argv) {
     for (const auto& view : io::read_views(views_path)) {
       if (!only_view.empty() && view.name != only_view) continue;
       any = true;
-      Eigen::Vector3d sun_direction;
+      const Eigen::Vector3d sun_direction = sun::toward_sun_given_or_of_view(toward, view.name, view.utc_time, frame);
       nlohmann::json line = {{"name", view.name}};
-      if (fixed_sun) {
-        sun_direction = *fixed_sun;
-      } else {
-        sun_direction = sun::toward_sun_of_view(view.name, view.utc_time, frame);
-        const auto position = sun::sun_position(sun::parse_time(*view.utc_time), frame->origin());
-        line["sun"] = {{"azimuth_deg", position.azimuth_deg}, {"apparent_elevation_deg", position.apparent_elevation_deg}};
-      }
+      if (toward.empty())  // the time-based sun is in the ENU frame: report its azimuth and apparent elevation
+        line["sun"] = {{"azimuth_deg", std::fmod(std::atan2(sun_direction.x(), sun_direction.y()) * 180 / M_PI + 360, 360)},
+                       {"apparent_elevation_deg", std::asin(sun_direction.z()) * 180 / M_PI}};
       const auto sensor = sensor::make_sensor(view, frame);
       shadow::ShadowOptions options;
       options.relative_offset = relative_offset;
@@ -78,8 +68,7 @@ int main(int argc, char** argv) {
       if (compare_object >= 0) {
         if (view.image.empty()) fail(views_path, view.name, "--compare needs the view's image");
         const auto image = io::to_gray(io::read_image_float(view.image));
-        const auto ids = raycast::render_item_buffer(scene, *sensor).ids;
-        const auto a = shadow::compare_cast_shadow(image, ids, mesh, buffer, std::uint32_t(compare_object));
+        const auto a = shadow::compare_cast_shadow(image, mesh, buffer, std::uint32_t(compare_object));
         line["compare"] = {{"object", compare_object}, {"threshold", a.threshold}, {"predicted_px", a.predicted},
                            {"dark_px", a.dark}, {"both_px", a.both}, {"iou", a.iou},
                            {"window", {a.window[0], a.window[1], a.window[2], a.window[3]}}};

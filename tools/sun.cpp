@@ -169,10 +169,11 @@ int main(int argc, char** argv) {
     if (!pairs_path.empty()) {
       if (views_path.empty() || mesh_path.empty()) throw Error("--from-shadows needs --views and --mesh");
       if (!frame_path.empty()) frame = geo::Frame::read(frame_path);
-      nlohmann::json j = sun_from_shadows(pairs_path, io::read_views(views_path), mesh_path, frame);
+      const auto views = io::read_views(views_path);
+      nlohmann::json j = sun_from_shadows(pairs_path, views, mesh_path, frame);
       // Beside the measured sun, the one the views' time gives, where the frame knows north.
       if (frame && frame->kind() == geo::Frame::Kind::Enu) {
-        for (const auto& v : io::read_views(views_path))
+        for (const auto& v : views)
           if (v.utc_time) {
             const auto p = sun::sun_position(sun::parse_time(*v.utc_time), frame->origin(), options);
             const Eigen::Vector3d measured(j["toward_sun_frame"][0], j["toward_sun_frame"][1], j["toward_sun_frame"][2]);

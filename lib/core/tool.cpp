@@ -2,6 +2,7 @@
 
 #include <iostream>
 
+#include "core/atomic_file.hpp"
 #include "core/error.hpp"
 
 namespace umbra {
@@ -31,6 +32,16 @@ int run_tool(CLI::App& app, int argc, char** argv, const std::function<void()>& 
     std::cerr << g_tool_name << ": error: " << e.what() << '\n';
     return 1;
   }
+}
+
+void write_report(const std::string& path, const nlohmann::json& report) {
+  if (path.empty()) {
+    std::cerr << report.dump(2) << '\n';
+    return;
+  }
+  TextOutput out(path);
+  out.stream() << report.dump(2) << '\n';
+  out.commit();
 }
 
 }  // namespace umbra

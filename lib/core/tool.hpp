@@ -3,6 +3,7 @@
 // error into "umbra-x: error: ..." on stderr and exit 1, and logs on stderr.
 #include <CLI/CLI.hpp>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <string>
 
 namespace umbra {
@@ -12,5 +13,8 @@ int run_tool(CLI::App& app, int argc, char** argv, const std::function<void()>& 
 
 // A line on stderr prefixed with the tool's name.
 void log(const std::string& message);
+
+// A tool's JSON report: to the file `path` (atomically), or to stderr when `path` is empty (stdout carries data).
+void write_report(const std::string& path, const nlohmann::json& report);
 
 }  // namespace umbra

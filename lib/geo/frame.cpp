@@ -2,12 +2,12 @@
 
 #include <GeographicLib/Geocentric.hpp>
 #include <GeographicLib/LocalCartesian.hpp>
-#include <GeographicLib/UTMUPS.hpp>
 #include <Eigen/SVD>
 #include <cmath>
 #include <fstream>
 
 #include "core/atomic_file.hpp"
+#include "geo/crs.hpp"
 #include "core/error.hpp"
 
 namespace umbra::geo {
@@ -53,7 +53,7 @@ Frame Frame::enu(const Geodetic& origin) {
 }
 
 Frame Frame::utm(int zone, bool north) {
-  if (zone < 1 || zone > 60) throw Error("frame: UTM zone must be 1..60, got " + std::to_string(zone));
+  Crs::utm(zone, north);  // validates the zone
   Frame f;
   f.kind_ = Kind::Utm;
   f.zone_ = zone;
@@ -155,12 +155,7 @@ Geodetic Frame::geodetic_from_local(const Eigen::Vector3d& x) const {
   } else if (kind_ == Kind::Ecef) {
     g = geodetic_from_ecef(x);
   } else {
-    try {
-      GeographicLib::UTMUPS::Reverse(zone_, north_, x.x(), x.y(), g.lat_deg, g.lon_deg);
-    } catch (const GeographicLib::GeographicErr& e) {
-      throw Error(std::string("UTM: ") + e.what());
-    }
-    g.h_m = x.z();
+    g = Crs::utm(zone_, north_).to_geodetic({x.x(), x.y()}, x.z());
   }
   return g;
 }
@@ -173,15 +168,7 @@ Eigen::Vector3d Frame::local_from_geodetic(const Geodetic& g) const {
   } else if (kind_ == Kind::Ecef) {
     x = ecef_from_geodetic(g);
   } else {
-    int zone = 0;
-    bool north = true;
-    try {
-      GeographicLib::UTMUPS::Forward(g.lat_deg, g.lon_deg, zone, north, x.x(), x.y(), zone_);
-    } catch (const GeographicLib::GeographicErr& e) {
-      throw Error(std::string("UTM: ") + e.what());
-    }
-    if (north != north_) x.y() += north_ ? -1e7 : 1e7;
-    x.z() = g.h_m;
+    x << Crs::utm(zone_, north_).from_geodetic(g), g.h_m;
   }
   return x;
 }

@@ -79,6 +79,16 @@ void srgb_to_linear(Image<float>& image) {
   for (auto& v : image.pixels) v = v <= 0.04045f ? v / 12.92f : std::pow((v + 0.055f) / 1.055f, 2.4f);
 }
 
+Image<float> read_image_linear(const std::string& path, const std::string& encoding, bool* decoded) {
+  if (encoding != "auto" && encoding != "srgb" && encoding != "linear")
+    fail(path, "", "encoding must be auto, srgb or linear, got '" + encoding + "'");
+  Image<float> image = read_image_float(path);
+  const bool decode = encoding == "srgb" || (encoding == "auto" && is_8bit(path));
+  if (decode) srgb_to_linear(image);
+  if (decoded) *decoded = decode;
+  return image;
+}
+
 std::pair<int, int> image_size(const std::string& path) {
   auto in = OIIO::ImageInput::open(path);
   if (!in) fail(path, "", "cannot read image: " + OIIO::geterror());

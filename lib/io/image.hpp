@@ -29,6 +29,9 @@ std::pair<int, int> image_size(const std::string& path);
 bool is_8bit(const std::string& path);
 // The sRGB transfer function undone, in place (values in 0..1): what a radiometric model needs from a photo.
 void srgb_to_linear(Image<float>& image);
+// An image proportional to light: encoding "srgb" decodes, "linear" keeps, "auto" decodes 8-bit files (photos)
+// and keeps others (radiances). `decoded` says which happened.
+Image<float> read_image_linear(const std::string& path, const std::string& encoding, bool* decoded = nullptr);
 
 // Luminance (Rec. 709) of an image with 1, 3 or 4 channels.
 Image<float> to_gray(const Image<float>& image);

@@ -186,6 +186,12 @@ std::vector<View> read_views(const std::string& path) {
   return views;
 }
 
+View find_view(const std::string& path, const std::string& name) {
+  for (auto& v : read_views(path))
+    if (v.name == name) return v;
+  fail(path, "", "no view named '" + name + "'");
+}
+
 void write_views(std::ostream& out, const std::vector<View>& views) {
   for (const auto& v : views) out << view_to_json(v).dump() << '\n';
 }

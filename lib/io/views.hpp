@@ -36,6 +36,8 @@ nlohmann::json view_to_json(const View& view);
 View view_from_json(const nlohmann::json& j, const std::string& where);
 
 std::vector<View> read_views(const std::string& path);  // "-" reads stdin
+// The view named `name` in the views file at `path`; throws umbra::Error naming the file when there is none.
+View find_view(const std::string& path, const std::string& name);
 void write_views(std::ostream& out, const std::vector<View>& views);
 
 camera::Camera camera_from_json(const nlohmann::json& j, const std::string& where);

@@ -1,3 +1,4 @@
+#include "core/statistics.hpp"
 #include "light/light.hpp"
 
 #include <Eigen/Dense>
@@ -12,20 +13,6 @@
 namespace umbra::light {
 
 namespace {
-
-double median_of(std::vector<double> v) {
-  if (v.empty()) return NAN;
-  const auto mid = v.begin() + std::ptrdiff_t(v.size() / 2);
-  std::nth_element(v.begin(), mid, v.end());
-  return *mid;
-}
-
-double quantile(std::vector<double> v, double q) {
-  if (v.empty()) return NAN;
-  const auto at = v.begin() + std::ptrdiff_t(q * double(v.size() - 1));
-  std::nth_element(v.begin(), at, v.end());
-  return *at;
-}
 
 enum State : std::uint8_t { kOther = 0, kSunHorizontal = 1, kShadeHorizontal = 2 };
 
@@ -105,10 +92,11 @@ LightModel LightModel::read(const std::string& path) {
   return from_json(j, path);
 }
 
-std::vector<SamplePair> sample_pairs(const io::Image<float>& image, const io::Image<std::uint32_t>& ids,
-                                     const mesh::TriangleMesh& mesh, const shadow::ShadowBuffer& shadow,
-                                     const Eigen::Vector3d& up, const FitOptions& options) {
+std::vector<SamplePair> sample_pairs(const io::Image<float>& image, const mesh::TriangleMesh& mesh,
+                                     const shadow::ShadowBuffer& shadow, const Eigen::Vector3d& up,
+                                     const FitOptions& options) {
   const int w = image.width, h = image.height, channels = image.channels;
+  const auto& ids = shadow.ids;
   if (ids.width != w || ids.height != h || shadow.mask.width != w || shadow.mask.height != h)
     throw Error("light fit: image, item buffer and shadow buffer differ in size");
   const double horizontal = std::cos(options.horizontal_deg * M_PI / 180);
@@ -169,8 +157,8 @@ std::vector<SamplePair> sample_pairs(const io::Image<float>& image, const io::Im
     p.x = int(f.sx / long(f.shade[0].size()));
     p.y = int(f.sy / long(f.shade[0].size()));
     for (int c = 0; c < channels; ++c) {
-      p.sun.push_back(median_of(f.sun[std::size_t(c)]));
-      p.shade.push_back(median_of(f.shade[std::size_t(c)]));
+      p.sun.push_back(median(f.sun[std::size_t(c)]));
+      p.shade.push_back(median(f.shade[std::size_t(c)]));
     }
     pairs.push_back(p);
   }
@@ -195,12 +183,12 @@ LightModel fit_light(const std::vector<SamplePair>& pairs, double cos_theta1, co
       ratios.push_back(p.shade[c] / p.sun[c]);
       suns.push_back(p.sun[c]);
     }
-    l.a = median_of(ratios);
+    l.a = median(ratios);
     if (!(l.a < 1))
       throw Error("light fit: shady samples are as bright as sunlit ones (a = " + std::to_string(l.a) +
                   "): no shadow to fit, or the model's shadows fall where the image has none");
     l.b = (1 - l.a) / cos_theta1;
-    const double spread = (quantile(suns, 0.9) - quantile(suns, 0.1)) / median_of(suns);
+    const double spread = (quantile(suns, 0.9) - quantile(suns, 0.1)) / median(suns);
     auto one_albedo = [&] {
       l.single_albedo = true;
       l.u = 0;
@@ -220,7 +208,7 @@ LightModel fit_light(const std::vector<SamplePair>& pairs, double cos_theta1, co
       for (int iteration = 0; iteration < 50; ++iteration) {
         std::vector<double> residuals;
         for (const auto& p : pairs) residuals.push_back(std::abs(p.shade[c] - (u + v * p.sun[c])));
-        sigma = std::max(1.4826 * median_of(residuals), 1e-12 * median_of(suns));
+        sigma = std::max(1.4826 * median(residuals), 1e-12 * median(suns));
         Eigen::Matrix2d normal = Eigen::Matrix2d::Zero();
         Eigen::Vector2d rhs = Eigen::Vector2d::Zero();
         for (const auto& p : pairs) {
@@ -231,10 +219,10 @@ LightModel fit_light(const std::vector<SamplePair>& pairs, double cos_theta1, co
           rhs += weight * row * p.shade[c];
         }
         const Eigen::Vector2d next = normal.ldlt().solve(rhs);
-        const double change = std::abs(next.x() - u) + std::abs(next.y() - v) * median_of(suns);
+        const double change = std::abs(next.x() - u) + std::abs(next.y() - v) * median(suns);
         u = next.x();
         v = next.y();
-        if (iteration > 0 && change < 1e-9 * median_of(suns)) {
+        if (iteration > 0 && change < 1e-9 * median(suns)) {
           converged = true;
           const Eigen::Matrix2d covariance = sigma * sigma * normal.inverse();
           l.v_standard_error = std::sqrt(covariance(1, 1));
@@ -319,17 +307,17 @@ AlbedoResult pseudo_albedo(const io::Image<float>& image, const shadow::ShadowBu
             near.push_back(out.albedo.at(xx, yy, c));
           }
         const float a = out.albedo.at(x, y, c);
-        out.filtered.at(x, y, c) = !near.empty() ? float(median_of(near))
+        out.filtered.at(x, y, c) = !near.empty() ? float(median(near))
                                                  : float(std::isfinite(a) ? std::clamp(double(a), out.low, out.high) : NAN);
       }
     }
   return out;
 }
 
-AlbedoCheck check_albedo(const io::Image<float>& image, const io::Image<float>& albedo,
-                         const io::Image<std::uint32_t>& ids, const mesh::TriangleMesh& mesh,
+AlbedoCheck check_albedo(const io::Image<float>& image, const io::Image<float>& albedo, const mesh::TriangleMesh& mesh,
                          const shadow::ShadowBuffer& shadow, std::uint32_t ground, std::uint32_t object, int gap) {
   const int w = image.width, h = image.height;
+  const auto& ids = shadow.ids;
   auto object_at = [&](int x, int y) -> long {
     const auto id = ids.at(x, y);
     return id == 0 ? -1 : long(mesh.object_ids[id - 1]);
@@ -347,27 +335,16 @@ AlbedoCheck check_albedo(const io::Image<float>& image, const io::Image<float>& 
   };
   // Sunlit ground "next to" the cast shadow: within `band` pixels of it (a square dilation of the shadow).
   constexpr int band = 20;
-  io::Image<std::uint8_t> near(w, h, 1, 0), row_max(w, h, 1, 0);
+  io::Image<std::uint8_t> cast(w, h, 1, 0);
   bool any_cast = false;
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x)
       if (object_at(x, y) == long(ground) && shadow.mask.at(x, y) == shadow::kCast) {
-        near.at(x, y) = 1;
+        cast.at(x, y) = 1;
         any_cast = true;
       }
   if (!any_cast) throw Error("albedo check: no cast shadow on the ground object in this view");
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      std::uint8_t m = 0;
-      for (int dx = -band; dx <= band && !m; ++dx) m = near.at(std::clamp(x + dx, 0, w - 1), y);
-      row_max.at(x, y) = m;
-    }
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      std::uint8_t m = 0;
-      for (int dy = -band; dy <= band && !m; ++dy) m = row_max.at(x, std::clamp(y + dy, 0, h - 1));
-      near.at(x, y) = m;
-    }
+  const io::Image<std::uint8_t> near = dilate(cast, band);
   std::vector<double> gs_i, gl_i, gs_a, gl_a, fs_i, fl_i, fs_a, fl_a;
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
@@ -386,14 +363,14 @@ AlbedoCheck check_albedo(const io::Image<float>& image, const io::Image<float>& 
       }
     }
   AlbedoCheck c;
-  c.ground_shadow_original = median_of(gs_i);
-  c.ground_sun_original = median_of(gl_i);
-  c.ground_shadow_albedo = median_of(gs_a);
-  c.ground_sun_albedo = median_of(gl_a);
-  c.faces_shaded_original = median_of(fs_i);
-  c.faces_sunlit_original = median_of(fl_i);
-  c.faces_shaded_albedo = median_of(fs_a);
-  c.faces_sunlit_albedo = median_of(fl_a);
+  c.ground_shadow_original = median(gs_i);
+  c.ground_sun_original = median(gl_i);
+  c.ground_shadow_albedo = median(gs_a);
+  c.ground_sun_albedo = median(gl_a);
+  c.faces_shaded_original = median(fs_i);
+  c.faces_sunlit_original = median(fl_i);
+  c.faces_shaded_albedo = median(fs_a);
+  c.faces_sunlit_albedo = median(fl_a);
   c.ground_shadow_px = gs_i.size();
   c.ground_sun_px = gl_i.size();
   c.faces_shaded_px = fs_i.size();

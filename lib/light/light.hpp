@@ -51,8 +51,8 @@ struct FitOptions {
 
 // Pairs from the image's item and shadow buffers: one per near-horizontal face with both cast-shadow pixels and
 // sunlit pixels next to them, away from shadow edges.
-std::vector<SamplePair> sample_pairs(const io::Image<float>& image, const io::Image<std::uint32_t>& ids,
-                                     const mesh::TriangleMesh& mesh, const shadow::ShadowBuffer& shadow,
+std::vector<SamplePair> sample_pairs(const io::Image<float>& image, const mesh::TriangleMesh& mesh,
+                                     const shadow::ShadowBuffer& shadow,
                                      const Eigen::Vector3d& up, const FitOptions& options);
 
 // a and b from the pairs' overall ratio; u and v from a robust line through them. Throws umbra::Error on a
@@ -80,8 +80,7 @@ struct AlbedoCheck {
   double faces_shaded_original = 0, faces_sunlit_original = 0, faces_shaded_albedo = 0, faces_sunlit_albedo = 0;
   std::size_t ground_shadow_px = 0, ground_sun_px = 0, faces_shaded_px = 0, faces_sunlit_px = 0;
 };
-AlbedoCheck check_albedo(const io::Image<float>& image, const io::Image<float>& albedo,
-                         const io::Image<std::uint32_t>& ids, const mesh::TriangleMesh& mesh,
+AlbedoCheck check_albedo(const io::Image<float>& image, const io::Image<float>& albedo, const mesh::TriangleMesh& mesh,
                          const shadow::ShadowBuffer& shadow, std::uint32_t ground, std::uint32_t object, int gap = 4);
 
 }  // namespace umbra::light

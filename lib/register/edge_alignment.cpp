@@ -1,3 +1,4 @@
+#include "core/statistics.hpp"
 #include "register/edge_alignment.hpp"
 
 #include <tbb/parallel_for.h>
@@ -19,12 +20,6 @@ struct EdgePixel {
   int x, y;
   float nx, ny;  // unit normal of the model boundary
 };
-
-double parabola_peak(double left, double centre, double right) {
-  const double denominator = left - 2 * centre + right;
-  if (!(denominator < 0)) return 0;
-  return std::clamp(0.5 * (left - right) / denominator, -0.5, 0.5);
-}
 
 struct Gradient {
   io::Image<float> gx, gy;

@@ -1,3 +1,4 @@
+#include "core/statistics.hpp"
 #include "register/keypoint_transfer.hpp"
 
 #include <tbb/enumerable_thread_specific.h>
@@ -15,13 +16,6 @@ struct Residual {
   Eigen::Vector2d r;
 };
 
-double median_of(std::vector<double> v) {
-  if (v.empty()) return 0;
-  const auto mid = v.begin() + std::ptrdiff_t(v.size() / 2);
-  std::nth_element(v.begin(), mid, v.end());
-  return *mid;
-}
-
 TransferStats stats_of(const std::vector<Eigen::Vector2d>& residuals, std::size_t outliers) {
   std::vector<double> dx, dy, norm;
   for (const auto& r : residuals) {
@@ -29,7 +23,7 @@ TransferStats stats_of(const std::vector<Eigen::Vector2d>& residuals, std::size_
     dy.push_back(r.y());
     norm.push_back(r.norm());
   }
-  return {residuals.size(), outliers, median_of(dx), median_of(dy), median_of(norm)};
+  return {residuals.size(), outliers, median(dx), median(dy), median(norm)};
 }
 
 }  // namespace

@@ -1,3 +1,4 @@
+#include "core/statistics.hpp"
 #include "register/model_alignment.hpp"
 
 #include <tbb/parallel_for.h>
@@ -34,13 +35,6 @@ struct Residual {
   Eigen::Vector3d normal;    // toward the camera
   Eigen::Vector3d point;     // the moved model point
 };
-
-double median_of(std::vector<double> v) {
-  if (v.empty()) return 0;
-  const auto mid = v.begin() + std::ptrdiff_t(v.size() / 2);
-  std::nth_element(v.begin(), mid, v.end());
-  return *mid;
-}
 
 std::vector<Residual> residuals(const raycast::Scene& scene, const std::vector<PointObservation>& observations,
                                 const Similarity3& motion) {
@@ -95,7 +89,7 @@ AlignmentReport align_points_to_surface(const raycast::Scene& scene, const std::
       throw Error("alignment: only " + std::to_string(magnitudes.size()) + " of " + std::to_string(observations.size()) +
                   " rays from the cameras through their points meet the mesh; are the model and the mesh in the same frame?");
     // Robust scale of the distances; frozen after a few iterations so that the re-weighted fit can converge.
-    if (iteration < kScaleIterations) sigma = std::max(1.4826 * median_of(magnitudes), kCasterResolution * size);
+    if (iteration < kScaleIterations) sigma = std::max(1.4826 * median(magnitudes), kCasterResolution * size);
     const double gate = 3 * sigma;
     if (iteration == 0) {
       before_by_observation.resize(current.size());
@@ -175,11 +169,11 @@ AlignmentReport align_points_to_surface(const raycast::Scene& scene, const std::
       all_before.push_back(std::abs(before_by_observation[i]));
     }
   }
-  report.median_before = median_of(all_before);
-  report.median_after = median_of(all_after);
+  report.median_before = median(all_before);
+  report.median_after = median(all_after);
   for (int g = 0; g < groups; ++g)
-    report.groups.push_back({after[std::size_t(g)].size(), median_of(before[std::size_t(g)]), median_of(after[std::size_t(g)]),
-                             median_of(signed_after[std::size_t(g)])});
+    report.groups.push_back({after[std::size_t(g)].size(), median(before[std::size_t(g)]), median(after[std::size_t(g)]),
+                             median(signed_after[std::size_t(g)])});
   return report;
 }
 

@@ -1,3 +1,4 @@
+#include "core/statistics.hpp"
 #include "register/registration.hpp"
 
 #include <tbb/blocked_range.h>
@@ -24,12 +25,6 @@ struct Sums {
     return (ab - a * b / n) / std::sqrt(va * vb);
   }
 };
-
-double parabola_peak(double left, double centre, double right) {
-  const double denominator = left - 2 * centre + right;
-  if (!(denominator < 0)) return 0;
-  return std::clamp(0.5 * (left - right) / denominator, -0.5, 0.5);
-}
 
 }  // namespace
 

@@ -20,6 +20,7 @@ ShadowBuffer render_shadow_buffer(const raycast::Scene& scene, const sensor::Sen
   out.cos_incidence = io::Image<float>(w, h, 1, NAN);
   out.mask = io::Image<std::uint8_t>(w, h, 1, kNoModel);
   out.cos_up = io::Image<float>(w, h, 1, NAN);
+  out.ids = io::Image<std::uint32_t>(w, h, 1, 0);
   const Eigen::Vector3d up = options.up.normalized();
   const auto& mesh = scene.mesh();
   const auto [lo, hi] = mesh.bounds();
@@ -34,6 +35,7 @@ ShadowBuffer render_shadow_buffer(const raycast::Scene& scene, const sensor::Sen
       if (!ray) continue;
       const auto hit = scene.intersect(ray->origin, ray->direction);
       if (!hit) continue;
+      out.ids.at(x, y) = hit->face + 1;
       // The normal that faces the viewer: a face seen from behind is lit from the side the viewer sees.
       Eigen::Vector3d normal = hit->geometric_normal;
       if (normal.dot(ray->direction) > 0) normal = -normal;

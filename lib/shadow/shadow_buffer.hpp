@@ -19,6 +19,7 @@ struct ShadowBuffer {
   io::Image<float> cos_incidence;    // cosθ (NaN without model), whether lit or not
   io::Image<float> cos_up;           // cosine between the seen face's normal and up (NaN without model)
   io::Image<std::uint8_t> mask;      // Mask per pixel
+  io::Image<std::uint32_t> ids;      // the item buffer of the same rays (face + 1, 0 = no model)
   std::size_t shadow_rays = 0;
   double offset = 0;                 // how far shadow rays start off the surface (scene units)
   double seconds = 0;

@@ -42,10 +42,10 @@ double otsu_threshold(const std::vector<float>& values) {
   return lo + (best_bin + 1) * (hi - lo) / kBins;
 }
 
-ShadowAgreement compare_cast_shadow(const io::Image<float>& image, const io::Image<std::uint32_t>& ids,
-                                    const mesh::TriangleMesh& mesh, const ShadowBuffer& shadow, std::uint32_t object,
-                                    double margin) {
+ShadowAgreement compare_cast_shadow(const io::Image<float>& image, const mesh::TriangleMesh& mesh,
+                                    const ShadowBuffer& shadow, std::uint32_t object, double margin) {
   const int w = image.width, h = image.height;
+  const auto& ids = shadow.ids;
   if (ids.width != w || ids.height != h || shadow.mask.width != w) throw Error("shadow check: sizes differ");
   auto on_object = [&](int x, int y) {
     const auto id = ids.at(x, y);

@@ -16,11 +16,10 @@ struct ShadowAgreement {
   int window[4] = {0, 0, 0, 0};  // x0, y0, x1, y1 (exclusive)
 };
 
-// ids: the image's item buffer; object: the object id whose shadowed pixels are compared (0: the ground).
-// margin: how far the window extends around the predicted shadow, relative to its size.
-ShadowAgreement compare_cast_shadow(const io::Image<float>& image, const io::Image<std::uint32_t>& ids,
-                                    const mesh::TriangleMesh& mesh, const ShadowBuffer& shadow, std::uint32_t object,
-                                    double margin = 0.15);
+// object: the object id whose shadowed pixels are compared (0: the ground); faces come from the shadow
+// buffer's own item buffer. margin: how far the window extends around the predicted shadow, relative to its size.
+ShadowAgreement compare_cast_shadow(const io::Image<float>& image, const mesh::TriangleMesh& mesh,
+                                    const ShadowBuffer& shadow, std::uint32_t object, double margin = 0.15);
 
 // Otsu's threshold of the finite values (256 bins between their minimum and maximum).
 double otsu_threshold(const std::vector<float>& values);

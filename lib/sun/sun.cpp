@@ -140,4 +140,14 @@ Eigen::Vector3d toward_sun_of_view(const std::string& view_name, const std::opti
   return position.toward_sun_enu;
 }
 
+Eigen::Vector3d toward_sun_given_or_of_view(const std::vector<double>& given, const std::string& view_name,
+                                            const std::optional<std::string>& utc_time,
+                                            const std::optional<geo::Frame>& frame) {
+  if (given.empty()) return toward_sun_of_view(view_name, utc_time, frame);
+  if (given.size() != 3) throw Error("the sun's direction needs 3 numbers (x y z)");
+  const Eigen::Vector3d d(given[0], given[1], given[2]);
+  if (!(d.norm() > 0) || !d.allFinite()) throw Error("the sun's direction must be a finite non-zero vector");
+  return d.normalized();
+}
+
 }  // namespace umbra::sun

@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "geo/frame.hpp"
 
@@ -44,5 +45,9 @@ SunPosition sun_position(const UtcTime& time, const geo::Geodetic& where, const 
 // umbra::Error naming the view without a time, with a frame that has no north, or with the sun below the horizon.
 Eigen::Vector3d toward_sun_of_view(const std::string& view_name, const std::optional<std::string>& utc_time,
                                    const std::optional<geo::Frame>& frame, const SunOptions& options = {});
+// The direction a user gave (x y z, normalised; empty: the view's time as above).
+Eigen::Vector3d toward_sun_given_or_of_view(const std::vector<double>& given, const std::string& view_name,
+                                            const std::optional<std::string>& utc_time,
+                                            const std::optional<geo::Frame>& frame);
 
 }  // namespace umbra::sun
