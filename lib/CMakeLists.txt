@@ -44,3 +44,6 @@ umbra_library(shadow
 umbra_library(light
   SOURCES light/light.cpp
   DEPS umbra_shadow)
+umbra_library(synth
+  SOURCES synth/sources.cpp synth/selection.cpp synth/render.cpp synth/compare.cpp synth/outputs.cpp
+  DEPS umbra_light umbra_shadow umbra_raycast umbra_geo)

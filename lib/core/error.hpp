@@ -11,6 +11,12 @@ class Error : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// A command line that parses but asks for something inconsistent: tools report it and exit 2.
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 // "file:record: field: message", leaving out the parts that are empty.
 std::string located(const std::string& file, const std::string& record, const std::string& message);
 

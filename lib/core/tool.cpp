@@ -28,6 +28,9 @@ int run_tool(CLI::App& app, int argc, char** argv, const std::function<void()>& 
   try {
     body();
     return 0;
+  } catch (const UsageError& e) {
+    std::cerr << g_tool_name << ": " << e.what() << "\n(run " << g_tool_name << " --help for usage)\n";
+    return 2;
   } catch (const std::exception& e) {
     std::cerr << g_tool_name << ": error: " << e.what() << '\n';
     return 1;

@@ -25,13 +25,13 @@ Image<T> read_as(const std::string& path, OIIO::TypeDesc type) {
 }
 
 template <typename T>
-void write_as(const std::string& path, const Image<T>& image, OIIO::TypeDesc type) {
+void write_as(const std::string& path, const Image<T>& image, OIIO::TypeDesc type, OIIO::TypeDesc stored) {
   if (image.width <= 0 || image.height <= 0) fail(path, "", "refusing to write an empty image");
   AtomicFile file(path);
   auto out = OIIO::ImageOutput::create(path);
   if (!out) fail(path, "", "no image writer for this file name: " + OIIO::geterror());
-  OIIO::ImageSpec spec(image.width, image.height, image.channels, type);
-  if (type == OIIO::TypeDesc::UINT32 || type == OIIO::TypeDesc::FLOAT) spec.attribute("compression", "zip");
+  OIIO::ImageSpec spec(image.width, image.height, image.channels, stored);
+  if (stored == OIIO::TypeDesc::UINT32 || stored == OIIO::TypeDesc::FLOAT) spec.attribute("compression", "zip");
   if (!out->open(file.temp_path().string(), spec)) fail(path, "", "cannot open for writing: " + out->geterror());
   if (!out->write_image(type, image.pixels.data())) fail(path, "", "write failed: " + out->geterror());
   if (!out->close()) fail(path, "", "close failed: " + out->geterror());
@@ -79,6 +79,14 @@ void srgb_to_linear(Image<float>& image) {
   for (auto& v : image.pixels) v = v <= 0.04045f ? v / 12.92f : std::pow((v + 0.055f) / 1.055f, 2.4f);
 }
 
+void linear_to_srgb(Image<float>& image) {
+  for (auto& v : image.pixels) {
+    if (!std::isfinite(v)) continue;
+    const float c = std::clamp(v, 0.f, 1.f);
+    v = c <= 0.0031308f ? 12.92f * c : 1.055f * std::pow(c, 1 / 2.4f) - 0.055f;
+  }
+}
+
 Image<float> read_image_linear(const std::string& path, const std::string& encoding, bool* decoded) {
   if (encoding != "auto" && encoding != "srgb" && encoding != "linear")
     fail(path, "", "encoding must be auto, srgb or linear, got '" + encoding + "'");
@@ -106,8 +114,20 @@ Image<float> to_gray(const Image<float>& image) {
   return gray;
 }
 
-void write_image(const std::string& path, const Image<float>& image) { write_as(path, image, OIIO::TypeDesc::FLOAT); }
-void write_image(const std::string& path, const Image<std::uint32_t>& image) { write_as(path, image, OIIO::TypeDesc::UINT32); }
-void write_image(const std::string& path, const Image<std::uint8_t>& image) { write_as(path, image, OIIO::TypeDesc::UINT8); }
+void write_image(const std::string& path, const Image<float>& image) {
+  write_as(path, image, OIIO::TypeDesc::FLOAT, OIIO::TypeDesc::FLOAT);
+}
+void write_image(const std::string& path, const Image<std::uint32_t>& image) {
+  write_as(path, image, OIIO::TypeDesc::UINT32, OIIO::TypeDesc::UINT32);
+}
+void write_image(const std::string& path, const Image<std::uint8_t>& image) {
+  write_as(path, image, OIIO::TypeDesc::UINT8, OIIO::TypeDesc::UINT8);
+}
+void write_image(const std::string& path, const Image<float>& image, int bits) {
+  if (bits != 8 && bits != 16 && bits != 32) fail(path, "", "bits must be 8, 16 or 32, got " + std::to_string(bits));
+  // OpenImageIO clamps 0..1 to the integer range.
+  const auto stored = bits == 8 ? OIIO::TypeDesc::UINT8 : bits == 16 ? OIIO::TypeDesc::UINT16 : OIIO::TypeDesc::FLOAT;
+  write_as(path, image, OIIO::TypeDesc::FLOAT, stored);
+}
 
 }  // namespace umbra::io

@@ -39,5 +39,9 @@ Image<float> to_gray(const Image<float>& image);
 void write_image(const std::string& path, const Image<float>& image);
 void write_image(const std::string& path, const Image<std::uint32_t>& image);
 void write_image(const std::string& path, const Image<std::uint8_t>& image);
+// Float values stored as 8 or 16-bit integers (0..1 scaled, clamped) or as 32-bit float.
+void write_image(const std::string& path, const Image<float>& image, int bits);
+// The sRGB transfer function applied, in place (values in 0..1): linear light made ready for 8/16-bit display.
+void linear_to_srgb(Image<float>& image);
 
 }  // namespace umbra::io

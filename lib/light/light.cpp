@@ -270,12 +270,13 @@ AlbedoResult pseudo_albedo(const io::Image<float>& image, const shadow::ShadowBu
         const double intensity = image.at(x, y, c);
         const auto m = shadow.mask.at(x, y);
         const double view = sky_view && std::isfinite(shadow.cos_up.at(x, y)) ? (1 + shadow.cos_up.at(x, y)) / 2 : 1.0;
+        // intensity_of() solved for A; a + b·δ·cosθ near 0 leaves no albedo (flagged below).
         double a = NAN;
         if (m == shadow::kAttached || m == shadow::kCast) {
           a = (intensity - l.u) / (l.v * view);
         } else {
-          const double denominator = l.a * view + l.b * shadow.delta_cos.at(x, y);
-          if (denominator > 1e-6) a = intensity / denominator;  // a + b·δ·cosθ near 0: no albedo, flagged below
+          const double denominator = intensity_of(l, 1.0, false, shadow.delta_cos.at(x, y), view);
+          if (denominator > 1e-6) a = intensity / denominator;
         }
         out.albedo.at(x, y, c) = float(a);
         if (std::isfinite(a)) values.push_back(a);

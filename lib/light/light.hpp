@@ -59,6 +59,12 @@ std::vector<SamplePair> sample_pairs(const io::Image<float>& image, const mesh::
 // grazing sun (cosθ1 < 0.02), without pairs, or where a shady surface is as bright as a sunlit one.
 LightModel fit_light(const std::vector<SamplePair>& pairs, double cos_theta1, const FitOptions& options);
 
+// The model forward, the inverse of pseudo_albedo for one pixel and channel: the intensity of albedo A lit
+// (δ·cosθ > 0) or in shade, with `sky_view` the share of the sky the face sees (1 without the sky-view term).
+inline double intensity_of(const ChannelLight& l, double albedo, bool in_shade, double delta_cos, double sky_view) {
+  return in_shade ? l.u + l.v * sky_view * albedo : albedo * (l.a * sky_view + l.b * delta_cos);
+}
+
 struct AlbedoResult {
   io::Image<float> albedo;            // pseudo-albedo, channels as the image
   io::Image<float> filtered;          // out-of-range values replaced from their in-range neighbours

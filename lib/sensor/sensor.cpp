@@ -8,6 +8,12 @@
 
 namespace umbra::sensor {
 
+std::optional<SightLine> Sensor::sight(const Eigen::Vector3d& x_world, const Eigen::Vector2d& pixel) const {
+  const auto r = ray(pixel);
+  if (!r) return std::nullopt;
+  return SightLine{-r->direction, (x_world - r->origin).dot(r->direction)};
+}
+
 CentralSensor::CentralSensor(camera::Camera camera, const Rigid3& cam_from_world)
     : camera_(std::move(camera)), cam_from_world_(cam_from_world) {
   const Rigid3 world_from_cam = cam_from_world.inverse();
@@ -27,6 +33,13 @@ std::optional<Eigen::Vector2d> CentralSensor::project(const Eigen::Vector3d& x_w
 
 std::optional<double> CentralSensor::axial_depth(const WorldRay& ray, double range) const {
   return range * (world_from_cam_rotation_.transpose() * ray.direction).z();
+}
+
+std::optional<SightLine> CentralSensor::sight(const Eigen::Vector3d& x_world, const Eigen::Vector2d&) const {
+  const Eigen::Vector3d back = centre_ - x_world;
+  const double range = back.norm();
+  if (!(range > 0)) return std::nullopt;
+  return SightLine{back / range, range};
 }
 
 RpcSensor::RpcSensor(camera::RpcCamera rpc, geo::Frame frame, Eigen::Vector2d image_shift)

@@ -19,6 +19,13 @@ struct WorldRay {
   Eigen::Vector3d direction;  // unit
 };
 
+// How a sensor sees a scene point: the unit direction from the point back toward the sensor, and the point's
+// distance along the sensor's ray (the item buffer's range depth).
+struct SightLine {
+  Eigen::Vector3d toward_sensor;
+  double range = 0;
+};
+
 class Sensor {
  public:
   virtual ~Sensor() = default;
@@ -30,6 +37,8 @@ class Sensor {
   virtual std::optional<Eigen::Vector2d> project(const Eigen::Vector3d& x_world) const = 0;
   // Depth along the optical axis for a hit at `range` along `ray`; nothing for sensors without an axis.
   virtual std::optional<double> axial_depth(const WorldRay& ray, double range) const = 0;
+  // The sight line to a point that images at `pixel` (= project(x_world)); by default from ray(pixel).
+  virtual std::optional<SightLine> sight(const Eigen::Vector3d& x_world, const Eigen::Vector2d& pixel) const;
 };
 
 class CentralSensor final : public Sensor {
@@ -40,6 +49,10 @@ class CentralSensor final : public Sensor {
   std::optional<WorldRay> ray(const Eigen::Vector2d& pixel) const override;
   std::optional<Eigen::Vector2d> project(const Eigen::Vector3d& x_world) const override;
   std::optional<double> axial_depth(const WorldRay& ray, double range) const override;
+  std::optional<SightLine> sight(const Eigen::Vector3d& x_world, const Eigen::Vector2d& pixel) const override;
+  const Eigen::Vector3d& centre() const { return centre_; }
+  const camera::Camera& camera() const { return camera_; }
+  const Rigid3& cam_from_world() const { return cam_from_world_; }
 
  private:
   camera::Camera camera_;

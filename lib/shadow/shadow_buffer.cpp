@@ -10,6 +10,12 @@
 
 namespace umbra::shadow {
 
+double shadow_ray_offset(const mesh::TriangleMesh& mesh, double relative_offset) {
+  // The offset scales with the scene, and with the magnitude of its coordinates around the ray caster's origin.
+  const auto [lo, hi] = mesh.bounds();
+  return relative_offset * std::max((hi - lo).norm(), 1e-12);
+}
+
 ShadowBuffer render_shadow_buffer(const raycast::Scene& scene, const sensor::Sensor& sensor,
                                   const Eigen::Vector3d& toward_sun, const ShadowOptions& options) {
   if (!(std::abs(toward_sun.norm() - 1) < 1e-6)) throw Error("shadow buffer: the sun direction must be a unit vector");
@@ -22,11 +28,7 @@ ShadowBuffer render_shadow_buffer(const raycast::Scene& scene, const sensor::Sen
   out.cos_up = io::Image<float>(w, h, 1, NAN);
   out.ids = io::Image<std::uint32_t>(w, h, 1, 0);
   const Eigen::Vector3d up = options.up.normalized();
-  const auto& mesh = scene.mesh();
-  const auto [lo, hi] = mesh.bounds();
-  // The offset scales with the scene, and with the magnitude of its coordinates around the ray caster's origin.
-  const double extent = std::max((hi - lo).norm(), 1e-12);
-  out.offset = options.relative_offset * extent;
+  out.offset = shadow_ray_offset(scene.mesh(), options.relative_offset);
   std::atomic<std::size_t> rays{0};
   tbb::parallel_for(0, h, [&](int y) {
     std::size_t local_rays = 0;
@@ -49,8 +51,7 @@ ShadowBuffer render_shadow_buffer(const raycast::Scene& scene, const sensor::Sen
       }
       const Eigen::Vector3d point = ray->origin + hit->distance * ray->direction;
       ++local_rays;
-      const auto blocker = scene.intersect(point + out.offset * normal, toward_sun, out.offset);
-      if (blocker) {
+      if (blocked_toward_sun(scene, point, normal, toward_sun, out.offset)) {
         out.delta_cos.at(x, y) = 0;
         out.mask.at(x, y) = kCast;
       } else {

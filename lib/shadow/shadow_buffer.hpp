@@ -33,6 +33,15 @@ struct ShadowOptions {
   Eigen::Vector3d up{0, 0, 1};  // the scene's up, for cos_up
 };
 
+// How far shadow rays start off the surface: relative_offset times the extent of the mesh's bounds.
+double shadow_ray_offset(const mesh::TriangleMesh& mesh, double relative_offset);
+// Whether a surface point (normal on the side it is seen from, facing the sun) has the model between it and
+// the sun: the one shadow ray of a cast-shadow test.
+inline bool blocked_toward_sun(const raycast::Scene& scene, const Eigen::Vector3d& point, const Eigen::Vector3d& normal,
+                               const Eigen::Vector3d& toward_sun, double offset) {
+  return bool(scene.intersect(point + offset * normal, toward_sun, offset));
+}
+
 // toward_sun: unit direction toward the sun in the scene's frame.
 ShadowBuffer render_shadow_buffer(const raycast::Scene& scene, const sensor::Sensor& sensor,
                                   const Eigen::Vector3d& toward_sun, const ShadowOptions& options = {});

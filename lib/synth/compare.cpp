@@ -1,0 +1,44 @@
+#include "synth/compare.hpp"
+
+#include <cmath>
+
+#include "core/error.hpp"
+
+namespace umbra::synth {
+
+Agreement compare_images(const io::Image<float>& a, const io::Image<float>& b, const io::Image<std::uint8_t>& use) {
+  if (a.width != b.width || a.height != b.height || a.width != use.width || a.height != use.height)
+    throw Error("compare: images of different sizes (" + std::to_string(a.width) + "x" + std::to_string(a.height) +
+                " and " + std::to_string(b.width) + "x" + std::to_string(b.height) + ")");
+  if (a.channels != b.channels)
+    throw Error("compare: " + std::to_string(a.channels) + " channels against " + std::to_string(b.channels));
+  const auto ga = io::to_gray(a), gb = io::to_gray(b);
+  double sa = 0, sb = 0, saa = 0, sbb = 0, sab = 0, se = 0;
+  std::size_t n = 0;
+  for (int y = 0; y < a.height; ++y)
+    for (int x = 0; x < a.width; ++x) {
+      if (!use.at(x, y)) continue;
+      const double va = ga.at(x, y), vb = gb.at(x, y);
+      if (!std::isfinite(va) || !std::isfinite(vb)) continue;
+      bool finite = true;
+      double e = 0;
+      for (int c = 0; c < a.channels; ++c) {
+        const double d = double(a.at(x, y, c)) - b.at(x, y, c);
+        finite = finite && std::isfinite(d);
+        e += d * d;
+      }
+      if (!finite) continue;
+      ++n;
+      sa += va, sb += vb, saa += va * va, sbb += vb * vb, sab += va * vb, se += e;
+    }
+  if (n < 2) throw Error("compare: fewer than 2 pixels to compare");
+  Agreement out;
+  out.pixels = n;
+  const double ca = saa - sa * sa / n, cb = sbb - sb * sb / n, cab = sab - sa * sb / n;
+  out.ncc = ca > 0 && cb > 0 ? cab / std::sqrt(ca * cb) : 0;
+  out.rmse = std::sqrt(se / (double(n) * a.channels));
+  out.psnr_db = out.rmse > 0 ? 20 * std::log10(1.0 / out.rmse) : INFINITY;
+  return out;
+}
+
+}  // namespace umbra::synth

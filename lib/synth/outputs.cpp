@@ -1,0 +1,202 @@
+#include "synth/outputs.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <map>
+
+#include "core/error.hpp"
+#include "core/statistics.hpp"
+#include "geo/geotiff.hpp"
+#include "shadow/shadow_buffer.hpp"
+#include "synth/compare.hpp"
+
+namespace umbra::synth {
+
+namespace {
+
+std::string lower_extension(const std::string& path) {
+  std::string e = std::filesystem::path(path).extension().string();
+  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  return e;
+}
+
+io::Image<std::uint8_t> stretched(const io::Image<float>& image) {
+  std::vector<double> values;
+  for (float v : image.pixels)
+    if (std::isfinite(v)) values.push_back(v);
+  const double lo = values.empty() ? 0 : quantile(values, 0.005), hi = values.empty() ? 1 : quantile(values, 0.995);
+  io::Image<std::uint8_t> out(image.width, image.height, image.channels, 0);
+  for (std::size_t i = 0; i < image.pixels.size(); ++i)
+    if (std::isfinite(image.pixels[i]))
+      out.pixels[i] = std::uint8_t(std::lround(255 * std::clamp((image.pixels[i] - lo) / std::max(hi - lo, 1e-12), 0.0, 1.0)));
+  return out;
+}
+
+// A colour per small integer (0 black), for ids and source indices.
+std::array<std::uint8_t, 3> colour_of(std::uint32_t v) {
+  if (v == 0) return {0, 0, 0};
+  std::uint32_t h = v * 2654435761u;
+  return {std::uint8_t(64 + (h & 0x7f)), std::uint8_t(64 + ((h >> 8) & 0x7f)), std::uint8_t(64 + ((h >> 16) & 0x7f))};
+}
+
+io::Image<std::uint8_t> coloured(const io::Image<std::uint32_t>& ids) {
+  io::Image<std::uint8_t> out(ids.width, ids.height, 3, 0);
+  for (int y = 0; y < ids.height; ++y)
+    for (int x = 0; x < ids.width; ++x) {
+      const auto c = colour_of(ids.at(x, y));
+      for (int k = 0; k < 3; ++k) out.at(x, y, k) = c[k];
+    }
+  return out;
+}
+
+}  // namespace
+
+nlohmann::json write_outputs(const std::string& path, const RenderResult& r, const Layers& L, const OutputOptions& o) {
+  const std::string ext = lower_extension(path);
+  if (ext != ".png" && ext != ".tif" && ext != ".tiff" && ext != ".exr")
+    fail(path, "", "the output must end in .png, .tif, .tiff or .exr");
+  const int bits = o.bits ? o.bits : ext == ".png" ? 8 : 32;
+  if (ext == ".png" && bits == 32) fail(path, "", "PNG stores 8 or 16 bits, not float");
+  if (ext == ".exr" && bits != 32) fail(path, "", "EXR output is float (--bits 32)");
+  if (!std::filesystem::path(path).parent_path().empty())
+    std::filesystem::create_directories(std::filesystem::path(path).parent_path());
+  nlohmann::json out = {{"image", path}, {"layers", nlohmann::json::object()}, {"previews", nlohmann::json::object()}};
+  io::Image<float> image = r.image;
+  if (o.srgb && bits != 32) io::linear_to_srgb(image);
+  if (o.rpc && bits == 32 && image.channels == 1 && ext != ".exr")
+    geo::write_rpc_tiff(path, image, *o.rpc, NAN);
+  else
+    io::write_image(path, image, bits);
+  const std::string base = (std::filesystem::path(path).parent_path() / std::filesystem::path(path).stem()).string();
+  auto layer = [&](const std::string& name, const std::string& suffix) {
+    const std::string p = base + suffix;
+    out["layers"][name] = p;
+    return p;
+  };
+  auto preview = [&](const std::string& name, const io::Image<std::uint8_t>& img) {
+    if (!o.previews) return;
+    const std::string p = base + "." + name + ".preview.png";
+    io::write_image(p, img);
+    out["previews"][name] = p;
+  };
+  if (L.depth) {
+    const std::string p = layer("depth", ".depth.tif");
+    if (o.rpc) geo::write_rpc_tiff(p, r.depth, *o.rpc, NAN);
+    else io::write_image(p, r.depth);
+    preview("depth", stretched(r.depth));
+  }
+  if (L.normal) {
+    io::write_image(layer("normal", ".normal.tif"), r.normal);
+    io::Image<std::uint8_t> n(r.normal.width, r.normal.height, 3, 0);
+    for (std::size_t i = 0; i < r.normal.pixels.size(); ++i)
+      if (std::isfinite(r.normal.pixels[i])) n.pixels[i] = std::uint8_t(std::lround(127.5 * (r.normal.pixels[i] + 1)));
+    preview("normal", n);
+  }
+  if (L.face) {
+    io::write_image(layer("face", ".face.tif"), r.face);
+    preview("face", coloured(r.face));
+  }
+  if (L.object) {
+    io::write_image(layer("object", ".object.tif"), r.object);
+    preview("object", coloured(r.object));
+  }
+  if (L.shading) {
+    io::write_image(layer("cos_incidence", ".cos.tif"), r.cos_incidence);
+    io::write_image(layer("shadow_mask", ".shadow.png"), r.shadow_mask);
+    io::Image<std::uint8_t> s(r.shadow_mask.width, r.shadow_mask.height, 1, 0);
+    const std::uint8_t grey[4] = {255, 110, 40, 0};  // lit, attached, cast, no model
+    for (std::size_t i = 0; i < s.pixels.size(); ++i) s.pixels[i] = grey[r.shadow_mask.pixels[i] & 3];
+    preview("shadow", s);
+  }
+  if (L.albedo) {
+    io::write_image(layer("albedo", ".albedo.tif"), r.albedo);
+    preview("albedo", stretched(r.albedo));
+  }
+  if (L.source) {
+    io::write_image(layer("source", ".source.tif"), r.source);
+    io::write_image(layer("source_pixel", ".source-pixel.tif"), r.source_pixel);
+    preview("source", coloured(r.source));
+  }
+  if (L.mask) {
+    io::write_image(layer("mask", ".mask.png"), r.mask);
+    // white: a source sees it; blue: default-filled; red: neighbourhood failed; yellow: tangential; black: none
+    io::Image<std::uint8_t> m(r.mask.width, r.mask.height, 3, 255);
+    for (int y = 0; y < m.height; ++y)
+      for (int x = 0; x < m.width; ++x) {
+        const auto b = r.mask.at(x, y);
+        std::array<std::uint8_t, 3> c{255, 255, 255};
+        if (b & kTangential) c = {230, 200, 40};
+        if (b & kNeighbourhoodFailed) c = {220, 60, 60};
+        if (b & kDefaultFilled) c = {60, 90, 220};
+        if (b & kNoInformation) c = {0, 0, 0};
+        for (int k = 0; k < 3; ++k) m.at(x, y, k) = c[k];
+      }
+    preview("mask", m);
+  }
+  if (L.samples) {
+    io::write_image(layer("samples", ".samples.tif"), r.samples);
+    io::Image<float> f(r.samples.width, r.samples.height, 1);
+    for (std::size_t i = 0; i < f.pixels.size(); ++i) f.pixels[i] = float(r.samples.pixels[i]);
+    preview("samples", stretched(f));
+  }
+  return out;
+}
+
+namespace {
+
+nlohmann::json agreement_json(const Agreement& a) {
+  return {{"ncc", a.ncc}, {"psnr_db", a.psnr_db}, {"rmse", a.rmse}, {"pixels", a.pixels}};
+}
+
+}  // namespace
+
+nlohmann::json compare_with_view(const RenderResult& r, const io::View& view, const std::vector<Source>& sources,
+                                 const sensor::Sensor& target, const mesh::TriangleMesh& mesh) {
+  if (view.image.empty()) fail(view.name, "", "--compare needs a view with an image");
+  if (r.mask.pixels.empty() || r.object.pixels.empty()) throw Error("compare: the render has no mask or object layer");
+  const io::Image<float> real = io::read_image_float(view.image);
+  io::Image<std::uint8_t> use(r.image.width, r.image.height, 1, 0);
+  for (std::size_t i = 0; i < use.pixels.size(); ++i)
+    use.pixels[i] = (r.mask.pixels[i] & (kDefaultFilled | kNoInformation)) == 0;
+  nlohmann::json out = {{"with", view.name}};
+  out["render"] = agreement_json(compare_images(r.image, real, use));
+  std::map<std::uint32_t, io::Image<std::uint8_t>> per_object;
+  for (std::size_t i = 0; i < use.pixels.size(); ++i) {
+    if (!use.pixels[i]) continue;
+    auto& m = per_object.try_emplace(r.object.pixels[i] - 1, use.width, use.height, 1, std::uint8_t(0)).first->second;
+    m.pixels[i] = 1;
+  }
+  // The nearest real photo (camera centre) as it is: what the render must beat.
+  const auto* central = dynamic_cast<const sensor::CentralSensor*>(&target);
+  const Source* nearest = nullptr;
+  double best = INFINITY;
+  for (const auto& s : sources) {
+    const auto* c = dynamic_cast<const sensor::CentralSensor*>(s.sensor.get());
+    if (!central || !c || s.image.width != real.width || s.image.height != real.height ||
+        s.image.channels != real.channels)
+      continue;
+    const double d = (c->centre() - central->centre()).norm();
+    if (d < best) best = d, nearest = &s;
+  }
+  if (nearest) {
+    out["baseline"] = agreement_json(compare_images(nearest->image, real, use));
+    out["baseline"]["photo"] = nearest->name;
+    out["baseline"]["centre_distance"] = best;
+  } else {
+    out["baseline"] = "none: no source photo of the same size with a central camera";
+  }
+  nlohmann::json objects = nlohmann::json::object();
+  for (const auto& [id, m] : per_object) {
+    std::size_t n = 0;
+    for (auto v : m.pixels) n += v;
+    if (n < 2) continue;
+    nlohmann::json o = agreement_json(compare_images(r.image, real, m));
+    if (id < mesh.object_names.size() && !mesh.object_names[id].empty()) o["name"] = mesh.object_names[id];
+    objects[std::to_string(id)] = o;
+  }
+  out["objects"] = objects;
+  return out;
+}
+
+}  // namespace umbra::synth

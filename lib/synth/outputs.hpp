@@ -1,0 +1,36 @@
+#pragma once
+// What umbra-render writes and checks: the image (8/16-bit or float, sRGB-encoded on request, a GeoTIFF with
+// RPC for an RPC camera), the ground-truth layers beside it with PNG previews, and the comparison of a render
+// with a real image against the baseline of the nearest real photo as it is.
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "camera/rpc.hpp"
+#include "io/views.hpp"
+#include "mesh/mesh.hpp"
+#include "synth/render.hpp"
+
+namespace umbra::synth {
+
+struct OutputOptions {
+  int bits = 0;        // 8, 16, 32 (float); 0: 8 for .png, 32 otherwise
+  bool srgb = false;   // encode 8/16-bit output with the sRGB transfer function
+  bool previews = false;
+  std::optional<camera::RpcCoefficients> rpc;  // the new view's RPC, stored in its float TIFFs
+};
+
+// `path`'s extension picks the format; layers go to the same name with .depth.tif, .normal.tif, .face.tif,
+// .object.tif, .cos.tif, .shadow.png, .albedo.tif, .source.tif, .source-pixel.tif, .mask.png, .samples.tif.
+// Returns {"image": path, "layers": {name: path}, "previews": {...}}.
+nlohmann::json write_outputs(const std::string& path, const RenderResult& result, const Layers& layers,
+                             const OutputOptions& options);
+
+// NCC and PSNR of the render against the real image of `view`, on the pixels some source sees (mask without
+// default or no-information bits), overall and per object; and the same for the nearest source photo (camera
+// centres) taken as it is, the baseline a render must beat. Needs the mask and object layers.
+nlohmann::json compare_with_view(const RenderResult& result, const io::View& view, const std::vector<Source>& sources,
+                                 const sensor::Sensor& target, const mesh::TriangleMesh& mesh);
+
+}  // namespace umbra::synth

@@ -1,0 +1,123 @@
+#include "synth/selection.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+namespace umbra::synth {
+
+double pixel_footprint(const sensor::Sensor& sensor, const Eigen::Vector3d& x, const Eigen::Vector2d& pixel,
+                       const Eigen::Vector3d& toward_sensor, double range) {
+  // A step across the line of sight, 1e-3 of the range: small against the scene, large against float noise.
+  const Eigen::Vector3d across = toward_sensor.unitOrthogonal();
+  const double step = 1e-3 * std::max(std::abs(range), 1e-9);
+  const auto q = sensor.project(x + step * across);
+  if (!q) return NAN;
+  const double pixels = (*q - pixel).norm();
+  return pixels > 0 ? step / pixels : NAN;
+}
+
+namespace {
+
+bool sees(const Source& s, int px, int py, std::uint32_t face, double range, const SelectionOptions& o) {
+  const auto& ids = s.buffer.ids;
+  if (px < 0 || py < 0 || px >= ids.width || py >= ids.height) return false;
+  if (ids.at(px, py) == face + 1) return true;
+  if (o.visibility != Visibility::FaceOrDepth || ids.at(px, py) == 0) return false;
+  return std::abs(double(s.buffer.depth.at(px, py)) - range) <= o.depth_tolerance * range;
+}
+
+}  // namespace
+
+void gather_candidates(const std::vector<Source>& sources, const Eigen::Vector3d& x, std::uint32_t face,
+                       const Eigen::Vector3d& normal, const Eigen::Vector3d& toward_view, double footprint,
+                       const SelectionOptions& options, std::vector<Candidate>& out) {
+  for (int s = 0; s < int(sources.size()); ++s) {
+    const Source& source = sources[s];
+    const auto p = source.sensor->project(x);
+    if (!p || !(p->x() >= 0 && p->y() >= 0 && p->x() < source.image.width && p->y() < source.image.height)) continue;
+    const auto line = source.sensor->sight(x, *p);
+    if (!line) continue;
+    const double cos_orientation = normal.dot(line->toward_sensor);
+    if (cos_orientation <= 0) continue;  // the source sees the face from behind
+    const int px = int(p->x()), py = int(p->y());
+    if (!sees(source, px, py, face, line->range, options)) continue;
+    Candidate c;
+    c.source = s;
+    c.pixel = *p;
+    c.cos_orientation = cos_orientation;
+    c.cos_priority = toward_view.dot(line->toward_sensor);
+    c.neighbourhood_ok = true;
+    for (int dy = -1; dy <= 1 && c.neighbourhood_ok; ++dy)
+      for (int dx = -1; dx <= 1; ++dx)
+        if (!sees(source, px + dx, py + dy, face, line->range, options)) {
+          c.neighbourhood_ok = false;
+          break;
+        }
+    if (options.blend > 1 && options.resolution_weight > 0 && footprint > 0) {
+      const double own = pixel_footprint(*source.sensor, x, *p, line->toward_sensor, line->range);
+      c.resolution_penalty = std::isfinite(own) ? std::max(0.0, std::log(own / footprint)) : 0;
+    }
+    out.push_back(c);
+  }
+}
+
+Choice choose(const std::vector<Candidate>& candidates, const SelectionOptions& o) {
+  Choice choice;
+  if (candidates.empty()) return choice;
+  // The neighbourhood test first: only where no source passes it do the others count (and the pixel says so).
+  std::vector<int> pool;
+  for (int i = 0; i < int(candidates.size()); ++i)
+    if (!o.neighbourhood || candidates[i].neighbourhood_ok) pool.push_back(i);
+  if (pool.empty()) {
+    choice.mask |= kNeighbourhoodFailed;
+    pool.resize(candidates.size());
+    std::iota(pool.begin(), pool.end(), 0);
+  }
+  const double tangential = std::cos(o.tangential_deg * M_PI / 180);
+  if (o.blend <= 1) {
+    int best = pool.front();
+    double best_score = -INFINITY;
+    for (int i : pool) {
+      const auto& c = candidates[i];
+      const double score = (o.priority ? o.priority_weight * c.cos_priority : 0) +
+                           (o.orientation ? o.orientation_weight * c.cos_orientation : 0);
+      if (score > best_score) best_score = score, best = i;  // ties (criteria off) keep the first source
+    }
+    choice.count = 1;
+    choice.candidate[0] = best;
+    choice.weight[0] = 1;
+    if (candidates[best].cos_orientation < tangential) choice.mask |= kTangential;
+    return choice;
+  }
+  // Unstructured-lumigraph blending: penalties, the n best, weights falling to zero at the (n+1)-th penalty.
+  std::vector<std::pair<double, int>> ranked;
+  for (int i : pool) {
+    const auto& c = candidates[i];
+    const double penalty = (o.priority ? o.priority_weight * (1 - c.cos_priority) : 0) +
+                           (o.orientation ? o.orientation_weight * (1 - c.cos_orientation) : 0) +
+                           o.resolution_weight * c.resolution_penalty;
+    ranked.emplace_back(std::max(penalty, 0.0), i);
+  }
+  std::sort(ranked.begin(), ranked.end());
+  const int n = std::min({o.blend, kMaxBlend, int(ranked.size())});
+  const double threshold = int(ranked.size()) > n ? ranked[n].first : 2 * ranked[n - 1].first;
+  double total = 0;
+  for (int k = 0; k < n; ++k) {
+    const double p = std::max(ranked[k].first, 1e-9);
+    const double w = threshold > p ? (1 - p / threshold) / p : 0;
+    choice.candidate[k] = ranked[k].second;
+    choice.weight[k] = w;
+    total += w;
+  }
+  if (!(total > 0)) {  // equal penalties: equal weights
+    for (int k = 0; k < n; ++k) choice.weight[k] = 1;
+    total = n;
+  }
+  for (int k = 0; k < n; ++k) choice.weight[k] /= total;
+  choice.count = n;
+  if (candidates[choice.candidate[0]].cos_orientation < tangential) choice.mask |= kTangential;
+  return choice;
+}
+
+}  // namespace umbra::synth

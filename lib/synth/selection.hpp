@@ -1,0 +1,72 @@
+#pragma once
+// Which real image gives the value of a scene point (paper section 2.3): the sources whose item buffer shows
+// the point, each criterion switchable and weighted — priority (the real view direction closest to the new
+// one), orientation (the most frontal view of the surface), neighbourhood (all 3x3 neighbours see the same
+// point) — or a soft blend of the best few with unstructured-lumigraph weights (angle and resolution penalties,
+// Buehler et al. 2001), which the paper does not have.
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "synth/sources.hpp"
+
+namespace umbra::synth {
+
+enum class Visibility {
+  Face,         // the paper's test: the source pixel shows the same face
+  FaceOrDepth,  // or its depth agrees with the point's (meshes whose faces are smaller than a pixel)
+};
+
+struct SelectionOptions {
+  bool priority = true;
+  double priority_weight = 1;
+  bool orientation = true;
+  double orientation_weight = 1;
+  bool neighbourhood = true;  // prefer source pixels whose 3x3 neighbours all pass the visibility test
+  bool defaults = true;       // points no source sees get their face's mean (else: no information)
+  int blend = 1;              // 1: the best source; n ≥ 2: blend of the n best
+  double resolution_weight = 1;  // of the blend's resolution penalty
+  Visibility visibility = Visibility::FaceOrDepth;
+  double depth_tolerance = 0.005;  // relative to the range, for FaceOrDepth
+  double tangential_deg = 75;      // views more oblique than this are flagged
+};
+
+enum MaskBit : std::uint8_t {
+  kDefaultFilled = 1,        // the face's mean over the sources, no source sees the point
+  kNeighbourhoodFailed = 2,  // the chosen source pixel has neighbours that see something else
+  kTangential = 4,           // the chosen source sees the surface more obliquely than tangential_deg
+  kNoInformation = 8,        // no model, or a face no source sees (global mean or background)
+};
+
+struct Candidate {
+  int source = -1;
+  Eigen::Vector2d pixel;
+  double cos_priority = 0;     // between the directions toward the new view and toward the source
+  double cos_orientation = 0;  // between the surface normal and the direction toward the source
+  double resolution_penalty = 0;  // max(0, log(source footprint / new footprint))
+  bool neighbourhood_ok = false;
+};
+
+constexpr int kMaxBlend = 8;
+
+struct Choice {
+  int count = 0;  // 0: no source sees the point
+  std::array<int, kMaxBlend> candidate{};  // indices into the candidate list
+  std::array<double, kMaxBlend> weight{};  // sum to 1; the first is the largest
+  std::uint8_t mask = 0;
+};
+
+// The point `x` on face `face` (normal facing the new view), seen from the new view along `toward_view`, with
+// `footprint` the new pixel's size there (scene units). Appends the sources that see it to `out`.
+void gather_candidates(const std::vector<Source>& sources, const Eigen::Vector3d& x, std::uint32_t face,
+                       const Eigen::Vector3d& normal, const Eigen::Vector3d& toward_view, double footprint,
+                       const SelectionOptions& options, std::vector<Candidate>& out);
+
+Choice choose(const std::vector<Candidate>& candidates, const SelectionOptions& options);
+
+// The size of a sensor's pixel at x (scene units), from projecting x and a point beside it.
+double pixel_footprint(const sensor::Sensor& sensor, const Eigen::Vector3d& x, const Eigen::Vector2d& pixel,
+                       const Eigen::Vector3d& toward_sensor, double range);
+
+}  // namespace umbra::synth

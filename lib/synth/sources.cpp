@@ -1,0 +1,210 @@
+#include "synth/sources.hpp"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/error.hpp"
+#include "core/statistics.hpp"
+#include "sensor/view_sensor.hpp"
+
+namespace umbra::synth {
+
+float Source::bilinear(const Eigen::Vector2d& pixel, int c) const {
+  const double fx = std::clamp(pixel.x() - 0.5, 0.0, double(image.width - 1));
+  const double fy = std::clamp(pixel.y() - 0.5, 0.0, double(image.height - 1));
+  const int x0 = int(fx), y0 = int(fy);
+  const int x1 = std::min(x0 + 1, image.width - 1), y1 = std::min(y0 + 1, image.height - 1);
+  const double tx = fx - x0, ty = fy - y0;
+  const double top = (1 - tx) * image.at(x0, y0, c) + tx * image.at(x1, y0, c);
+  const double bottom = (1 - tx) * image.at(x0, y1, c) + tx * image.at(x1, y1, c);
+  return float(gain[c] * ((1 - ty) * top + ty * bottom) + offset[c]);
+}
+
+std::vector<bool> reaches(const std::vector<const sensor::Sensor*>& sensors, const std::vector<Eigen::Vector3d>& points) {
+  std::vector<bool> out(sensors.size(), false);
+  tbb::parallel_for(std::size_t(0), sensors.size(), [&](std::size_t s) {
+    const auto& sensor = *sensors[s];
+    for (const auto& x : points) {
+      const auto p = sensor.project(x);
+      if (p && p->x() >= 0 && p->y() >= 0 && p->x() < sensor.width() && p->y() < sensor.height()) {
+        out[s] = true;
+        return;
+      }
+    }
+  });
+  return out;
+}
+
+namespace {
+
+// Per face and channel: the sum of the source's values where its item buffer shows the face, and the count.
+void accumulate(const Source& source, std::vector<double>& sums, std::vector<std::uint32_t>& counts) {
+  const int channels = source.image.channels;
+  const auto& ids = source.buffer.ids;
+  for (int y = 0; y < ids.height; ++y)
+    for (int x = 0; x < ids.width; ++x) {
+      const std::uint32_t id = ids.at(x, y);
+      if (id == 0) continue;
+      for (int c = 0; c < channels; ++c) sums[std::size_t(id - 1) * channels + c] += source.value(x, y, c);
+      ++counts[id - 1];
+    }
+}
+
+}  // namespace
+
+FaceDefaults face_defaults(const std::vector<Source>& sources, std::size_t faces) {
+  FaceDefaults out;
+  out.channels = sources.empty() ? 1 : sources.front().image.channels;
+  std::vector<double> sums(faces * out.channels, 0.0);
+  out.pixels.assign(faces, 0);
+  for (const auto& s : sources) {
+    if (s.image.channels != out.channels)
+      throw Error("source " + s.name + ": " + std::to_string(s.image.channels) + " channels, the others have " +
+                  std::to_string(out.channels));
+    accumulate(s, sums, out.pixels);
+  }
+  out.mean.assign(faces * out.channels, NAN);
+  std::vector<double> total(out.channels, 0.0);
+  std::size_t all = 0;
+  for (std::size_t f = 0; f < faces; ++f) {
+    if (out.pixels[f] == 0) continue;
+    all += out.pixels[f];
+    for (int c = 0; c < out.channels; ++c) {
+      out.mean[f * out.channels + c] = float(sums[f * out.channels + c] / out.pixels[f]);
+      total[c] += sums[f * out.channels + c];
+    }
+  }
+  out.global.assign(out.channels, 0.f);
+  for (int c = 0; c < out.channels; ++c) out.global[c] = all ? float(total[c] / all) : 0.f;
+  return out;
+}
+
+Normalisation parse_normalisation(const std::string& name) {
+  if (name == "none") return Normalisation::None;
+  if (name == "gain") return Normalisation::Gain;
+  if (name == "affine") return Normalisation::Affine;
+  throw Error("normalisation: expected none, gain or affine, got '" + name + "'");
+}
+
+namespace {
+
+struct LineFit {
+  double gain = 1, offset = 0;
+};
+
+// ref ≈ gain·m + offset by least squares, then once more without the residuals beyond 3 robust sigmas.
+LineFit fit_line(const std::vector<double>& m, const std::vector<double>& ref, bool affine) {
+  std::vector<bool> keep(m.size(), true);
+  LineFit fit;
+  for (int pass = 0; pass < 2; ++pass) {
+    double sm = 0, sr = 0, smm = 0, smr = 0, n = 0;
+    for (std::size_t i = 0; i < m.size(); ++i) {
+      if (!keep[i]) continue;
+      sm += m[i], sr += ref[i], smm += m[i] * m[i], smr += m[i] * ref[i], n += 1;
+    }
+    if (n < 2) break;
+    const double variance = smm / n - (sm / n) * (sm / n);
+    if (affine && variance > 1e-12 * std::max(1e-12, smm / n)) {
+      fit.gain = (smr / n - sm / n * sr / n) / variance;
+      fit.offset = sr / n - fit.gain * sm / n;
+    } else if (smm > 0) {
+      fit.gain = smr / smm;
+      fit.offset = 0;
+    }
+    std::vector<double> residuals;
+    for (std::size_t i = 0; i < m.size(); ++i) residuals.push_back(std::abs(ref[i] - fit.gain * m[i] - fit.offset));
+    const double sigma = 1.4826 * median(residuals);
+    for (std::size_t i = 0; i < m.size(); ++i) keep[i] = residuals[i] <= 3 * sigma + 1e-12;
+  }
+  return fit;
+}
+
+}  // namespace
+
+nlohmann::json normalise(std::vector<Source>& sources, std::size_t faces, Normalisation mode, int min_pixels) {
+  nlohmann::json out = nlohmann::json::array();
+  if (sources.empty()) return out;
+  const int channels = sources.front().image.channels;
+  for (auto& s : sources) {
+    s.gain.assign(channels, 1.0);
+    s.offset.assign(channels, 0.0);
+  }
+  if (mode == Normalisation::None) {
+    for (const auto& s : sources) out.push_back({{"name", s.name}, {"gain", s.gain}, {"offset", s.offset}, {"faces", 0}});
+    return out;
+  }
+  // Per source, per face means of the raw values.
+  std::vector<std::vector<double>> means(sources.size());
+  std::vector<std::vector<std::uint32_t>> counts(sources.size());
+  for (std::size_t i = 0; i < sources.size(); ++i) {
+    means[i].assign(faces * channels, 0.0);
+    counts[i].assign(faces, 0);
+    accumulate(sources[i], means[i], counts[i]);
+    for (std::size_t f = 0; f < faces; ++f)
+      for (int c = 0; c < channels; ++c)
+        if (counts[i][f]) means[i][f * channels + c] /= counts[i][f];
+  }
+  for (std::size_t i = 0; i < sources.size(); ++i) {
+    std::size_t used = 0;
+    for (int c = 0; c < channels; ++c) {
+      std::vector<double> m, ref;
+      for (std::size_t f = 0; f < faces; ++f) {
+        if (counts[i][f] < std::uint32_t(min_pixels)) continue;
+        std::vector<double> all;
+        for (std::size_t j = 0; j < sources.size(); ++j)
+          if (counts[j][f] >= std::uint32_t(min_pixels)) all.push_back(means[j][f * channels + c]);
+        if (all.size() < 2) continue;
+        m.push_back(means[i][f * channels + c]);
+        ref.push_back(median(all));
+      }
+      used = m.size();
+      if (m.size() < 10) continue;  // too few shared faces: left as it is, and the report says so
+      const LineFit fit = fit_line(m, ref, mode == Normalisation::Affine);
+      sources[i].gain[c] = fit.gain;
+      sources[i].offset[c] = fit.offset;
+    }
+    out.push_back({{"name", sources[i].name}, {"gain", sources[i].gain}, {"offset", sources[i].offset}, {"faces", used}});
+  }
+  return out;
+}
+
+std::vector<Source> load_sources(const raycast::Scene& scene, const std::vector<io::View>& views,
+                                 const std::optional<geo::Frame>& frame,
+                                 const std::function<std::string(const io::View&)>& image_of,
+                                 const std::vector<Eigen::Vector3d>& points, int supersampling,
+                                 std::vector<std::string>& left_out) {
+  std::vector<std::unique_ptr<sensor::Sensor>> sensors;
+  std::vector<const sensor::Sensor*> raw;
+  for (const auto& v : views) {
+    sensors.push_back(sensor::make_sensor(v, frame));
+    raw.push_back(sensors.back().get());
+  }
+  const auto reach = reaches(raw, points);
+  std::vector<Source> out;
+  for (std::size_t i = 0; i < views.size(); ++i) {
+    if (!reach[i]) {
+      left_out.push_back(views[i].name);
+      continue;
+    }
+    Source s;
+    s.name = views[i].name;
+    s.sensor = std::move(sensors[i]);
+    const std::string path = image_of(views[i]);
+    s.image = io::read_image_float(path);
+    if (s.image.width != s.sensor->width() || s.image.height != s.sensor->height())
+      throw Error(path + ": " + std::to_string(s.image.width) + "x" + std::to_string(s.image.height) +
+                  " pixels, but view " + s.name + "'s camera has " + std::to_string(s.sensor->width()) + "x" +
+                  std::to_string(s.sensor->height()));
+    raycast::ItemBufferOptions options;
+    options.supersampling = supersampling;
+    s.buffer = raycast::render_item_buffer(scene, *s.sensor, options);
+    s.gain.assign(s.image.channels, 1.0);
+    s.offset.assign(s.image.channels, 0.0);
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
+}  // namespace umbra::synth

@@ -1,0 +1,72 @@
+#pragma once
+// The real images a new view is textured from (paper sections 2.2-2.4): each with its sensor, its pixels (the
+// photo as it is, or its pseudo-albedo) and its item buffer, the per-face default values they give, and the
+// histogram normalisation that makes them agree before mapping.
+#include <Eigen/Core>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "geo/frame.hpp"
+#include "io/image.hpp"
+#include "io/views.hpp"
+#include "raycast/item_buffer.hpp"
+#include "raycast/scene.hpp"
+#include "sensor/sensor.hpp"
+
+namespace umbra::synth {
+
+struct Source {
+  std::string name;
+  std::unique_ptr<sensor::Sensor> sensor;
+  io::Image<float> image;       // values mapped onto the model
+  raycast::ItemBuffer buffer;   // ids and range depth at the image's own pixels
+  std::vector<double> gain, offset;  // per channel: value' = gain·value + offset (identity without normalisation)
+
+  float value(int x, int y, int c) const { return float(gain[c] * image.at(x, y, c) + offset[c]); }
+  // Bilinear interpolation at a pixel position (umbra's convention: the upper-left pixel's centre is 0.5, 0.5),
+  // clamped at the image border.
+  float bilinear(const Eigen::Vector2d& pixel, int c) const;
+};
+
+// Which of the sensors can image at least one of the points (in front of it and inside its image): a photo
+// that cannot see any point the new view sees is never loaded.
+std::vector<bool> reaches(const std::vector<const sensor::Sensor*>& sensors, const std::vector<Eigen::Vector3d>& points);
+
+// The paper's default value: per face the mean over every pixel of every source where the face is visible,
+// and the global mean for faces no source sees.
+struct FaceDefaults {
+  int channels = 0;
+  std::vector<float> mean;          // faces × channels, NaN where the face is seen nowhere
+  std::vector<std::uint32_t> pixels;  // per face: how many source pixels the mean is over
+  std::vector<float> global;        // per channel
+  bool seen(std::uint32_t face) const { return pixels[face] > 0; }
+};
+FaceDefaults face_defaults(const std::vector<Source>& sources, std::size_t faces);
+
+enum class Normalisation { None, Gain, Affine };
+Normalisation parse_normalisation(const std::string& name);  // "none", "gain", "affine"; throws umbra::Error
+
+// Histogram normalisation across the sources before mapping: per source and channel, the gain (and offset)
+// that brings its per-face means onto the median of all sources' means of the same faces, fitted by least
+// squares over the faces that at least two sources see with `min_pixels` pixels each. Sets Source::gain/offset
+// and returns the transforms as data ([{name, gain: [..], offset: [..], faces}]).
+nlohmann::json normalise(std::vector<Source>& sources, std::size_t faces, Normalisation mode, int min_pixels = 20);
+
+}  // namespace umbra::synth
+
+namespace umbra::synth {
+
+// The sources of a render: of `views`, those that can see one of `points` (the new view's, visible_points()),
+// each with its item buffer (k×k supersampled) and the image `image_of(view)` names. The others are not loaded;
+// their names go to `left_out`. Throws umbra::Error naming the view whose image and camera differ in size.
+std::vector<Source> load_sources(const raycast::Scene& scene, const std::vector<io::View>& views,
+                                 const std::optional<geo::Frame>& frame,
+                                 const std::function<std::string(const io::View&)>& image_of,
+                                 const std::vector<Eigen::Vector3d>& points, int supersampling,
+                                 std::vector<std::string>& left_out);
+
+}  // namespace umbra::synth
