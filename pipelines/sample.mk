@@ -11,7 +11,7 @@ OUT ?= demo-out
 SCENE := $(OUT)/scene
 
 .PHONY: all
-all: $(OUT)/itembuf.jsonl $(OUT)/albedo.jsonl
+all: $(OUT)/itembuf.jsonl $(OUT)/albedo.jsonl $(OUT)/relit/relit.json
 
 $(SCENE)/sparse/points3D.txt $(SCENE)/mesh.obj &:
 	$(BIN)/samples/umbra-make-sample $(SCENE)
@@ -44,3 +44,15 @@ $(OUT)/albedo.jsonl: $(OUT)/light.json $(OUT)/shadows.jsonl
 	  --light $< --out-dir $(OUT)/albedo > $@.tmp
 	mv $@.tmp $@
 	@echo "demo: shadows in $(OUT)/shadows/, pseudo-albedo previews in $(OUT)/albedo/"
+
+# The end of the demo: a new view (view1's camera moved 3 units to its right) under a new sun from the east, rendered from the pseudo-albedo of all four photos, with its
+# ground truth and PNG previews (relit/relit.png, relit/relit.*.preview.png).
+NEW_SUN := 0.6 0.5 0.6
+$(OUT)/new.jsonl: $(OUT)/views.jsonl
+	jq -c 'select(.name == "view1.png") | .name = "new" | .image = "" | .cam_from_world.translation[0] -= 3' $< > $@.tmp
+	mv $@.tmp $@
+
+$(OUT)/relit/relit.json: $(OUT)/light.json $(OUT)/new.jsonl $(OUT)/mesh.ply
+	$(MAKE) -f pipelines/relight.mk BIN=$(BIN) VIEWS=$(OUT)/views.jsonl MESH=$(OUT)/mesh.ply LIGHT=$(OUT)/light.json \
+	  SUN="$(SUN)" NEW_SUN="$(NEW_SUN)" NEW=$(OUT)/new.jsonl OUT=$(OUT)/relit
+	@echo "demo: relit new view in $(OUT)/relit/relit.png, ground truth beside it (previews: $(OUT)/relit/*.preview.png)"

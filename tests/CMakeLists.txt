@@ -40,3 +40,4 @@ add_test(NAME giza_pipeline
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_giza.sh ${CMAKE_BINARY_DIR} ${UMBRA_DATA_DIR}
                  ${CMAKE_BINARY_DIR}/test-scratch/giza ${CMAKE_SOURCE_DIR})
 set_tests_properties(giza_pipeline PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:")
+umbra_test(test_render SOURCES synth/test_render.cpp DEPS umbra_synth umbra_test_main)

@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "core/error.hpp"
+#include "core/statistics.hpp"
 #include "core/stage_log.hpp"
 #include "core/tool.hpp"
 #include "geo/geotiff.hpp"
@@ -24,15 +25,17 @@ int main(int argc, char** argv) {
       "Examples:\n"
       "  umbra-render --views views.jsonl --mesh mesh.ply --like 100_7104.JPG --exclude 100_7104.JPG \\\n"
       "      -o loo/100_7104.png --compare 100_7104.JPG\n"
+      "  umbra-render --views views.jsonl --mesh mesh.ply --leave-one-out --out-dir loo\n"
       "  umbra-render --views registered.jsonl --mesh pyramid.ply --frame frame.json --like img1.tif \\\n"
       "      --albedo-dir albedo --light light1.json --toward-sun -0.8 0.1 0.6 -o relit.tif --truth all",
       "umbra-render"};
+  std::string out_dir;
   std::string views_path, mesh_path, frame_path, new_path, new_view, like, out_path, albedo_dir, light_path;
   std::string truth = "", encoding = "linear", normalisation = "none", visibility = "depth", compare_with,
               stats_path, transforms_path;
   std::vector<std::string> exclude, only;
   std::vector<double> toward, up, ab;
-  bool adaptive = false, sky_view = false, previews = false, stats = false;
+  bool leave_one_out = false, adaptive = false, sky_view = false, previews = false, stats = false;
   bool no_priority = false, no_orientation = false, no_neighbourhood = false, no_defaults = false;
   int bits = 0, source_k = 1, footprint_step = 8;
   synth::RenderOptions options;
@@ -44,7 +47,9 @@ int main(int argc, char** argv) {
   app.add_option("--like", like, "the new view is the camera of this real view")->excludes(new_opt);
   app.add_option("--exclude", exclude, "real views not used as sources (repeatable)");
   app.add_option("--only", only, "use only these real views as sources (repeatable)");
-  app.add_option("-o,--output", out_path, "image: .png/.tif (8, 16 bits or float), .exr; truth beside it")->required();
+  app.add_option("-o,--output", out_path, "image: .png/.tif (8, 16 bits or float), .exr; truth beside it");
+  app.add_flag("--leave-one-out", leave_one_out, "render every real view from the others and compare (--out-dir)");
+  app.add_option("--out-dir", out_dir, "folder for --leave-one-out renders (NAME.png and truth)");
   app.add_option("--bits", bits, "8, 16 or 32 (float); default 8 for .png, 32 for .tif/.exr")->check(CLI::IsMember({8, 16, 32}));
   app.add_option("--output-encoding", encoding, "linear (as computed) or srgb (encode 8/16-bit output for display)")
       ->check(CLI::IsMember({"linear", "srgb"}));
@@ -57,7 +62,7 @@ int main(int argc, char** argv) {
   app.add_option("--up", up, "the scene's up (sky view); default the frame's, else +z")->expected(3);
   app.add_flag("--sky-view", sky_view, "relight: ambient light scaled by the sky a face sees, as umbra-albedo --sky-view");
   app.add_option("-k,--supersampling", options.supersampling, "k: k x k samples per pixel (adaptive: the most)")->check(CLI::Range(1, 16));
-  app.add_flag("--adaptive", adaptive, "2x2 first, refined where samples disagree in face, depth or colour");
+  app.add_flag("--adaptive", adaptive, "corners and centre first, refined where they disagree in face, depth or colour");
   app.add_option("--colour-tolerance", options.colour_tolerance, "adaptive: samples disagree beyond this value");
   app.add_option("--source-supersampling", source_k, "k x k samples per pixel of the real images' item buffers")->check(CLI::Range(1, 16));
   app.add_flag("--no-priority", no_priority, "selection: ignore the view direction");
@@ -86,7 +91,12 @@ int main(int argc, char** argv) {
     const raycast::Scene scene(mesh);
     const std::vector<io::View> real = io::read_views(views_path);
     io::View target_view;
-    if (!like.empty()) {
+    if (leave_one_out) {
+      if (!like.empty() || !new_path.empty()) throw UsageError("--leave-one-out renders every real view: no --like or --new");
+      if (out_dir.empty()) throw UsageError("--leave-one-out writes to --out-dir");
+    } else if (out_path.empty()) {
+      throw UsageError("where to write the image: -o FILE");
+    } else if (!like.empty()) {
       target_view = io::find_view(views_path, like);
     } else if (!new_path.empty()) {
       const auto all = io::read_views(new_path);
@@ -96,7 +106,6 @@ int main(int argc, char** argv) {
     } else {
       throw UsageError("the new view: --like NAME or --new FILE");
     }
-    const auto target = sensor::make_sensor(target_view, frame);
     std::vector<io::View> candidates;
     for (const auto& v : real) {
       if (std::find(exclude.begin(), exclude.end(), v.name) != exclude.end()) continue;
@@ -107,7 +116,7 @@ int main(int argc, char** argv) {
     if (candidates.empty()) fail(views_path, "", "no real view left to texture from (--exclude / --only)");
     options.adaptive = adaptive;
     options.layers = synth::Layers::parse(truth);
-    if (!compare_with.empty()) options.layers.mask = options.layers.object = true;
+    if (!compare_with.empty() || leave_one_out) options.layers.mask = options.layers.object = true;
     auto& sel = options.selection;
     sel.priority = !no_priority, sel.orientation = !no_orientation, sel.neighbourhood = !no_neighbourhood;
     sel.defaults = !no_defaults;
@@ -131,7 +140,19 @@ int main(int argc, char** argv) {
     }
 
     stages.start("footprint test");
-    const auto points = synth::visible_points(scene, *target, footprint_step);
+    std::vector<const io::View*> targets;
+    if (leave_one_out) {
+      for (const auto& v : candidates) targets.push_back(&v);
+    } else {
+      targets.push_back(&target_view);
+    }
+    std::vector<Eigen::Vector3d> points;
+    std::vector<std::unique_ptr<sensor::Sensor>> target_sensors;
+    for (const io::View* t : targets) {
+      target_sensors.push_back(sensor::make_sensor(*t, frame));
+      const auto p = synth::visible_points(scene, *target_sensors.back(), footprint_step);
+      points.insert(points.end(), p.begin(), p.end());
+    }
     stages.start("load sources and their item buffers");
     std::vector<std::string> left_out;
     auto image_of = [&](const io::View& v) {
@@ -141,42 +162,83 @@ int main(int argc, char** argv) {
     std::vector<synth::Source> sources =
         synth::load_sources(scene, candidates, frame, image_of, points, source_k, left_out);
     if (sources.empty()) fail(views_path, "", "no real image can see what the new view sees");
-    stages.start("normalisation and default values");
-    const auto transforms = synth::normalise(sources, mesh.num_faces(), synth::parse_normalisation(normalisation));
-    if (!transforms_path.empty()) write_report(transforms_path, transforms);
-    const auto defaults = synth::face_defaults(sources, mesh.num_faces());
-    stages.start("render");
-    const auto result = synth::render_view(scene, *target, sources, defaults, options);
-    stages.start("write");
-    synth::OutputOptions out_options;
-    out_options.bits = bits;
-    out_options.srgb = encoding == "srgb";
-    out_options.previews = previews;
-    if (target_view.rpc) out_options.rpc = target_view.rpc->image_coefficients(target_view.rpc_image_shift);
-    const auto written = synth::write_outputs(out_path, result, options.layers, out_options);
-    nlohmann::json report = {{"view", target_view.name},
-                             {"width", target->width()},
-                             {"height", target->height()},
-                             {"sources", nlohmann::json::array()},
-                             {"left_out", left_out},
-                             {"relit", relight},
-                             {"rays", result.rays},
-                             {"shadow_rays", result.shadow_rays},
-                             {"samples_per_pixel", double(result.rays) / (double(target->width()) * target->height())},
-                             {"pixels", {{"default_filled", result.pixels_default},
-                                         {"neighbourhood_failed", result.pixels_neighbourhood_failed},
-                                         {"tangential", result.pixels_tangential},
-                                         {"no_information", result.pixels_no_information},
-                                         {"refined", result.pixels_refined}}},
-                             {"render_seconds", result.seconds},
-                             {"outputs", written}};
-    for (const auto& s : sources) report["sources"].push_back(s.name);
-    if (!compare_with.empty()) {
-      stages.start("compare");
-      report["compare"] = synth::compare_with_view(result, io::find_view(views_path, compare_with), sources, *target,
-                                                   mesh);
+    nlohmann::json summary = {{"leave_one_out", nlohmann::json::array()}};
+    std::vector<double> nccs, baselines;
+    for (std::size_t t = 0; t < targets.size(); ++t) {
+      const io::View& view = *targets[t];
+      const sensor::Sensor& target = *target_sensors[t];
+      // The sources of this render: all but the view itself in a leave-one-out run, and only those that reach it.
+      std::vector<synth::Source*> set;
+      std::vector<const sensor::Sensor*> sensors;
+      for (auto& src : sources)
+        if (!leave_one_out || src.name != view.name) set.push_back(&src), sensors.push_back(src.sensor.get());
+      const auto reach = synth::reaches(sensors, synth::visible_points(scene, target, footprint_step));
+      std::vector<std::string> unused = left_out;
+      synth::SourceSet used;
+      std::vector<synth::Source*> mutable_used;
+      for (std::size_t i = 0; i < set.size(); ++i) {
+        if (!reach[i]) {
+          unused.push_back(set[i]->name);
+          continue;
+        }
+        used.push_back(set[i]);
+        mutable_used.push_back(set[i]);  // normalised for this render (renders run one after another)
+      }
+      if (used.empty()) fail(views_path, view.name, "no other real image can see what this view sees");
+      stages.start("normalisation and default values");
+      const auto transforms = synth::normalise(mutable_used, mesh, synth::parse_normalisation(normalisation));
+      if (!transforms_path.empty() && !leave_one_out) write_report(transforms_path, transforms);
+      if (!transforms.empty() && transforms[0].contains("converged") && !transforms[0]["converged"].get<bool>())
+        log("warning: the normalisation did not converge in " + transforms[0]["rounds"].dump() +
+            " rounds; the transforms are the last round's");
+      const auto defaults = synth::face_defaults(used, mesh.num_faces());
+      stages.start("render");
+      const auto result = synth::render_view(scene, target, used, defaults, options);
+      stages.start("write");
+      synth::OutputOptions out_options;
+      out_options.bits = bits;
+      out_options.srgb = encoding == "srgb";
+      out_options.previews = previews;
+      if (view.rpc) out_options.rpc = view.rpc->image_coefficients(view.rpc_image_shift);
+      const std::string path =
+          leave_one_out ? out_dir + "/" + std::filesystem::path(view.name).stem().string() + ".png" : out_path;
+      const auto written = synth::write_outputs(path, result, options.layers, out_options);
+      nlohmann::json report = {{"view", view.name},
+                               {"width", target.width()},
+                               {"height", target.height()},
+                               {"sources", nlohmann::json::array()},
+                               {"left_out", unused},
+                               {"relit", relight},
+                               {"rays", result.rays},
+                               {"shadow_rays", result.shadow_rays},
+                               {"samples_per_pixel", double(result.rays) / (double(target.width()) * target.height())},
+                               {"pixels", {{"default_filled", result.pixels_default},
+                                           {"neighbourhood_failed", result.pixels_neighbourhood_failed},
+                                           {"tangential", result.pixels_tangential},
+                                           {"no_information", result.pixels_no_information},
+                                           {"refined", result.pixels_refined}}},
+                               {"render_seconds", result.seconds},
+                               {"outputs", written}};
+      for (const auto* s : used) report["sources"].push_back(s->name);
+      const std::string compare_name = leave_one_out ? view.name : compare_with;
+      if (!compare_name.empty()) {
+        stages.start("compare");
+        report["compare"] = synth::compare_with_view(result, io::find_view(views_path, compare_name), used, target,
+                                                     mesh, encoding == "srgb");
+        nccs.push_back(report["compare"]["render"]["ncc"]);
+        if (report["compare"]["baseline"].is_object()) baselines.push_back(report["compare"]["baseline"]["ncc"]);
+        summary["leave_one_out"].push_back({{"view", view.name}, {"ncc", report["compare"]["render"]["ncc"]},
+                                            {"psnr_db", report["compare"]["render"]["psnr_db"]},
+                                            {"baseline", report["compare"]["baseline"]}});
+      }
+      if (stats && !leave_one_out) report["stats"] = stages.json();
+      std::cout << report.dump() << std::endl;
     }
-    if (stats) report["stats"] = stages.json();
-    std::cout << report.dump() << std::endl;
+    if (leave_one_out) {
+      summary["median_ncc"] = median(nccs);
+      summary["median_baseline_ncc"] = baselines.empty() ? NAN : median(baselines);
+      if (stats) summary["stats"] = stages.json();
+      std::cout << summary.dump() << std::endl;
+    }
   });
 }

@@ -151,16 +151,18 @@ nlohmann::json agreement_json(const Agreement& a) {
 
 }  // namespace
 
-nlohmann::json compare_with_view(const RenderResult& r, const io::View& view, const std::vector<Source>& sources,
-                                 const sensor::Sensor& target, const mesh::TriangleMesh& mesh) {
+nlohmann::json compare_with_view(const RenderResult& r, const io::View& view, const SourceSet& sources,
+                                 const sensor::Sensor& target, const mesh::TriangleMesh& mesh, bool srgb) {
   if (view.image.empty()) fail(view.name, "", "--compare needs a view with an image");
   if (r.mask.pixels.empty() || r.object.pixels.empty()) throw Error("compare: the render has no mask or object layer");
   const io::Image<float> real = io::read_image_float(view.image);
   io::Image<std::uint8_t> use(r.image.width, r.image.height, 1, 0);
   for (std::size_t i = 0; i < use.pixels.size(); ++i)
     use.pixels[i] = (r.mask.pixels[i] & (kDefaultFilled | kNoInformation)) == 0;
-  nlohmann::json out = {{"with", view.name}};
-  out["render"] = agreement_json(compare_images(r.image, real, use));
+  nlohmann::json out = {{"with", view.name}, {"render_srgb_encoded", srgb}};
+  io::Image<float> rendered = r.image;
+  if (srgb) io::linear_to_srgb(rendered);
+  out["render"] = agreement_json(compare_images(rendered, real, use));
   std::map<std::uint32_t, io::Image<std::uint8_t>> per_object;
   for (std::size_t i = 0; i < use.pixels.size(); ++i) {
     if (!use.pixels[i]) continue;
@@ -171,13 +173,13 @@ nlohmann::json compare_with_view(const RenderResult& r, const io::View& view, co
   const auto* central = dynamic_cast<const sensor::CentralSensor*>(&target);
   const Source* nearest = nullptr;
   double best = INFINITY;
-  for (const auto& s : sources) {
-    const auto* c = dynamic_cast<const sensor::CentralSensor*>(s.sensor.get());
-    if (!central || !c || s.image.width != real.width || s.image.height != real.height ||
-        s.image.channels != real.channels)
+  for (const Source* s : sources) {
+    const auto* c = dynamic_cast<const sensor::CentralSensor*>(s->sensor.get());
+    if (!central || !c || s->image.width != real.width || s->image.height != real.height ||
+        s->image.channels != real.channels)
       continue;
     const double d = (c->centre() - central->centre()).norm();
-    if (d < best) best = d, nearest = &s;
+    if (d < best) best = d, nearest = s;
   }
   if (nearest) {
     out["baseline"] = agreement_json(compare_images(nearest->image, real, use));
@@ -191,7 +193,7 @@ nlohmann::json compare_with_view(const RenderResult& r, const io::View& view, co
     std::size_t n = 0;
     for (auto v : m.pixels) n += v;
     if (n < 2) continue;
-    nlohmann::json o = agreement_json(compare_images(r.image, real, m));
+    nlohmann::json o = agreement_json(compare_images(rendered, real, m));
     if (id < mesh.object_names.size() && !mesh.object_names[id].empty()) o["name"] = mesh.object_names[id];
     objects[std::to_string(id)] = o;
   }

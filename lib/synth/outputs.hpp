@@ -29,8 +29,9 @@ nlohmann::json write_outputs(const std::string& path, const RenderResult& result
 
 // NCC and PSNR of the render against the real image of `view`, on the pixels some source sees (mask without
 // default or no-information bits), overall and per object; and the same for the nearest source photo (camera
-// centres) taken as it is, the baseline a render must beat. Needs the mask and object layers.
-nlohmann::json compare_with_view(const RenderResult& result, const io::View& view, const std::vector<Source>& sources,
-                                 const sensor::Sensor& target, const mesh::TriangleMesh& mesh);
+// centres) taken as it is, the baseline a render must beat. Needs the mask and object layers. `srgb`: the render
+// is linear light and the real image sRGB-encoded (a photo): the render is encoded before the comparison.
+nlohmann::json compare_with_view(const RenderResult& result, const io::View& view, const SourceSet& sources,
+                                 const sensor::Sensor& target, const mesh::TriangleMesh& mesh, bool srgb = false);
 
 }  // namespace umbra::synth

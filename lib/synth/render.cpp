@@ -56,7 +56,7 @@ struct Sample {
 
 class Evaluator {
  public:
-  Evaluator(const raycast::Scene& scene, const sensor::Sensor& target, const std::vector<Source>& sources,
+  Evaluator(const raycast::Scene& scene, const sensor::Sensor& target, const SourceSet& sources,
             const FaceDefaults& defaults, const RenderOptions& options)
       : scene_(scene), target_(target), sources_(sources), defaults_(defaults), options_(options),
         channels_(defaults.channels) {
@@ -93,7 +93,7 @@ class Evaluator {
         double v = 0;
         for (int k = 0; k < choice.count; ++k) {
           const auto& cand = scratch[choice.candidate[k]];
-          v += choice.weight[k] * sources_[cand.source].bilinear(cand.pixel, c);
+          v += choice.weight[k] * sources_[cand.source]->bilinear(cand.pixel, c);
         }
         s.albedo[c] = float(v);
       }
@@ -135,7 +135,7 @@ class Evaluator {
  private:
   const raycast::Scene& scene_;
   const sensor::Sensor& target_;
-  const std::vector<Source>& sources_;
+  const SourceSet& sources_;
   const FaceDefaults& defaults_;
   const RenderOptions& options_;
   int channels_;
@@ -159,7 +159,7 @@ bool disagree(const std::vector<Sample>& samples, int channels, const RenderOpti
 
 }  // namespace
 
-RenderResult render_view(const raycast::Scene& scene, const sensor::Sensor& target, const std::vector<Source>& sources,
+RenderResult render_view(const raycast::Scene& scene, const sensor::Sensor& target, const SourceSet& sources,
                          const FaceDefaults& defaults, const RenderOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   const int k = options.supersampling;
@@ -204,10 +204,20 @@ RenderResult render_view(const raycast::Scene& scene, const sensor::Sensor& targ
     std::vector<Candidate> scratch;
     std::vector<Sample> samples;
     std::size_t local_rays = 0, d = 0, nb = 0, t = 0, none = 0, refined = 0;
-    for (int y = rows.begin(); y != rows.end(); ++y)
+    // Adaptive: the pixel corners, shared with the neighbours (two rows of them at a time), and the centre
+    // detect disagreement; a straight edge through a pixel always separates one of its corners from another.
+    std::vector<Sample> upper, lower;
+    auto corner_row = [&](int cy, std::vector<Sample>& row) {
+      row.clear();
+      for (int cx = 0; cx <= w; ++cx) row.push_back(eval.at({double(cx), double(cy)}, scratch));
+      local_rays += std::size_t(w) + 1;
+    };
+    if (options.adaptive) corner_row(rows.begin(), upper);
+    for (int y = rows.begin(); y != rows.end(); ++y) {
+      if (options.adaptive) corner_row(y + 1, lower);
       for (int x = 0; x < w; ++x) {
         // The pixel-centre sample carries the ground truth; it is one of the k×k samples when k is odd.
-        const bool centre_in_grid = !options.adaptive && k % 2 == 1;
+        const bool centre_in_grid = options.adaptive || k % 2 == 1;
         const std::size_t rays_before = local_rays;
         std::optional<Sample> centre;
         if (any_layer || centre_in_grid) {
@@ -226,28 +236,40 @@ RenderResult render_view(const raycast::Scene& scene, const sensor::Sensor& targ
               ++local_rays;
             }
         };
+        std::array<double, kMaxChannels> value{};
+        bool quincunx = false;
         if (!options.adaptive) {
           grid(k);
         } else {
-          int n = 2;
-          grid(n);
-          while (n * 2 <= k && disagree(samples, channels, options)) {
-            n *= 2;
-            grid(n);
+          samples = {upper[x], upper[x + 1], lower[x], lower[x + 1], *centre};
+          quincunx = !disagree(samples, channels, options);
+          if (quincunx) {
+            // Corners and centre agree: their quincunx mean (corners 1/8, centre 1/2) is the pixel's value.
+            for (int c = 0; c < channels; ++c)
+              value[c] = 0.125 * (samples[0].colour[c] + samples[1].colour[c] + samples[2].colour[c] +
+                                  samples[3].colour[c]) + 0.5 * samples[4].colour[c];
+          } else {
+            ++refined;
+            for (int n = 4;; n *= 2) {
+              grid(std::min(n, k));
+              if (n >= k || !disagree(samples, channels, options)) break;
+            }
           }
-          if (n > 2) ++refined;
         }
-        for (int c = 0; c < channels; ++c) {
-          double sum = 0;
-          for (const auto& s : samples) sum += s.colour[c];
-          out.image.at(x, y, c) = float(sum / samples.size());
-        }
+        if (!quincunx)
+          for (int c = 0; c < channels; ++c) {
+            double sum = 0;
+            for (const auto& s : samples) sum += s.colour[c];
+            value[c] = sum / samples.size();
+          }
+        for (int c = 0; c < channels; ++c) out.image.at(x, y, c) = float(value[c]);
         const Sample& ref = centre ? *centre : samples.front();
         if (ref.mask & kDefaultFilled) ++d;
         if (ref.mask & kNeighbourhoodFailed) ++nb;
         if (ref.mask & kTangential) ++t;
         if (ref.mask & kNoInformation) ++none;
-        if (L.samples) out.samples.at(x, y) = std::uint32_t(local_rays - rays_before);
+        // Adaptive: a pixel's share of the corners it shares with its neighbours counts as one sample.
+        if (L.samples) out.samples.at(x, y) = std::uint32_t(local_rays - rays_before + (options.adaptive ? 1 : 0));
         if (!centre) continue;
         const Sample& s = *centre;
         if (L.mask) out.mask.at(x, y) = s.mask;
@@ -269,6 +291,8 @@ RenderResult render_view(const raycast::Scene& scene, const sensor::Sensor& targ
           out.source_pixel.at(x, y, 1) = float(s.source_pixel.y());
         }
       }
+      if (options.adaptive) std::swap(upper, lower);
+    }
     rays += local_rays;
     n_default += d, n_neighbourhood += nb, n_tangential += t, n_none += none, n_refined += refined;
   });

@@ -44,7 +44,9 @@ struct RenderOptions {
   SelectionOptions selection;
   std::optional<Relight> relight;  // nothing: the sources' own light, and no shadow rays
   int supersampling = 1;           // k: k×k samples per pixel; adaptive: the most per side
-  bool adaptive = false;           // 2×2 first, doubled per side where samples disagree, up to `supersampling`
+  // Adaptive: the pixel's corners and centre first (corners shared: about 2 rays a pixel), where they disagree
+  // 4×4, doubled per side while the samples still disagree, up to `supersampling`.
+  bool adaptive = false;
   double colour_tolerance = 0.02;  // samples disagree beyond this (any channel) ...
   double depth_tolerance = 0.01;   // ... or beyond this relative depth, or on different faces
   Layers layers;
@@ -58,12 +60,12 @@ struct RenderResult {
   io::Image<std::uint8_t> shadow_mask, mask;
   std::size_t rays = 0, shadow_rays = 0;
   std::size_t pixels_default = 0, pixels_neighbourhood_failed = 0, pixels_tangential = 0, pixels_no_information = 0;
-  std::size_t pixels_refined = 0;  // adaptive: pixels that went beyond 2×2
+  std::size_t pixels_refined = 0;  // adaptive: pixels whose corners and centre disagreed
   double seconds = 0;
 };
 
 // The sources must have been normalised (normalise()) and `defaults` made from them.
-RenderResult render_view(const raycast::Scene& scene, const sensor::Sensor& target, const std::vector<Source>& sources,
+RenderResult render_view(const raycast::Scene& scene, const sensor::Sensor& target, const SourceSet& sources,
                          const FaceDefaults& defaults, const RenderOptions& options);
 
 // Points the new view sees, from one ray every `step` pixels: what the footprint test (reaches()) needs.

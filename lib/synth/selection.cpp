@@ -29,11 +29,11 @@ bool sees(const Source& s, int px, int py, std::uint32_t face, double range, con
 
 }  // namespace
 
-void gather_candidates(const std::vector<Source>& sources, const Eigen::Vector3d& x, std::uint32_t face,
+void gather_candidates(const SourceSet& sources, const Eigen::Vector3d& x, std::uint32_t face,
                        const Eigen::Vector3d& normal, const Eigen::Vector3d& toward_view, double footprint,
                        const SelectionOptions& options, std::vector<Candidate>& out) {
   for (int s = 0; s < int(sources.size()); ++s) {
-    const Source& source = sources[s];
+    const Source& source = *sources[s];
     const auto p = source.sensor->project(x);
     if (!p || !(p->x() >= 0 && p->y() >= 0 && p->x() < source.image.width && p->y() < source.image.height)) continue;
     const auto line = source.sensor->sight(x, *p);

@@ -59,7 +59,7 @@ struct Choice {
 
 // The point `x` on face `face` (normal facing the new view), seen from the new view along `toward_view`, with
 // `footprint` the new pixel's size there (scene units). Appends the sources that see it to `out`.
-void gather_candidates(const std::vector<Source>& sources, const Eigen::Vector3d& x, std::uint32_t face,
+void gather_candidates(const SourceSet& sources, const Eigen::Vector3d& x, std::uint32_t face,
                        const Eigen::Vector3d& normal, const Eigen::Vector3d& toward_view, double footprint,
                        const SelectionOptions& options, std::vector<Candidate>& out);
 

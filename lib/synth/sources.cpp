@@ -22,6 +22,12 @@ float Source::bilinear(const Eigen::Vector2d& pixel, int c) const {
   return float(gain[c] * ((1 - ty) * top + ty * bottom) + offset[c]);
 }
 
+SourceSet all_of(const std::vector<Source>& sources) {
+  SourceSet out;
+  for (const auto& s : sources) out.push_back(&s);
+  return out;
+}
+
 std::vector<bool> reaches(const std::vector<const sensor::Sensor*>& sensors, const std::vector<Eigen::Vector3d>& points) {
   std::vector<bool> out(sensors.size(), false);
   tbb::parallel_for(std::size_t(0), sensors.size(), [&](std::size_t s) {
@@ -54,16 +60,16 @@ void accumulate(const Source& source, std::vector<double>& sums, std::vector<std
 
 }  // namespace
 
-FaceDefaults face_defaults(const std::vector<Source>& sources, std::size_t faces) {
+FaceDefaults face_defaults(const SourceSet& sources, std::size_t faces) {
   FaceDefaults out;
-  out.channels = sources.empty() ? 1 : sources.front().image.channels;
+  out.channels = sources.empty() ? 1 : sources.front()->image.channels;
   std::vector<double> sums(faces * out.channels, 0.0);
   out.pixels.assign(faces, 0);
-  for (const auto& s : sources) {
-    if (s.image.channels != out.channels)
-      throw Error("source " + s.name + ": " + std::to_string(s.image.channels) + " channels, the others have " +
+  for (const Source* s : sources) {
+    if (s->image.channels != out.channels)
+      throw Error("source " + s->name + ": " + std::to_string(s->image.channels) + " channels, the others have " +
                   std::to_string(out.channels));
-    accumulate(s, sums, out.pixels);
+    accumulate(*s, sums, out.pixels);
   }
   out.mean.assign(faces * out.channels, NAN);
   std::vector<double> total(out.channels, 0.0);
@@ -123,50 +129,90 @@ LineFit fit_line(const std::vector<double>& m, const std::vector<double>& ref, b
 
 }  // namespace
 
-nlohmann::json normalise(std::vector<Source>& sources, std::size_t faces, Normalisation mode, int min_pixels) {
+nlohmann::json normalise(const std::vector<Source*>& sources, const mesh::TriangleMesh& mesh, Normalisation mode) {
   nlohmann::json out = nlohmann::json::array();
   if (sources.empty()) return out;
-  const int channels = sources.front().image.channels;
-  for (auto& s : sources) {
-    s.gain.assign(channels, 1.0);
-    s.offset.assign(channels, 0.0);
+  const int channels = sources.front()->image.channels;
+  for (Source* s : sources) {
+    s->gain.assign(channels, 1.0);
+    s->offset.assign(channels, 0.0);
   }
   if (mode == Normalisation::None) {
-    for (const auto& s : sources) out.push_back({{"name", s.name}, {"gain", s.gain}, {"offset", s.offset}, {"faces", 0}});
+    for (const Source* s : sources)
+      out.push_back({{"name", s->name}, {"gain", s->gain}, {"offset", s->offset}, {"faces", 0}});
     return out;
   }
-  // Per source, per face means of the raw values.
-  std::vector<std::vector<double>> means(sources.size());
-  std::vector<std::vector<std::uint32_t>> counts(sources.size());
-  for (std::size_t i = 0; i < sources.size(); ++i) {
-    means[i].assign(faces * channels, 0.0);
-    counts[i].assign(faces, 0);
-    accumulate(sources[i], means[i], counts[i]);
-    for (std::size_t f = 0; f < faces; ++f)
-      for (int c = 0; c < channels; ++c)
-        if (counts[i][f]) means[i][f * channels + c] /= counts[i][f];
-  }
-  for (std::size_t i = 0; i < sources.size(); ++i) {
-    std::size_t used = 0;
-    for (int c = 0; c < channels; ++c) {
-      std::vector<double> m, ref;
-      for (std::size_t f = 0; f < faces; ++f) {
-        if (counts[i][f] < std::uint32_t(min_pixels)) continue;
-        std::vector<double> all;
-        for (std::size_t j = 0; j < sources.size(); ++j)
-          if (counts[j][f] >= std::uint32_t(min_pixels)) all.push_back(means[j][f * channels + c]);
-        if (all.size() < 2) continue;
-        m.push_back(means[i][f * channels + c]);
-        ref.push_back(median(all));
-      }
-      used = m.size();
-      if (m.size() < 10) continue;  // too few shared faces: left as it is, and the report says so
-      const LineFit fit = fit_line(m, ref, mode == Normalisation::Affine);
-      sources[i].gain[c] = fit.gain;
-      sources[i].offset[c] = fit.offset;
+  // Each face's centre as each source shows it, where the source's item buffer shows that face at the pixel and
+  // all around it: the same scene point in every image, so the values differ by the images' transforms alone.
+  const std::size_t faces = mesh.num_faces(), n = sources.size();
+  std::vector<float> values(faces * n * channels, NAN);
+  tbb::parallel_for(std::size_t(0), faces, [&](std::size_t f) {
+    const auto& t = mesh.faces[f];
+    const Eigen::Vector3d centre = (mesh.vertices[t[0]] + mesh.vertices[t[1]] + mesh.vertices[t[2]]) / 3;
+    for (std::size_t i = 0; i < n; ++i) {
+      const Source& s = *sources[i];
+      const auto p = s.sensor->project(centre);
+      if (!p) continue;
+      const int px = int(std::floor(p->x())), py = int(std::floor(p->y()));
+      if (px < 1 || py < 1 || px + 1 >= s.buffer.ids.width || py + 1 >= s.buffer.ids.height) continue;
+      bool all = true;
+      for (int dy = -1; dy <= 1 && all; ++dy)
+        for (int dx = -1; dx <= 1 && all; ++dx) all = s.buffer.ids.at(px + dx, py + dy) == f + 1;
+      if (!all) continue;
+      for (int c = 0; c < channels; ++c) values[(f * n + i) * channels + c] = s.bilinear(*p, c);  // gain 1 here
     }
-    out.push_back({{"name", sources[i].name}, {"gain", sources[i].gain}, {"offset", sources[i].offset}, {"faces", used}});
+  });
+  // The reference at each face is the median of the sources' transformed values there, and each source's
+  // transform is fitted to the references: alternated (a face two sources see has their mean for a median) until
+  // the transforms stop changing, at most 50 rounds. Then the source of median gain is made the identity (the
+  // scale of the whole set is free).
+  std::vector<std::size_t> used(n, 0);
+  std::vector<double> all;
+  int rounds = 0;
+  bool converged = false;
+  while (!converged && rounds < 50) {
+    ++rounds;
+    double change = 0;
+    for (int c = 0; c < channels; ++c) {
+      std::vector<double> ref(faces, NAN);
+      for (std::size_t f = 0; f < faces; ++f) {
+        all.clear();
+        for (std::size_t j = 0; j < n; ++j) {
+          const float v = values[(f * n + j) * channels + c];
+          if (std::isfinite(v)) all.push_back(sources[j]->gain[c] * v + sources[j]->offset[c]);
+        }
+        if (all.size() >= 2) ref[f] = median(all);
+      }
+      for (std::size_t i = 0; i < n; ++i) {
+        std::vector<double> m, r;
+        for (std::size_t f = 0; f < faces; ++f) {
+          const float own = values[(f * n + i) * channels + c];
+          if (std::isfinite(own) && std::isfinite(ref[f])) m.push_back(own), r.push_back(ref[f]);
+        }
+        used[i] = m.size();
+        if (m.size() < 10) continue;  // too few shared faces: left as it is, and the report says so
+        const LineFit fit = fit_line(m, r, mode == Normalisation::Affine);
+        change = std::max({change, std::abs(fit.gain - sources[i]->gain[c]), std::abs(fit.offset - sources[i]->offset[c])});
+        sources[i]->gain[c] = fit.gain;
+        sources[i]->offset[c] = fit.offset;
+      }
+    }
+    converged = change < 1e-5;
   }
+  for (int c = 0; c < channels; ++c) {
+    std::vector<std::pair<double, std::size_t>> gains;
+    for (std::size_t i = 0; i < n; ++i) gains.emplace_back(sources[i]->gain[c], i);
+    std::nth_element(gains.begin(), gains.begin() + n / 2, gains.end());
+    const Source& middle = *sources[gains[n / 2].second];
+    const double alpha = 1 / middle.gain[c], beta = -middle.offset[c] / middle.gain[c];
+    for (Source* src : sources) {
+      src->gain[c] *= alpha;
+      src->offset[c] = alpha * src->offset[c] + beta;
+    }
+  }
+  for (std::size_t i = 0; i < n; ++i)
+    out.push_back({{"name", sources[i]->name}, {"gain", sources[i]->gain}, {"offset", sources[i]->offset},
+                   {"faces", used[i]}, {"rounds", rounds}, {"converged", converged}});
   return out;
 }
 

@@ -13,6 +13,7 @@
 #include "geo/frame.hpp"
 #include "io/image.hpp"
 #include "io/views.hpp"
+#include "mesh/mesh.hpp"
 #include "raycast/item_buffer.hpp"
 #include "raycast/scene.hpp"
 #include "sensor/sensor.hpp"
@@ -32,6 +33,10 @@ struct Source {
   float bilinear(const Eigen::Vector2d& pixel, int c) const;
 };
 
+// The sources one render uses (a leave-one-out run renders each source's view from the others).
+using SourceSet = std::vector<const Source*>;
+SourceSet all_of(const std::vector<Source>& sources);
+
 // Which of the sensors can image at least one of the points (in front of it and inside its image): a photo
 // that cannot see any point the new view sees is never loaded.
 std::vector<bool> reaches(const std::vector<const sensor::Sensor*>& sensors, const std::vector<Eigen::Vector3d>& points);
@@ -45,16 +50,17 @@ struct FaceDefaults {
   std::vector<float> global;        // per channel
   bool seen(std::uint32_t face) const { return pixels[face] > 0; }
 };
-FaceDefaults face_defaults(const std::vector<Source>& sources, std::size_t faces);
+FaceDefaults face_defaults(const SourceSet& sources, std::size_t faces);
 
 enum class Normalisation { None, Gain, Affine };
 Normalisation parse_normalisation(const std::string& name);  // "none", "gain", "affine"; throws umbra::Error
 
 // Histogram normalisation across the sources before mapping: per source and channel, the gain (and offset)
-// that brings its per-face means onto the median of all sources' means of the same faces, fitted by least
-// squares over the faces that at least two sources see with `min_pixels` pixels each. Sets Source::gain/offset
-// and returns the transforms as data ([{name, gain: [..], offset: [..], faces}]).
-nlohmann::json normalise(std::vector<Source>& sources, std::size_t faces, Normalisation mode, int min_pixels = 20);
+// that brings its values at the faces' centres onto the median of all sources' values there, by least squares
+// (once more without the residuals beyond 3 robust sigmas) over the faces that two or more sources see clearly
+// (the whole 3x3 neighbourhood on the face). Sets Source::gain/offset; returns the transforms as data
+// ([{name, gain: [..], offset: [..], faces}]); a source sharing fewer than 10 faces is left as it is.
+nlohmann::json normalise(const std::vector<Source*>& sources, const mesh::TriangleMesh& mesh, Normalisation mode);
 
 }  // namespace umbra::synth
 

@@ -83,6 +83,40 @@ awk '/Stats Avg/ { for (i = 3; i <= 5; i++) if ($i < 0.7218 * 0.98 || $i > 0.721
      /Stats StdDev/ { for (i = 3; i <= 5; i++) if ($i > 0.01) bad = 1 } END { exit bad }' "$out/ratio.txt" \
   || fail "pseudo-albedo against the sample's true albedo: $(grep -E 'Avg|StdDev' "$out/ratio.txt")"
 
+# New views: each sample photo rendered from the other three (same light) must beat the nearest photo as it
+# is by far; view2 relit from its own pseudo-albedo under its own sun comes back to the photo, a new sun moves
+# the shadows.
+"$bin/tools/umbra-render" --views "$out/views.jsonl" --mesh "$out/mesh.ply" --leave-one-out --out-dir "$out/loo" \
+  --stats > "$out/loo.jsonl"
+jq -e -s 'length == 5 and .[4].median_ncc > 0.9 and .[4].median_baseline_ncc < 0.5 and (.[4].stats | length) > 3' \
+  "$out/loo.jsonl" > /dev/null || fail "leave-one-out on the sample: $(tail -1 "$out/loo.jsonl" | jq -c '[.median_ncc, .median_baseline_ncc]')"
+"$bin/tools/umbra-render" --views "$out/views.jsonl" --mesh "$out/mesh.ply" --like view2.png --only view2.png \
+  --albedo-dir "$out/albedo" --light "$out/light.json" --toward-sun $sun --output-encoding srgb \
+  -o "$out/relit/view2.png" --compare view2.png --truth all --previews > "$out/relit.json"
+jq -e '.compare.render.ncc > 0.97 and .shadow_rays > 10000' "$out/relit.json" > /dev/null \
+  || fail "view2 relit under its own sun: $(jq -c '.compare.render' "$out/relit.json")"
+for layer in depth normal face object cos_incidence shadow_mask albedo source source_pixel mask samples; do
+  f=$(jq -r ".outputs.layers.$layer" "$out/relit.json"); [ -s "$f" ] || fail "ground-truth layer $layer missing"
+done
+"$bin/tools/umbra-render" --views "$out/views.jsonl" --mesh "$out/mesh.ply" --like view2.png --only view2.png \
+  --albedo-dir "$out/albedo" --light "$out/light.json" --toward-sun 0.6 0.5 0.6 -o "$out/relit/east.tif" \
+  --truth shading -k 4 --adaptive > "$out/east.json"
+jq -e '.samples_per_pixel > 1 and .samples_per_pixel < 6 and .pixels.refined > 100' "$out/east.json" > /dev/null \
+  || fail "adaptive supersampling: $(jq -c '[.samples_per_pixel, .pixels]' "$out/east.json")"
+oiiotool "$out/relit/view2.shadow.png" "$out/relit/east.shadow.png" --sub --abs --printstats > "$out/moved.txt"
+grep -q 'Stats Avg: 0\.0*[1-9]' "$out/moved.txt" || fail "a new sun must move the shadows: $(grep Avg "$out/moved.txt")"
+set +e
+"$bin/tools/umbra-render" --views "$out/views.jsonl" --mesh "$out/mesh.ply" --like view2.png --albedo-dir "$out/albedo" \
+  -o "$out/bad-relit.png" 2> "$out/err.txt"; rc=$?
+set -e
+[ $rc -eq 2 ] && grep -q "needs both" "$out/err.txt" || fail "relight without light: exit $rc, $(cat "$out/err.txt")"
+set +e
+"$bin/tools/umbra-render" --views "$out/views.jsonl" --mesh "$out/mesh.ply" --like view2.png --exclude view1.png \
+  --albedo-dir "$out/albedo" --light "$out/light.json" --toward-sun $sun -o "$out/bad-relit.png" 2> "$out/err.txt"; rc=$?
+set -e
+[ $rc -eq 1 ] && grep -q "view3.albedo-filtered.tif" "$out/err.txt" || fail "missing albedo: exit $rc, $(cat "$out/err.txt")"
+[ ! -e "$out/bad-relit.png" ] || fail "partial output left behind by umbra-render"
+
 # Bad input: exit 1, the file named, nothing written.
 set +e
 "$bin/tools/umbra-align" "$out/scene/sparse" --mesh "$out/no-mesh.ply" -o "$out/bad-aligned.jsonl" 2> "$out/err.txt"; rc=$?

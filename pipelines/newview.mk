@@ -1,0 +1,35 @@
+# A new view of a scene under the real light: umbra-render textures the new camera(s) from the real images.
+# Settings of a scene in variables; -j safe; `make -n` is a dry run.
+#   make -f pipelines/newview.mk VIEWS=views.jsonl MESH=mesh.ply NEW=new.jsonl OUT=out
+#   make -f pipelines/newview.mk VIEWS=views.jsonl MESH=mesh.ply OUT=out loo     # leave-one-out check
+SHELL := bash
+.SHELLFLAGS := -eu -o pipefail -c
+.DELETE_ON_ERROR:
+MAKEFLAGS += --warn-undefined-variables --no-builtin-rules
+.SUFFIXES:
+
+BIN ?= build
+VIEWS ?= views.jsonl
+MESH ?= mesh.ply
+NEW ?= new.jsonl
+OUT ?= newview-out
+FRAME ?=
+TRUTH ?= depth,normal,face,object,source,mask
+RENDER_ARGS ?=
+FRAME_ARG := $(if $(FRAME),--frame $(FRAME),)
+
+.PHONY: all loo
+all: $(OUT)/newview.json
+
+$(OUT)/newview.json: $(VIEWS) $(MESH) $(NEW)
+	mkdir -p $(OUT)
+	$(BIN)/tools/umbra-render --views $(VIEWS) --mesh $(MESH) $(FRAME_ARG) --new $(NEW) -o $(OUT)/newview.png \
+	  --truth $(TRUTH) --previews --stats $(RENDER_ARGS) > $@.tmp
+	mv $@.tmp $@
+
+loo: $(OUT)/leave-one-out.jsonl
+$(OUT)/leave-one-out.jsonl: $(VIEWS) $(MESH)
+	$(BIN)/tools/umbra-render --views $(VIEWS) --mesh $(MESH) $(FRAME_ARG) --leave-one-out --out-dir $(OUT)/loo \
+	  --stats $(RENDER_ARGS) > $@.tmp
+	mv $@.tmp $@
+	@tail -1 $@ | jq -c '{median_ncc, median_baseline_ncc}'

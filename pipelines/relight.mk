@@ -1,0 +1,44 @@
+# A scene under a new sun: pseudo-albedo of every real view (umbra-albedo, with the light fitted by
+# umbra-fit-light), then the new view(s) rendered from it with shadow rays toward the new sun.
+# Settings of a scene in variables; -j safe; `make -n` is a dry run.
+#   make -f pipelines/relight.mk VIEWS=views.jsonl MESH=mesh.ply LIGHT=light.json SUN="-0.5 -0.7 0.6" \
+#        NEW_SUN="0.6 0.5 0.6" NEW=new.jsonl OUT=out
+SHELL := bash
+.SHELLFLAGS := -eu -o pipefail -c
+.DELETE_ON_ERROR:
+MAKEFLAGS += --warn-undefined-variables --no-builtin-rules
+.SUFFIXES:
+
+BIN ?= build
+VIEWS ?= views.jsonl
+MESH ?= mesh.ply
+LIGHT ?= light.json
+NEW ?= new.jsonl
+OUT ?= relight-out
+FRAME ?=
+SUN ?=
+NEW_SUN ?=
+ALBEDO_ARGS ?=
+RENDER_ARGS ?= --output-encoding srgb
+TRUTH ?= all
+FRAME_ARG := $(if $(FRAME),--frame $(FRAME),)
+SUN_ARG := $(if $(SUN),--toward-sun $(SUN),)
+NEW_SUN_ARG := $(if $(NEW_SUN),--toward-sun $(NEW_SUN),)
+NAMES := $(shell jq -r 'select(.image != "") | .name' $(VIEWS) 2>/dev/null)
+STEMS := $(basename $(NAMES))
+
+.PHONY: all albedo
+all: $(OUT)/relit.json
+albedo: $(STEMS:%=$(OUT)/albedo/%.albedo.json)
+
+# One pseudo-albedo per real view (each under its own sun: the same SUN, or each view's time).
+$(OUT)/albedo/%.albedo.json: $(VIEWS) $(MESH) $(LIGHT)
+	mkdir -p $(OUT)/albedo
+	$(BIN)/tools/umbra-albedo --views $(VIEWS) --view $(filter $*.%,$(NAMES)) --mesh $(MESH) $(FRAME_ARG) $(SUN_ARG) \
+	  --light $(LIGHT) --out-dir $(OUT)/albedo $(ALBEDO_ARGS) > $@.tmp
+	mv $@.tmp $@
+
+$(OUT)/relit.json: $(STEMS:%=$(OUT)/albedo/%.albedo.json) $(NEW)
+	$(BIN)/tools/umbra-render --views $(VIEWS) --mesh $(MESH) $(FRAME_ARG) --new $(NEW) --albedo-dir $(OUT)/albedo \
+	  --light $(LIGHT) $(NEW_SUN_ARG) -o $(OUT)/relit.png --truth $(TRUTH) --previews --stats $(RENDER_ARGS) > $@.tmp
+	mv $@.tmp $@

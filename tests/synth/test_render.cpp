@@ -1,0 +1,321 @@
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "core/error.hpp"
+#include "core/statistics.hpp"
+#include "synth/render.hpp"
+
+using namespace umbra;
+using Eigen::Vector3d;
+
+namespace {
+
+// Ground 40 m square at z = 0 in n x n cells and a 4 x 4 x 3 m box on it at the origin (object 1).
+mesh::TriangleMesh box_on_ground(int n = 1) {
+  mesh::TriangleMesh m;
+  const double ground = 20;
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i <= n; ++i) m.vertices.emplace_back(-ground + 2 * ground * i / n, -ground + 2 * ground * j / n, 0);
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const std::uint32_t a = j * (n + 1) + i, b = a + 1, c = a + n + 2, d = a + n + 1;
+      m.faces.push_back({a, b, c});
+      m.faces.push_back({a, c, d});
+    }
+  const std::size_t ground_faces = m.faces.size();
+  const auto base = std::uint32_t(m.vertices.size());
+  for (int i = 0; i < 8; ++i) m.vertices.emplace_back(i & 1 ? 2 : -2, i & 2 ? 2 : -2, i & 4 ? 3 : 0);
+  const std::uint32_t faces[10][3] = {{4, 5, 7}, {4, 7, 6}, {0, 1, 5}, {0, 5, 4}, {2, 6, 7},
+                                      {2, 7, 3}, {0, 4, 6}, {0, 6, 2}, {1, 3, 7}, {1, 7, 5}};
+  for (const auto& f : faces) m.faces.push_back({base + f[0], base + f[1], base + f[2]});
+  m.object_ids.assign(m.faces.size(), 1);
+  for (std::size_t k = 0; k < ground_faces; ++k) m.object_ids[k] = 0;
+  m.source_faces.resize(m.faces.size());
+  for (std::size_t i = 0; i < m.faces.size(); ++i) m.source_faces[i] = std::uint32_t(i);
+  return m;
+}
+
+// The known texture: smooth over metres, so that bilinear interpolation of point samples is far below 1%.
+double texture(const Vector3d& x) {
+  return 0.5 + 0.2 * std::sin(0.8 * x.x()) + 0.15 * std::cos(0.6 * x.y() + 0.7 * x.z());
+}
+
+Rigid3 look_at(const Vector3d& eye, const Vector3d& target) {
+  const Vector3d z = (target - eye).normalized();
+  const Vector3d x = z.cross(Vector3d::UnitZ()).normalized();  // image right
+  const Vector3d y = z.cross(x);                                 // image down
+  Eigen::Matrix3d r;
+  r.row(0) = x, r.row(1) = y, r.row(2) = z;
+  return {Eigen::Quaterniond(r), -(r * eye)};
+}
+
+// A real image of the scene with the known texture: each pixel the texture where its centre ray meets the model.
+synth::Source make_source(const raycast::Scene& scene, std::unique_ptr<sensor::Sensor> sensor, const std::string& name,
+                          double (*value)(const Vector3d&) = texture) {
+  synth::Source s;
+  s.name = name;
+  s.image = io::Image<float>(sensor->width(), sensor->height(), 1, 0.f);
+  for (int y = 0; y < s.image.height; ++y)
+    for (int x = 0; x < s.image.width; ++x) {
+      const auto ray = sensor->ray({x + 0.5, y + 0.5});
+      if (!ray) continue;
+      if (const auto hit = scene.intersect(ray->origin, ray->direction))
+        s.image.at(x, y) = float(value(ray->origin + hit->distance * ray->direction));
+    }
+  s.buffer = raycast::render_item_buffer(scene, *sensor);
+  s.gain = {1.0};
+  s.offset = {0.0};
+  s.sensor = std::move(sensor);
+  return s;
+}
+
+std::unique_ptr<sensor::Sensor> pinhole(const Vector3d& eye, int w = 320, int h = 240) {
+  return std::make_unique<sensor::CentralSensor>(camera::Camera(camera::Model::Pinhole, w, h, {300, 300, w / 2.0, h / 2.0}),
+                                                 look_at(eye, {0, 0, 1}));
+}
+
+std::unique_ptr<sensor::Sensor> distorted(const Vector3d& eye) {
+  return std::make_unique<sensor::CentralSensor>(
+      camera::Camera(camera::Model::OpenCV, 320, 240, {280, 285, 158, 123, -0.25, 0.08, 0.001, -0.0015}),
+      look_at(eye, {0, 0, 1}));
+}
+
+struct TextureError {
+  double median = 0, mean = 0;
+  std::size_t pixels = 0;
+};
+
+// Relative error of the render against the known texture where the render says a source saw the point.
+TextureError texture_error(const raycast::Scene& scene, const sensor::Sensor& target, const synth::RenderResult& r) {
+  std::vector<double> errors;
+  for (int y = 0; y < r.image.height; ++y)
+    for (int x = 0; x < r.image.width; ++x) {
+      if (r.mask.at(x, y) & (synth::kDefaultFilled | synth::kNoInformation)) continue;
+      const auto ray = target.ray({x + 0.5, y + 0.5});
+      const auto hit = scene.intersect(ray->origin, ray->direction);
+      const double truth = texture(ray->origin + hit->distance * ray->direction);
+      errors.push_back(std::abs(r.image.at(x, y) - truth) / truth);
+    }
+  TextureError e;
+  e.pixels = errors.size();
+  if (errors.empty()) return e;
+  e.median = median(errors);
+  for (double v : errors) e.mean += v / errors.size();
+  return e;
+}
+
+synth::RenderOptions with_layers(const std::string& list) {
+  synth::RenderOptions o;
+  o.layers = synth::Layers::parse(list);
+  return o;
+}
+
+}  // namespace
+
+TEST_CASE("render: a scene of known texture renders back to it through pinhole and distorted cameras", "[synth]") {
+  const auto mesh = box_on_ground();
+  const raycast::Scene scene(mesh);
+  std::vector<synth::Source> sources;
+  sources.push_back(make_source(scene, pinhole({-14, -16, 9}), "a"));
+  sources.push_back(make_source(scene, distorted({15, -13, 8}), "b"));
+  sources.push_back(make_source(scene, pinhole({2, 18, 10}), "c"));
+  const auto set = synth::all_of(sources);
+  const auto defaults = synth::face_defaults(set, mesh.num_faces());
+  for (const bool distortion : {false, true}) {
+    CAPTURE(distortion);
+    const auto target = distortion ? distorted({-4, -19, 7}) : pinhole({-4, -19, 7});
+    for (const int blend : {1, 3}) {
+      CAPTURE(blend);
+      auto options = with_layers("mask,source");
+      options.selection.blend = blend;
+      const auto r = synth::render_view(scene, *target, set, defaults, options);
+      const auto e = texture_error(scene, *target, r);
+      CHECK(e.pixels > 40000);
+      CHECK(e.median < 0.005);
+      CHECK(e.mean < 0.01);
+    }
+  }
+}
+
+TEST_CASE("render: the priority criterion takes the source seen from the new view's direction", "[synth]") {
+  const auto mesh = box_on_ground();
+  const raycast::Scene scene(mesh);
+  std::vector<synth::Source> sources;
+  sources.push_back(make_source(scene, pinhole({-14, -16, 9}), "a"));
+  sources.push_back(make_source(scene, pinhole({15, -13, 8}), "b"));
+  const auto set = synth::all_of(sources);
+  const auto defaults = synth::face_defaults(set, mesh.num_faces());
+  auto options = with_layers("source,mask");
+  options.selection.orientation = false;
+  options.selection.neighbourhood = false;  // else b's silhouettes go to a, whose pixels there pass the test
+  // The new view stands where b stands: every pixel b sees comes from b, at the very same pixel.
+  const auto target = pinhole({15, -13, 8});
+  const auto r = synth::render_view(scene, *target, set, defaults, options);
+  std::size_t from_b = 0, seen = 0;
+  double worst_pixel = 0;
+  for (int y = 0; y < r.image.height; ++y)
+    for (int x = 0; x < r.image.width; ++x) {
+      if (r.source.at(x, y) == 0) continue;
+      ++seen;
+      if (r.source.at(x, y) == 2) {
+        ++from_b;
+        worst_pixel = std::max(worst_pixel, std::hypot(r.source_pixel.at(x, y, 0) - (x + 0.5),
+                                                       r.source_pixel.at(x, y, 1) - (y + 0.5)));
+      }
+    }
+  CHECK(seen > 50000);
+  CHECK(from_b == seen);
+  CHECK(worst_pixel < 1e-3);
+}
+
+TEST_CASE("render: points no source sees get their face's mean, or are marked without information", "[synth]") {
+  const auto mesh = box_on_ground();
+  const raycast::Scene scene(mesh);
+  std::vector<synth::Source> sources;
+  sources.push_back(make_source(scene, pinhole({-14, -16, 9}), "a"));  // sees the box's south and west sides
+  const auto set = synth::all_of(sources);
+  const auto defaults = synth::face_defaults(set, mesh.num_faces());
+  const auto target = pinhole({14, 17, 9});  // sees its north and east sides, and ground behind it a cannot see
+  auto options = with_layers("mask,face");
+  auto r = synth::render_view(scene, *target, set, defaults, options);
+  std::size_t filled = 0, none = 0;
+  for (int y = 0; y < r.image.height; ++y)
+    for (int x = 0; x < r.image.width; ++x) {
+      const auto id = r.face.at(x, y);
+      if (id == 0) continue;
+      if (r.mask.at(x, y) & synth::kDefaultFilled) {
+        ++filled;
+        if (defaults.seen(id - 1)) CHECK(r.image.at(x, y) == Approx(defaults.mean[id - 1]));
+      }
+      if (r.mask.at(x, y) & synth::kNoInformation) ++none;
+    }
+  CHECK(filled > 1000);
+  CHECK(none > 100);  // the box's north and east faces: no source sees them at all (global mean)
+  options.selection.defaults = false;
+  r = synth::render_view(scene, *target, set, defaults, options);
+  std::size_t background = 0;
+  for (int y = 0; y < r.image.height; ++y)
+    for (int x = 0; x < r.image.width; ++x)
+      if (r.face.at(x, y) && (r.mask.at(x, y) & synth::kNoInformation)) background += r.image.at(x, y) == 0;
+  CHECK(background >= filled);
+}
+
+TEST_CASE("render: relighting pseudo-albedo sources follows the light model, cast shadow included", "[synth]") {
+  const auto mesh = box_on_ground();
+  const raycast::Scene scene(mesh);
+  std::vector<synth::Source> sources;
+  sources.push_back(make_source(scene, pinhole({-14, -16, 9}), "a"));
+  sources.push_back(make_source(scene, pinhole({15, -13, 8}), "b"));
+  const auto set = synth::all_of(sources);
+  const auto defaults = synth::face_defaults(set, mesh.num_faces());
+  synth::Relight relight;
+  relight.toward_sun = Vector3d(-1, -0.3, 0.8).normalized();  // a sun from the west-south-west: shadow to the east
+  light::ChannelLight l;
+  l.a = 0.35, l.b = 0.8, l.u = 0.02, l.v = 0.3;
+  relight.light.channels = {l};
+  relight.light.cos_theta1 = relight.toward_sun.z();
+  auto options = with_layers("shading,albedo,mask");
+  options.relight = relight;
+  const auto target = pinhole({9, -19, 12});  // sees the box's south and east faces and the ground east of it
+  const auto r = synth::render_view(scene, *target, set, defaults, options);
+  std::size_t lit = 0, cast = 0, attached = 0;
+  for (int y = 0; y < r.image.height; ++y)
+    for (int x = 0; x < r.image.width; ++x) {
+      if (r.mask.at(x, y) & (synth::kDefaultFilled | synth::kNoInformation)) continue;
+      const double albedo = r.albedo.at(x, y), value = r.image.at(x, y);
+      switch (r.shadow_mask.at(x, y)) {
+        case shadow::kLit:
+          ++lit;
+          REQUIRE(value == Approx(albedo * (l.a + l.b * r.cos_incidence.at(x, y))).epsilon(1e-5));
+          break;
+        case shadow::kCast: ++cast; REQUIRE(value == Approx(l.u + l.v * albedo).epsilon(1e-5)); break;
+        case shadow::kAttached: ++attached; REQUIRE(value == Approx(l.u + l.v * albedo).epsilon(1e-5)); break;
+      }
+    }
+  CHECK(lit > 30000);
+  CHECK(attached > 500);  // the box's east face
+  CHECK(cast > 500);      // its shadow on the ground, to the east
+  // The shadow falls east of the box: the ground 3 m east of it, seen by the target, is in cast shadow.
+  const auto p = target->project({4.5, 0, 0});
+  REQUIRE(p);
+  CHECK(r.shadow_mask.at(int(p->x()), int(p->y())) == shadow::kCast);
+  const auto q = target->project({-4.5, 0, 0});
+  CHECK(r.shadow_mask.at(int(q->x()), int(q->y())) == shadow::kLit);
+}
+
+TEST_CASE("render: adaptive supersampling matches a 16x16 reference with far fewer samples", "[synth]") {
+  const auto mesh = box_on_ground();
+  const raycast::Scene scene(mesh);
+  // Sharp contrast at the box's silhouette and edges: the aliasing that supersampling is for.
+  auto two_tone = [](const Vector3d& x) { return x.z() > 0.01 ? 0.9 : 0.2; };  // float hits: z ~ 1e-6 on the ground
+  std::vector<synth::Source> sources;
+  sources.push_back(make_source(scene, pinhole({-14, -16, 9}, 640, 480), "a", two_tone));
+  sources.push_back(make_source(scene, pinhole({15, -13, 8}, 640, 480), "b", two_tone));
+  const auto set = synth::all_of(sources);
+  const auto defaults = synth::face_defaults(set, mesh.num_faces());
+  const auto target = pinhole({-4, -19, 7}, 160, 120);
+  auto options = with_layers("");
+  options.supersampling = 16;
+  const auto reference = synth::render_view(scene, *target, set, defaults, options);
+  auto error_of = [&](const synth::RenderResult& r) {
+    double sum = 0;
+    for (std::size_t i = 0; i < r.image.pixels.size(); ++i) sum += std::abs(r.image.pixels[i] - reference.image.pixels[i]);
+    return sum / r.image.pixels.size();
+  };
+  options.supersampling = 2;
+  const auto uniform2 = synth::render_view(scene, *target, set, defaults, options);
+  options.supersampling = 16;
+  options.adaptive = true;
+  options.layers.samples = true;
+  const auto adaptive = synth::render_view(scene, *target, set, defaults, options);
+  const double pixels = double(target->width()) * target->height();
+  const double adaptive_spp = adaptive.rays / pixels;
+  if (std::getenv("UMBRA_DUMP")) {
+    io::Image<float> f(adaptive.samples.width, adaptive.samples.height, 1);
+    for (std::size_t i = 0; i < f.pixels.size(); ++i) f.pixels[i] = adaptive.samples.pixels[i] / 340.f;
+    io::write_image("/tmp/adaptive_samples.png", f, 8);
+    io::write_image("/tmp/adaptive_image.png", adaptive.image, 8);
+  }
+  INFO("mean |error| against 16x16: 2x2 " << error_of(uniform2) << ", adaptive " << error_of(adaptive) << " at "
+                                          << adaptive_spp << " samples per pixel (reference 256)");
+  CHECK(error_of(adaptive) < 0.25 * error_of(uniform2));
+  CHECK(adaptive_spp < 0.1 * 256);
+  CHECK(adaptive.pixels_refined > 0);
+  CHECK(adaptive.pixels_refined < pixels / 5);
+}
+
+TEST_CASE("render: histogram normalisation brings a brighter source onto the others", "[synth]") {
+  const auto mesh = box_on_ground(16);
+  const raycast::Scene scene(mesh);
+  std::vector<synth::Source> sources;
+  sources.push_back(make_source(scene, pinhole({-14, -16, 9}), "a"));
+  sources.push_back(make_source(scene, pinhole({15, -13, 8}), "b"));
+  sources.push_back(make_source(scene, pinhole({2, 18, 10}), "c"));
+  for (auto& v : sources[1].image.pixels) v = 1.5f * v + 0.1f;
+  std::vector<synth::Source*> all;
+  for (auto& s : sources) all.push_back(&s);
+  const auto transforms = synth::normalise(all, mesh, synth::Normalisation::Affine);
+  REQUIRE(transforms.size() == 3);
+  CHECK(transforms[1]["converged"].get<bool>());
+  CHECK(sources[1].gain[0] == Approx(1 / 1.5).epsilon(0.03));
+  CHECK(sources[1].offset[0] == Approx(-0.1 / 1.5).margin(0.02));
+  CHECK(sources[0].gain[0] == Approx(1).epsilon(0.03));
+  CHECK_THROWS_AS(synth::parse_normalisation("histogram"), Error);
+}
+
+TEST_CASE("render: bad requests are clear errors", "[synth]") {
+  const auto mesh = box_on_ground();
+  const raycast::Scene scene(mesh);
+  std::vector<synth::Source> sources;
+  sources.push_back(make_source(scene, pinhole({-14, -16, 9}), "a"));
+  const auto set = synth::all_of(sources);
+  const auto defaults = synth::face_defaults(set, mesh.num_faces());
+  const auto target = pinhole({-4, -19, 7}, 32, 24);
+  auto options = with_layers("shading");
+  CHECK_THROWS_WITH(synth::render_view(scene, *target, set, defaults, options), Catch::Contains("needs a sun"));
+  options = with_layers("");
+  options.adaptive = true;
+  CHECK_THROWS_AS(synth::render_view(scene, *target, set, defaults, options), Error);
+  CHECK_THROWS_WITH(synth::Layers::parse("depth,colour"), Catch::Contains("unknown layer 'colour'"));
+}
