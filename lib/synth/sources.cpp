@@ -164,16 +164,29 @@ nlohmann::json normalise(const std::vector<Source*>& sources, const mesh::Triang
   });
   // The reference at each face is the median of the sources' transformed values there, and each source's
   // transform is fitted to the references: alternated (a face two sources see has their mean for a median) until
-  // the transforms stop changing, at most 50 rounds. Then the source of median gain is made the identity (the
-  // scale of the whole set is free).
+  // the transforms stop changing, at most 50 rounds. The scale of the whole set is free: after each round the
+  // source of median gain is made the identity.
   std::vector<std::size_t> used(n, 0);
   std::vector<double> all;
   int rounds = 0;
   bool converged = false;
+  auto fix_gauge = [&](int c) {
+    std::vector<std::pair<double, std::size_t>> gains;
+    for (std::size_t i = 0; i < n; ++i) gains.emplace_back(sources[i]->gain[c], i);
+    std::nth_element(gains.begin(), gains.begin() + n / 2, gains.end());
+    const Source& middle = *sources[gains[n / 2].second];
+    const double alpha = 1 / middle.gain[c], beta = -middle.offset[c] / middle.gain[c];
+    for (Source* src : sources) {
+      src->gain[c] *= alpha;
+      src->offset[c] = alpha * src->offset[c] + beta;
+    }
+  };
   while (!converged && rounds < 50) {
     ++rounds;
     double change = 0;
     for (int c = 0; c < channels; ++c) {
+      std::vector<double> before_gain, before_offset;
+      for (const Source* src : sources) before_gain.push_back(src->gain[c]), before_offset.push_back(src->offset[c]);
       std::vector<double> ref(faces, NAN);
       for (std::size_t f = 0; f < faces; ++f) {
         all.clear();
@@ -192,23 +205,15 @@ nlohmann::json normalise(const std::vector<Source*>& sources, const mesh::Triang
         used[i] = m.size();
         if (m.size() < 10) continue;  // too few shared faces: left as it is, and the report says so
         const LineFit fit = fit_line(m, r, mode == Normalisation::Affine);
-        change = std::max({change, std::abs(fit.gain - sources[i]->gain[c]), std::abs(fit.offset - sources[i]->offset[c])});
         sources[i]->gain[c] = fit.gain;
         sources[i]->offset[c] = fit.offset;
       }
+      fix_gauge(c);
+      for (std::size_t i = 0; i < n; ++i)
+        change = std::max({change, std::abs(sources[i]->gain[c] - before_gain[i]),
+                           std::abs(sources[i]->offset[c] - before_offset[i])});
     }
     converged = change < 1e-5;
-  }
-  for (int c = 0; c < channels; ++c) {
-    std::vector<std::pair<double, std::size_t>> gains;
-    for (std::size_t i = 0; i < n; ++i) gains.emplace_back(sources[i]->gain[c], i);
-    std::nth_element(gains.begin(), gains.begin() + n / 2, gains.end());
-    const Source& middle = *sources[gains[n / 2].second];
-    const double alpha = 1 / middle.gain[c], beta = -middle.offset[c] / middle.gain[c];
-    for (Source* src : sources) {
-      src->gain[c] *= alpha;
-      src->offset[c] = alpha * src->offset[c] + beta;
-    }
   }
   for (std::size_t i = 0; i < n; ++i)
     out.push_back({{"name", sources[i]->name}, {"gain", sources[i]->gain}, {"offset", sources[i]->offset},
