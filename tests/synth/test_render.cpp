@@ -11,10 +11,10 @@ using Eigen::Vector3d;
 
 namespace {
 
-// Ground 40 m square at z = 0 in n x n cells and a 4 x 4 x 3 m box on it at the origin (object 1).
-mesh::TriangleMesh box_on_ground(int n = 1) {
+// Ground (2·ground m square at z = 0, n x n cells) and a 2·half x 2·half x height box on it at the origin
+// (object 1).
+mesh::TriangleMesh box_on_ground(int n = 1, double ground = 20, double half = 2, double height = 3) {
   mesh::TriangleMesh m;
-  const double ground = 20;
   for (int j = 0; j <= n; ++j)
     for (int i = 0; i <= n; ++i) m.vertices.emplace_back(-ground + 2 * ground * i / n, -ground + 2 * ground * j / n, 0);
   for (int j = 0; j < n; ++j)
@@ -25,7 +25,7 @@ mesh::TriangleMesh box_on_ground(int n = 1) {
     }
   const std::size_t ground_faces = m.faces.size();
   const auto base = std::uint32_t(m.vertices.size());
-  for (int i = 0; i < 8; ++i) m.vertices.emplace_back(i & 1 ? 2 : -2, i & 2 ? 2 : -2, i & 4 ? 3 : 0);
+  for (int i = 0; i < 8; ++i) m.vertices.emplace_back(i & 1 ? half : -half, i & 2 ? half : -half, i & 4 ? height : 0);
   const std::uint32_t faces[10][3] = {{4, 5, 7}, {4, 7, 6}, {0, 1, 5}, {0, 5, 4}, {2, 6, 7},
                                       {2, 7, 3}, {0, 4, 6}, {0, 6, 2}, {1, 3, 7}, {1, 7, 5}};
   for (const auto& f : faces) m.faces.push_back({base + f[0], base + f[1], base + f[2]});
@@ -136,6 +136,56 @@ TEST_CASE("render: a scene of known texture renders back to it through pinhole a
       CHECK(e.mean < 0.01);
     }
   }
+}
+
+namespace {
+
+// A near-nadir RPC over (45 N, 7 E, 300 m), about 2 m a pixel; `tilt` sets how columns and rows move with height
+// (the viewing direction).
+std::unique_ptr<sensor::Sensor> rpc_view(double tilt_samp, double tilt_line) {
+  camera::RpcCoefficients c;
+  c.samp_num = {0.01, 1.0, 0.02, tilt_samp, 0.001, 0, 0, 0.002, 0, 0, 0, 0.0005};
+  c.line_num = {-0.02, 0.03, -1.0, tilt_line, 0, 0.001, 0, 0, 0.003, 0, 0, 0, 0, 0, 0.0004};
+  c.samp_den = c.line_den = {1, 0.001, -0.002, 0.0005};
+  c.line_off = 500, c.line_scale = 500, c.samp_off = 600, c.samp_scale = 600;
+  c.lat_off = 45, c.lat_scale = 0.01, c.lon_off = 7, c.lon_scale = 0.015, c.height_off = 300, c.height_scale = 400;
+  return std::make_unique<sensor::RpcSensor>(camera::RpcCamera(c, 1200, 1000), geo::Frame::enu({45, 7, 300}));
+}
+
+// The box-on-ground scene at satellite scale: 1.6 km of ground, a 200 x 200 x 150 m block, in ENU metres.
+mesh::TriangleMesh block_on_ground() { return box_on_ground(8, 800, 100, 150); }
+
+double coarse_texture(const Vector3d& x) {
+  return 0.5 + 0.2 * std::sin(x.x() / 30) + 0.15 * std::cos(x.y() / 25 + x.z() / 35);
+}
+
+}  // namespace
+
+TEST_CASE("render: an RPC view renders back to the known texture from another RPC view", "[synth][rpc]") {
+  const auto mesh = block_on_ground();
+  const raycast::Scene scene(mesh);
+  std::vector<synth::Source> sources;
+  sources.push_back(make_source(scene, rpc_view(0.05, 0.04), "one", coarse_texture));
+  sources.push_back(make_source(scene, rpc_view(-0.06, 0.02), "two", coarse_texture));
+  const auto set = synth::all_of(sources);
+  const auto defaults = synth::face_defaults(set, mesh.num_faces());
+  const auto target = rpc_view(0.01, -0.05);
+  auto options = with_layers("mask");
+  const auto r = synth::render_view(scene, *target, set, defaults, options);
+  std::vector<double> errors;
+  for (int y = 0; y < r.image.height; y += 2)
+    for (int x = 0; x < r.image.width; x += 2) {
+      if (r.mask.at(x, y) & (synth::kDefaultFilled | synth::kNoInformation)) continue;
+      const auto ray = target->ray({x + 0.5, y + 0.5});
+      const auto hit = scene.intersect(ray->origin, ray->direction);
+      const double truth = coarse_texture(ray->origin + hit->distance * ray->direction);
+      errors.push_back(std::abs(r.image.at(x, y) - truth) / truth);
+    }
+  CHECK(errors.size() > 100000);
+  double mean = 0;
+  for (double e : errors) mean += e / errors.size();
+  CHECK(median(errors) < 0.005);
+  CHECK(mean < 0.01);
 }
 
 TEST_CASE("render: the priority criterion takes the source seen from the new view's direction", "[synth]") {
