@@ -30,7 +30,9 @@ UTC2 ?= 2013-02-08T08:36:00Z
 
 .PHONY: all side-sweep
 all: $(OUT)/itembuf.jsonl $(OUT)/dsm.tif $(OUT)/ortho-img1.tif $(OUT)/ortho-img2.tif $(OUT)/shadows.jsonl \
-     $(OUT)/albedo-img1.json $(OUT)/albedo-img2.json
+     $(OUT)/albedo-img1.json $(OUT)/albedo-img2.json $(OUT)/render/img2-from-img1.json \
+     $(OUT)/render/img1-relit-from-img1.json $(OUT)/render/img1-relit-from-img2.json \
+     $(OUT)/render/img1-west.json $(OUT)/render/img1-grazing.json
 
 $(OUT)/views.jsonl:
 	mkdir -p $(OUT)
@@ -87,4 +89,28 @@ $(OUT)/light-%.json: $(OUT)/registered.jsonl $(OUT)/pyramid.ply $(OUT)/frame.jso
 $(OUT)/albedo-%.json: $(OUT)/light-%.json $(OUT)/registered.jsonl $(OUT)/pyramid.ply $(OUT)/frame.json
 	$(BIN)/tools/umbra-albedo --views $(OUT)/registered.jsonl --view $*.tif --mesh $(OUT)/pyramid.ply --frame $(OUT)/frame.json \
 	  --light $< --out-dir $(OUT)/albedo --check --sky-view > $@.tmp
+	mv $@.tmp $@
+
+# New views (umbra-render): view 2's RPC camera textured from view 1 alone, compared with the real view 2 (same
+# light: 9 s apart); view 1 relit under its own sun with its fitted light, from its own pseudo-albedo and from
+# view 2's, compared with the real view 1; then view 1 under an afternoon sun from the west (azimuth 240, elevation
+# 40 degrees) and a grazing one (azimuth 250, elevation 5): the shadows move to the east. Float GeoTIFFs with RPC.
+RENDER = $(BIN)/tools/umbra-render --views $(OUT)/registered.jsonl --mesh $(OUT)/pyramid.ply --frame $(OUT)/frame.json
+WEST_SUN ?= -0.663 -0.383 0.643
+GRAZING_SUN ?= -0.936 -0.341 0.0872
+$(OUT)/render/img2-from-img1.json: $(OUT)/registered.jsonl $(OUT)/pyramid.ply $(OUT)/frame.json
+	mkdir -p $(OUT)/render
+	$(RENDER) --like img2.tif --only img1.tif -o $(OUT)/render/img2-from-img1.tif --compare img2.tif \
+	  --truth source,mask --previews --stats > $@.tmp
+	mv $@.tmp $@
+$(OUT)/render/img1-relit-from-%.json: $(OUT)/albedo-img1.json $(OUT)/albedo-img2.json
+	mkdir -p $(OUT)/render
+	$(RENDER) --like img1.tif --only $*.tif --albedo-dir $(OUT)/albedo --light $(OUT)/light-img1.json --sky-view \
+	  -o $(OUT)/render/img1-relit-from-$*.tif --compare img1.tif --truth shading,mask --previews --stats > $@.tmp
+	mv $@.tmp $@
+$(OUT)/render/img1-west.json $(OUT)/render/img1-grazing.json: $(OUT)/render/img1-%.json: $(OUT)/albedo-img1.json $(OUT)/albedo-img2.json
+	mkdir -p $(OUT)/render
+	$(RENDER) --like img1.tif --albedo-dir $(OUT)/albedo --light $(OUT)/light-img1.json --sky-view \
+	  --toward-sun $(if $(filter west,$*),$(WEST_SUN),$(GRAZING_SUN)) -o $(OUT)/render/img1-$*.tif \
+	  --truth shading --previews --stats > $@.tmp
 	mv $@.tmp $@

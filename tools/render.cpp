@@ -29,7 +29,7 @@ int main(int argc, char** argv) {
       "  umbra-render --views registered.jsonl --mesh pyramid.ply --frame frame.json --like img1.tif \\\n"
       "      --albedo-dir albedo --light light1.json --toward-sun -0.8 0.1 0.6 -o relit.tif --truth all",
       "umbra-render"};
-  std::string out_dir;
+  std::string out_dir, buffers_dir;
   std::string views_path, mesh_path, frame_path, new_path, new_view, like, out_path, albedo_dir, light_path;
   std::string truth = "", encoding = "linear", normalisation = "none", visibility = "depth", compare_with,
               stats_path, transforms_path;
@@ -64,6 +64,7 @@ int main(int argc, char** argv) {
   app.add_option("-k,--supersampling", options.supersampling, "k: k x k samples per pixel (adaptive: the most)")->check(CLI::Range(1, 16));
   app.add_flag("--adaptive", adaptive, "corners and centre first, refined where they disagree in face, depth or colour");
   app.add_option("--colour-tolerance", options.colour_tolerance, "adaptive: samples disagree beyond this value");
+  app.add_option("--source-buffers", buffers_dir, "reuse the real views' item buffers umbra-itembuf wrote in this folder");
   app.add_option("--source-supersampling", source_k, "k x k samples per pixel of the real images' item buffers")->check(CLI::Range(1, 16));
   app.add_flag("--no-priority", no_priority, "selection: ignore the view direction");
   app.add_option("--priority-weight", options.selection.priority_weight, "selection: weight of the view direction");
@@ -160,7 +161,7 @@ int main(int argc, char** argv) {
                      : v.image;
     };
     std::vector<synth::Source> sources =
-        synth::load_sources(scene, candidates, frame, image_of, points, source_k, left_out);
+        synth::load_sources(scene, candidates, frame, image_of, points, source_k, left_out, buffers_dir);
     if (sources.empty()) fail(views_path, "", "no real image can see what the new view sees");
     nlohmann::json summary = {{"leave_one_out", nlohmann::json::array()}};
     std::vector<double> nccs, baselines;

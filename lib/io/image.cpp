@@ -41,7 +41,16 @@ void write_as(const std::string& path, const Image<T>& image, OIIO::TypeDesc typ
 }  // namespace
 
 Image<float> read_image_float(const std::string& path) { return read_as<float>(path, OIIO::TypeDesc::FLOAT); }
+Image<std::uint32_t> read_image_u32(const std::string& path) {
+  {
+    auto in = OIIO::ImageInput::open(path);
+    if (!in) fail(path, "", "cannot read image: " + OIIO::geterror());
+    if (in->spec().format != OIIO::TypeDesc::UINT32) fail(path, "", "expected 32-bit integer pixels (an item buffer)");
+  }
+  return read_as<std::uint32_t>(path, OIIO::TypeDesc::UINT32);
+}
 Image<std::uint8_t> read_image_u8(const std::string& path) { return read_as<std::uint8_t>(path, OIIO::TypeDesc::UINT8); }
+
 
 Image<std::uint8_t> read_image_preview(const std::string& path) {
   {

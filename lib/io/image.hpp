@@ -19,6 +19,8 @@ struct Image {
 
 // Reads any format OpenImageIO knows, converted to float (8-bit images scaled to 0..1).
 Image<float> read_image_float(const std::string& path);
+// Reads a 32-bit integer image (item buffers); throws naming the file when it stores another type.
+Image<std::uint32_t> read_image_u32(const std::string& path);
 // Reads and converts to 8-bit, 1 to 4 channels as stored.
 Image<std::uint8_t> read_image_u8(const std::string& path);
 // Width and height without reading the pixels.

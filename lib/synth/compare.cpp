@@ -1,5 +1,6 @@
 #include "synth/compare.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/error.hpp"
@@ -13,7 +14,7 @@ Agreement compare_images(const io::Image<float>& a, const io::Image<float>& b, c
   if (a.channels != b.channels)
     throw Error("compare: " + std::to_string(a.channels) + " channels against " + std::to_string(b.channels));
   const auto ga = io::to_gray(a), gb = io::to_gray(b);
-  double sa = 0, sb = 0, saa = 0, sbb = 0, sab = 0, se = 0;
+  double sa = 0, sb = 0, saa = 0, sbb = 0, sab = 0, se = 0, peak = 1;
   std::size_t n = 0;
   for (int y = 0; y < a.height; ++y)
     for (int x = 0; x < a.width; ++x) {
@@ -28,6 +29,7 @@ Agreement compare_images(const io::Image<float>& a, const io::Image<float>& b, c
         e += d * d;
       }
       if (!finite) continue;
+      for (int c = 0; c < a.channels; ++c) peak = std::max(peak, double(b.at(x, y, c)));
       ++n;
       sa += va, sb += vb, saa += va * va, sbb += vb * vb, sab += va * vb, se += e;
     }
@@ -37,7 +39,8 @@ Agreement compare_images(const io::Image<float>& a, const io::Image<float>& b, c
   const double ca = saa - sa * sa / n, cb = sbb - sb * sb / n, cab = sab - sa * sb / n;
   out.ncc = ca > 0 && cb > 0 ? cab / std::sqrt(ca * cb) : 0;
   out.rmse = std::sqrt(se / (double(n) * a.channels));
-  out.psnr_db = out.rmse > 0 ? 20 * std::log10(1.0 / out.rmse) : INFINITY;
+  out.peak = peak;
+  out.psnr_db = out.rmse > 0 ? 20 * std::log10(peak / out.rmse) : INFINITY;
   return out;
 }
 

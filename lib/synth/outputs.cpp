@@ -146,7 +146,7 @@ nlohmann::json write_outputs(const std::string& path, const RenderResult& r, con
 namespace {
 
 nlohmann::json agreement_json(const Agreement& a) {
-  return {{"ncc", a.ncc}, {"psnr_db", a.psnr_db}, {"rmse", a.rmse}, {"pixels", a.pixels}};
+  return {{"ncc", a.ncc}, {"psnr_db", a.psnr_db}, {"psnr_peak", a.peak}, {"rmse", a.rmse}, {"pixels", a.pixels}};
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 
 #include "core/error.hpp"
 #include "core/statistics.hpp"
@@ -221,11 +222,43 @@ nlohmann::json normalise(const std::vector<Source*>& sources, const mesh::Triang
   return out;
 }
 
+namespace {
+
+// A cached item buffer must be this mesh's, seen by this sensor, with range depth: 2000 pixels spread over the
+// image are cast again and must agree (face, and depth to 1e-4 relative) where the cache has a face.
+void check_cached_buffer(const raycast::Scene& scene, const sensor::Sensor& sensor, const raycast::ItemBuffer& b,
+                         const std::string& stem) {
+  if (b.ids.width != sensor.width() || b.ids.height != sensor.height() || b.depth.width != b.ids.width ||
+      b.depth.height != b.ids.height)
+    fail(stem + ".ids.tif", "", "item buffer of " + std::to_string(b.ids.width) + "x" + std::to_string(b.ids.height) +
+                                    " pixels, the view has " + std::to_string(sensor.width()) + "x" +
+                                    std::to_string(sensor.height()));
+  std::size_t checked = 0, wrong = 0;
+  for (int k = 0; k < 2000; ++k) {
+    // A low-discrepancy walk over the image (golden-ratio steps).
+    const int x = int(std::fmod(0.5 + k * 0.6180339887, 1.0) * sensor.width());
+    const int y = int((k + 0.5) / 2000 * sensor.height());
+    const std::uint32_t id = b.ids.at(x, y);
+    if (id == 0) continue;
+    if (id > scene.mesh().num_faces()) fail(stem + ".ids.tif", "", "face id " + std::to_string(id) + " beyond the mesh");
+    const auto ray = sensor.ray({x + 0.5, y + 0.5});
+    const auto hit = ray ? scene.intersect(ray->origin, ray->direction) : std::nullopt;
+    ++checked;
+    if (!hit || hit->face + 1 != id || std::abs(hit->distance - b.depth.at(x, y)) > 1e-4 * hit->distance) ++wrong;
+  }
+  // Supersampled buffers keep the majority face, which differs from the centre ray near edges: a few percent.
+  if (checked > 0 && wrong > checked / 10)
+    fail(stem + ".ids.tif", "", std::to_string(wrong) + " of " + std::to_string(checked) +
+                                    " checked pixels disagree with this mesh and view (another mesh, pose, or z depth?)");
+}
+
+}  // namespace
+
 std::vector<Source> load_sources(const raycast::Scene& scene, const std::vector<io::View>& views,
                                  const std::optional<geo::Frame>& frame,
                                  const std::function<std::string(const io::View&)>& image_of,
                                  const std::vector<Eigen::Vector3d>& points, int supersampling,
-                                 std::vector<std::string>& left_out) {
+                                 std::vector<std::string>& left_out, const std::string& buffer_dir) {
   std::vector<std::unique_ptr<sensor::Sensor>> sensors;
   std::vector<const sensor::Sensor*> raw;
   for (const auto& v : views) {
@@ -248,9 +281,16 @@ std::vector<Source> load_sources(const raycast::Scene& scene, const std::vector<
       throw Error(path + ": " + std::to_string(s.image.width) + "x" + std::to_string(s.image.height) +
                   " pixels, but view " + s.name + "'s camera has " + std::to_string(s.sensor->width()) + "x" +
                   std::to_string(s.sensor->height()));
-    raycast::ItemBufferOptions options;
-    options.supersampling = supersampling;
-    s.buffer = raycast::render_item_buffer(scene, *s.sensor, options);
+    const std::string stem = buffer_dir + "/" + std::filesystem::path(views[i].name).stem().string();
+    if (!buffer_dir.empty() && std::filesystem::exists(stem + ".ids.tif")) {
+      s.buffer.ids = io::read_image_u32(stem + ".ids.tif");
+      s.buffer.depth = io::read_image_float(stem + ".depth.tif");
+      check_cached_buffer(scene, *s.sensor, s.buffer, stem);
+    } else {
+      raycast::ItemBufferOptions options;
+      options.supersampling = supersampling;
+      s.buffer = raycast::render_item_buffer(scene, *s.sensor, options);
+    }
     s.gain.assign(s.image.channels, 1.0);
     s.offset.assign(s.image.channels, 0.0);
     out.push_back(std::move(s));

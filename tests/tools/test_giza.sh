@@ -22,4 +22,15 @@ for f in "$out/dsm.tif" "$out/ortho-img1.tif" "$out/ortho-img2.tif" "$out/buffer
   gdalinfo "$f" > /dev/null || fail "gdalinfo cannot read $f"
 done
 gdalinfo "$out/buffers/img1.depth.tif" | grep -q "RPC Metadata" || fail "the RPC view's depth lost its RPC"
+# New views: view 2 from view 1 alone, view 1 relit under its own sun (from either view's pseudo-albedo).
+jq -e '.compare.objects["0"].ncc > 0.95 and .compare.objects["1"].ncc > 0.95' "$out/render/img2-from-img1.json" > /dev/null \
+  || fail "view 2 from view 1: $(jq -c '.compare.objects' "$out/render/img2-from-img1.json")"
+for v in img1 img2; do
+  jq -e '.compare.render.ncc >= 0.95' "$out/render/img1-relit-from-$v.json" > /dev/null \
+    || fail "view 1 relit from $v: $(jq -c '.compare.render' "$out/render/img1-relit-from-$v.json")"
+done
+gdalinfo "$out/render/img2-from-img1.tif" | grep -q "RPC Metadata" || fail "the RPC render lost its RPC"
+# A sun from the west changes which faces and which ground are in shade.
+oiiotool "$out/render/img1-relit-from-img1.shadow.png" "$out/render/img1-west.shadow.png" --sub --abs --printstats \
+  | grep -q 'Stats Avg: 0\.0*[1-9]' || fail "a western sun must move the shadows"
 echo "giza pipeline passed"
