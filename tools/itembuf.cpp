@@ -40,6 +40,8 @@ int main(int argc, char** argv) {
   app.add_option("--view", only_view, "only the view with this name");
   app.add_option("--frame", frame_path, "the scene's frame file (needed by RPC views)");
   app.add_option("-k,--supersample", supersampling, "k x k samples per pixel")->check(CLI::Range(1, 16));
+  bool adaptive = false;
+  app.add_flag("--adaptive", adaptive, "one ray a pixel, k x k only where a neighbour shows another face");
   app.add_option("--depth", depth_kind, "range (along the ray) or z (camera frame)")->check(CLI::IsMember({"range", "z"}));
   app.add_flag("--register", do_register, "score model boundaries against the photo's gradients");
   app.add_option("--radius", radius, "largest shift tried by --register, pixels")->check(CLI::Range(1, 100));
@@ -71,6 +73,7 @@ int main(int argc, char** argv) {
     std::filesystem::create_directories(out_dir);
     raycast::ItemBufferOptions options;
     options.supersampling = supersampling;
+    options.adaptive = adaptive;
     options.depth = depth_kind == "z" ? raycast::DepthKind::Z : raycast::DepthKind::Range;
     options.packets = !no_packets;
     registration::BoundaryOptions scored = boundary;
@@ -89,6 +92,8 @@ int main(int argc, char** argv) {
                              {"width", view.width()},
                              {"height", view.height()},
                              {"supersampling", supersampling},
+                             {"adaptive", adaptive},
+                             {"pixels_refined", buffer.pixels_refined},
                              {"rays", buffer.rays},
                              {"seconds", buffer.seconds},
                              {"visible_fraction", double(visible) / double(buffer.ids.pixels.size())},

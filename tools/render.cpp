@@ -35,7 +35,7 @@ int main(int argc, char** argv) {
               stats_path, transforms_path;
   std::vector<std::string> exclude, only;
   std::vector<double> toward, up, ab;
-  bool leave_one_out = false, adaptive = false, sky_view = false, previews = false, stats = false;
+  bool leave_one_out = false, adaptive = false, adaptive_sources = false, sky_view = false, previews = false, stats = false;
   bool no_priority = false, no_orientation = false, no_neighbourhood = false, no_defaults = false;
   int bits = 0, source_k = 1, footprint_step = 8;
   synth::RenderOptions options;
@@ -66,6 +66,7 @@ int main(int argc, char** argv) {
   app.add_option("--colour-tolerance", options.colour_tolerance, "adaptive: samples disagree beyond this value");
   app.add_option("--source-buffers", buffers_dir, "reuse the real views' item buffers umbra-itembuf wrote in this folder");
   app.add_option("--source-supersampling", source_k, "k x k samples per pixel of the real images' item buffers")->check(CLI::Range(1, 16));
+  app.add_flag("--source-adaptive", adaptive_sources, "the real images' item buffers: k x k only where faces meet");
   app.add_flag("--no-priority", no_priority, "selection: ignore the view direction");
   app.add_option("--priority-weight", options.selection.priority_weight, "selection: weight of the view direction");
   app.add_flag("--no-orientation", no_orientation, "selection: ignore how frontal the source sees the surface");
@@ -161,7 +162,7 @@ int main(int argc, char** argv) {
                      : v.image;
     };
     std::vector<synth::Source> sources =
-        synth::load_sources(scene, candidates, frame, image_of, points, source_k, left_out, buffers_dir);
+        synth::load_sources(scene, candidates, frame, image_of, points, source_k, left_out, buffers_dir, adaptive_sources);
     if (sources.empty()) fail(views_path, "", "no real image can see what the new view sees");
     nlohmann::json summary = {{"leave_one_out", nlohmann::json::array()}};
     std::vector<double> nccs, baselines;

@@ -18,6 +18,41 @@ struct Sample {
   float depth = std::numeric_limits<float>::quiet_NaN();
 };
 
+// The pixel's id is the one most of its k×k samples see; ties go to the id with a sample nearest the pixel centre
+// (a tie to the smallest id would favour the background on every silhouette), then to the smallest id. Its depth
+// is the mean over that id's samples.
+Sample majority(const Sample* own, int k) {
+  const int n = k * k;
+  std::array<int, 256> off_centre;  // squared distance to the centre, in (1/2k)^2 units
+  for (int sy = 0; sy < k; ++sy)
+    for (int sx = 0; sx < k; ++sx)
+      off_centre[std::size_t(sy) * k + sx] = (2 * sx + 1 - k) * (2 * sx + 1 - k) + (2 * sy + 1 - k) * (2 * sy + 1 - k);
+  std::uint32_t best_id = 0;
+  int best_count = 0, best_off = std::numeric_limits<int>::max();
+  for (int a = 0; a < n; ++a) {
+    int count = 0, nearest = std::numeric_limits<int>::max();
+    for (int b = 0; b < n; ++b)
+      if (own[b].id == own[a].id) {
+        ++count;
+        nearest = std::min(nearest, off_centre[b]);
+      }
+    if (count > best_count || (count == best_count && nearest < best_off) ||
+        (count == best_count && nearest == best_off && own[a].id < best_id)) {
+      best_count = count;
+      best_off = nearest;
+      best_id = own[a].id;
+    }
+  }
+  Sample out{best_id, std::numeric_limits<float>::quiet_NaN()};
+  if (best_id != 0) {
+    double sum = 0;
+    for (int a = 0; a < n; ++a)
+      if (own[a].id == best_id) sum += own[a].depth;
+    out.depth = float(sum / best_count);
+  }
+  return out;
+}
+
 }  // namespace
 
 ItemBuffer render_item_buffer(const Scene& scene, const camera::Camera& camera, const Rigid3& cam_from_world,
@@ -26,8 +61,10 @@ ItemBuffer render_item_buffer(const Scene& scene, const camera::Camera& camera, 
 }
 
 ItemBuffer render_item_buffer(const Scene& scene, const sensor::Sensor& sensor, const ItemBufferOptions& options) {
-  const int k = options.supersampling;
-  if (k < 1 || k > 16) throw Error("item buffer: supersampling must be 1..16, got " + std::to_string(k));
+  const int k_most = options.supersampling;
+  // Adaptive: one ray a pixel first, k×k only where a neighbour shows another face (edges and silhouettes).
+  const int k = options.adaptive ? 1 : k_most;
+  if (k_most < 1 || k_most > 16) throw Error("item buffer: supersampling must be 1..16, got " + std::to_string(k_most));
   const auto start = std::chrono::steady_clock::now();
   const int width = sensor.width(), height = sensor.height();
   if (options.depth == DepthKind::Z && !sensor.axial_depth({Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ()}, 1))
@@ -77,48 +114,66 @@ ItemBuffer render_item_buffer(const Scene& scene, const sensor::Sensor& sensor, 
           samples[base + l] = Sample{hits[l]->face + 1, float(d)};
         }
       }
-      // Each pixel: the id most of its samples see; ties go to the id with a sample nearest the pixel centre (a tie
-      // to the smallest id would favour the background on every silhouette), then to the smallest id.
       for (int x = 0; x < width; ++x) {
         std::array<Sample, 256> own;
-        std::array<int, 256> off_centre;  // squared distance to the centre, in (1/2k)^2 units
-        int n = 0;
         for (int sy = 0; sy < k; ++sy)
           for (int sx = 0; sx < k; ++sx) {
             const std::size_t i = std::size_t(sy) * samples_per_row + std::size_t(x) * k + sx;
             if (!has_ray[i]) ++local_without_ray;
-            off_centre[n] = (2 * sx + 1 - k) * (2 * sx + 1 - k) + (2 * sy + 1 - k) * (2 * sy + 1 - k);
-            own[n++] = samples[i];
+            own[std::size_t(sy) * k + sx] = samples[i];
           }
-        std::uint32_t best_id = 0;
-        int best_count = 0, best_off = std::numeric_limits<int>::max();
-        for (int a = 0; a < n; ++a) {
-          int count = 0, nearest = std::numeric_limits<int>::max();
-          for (int b = 0; b < n; ++b)
-            if (own[b].id == own[a].id) {
-              ++count;
-              nearest = std::min(nearest, off_centre[b]);
-            }
-          if (count > best_count || (count == best_count && nearest < best_off) ||
-              (count == best_count && nearest == best_off && own[a].id < best_id)) {
-            best_count = count;
-            best_off = nearest;
-            best_id = own[a].id;
-          }
-        }
-        out.ids.at(x, y) = best_id;
-        if (best_id != 0) {
-          double sum = 0;
-          for (int a = 0; a < n; ++a)
-            if (own[a].id == best_id) sum += own[a].depth;
-          out.depth.at(x, y) = float(sum / best_count);
-        }
+        const Sample pixel = majority(own.data(), k);
+        out.ids.at(x, y) = pixel.id;
+        out.depth.at(x, y) = pixel.depth;
       }
     }
     without_ray += local_without_ray;
   });
   out.rays = std::size_t(width) * height * k * k;
   out.pixels_without_ray = without_ray / std::size_t(k * k);
+  if (options.adaptive && k_most > 1) {
+    std::vector<std::pair<int, int>> edges;
+    for (int y = 0; y < height; ++y)
+      for (int x = 0; x < width; ++x) {
+        const std::uint32_t id = out.ids.at(x, y);
+        if ((x > 0 && out.ids.at(x - 1, y) != id) || (x + 1 < width && out.ids.at(x + 1, y) != id) ||
+            (y > 0 && out.ids.at(x, y - 1) != id) || (y + 1 < height && out.ids.at(x, y + 1) != id))
+          edges.emplace_back(x, y);
+      }
+    const int n = k_most * k_most;
+    tbb::parallel_for(std::size_t(0), edges.size(), [&](std::size_t e) {
+      const auto [x, y] = edges[e];
+      std::array<Sample, 256> own;
+      for (int base = 0; base < n; base += 16) {
+        std::array<Eigen::Vector3d, 16> origins, dirs;
+        std::array<bool, 16> valid{};
+        std::array<std::optional<Hit>, 16> hits;
+        std::array<sensor::WorldRay, 16> rays;
+        for (int l = 0; l < 16; ++l) {
+          const int i = base + l;
+          std::optional<sensor::WorldRay> ray;
+          if (i < n) ray = sensor.ray({x + (i % k_most + 0.5) / k_most, y + (i / k_most + 0.5) / k_most});
+          valid[l] = bool(ray);
+          if (ray) rays[l] = *ray;
+          origins[l] = valid[l] ? rays[l].origin : Eigen::Vector3d::Zero();
+          dirs[l] = valid[l] ? rays[l].direction : Eigen::Vector3d(0, 0, 1);
+        }
+        scene.intersect16(origins, dirs, valid, hits);
+        for (int l = 0; l < 16 && base + l < n; ++l) {
+          own[base + l] = Sample{};
+          if (!hits[l]) continue;
+          const double d = options.depth == DepthKind::Range ? hits[l]->distance
+                                                             : *sensor.axial_depth(rays[l], hits[l]->distance);
+          own[base + l] = Sample{hits[l]->face + 1, float(d)};
+        }
+      }
+      const Sample pixel = majority(own.data(), k_most);
+      out.ids.at(x, y) = pixel.id;
+      out.depth.at(x, y) = pixel.depth;
+    });
+    out.rays += edges.size() * std::size_t(n);
+    out.pixels_refined = edges.size();
+  }
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
 }

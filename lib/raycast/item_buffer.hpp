@@ -20,6 +20,8 @@ struct ItemBufferOptions {
   int supersampling = 1;  // k: k x k samples per pixel; the pixel gets the face most samples see
   DepthKind depth = DepthKind::Range;
   bool packets = true;  // Embree 16-ray packets; off: one ray at a time (for benchmarks)
+  // One ray a pixel, then k×k (k = supersampling) only on pixels whose 4 neighbours do not all show their face.
+  bool adaptive = false;
 };
 
 struct ItemBuffer {
@@ -27,6 +29,7 @@ struct ItemBuffer {
   io::Image<float> depth;        // NaN where nothing is visible
   std::size_t rays = 0;
   std::size_t pixels_without_ray = 0;  // pixels the camera model cannot invert (beyond a fold)
+  std::size_t pixels_refined = 0;      // adaptive: pixels that got k×k samples
   double seconds = 0;
 };
 

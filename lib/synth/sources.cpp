@@ -258,7 +258,8 @@ std::vector<Source> load_sources(const raycast::Scene& scene, const std::vector<
                                  const std::optional<geo::Frame>& frame,
                                  const std::function<std::string(const io::View&)>& image_of,
                                  const std::vector<Eigen::Vector3d>& points, int supersampling,
-                                 std::vector<std::string>& left_out, const std::string& buffer_dir) {
+                                 std::vector<std::string>& left_out, const std::string& buffer_dir,
+                                 bool adaptive) {
   std::vector<std::unique_ptr<sensor::Sensor>> sensors;
   std::vector<const sensor::Sensor*> raw;
   for (const auto& v : views) {
@@ -289,6 +290,7 @@ std::vector<Source> load_sources(const raycast::Scene& scene, const std::vector<
     } else {
       raycast::ItemBufferOptions options;
       options.supersampling = supersampling;
+      options.adaptive = adaptive && supersampling > 1;
       s.buffer = raycast::render_item_buffer(scene, *s.sensor, options);
     }
     s.gain.assign(s.image.channels, 1.0);

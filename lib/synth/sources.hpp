@@ -67,7 +67,7 @@ nlohmann::json normalise(const std::vector<Source*>& sources, const mesh::Triang
 namespace umbra::synth {
 
 // The sources of a render: of `views`, those that can see one of `points` (the new view's, visible_points()),
-// each with its item buffer (k×k supersampled) and the image `image_of(view)` names. The others are not loaded;
+// each with its item buffer (k×k supersampled, or adaptively: k×k only where faces meet) and the image `image_of(view)` names. The others are not loaded;
 // their names go to `left_out`. With `buffer_dir`, item buffers umbra-itembuf wrote there (NAME.ids.tif,
 // NAME.depth.tif, range depth) are read instead of cast, after a check against 2000 freshly cast rays (same face
 // and depth, or the file is refused as made from another mesh, pose or depth kind). Throws umbra::Error naming
@@ -76,6 +76,7 @@ std::vector<Source> load_sources(const raycast::Scene& scene, const std::vector<
                                  const std::optional<geo::Frame>& frame,
                                  const std::function<std::string(const io::View&)>& image_of,
                                  const std::vector<Eigen::Vector3d>& points, int supersampling,
-                                 std::vector<std::string>& left_out, const std::string& buffer_dir = "");
+                                 std::vector<std::string>& left_out, const std::string& buffer_dir = "",
+                                 bool adaptive = false);
 
 }  // namespace umbra::synth

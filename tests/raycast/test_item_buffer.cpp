@@ -135,3 +135,29 @@ TEST_CASE("supersampling keeps the majority face and counts its rays", "[raycast
   auto cube_face = [&](std::uint32_t id) { return id == 0 ? -1 : int(cube.source_faces[id - 1]); };
   for (std::size_t i = 0; i < buffer.ids.pixels.size(); ++i) CHECK(cube_face(single.ids.pixels[i]) == cube_face(buffer.ids.pixels[i]));
 }
+
+TEST_CASE("adaptive supersampling refines only where faces meet, and agrees with full supersampling", "[raycast]") {
+  const auto cube = unit_cube();
+  const raycast::Scene scene(cube);
+  const camera::Camera cam(camera::Model::OpenCV, 160, 120, {150, 150, 80, 60, -0.1, 0.02, 0, 0});
+  // An oblique view: three faces and a silhouette.
+  const Eigen::Matrix3d r = (Eigen::AngleAxisd(0.5, Vector3d::UnitX()) * Eigen::AngleAxisd(-0.6, Vector3d::UnitY())).toRotationMatrix();
+  const Rigid3 pose{Eigen::Quaterniond(r), Vector3d(-0.4, -0.3, 3.5)};
+  raycast::ItemBufferOptions options;
+  options.supersampling = 8;
+  const auto full = raycast::render_item_buffer(scene, cam, pose, options);
+  options.adaptive = true;
+  const auto adaptive = raycast::render_item_buffer(scene, cam, pose, options);
+  std::size_t object = 0, differ = 0;
+  auto cube_face = [&](std::uint32_t id) { return id == 0 ? -1 : int(cube.source_faces[id - 1]); };
+  for (std::size_t i = 0; i < full.ids.pixels.size(); ++i) {
+    object += full.ids.pixels[i] != 0;
+    differ += cube_face(full.ids.pixels[i]) != cube_face(adaptive.ids.pixels[i]);
+  }
+  INFO("adaptive: " << adaptive.rays << " rays (" << adaptive.pixels_refined << " pixels refined) against " << full.rays
+                    << "; " << differ << " of " << object << " pixels differ");
+  CHECK(object > 1500);
+  CHECK(adaptive.pixels_refined > 100);
+  CHECK(adaptive.rays < full.rays / 5);
+  CHECK(differ <= object / 500);
+}
