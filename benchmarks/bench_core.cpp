@@ -1,7 +1,9 @@
 // umbra-bench: error against run time for the geometric core, as JSON lines on stdout.
 //   item buffer: Embree 16-ray packets against one ray at a time (ratio in the same process);
 //   supersampling: k x k against a dense reference (pixels whose face differs) and time;
-//   cameras: ray() cost, Newton iterations and round-trip error per model.
+//   adaptive item buffers: k x k only where faces meet, against the same reference;
+//   cameras: ray() cost, Newton iterations and round-trip error per model;
+//   renderer: k x k and adaptive supersampling against a 16x16 reference (bench_render.cpp, built scene only).
 // Without --views/--mesh it runs on a scene it builds (boxes on a subdivided ground), so it always runs.
 #include <chrono>
 #include <iostream>
@@ -12,6 +14,10 @@
 #include "io/views.hpp"
 #include "mesh/mesh.hpp"
 #include "raycast/item_buffer.hpp"
+
+namespace umbra::bench {
+void bench_render_supersampling(const raycast::Scene& scene);
+}
 
 namespace {
 
@@ -162,6 +168,18 @@ int main(int argc, char** argv) {
                        .dump()
                 << std::endl;
     }
+    raycast::ItemBufferOptions adaptive;
+    adaptive.supersampling = reference_k;
+    adaptive.adaptive = true;
+    const auto [adaptive_buffer, adaptive_s] = timed(adaptive);
+    std::cout << nlohmann::json{{"bench", "item_buffer_adaptive"}, {"view", scene_name}, {"k", reference_k},
+                                {"seconds", adaptive_s}, {"time_ratio_to_k1", adaptive_s / packets_s},
+                                {"rays_per_pixel", double(adaptive_buffer.rays) / (double(view.width()) * view.height())},
+                                {"pixels_refined", adaptive_buffer.pixels_refined},
+                                {"pixels_differing_from_reference", differing_fraction(adaptive_buffer.ids, reference.ids)}}
+                     .dump()
+              << std::endl;
     bench_cameras();
+    if (views_path.empty()) bench::bench_render_supersampling(scene);
   });
 }
