@@ -101,17 +101,19 @@ struct LineFit {
   double gain = 1, offset = 0;
 };
 
-// ref ≈ gain·m + offset by least squares, then once more without the residuals beyond 3 robust sigmas.
+// ref ≈ gain·m + offset by weighted least squares: plain first, then three passes with Cauchy weights on the
+// residuals (scale from the first fit's median absolute residual). Smooth in the data, unlike a hard trim, so
+// that the alternation in normalise() can settle.
 LineFit fit_line(const std::vector<double>& m, const std::vector<double>& ref, bool affine) {
-  std::vector<bool> keep(m.size(), true);
+  std::vector<double> w(m.size(), 1.0);
   LineFit fit;
-  for (int pass = 0; pass < 2; ++pass) {
+  double sigma = 0;
+  for (int pass = 0; pass < 4; ++pass) {
     double sm = 0, sr = 0, smm = 0, smr = 0, n = 0;
     for (std::size_t i = 0; i < m.size(); ++i) {
-      if (!keep[i]) continue;
-      sm += m[i], sr += ref[i], smm += m[i] * m[i], smr += m[i] * ref[i], n += 1;
+      sm += w[i] * m[i], sr += w[i] * ref[i], smm += w[i] * m[i] * m[i], smr += w[i] * m[i] * ref[i], n += w[i];
     }
-    if (n < 2) break;
+    if (!(n > 0)) break;
     const double variance = smm / n - (sm / n) * (sm / n);
     if (affine && variance > 1e-12 * std::max(1e-12, smm / n)) {
       fit.gain = (smr / n - sm / n * sr / n) / variance;
@@ -122,8 +124,8 @@ LineFit fit_line(const std::vector<double>& m, const std::vector<double>& ref, b
     }
     std::vector<double> residuals;
     for (std::size_t i = 0; i < m.size(); ++i) residuals.push_back(std::abs(ref[i] - fit.gain * m[i] - fit.offset));
-    const double sigma = 1.4826 * median(residuals);
-    for (std::size_t i = 0; i < m.size(); ++i) keep[i] = residuals[i] <= 3 * sigma + 1e-12;
+    if (pass == 0) sigma = std::max(1.4826 * median(residuals), 1e-12);
+    for (std::size_t i = 0; i < m.size(); ++i) w[i] = 1 / (1 + std::pow(residuals[i] / (2.385 * sigma), 2));
   }
   return fit;
 }
@@ -171,6 +173,14 @@ nlohmann::json normalise(const std::vector<Source*>& sources, const mesh::Triang
   std::vector<double> all;
   int rounds = 0;
   bool converged = false;
+  // The values' scale per channel (median magnitude), for a convergence test that radiances and photos share.
+  std::vector<double> scale(channels, 1.0);
+  for (int c = 0; c < channels; ++c) {
+    std::vector<double> v;
+    for (std::size_t k = c; k < values.size(); k += channels)
+      if (std::isfinite(values[k])) v.push_back(std::abs(values[k]));
+    if (!v.empty()) scale[c] = std::max(median(v), 1e-12);
+  }
   auto fix_gauge = [&](int c) {
     std::vector<std::pair<double, std::size_t>> gains;
     for (std::size_t i = 0; i < n; ++i) gains.emplace_back(sources[i]->gain[c], i);
@@ -212,9 +222,9 @@ nlohmann::json normalise(const std::vector<Source*>& sources, const mesh::Triang
       fix_gauge(c);
       for (std::size_t i = 0; i < n; ++i)
         change = std::max({change, std::abs(sources[i]->gain[c] - before_gain[i]),
-                           std::abs(sources[i]->offset[c] - before_offset[i])});
+                           std::abs(sources[i]->offset[c] - before_offset[i]) / scale[c]});
     }
-    converged = change < 1e-5;
+    converged = change < 1e-4;  // gains, and offsets relative to the values' scale: far below a grey level
   }
   for (std::size_t i = 0; i < n; ++i)
     out.push_back({{"name", sources[i]->name}, {"gain", sources[i]->gain}, {"offset", sources[i]->offset},
