@@ -41,3 +41,4 @@ add_test(NAME giza_pipeline
                  ${CMAKE_BINARY_DIR}/test-scratch/giza ${CMAKE_SOURCE_DIR})
 set_tests_properties(giza_pipeline PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:")
 umbra_test(test_render SOURCES synth/test_render.cpp DEPS umbra_synth umbra_test_main)
+umbra_test(test_edges SOURCES register/test_edges.cpp DEPS umbra_register umbra_test_main)

@@ -48,9 +48,12 @@ int main(int argc, char** argv) {
   app.add_option("--score", score, "registration score: oriented (photo gradient across the model's boundaries) or "
                                    "ncc (correlation of gradient magnitude and edge strength over the footprint)")
       ->check(CLI::IsMember({"oriented", "ncc"}));
-  app.add_option("--boundaries", kinds, "which model boundaries --register uses: all, creases (folds of one object) or "
-                                        "outlines (silhouettes, occlusions, object changes)")
-      ->check(CLI::IsMember({"all", "creases", "outlines"}));
+  app.add_option("--boundaries", kinds, "which model boundaries --register uses: all, creases (folds of one object), "
+                                        "outlines (silhouettes, occlusions, object changes), creases-under (creases next "
+                                        "to a face turned down, with --up) or creases-other")
+      ->check(CLI::IsMember({"all", "creases", "outlines", "creases-under", "creases-other"}));
+  std::vector<double> up;
+  app.add_option("--up", up, "the scene's up (x y z) for creases-under / creases-other (umbra-estimate-up)")->expected(3);
   app.add_option("--crease-deg", boundary.crease_deg, "angle between faces that draws a boundary");
   app.add_option("--overlay", overlay_path, "PNG of the photo with the model's boundaries (needs --view)");
   app.add_flag("--overlays", overlays, "write OUT_DIR/NAME.overlay.png for every view");
@@ -77,7 +80,14 @@ int main(int argc, char** argv) {
     options.depth = depth_kind == "z" ? raycast::DepthKind::Z : raycast::DepthKind::Range;
     options.packets = !no_packets;
     registration::BoundaryOptions scored = boundary;
-    if (kinds == "creases") scored.silhouettes = scored.object_changes = false;
+    if (kinds == "creases" || kinds == "creases-under" || kinds == "creases-other")
+      scored.silhouettes = scored.object_changes = false;
+    if (kinds == "creases-under" || kinds == "creases-other") {
+      if (up.size() != 3) throw UsageError("--boundaries " + kinds + " needs --up");
+      scored.up = Eigen::Vector3d(up[0], up[1], up[2]);
+      scored.crease_side = kinds == "creases-under" ? registration::BoundaryOptions::CreaseSide::NextToUnderside
+                                                    : registration::BoundaryOptions::CreaseSide::AwayFromUnderside;
+    }
     if (kinds == "outlines") scored.creases = false;
 
     for (const auto& view : views) {

@@ -31,7 +31,7 @@ int main(int argc, char** argv) {
       "umbra-render"};
   std::string out_dir, buffers_dir;
   std::string views_path, mesh_path, frame_path, new_path, new_view, like, out_path, albedo_dir, light_path;
-  std::string truth = "", encoding = "linear", normalisation = "none", visibility = "depth", compare_with,
+  std::string truth = "", encoding = "linear", normalisation = "affine", visibility = "depth", compare_with,
               stats_path, transforms_path;
   std::vector<std::string> exclude, only;
   std::vector<double> toward, up, ab;
@@ -78,7 +78,7 @@ int main(int argc, char** argv) {
   app.add_option("--visibility", visibility, "face (the paper's test) or depth (same face or same depth)")
       ->check(CLI::IsMember({"face", "depth"}));
   app.add_option("--depth-tolerance", options.selection.depth_tolerance, "depth visibility: relative tolerance");
-  app.add_option("--normalise", normalisation, "histogram normalisation of the sources: none, gain, affine")
+  app.add_option("--normalise", normalisation, "histogram normalisation of the sources: none, gain, affine (default)")
       ->check(CLI::IsMember({"none", "gain", "affine"}));
   app.add_option("--transforms", transforms_path, "write the normalisation's per-image transforms (JSON)");
   app.add_option("--compare", compare_with, "compare with this real view's image where other images see the scene");

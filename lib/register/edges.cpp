@@ -11,6 +11,7 @@ io::Image<float> model_edge_strength(const io::Image<std::uint32_t>& ids, const 
   const int w = ids.width, h = ids.height;
   io::Image<float> out(w, h, 1, 0.f);
   const double crease_chord = std::max(2 * std::sin(options.crease_deg * M_PI / 360), 1e-3);
+  const Eigen::Vector3d up = options.up.normalized();
   auto strength = [&](int x0, int y0, int x1, int y1) -> float {
     const std::uint32_t a = ids.at(x0, y0), b = ids.at(x1, y1);
     if (a == b) return 0;
@@ -19,6 +20,10 @@ io::Image<float> model_edge_strength(const io::Image<std::uint32_t>& ids, const 
     if (std::abs(da - db) > options.depth_jump * std::min(da, db)) return options.silhouettes ? 1.f : 0.f;
     if (mesh.object_ids[a - 1] != mesh.object_ids[b - 1]) return options.object_changes ? 1.f : 0.f;
     if (!options.creases) return 0.f;
+    if (options.crease_side != BoundaryOptions::CreaseSide::Any) {
+      const bool under = mesh.face_normal(a - 1).dot(up) < -0.5 || mesh.face_normal(b - 1).dot(up) < -0.5;
+      if (under != (options.crease_side == BoundaryOptions::CreaseSide::NextToUnderside)) return 0.f;
+    }
     return float(std::min(1.0, (mesh.face_normal(a - 1) - mesh.face_normal(b - 1)).norm() / crease_chord));
   };
   tbb::parallel_for(0, h, [&](int y) {

@@ -1,6 +1,7 @@
 #pragma once
 // Edge maps on both sides of the model/photo comparison: the model's visible boundaries from an item buffer,
 // and the photo's gradient magnitude.
+#include <Eigen/Core>
 #include <cstdint>
 
 #include "io/image.hpp"
@@ -16,6 +17,12 @@ struct BoundaryOptions {
   bool silhouettes = true;      // model against nothing, and occlusion steps
   bool object_changes = true;   // faces of different objects side by side
   bool creases = true;          // folds between faces of one object
+  // Creases by the faces either side: next to a face turned down (n·up < -0.5, the underside of a ledge or a
+  // cornice, in its own shadow under any sun above the horizon; normals from the faces' outward winding), or
+  // not. Any: all creases.
+  enum class CreaseSide { Any, NextToUnderside, AwayFromUnderside };
+  CreaseSide crease_side = CreaseSide::Any;
+  Eigen::Vector3d up{0, 0, 1};
 };
 
 // Edge strength of the model seen through a camera: 1 on silhouettes and occlusion steps, else the chord |n_a - n_b| between the
