@@ -103,6 +103,13 @@ done
   --truth shading -k 4 --adaptive > "$out/east.json"
 jq -e '.samples_per_pixel > 1 and .samples_per_pixel < 6 and .pixels.refined > 100' "$out/east.json" > /dev/null \
   || fail "adaptive supersampling: $(jq -c '[.samples_per_pixel, .pixels]' "$out/east.json")"
+# Output formats: 16-bit PNG and float EXR of the same render agree.
+"$bin/tools/umbra-render" --views "$out/views.jsonl" --mesh "$out/mesh.ply" --like view2.png --exclude view2.png \
+  -o "$out/formats/view2.png" --bits 16 > /dev/null
+"$bin/tools/umbra-render" --views "$out/views.jsonl" --mesh "$out/mesh.ply" --like view2.png --exclude view2.png \
+  -o "$out/formats/view2.exr" > /dev/null
+oiiotool --info "$out/formats/view2.png" | grep -q "uint16" || fail "16-bit PNG: $(oiiotool --info "$out/formats/view2.png")"
+oiiotool "$out/formats/view2.png" "$out/formats/view2.exr" --fail 0.0001 --diff > /dev/null || fail "16-bit PNG and EXR differ"
 oiiotool "$out/relit/view2.shadow.png" "$out/relit/east.shadow.png" --sub --abs --printstats > "$out/moved.txt"
 grep -q 'Stats Avg: 0\.0*[1-9]' "$out/moved.txt" || fail "a new sun must move the shadows: $(grep Avg "$out/moved.txt")"
 set +e
