@@ -39,7 +39,7 @@ umbra_library(sun
   SOURCES sun/sun.cpp
   DEPS umbra_geo erfa)
 umbra_library(shadow
-  SOURCES shadow/shadow_buffer.cpp shadow/shadow_check.cpp shadow/sun_from_shadows.cpp
+  SOURCES shadow/shadow_buffer.cpp shadow/shadow_check.cpp shadow/sun_from_shadows.cpp shadow/sun_from_shading.cpp
   DEPS umbra_raycast)
 umbra_library(light
   SOURCES light/light.cpp

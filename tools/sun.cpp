@@ -10,6 +10,7 @@
 #include "raycast/scene.hpp"
 #include "sensor/view_sensor.hpp"
 #include "shadow/sun_from_shadows.hpp"
+#include "shadow/sun_from_shading.hpp"
 #include "sun/sun.hpp"
 
 namespace {
@@ -135,6 +136,41 @@ nlohmann::json sun_from_shadows(const std::string& pairs_path, const std::vector
   return out;
 }
 
+// The sun that best explains the images' light and shade (shadow/sun_from_shading.hpp): each view alone, then
+// all together; elevations above `up`.
+nlohmann::json sun_from_shading_json(const std::vector<io::View>& views, const std::vector<std::string>& names,
+                                     const std::string& mesh_path, const std::optional<geo::Frame>& frame,
+                                     const Eigen::Vector3d& up, const shadow::ShadingOptions& options) {
+  const mesh::TriangleMesh mesh = mesh::read_mesh(mesh_path);
+  const raycast::Scene scene(mesh);
+  std::vector<std::unique_ptr<sensor::Sensor>> sensors;
+  std::vector<shadow::ShadingImage> images;
+  std::vector<std::string> used;
+  for (const auto& v : views) {
+    if (!names.empty() && std::find(names.begin(), names.end(), v.name) == names.end()) continue;
+    if (v.image.empty()) continue;
+    sensors.push_back(sensor::make_sensor(v, frame));
+    images.push_back({sensors.back().get(), io::to_gray(io::read_image_linear(v.image, "auto"))});
+    used.push_back(v.name);
+  }
+  if (images.empty()) throw Error("--from-shading: no view with an image (check --view)");
+  auto describe = [&](const shadow::ShadingFit& f) {
+    const Eigen::Vector3d& d = f.toward_sun;
+    return nlohmann::json{{"toward_sun_frame", {d.x(), d.y(), d.z()}},
+                          {"elevation_above_up_deg", std::asin(std::clamp(d.dot(up), -1.0, 1.0)) * 180 / M_PI},
+                          {"t_score", f.score}, {"boundary_pairs", f.boundary_pairs}, {"mean_log_step", f.mean_step},
+                          {"spread_deg", f.spread_deg}, {"directions_evaluated", f.evaluated}};
+  };
+  nlohmann::json out = {{"up", {up.x(), up.y(), up.z()}}, {"views", nlohmann::json::array()}};
+  for (std::size_t i = 0; i < images.size(); ++i) {
+    auto j = describe(shadow::sun_from_shading(scene, {images[i]}, up, options));
+    j["name"] = used[i];
+    out["views"].push_back(j);
+  }
+  out["all"] = describe(shadow::sun_from_shading(scene, images, up, options));
+  return out;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -162,10 +198,28 @@ int main(int argc, char** argv) {
   app.add_option("--views", views_path, "views file: one line per view with a utc_time");
   app.add_option("--frame", frame_path, "the scene's frame file (enu): the direction in its axes");
   app.add_option("--from-shadows", pairs_path, "measure the sun from corner/shadow-tip pairs (JSON; needs --views, --mesh)");
-  app.add_option("--mesh", mesh_path, "the model, for --from-shadows");
+  app.add_option("--mesh", mesh_path, "the model, for --from-shadows and --from-shading");
+  bool from_shading = false;
+  std::vector<std::string> shading_views;
+  std::vector<double> up_given;
+  shadow::ShadingOptions shading;
+  app.add_flag("--from-shading", from_shading,
+               "measure the sun from the images' light and shade (no shadow tips needed; needs --views, --mesh, --up)");
+  app.add_option("--view", shading_views, "--from-shading: only these views (repeatable)");
+  app.add_option("--up", up_given, "--from-shading: the scene's up (x y z; umbra-estimate-up), else the frame's")->expected(3);
+  app.add_option("--step", shading.step, "--from-shading: one sample per step x step pixels")->check(CLI::Range(1, 64));
   return run_tool(app, argc, argv, [&] {
     options.delta_t_s = delta_t;
     std::optional<geo::Frame> frame;
+    if (from_shading) {
+      if (views_path.empty() || mesh_path.empty()) throw UsageError("--from-shading needs --views and --mesh");
+      if (!frame_path.empty()) frame = geo::Frame::read(frame_path);
+      if (up_given.size() != 3 && !frame) throw UsageError("--from-shading needs --up or --frame");
+      const Eigen::Vector3d up = up_given.size() == 3 ? Eigen::Vector3d(up_given[0], up_given[1], up_given[2]) : frame->up();
+      std::cout << sun_from_shading_json(io::read_views(views_path), shading_views, mesh_path, frame, up, shading).dump(2)
+                << '\n';
+      return;
+    }
     if (!pairs_path.empty()) {
       if (views_path.empty() || mesh_path.empty()) throw Error("--from-shadows needs --views and --mesh");
       if (!frame_path.empty()) frame = geo::Frame::read(frame_path);

@@ -1,6 +1,7 @@
 #include <catch2/catch.hpp>
 
 #include "shadow/shadow_check.hpp"
+#include "shadow/sun_from_shading.hpp"
 
 using namespace umbra;
 using Eigen::Vector3d;
@@ -153,4 +154,36 @@ TEST_CASE("triangulation of a corner seen in several views", "[shadow][sensor]")
   CHECK_THROWS_WITH(sensor::triangulate({rays[0]}), Catch::Contains("two views"));
   CHECK_THROWS_WITH(sensor::triangulate({rays[0], {rays[0].origin + Vector3d(0, 0, 1e-6), rays[0].direction}}),
                     Catch::Contains("parallel"));
+}
+
+TEST_CASE("sun from shading: images lit by a known sun give it back", "[shadow]") {
+  const auto mesh = cube_on_ground(Vector3d::Zero());
+  const raycast::Scene scene(mesh);
+  const Vector3d toward_sun = Vector3d(0.4, -0.7, 0.6).normalized();
+  // Two oblique views of the cube and its shadow, the image A·(0.3 + 0.7·δ·cosθ) with a textured albedo A.
+  std::vector<std::unique_ptr<sensor::CentralSensor>> sensors;
+  std::vector<shadow::ShadingImage> images;
+  for (const Vector3d& eye : {Vector3d(-30, -40, 35), Vector3d(35, 30, 40)}) {
+    const Vector3d z = -eye.normalized(), x = z.cross(Vector3d::UnitZ()).normalized(), y = z.cross(x);
+    Eigen::Matrix3d r;
+    r.row(0) = x, r.row(1) = y, r.row(2) = z;
+    sensors.push_back(std::make_unique<sensor::CentralSensor>(
+        camera::Camera(camera::Model::SimplePinhole, 400, 300, {500, 200, 150}), Rigid3{Eigen::Quaterniond(r), -(r * eye)}));
+    const auto buffer = shadow::render_shadow_buffer(scene, *sensors.back(), toward_sun);
+    io::Image<float> image(400, 300, 1, 0.f);
+    for (int py = 0; py < 300; ++py)
+      for (int px = 0; px < 400; ++px) {
+        const double albedo = 0.5 + 0.2 * std::sin(0.37 * px) * std::cos(0.23 * py);
+        image.at(px, py) = float(albedo * (0.3 + 0.7 * buffer.delta_cos.at(px, py)));
+      }
+    images.push_back({sensors.back().get(), image});
+  }
+  shadow::ShadingOptions options;
+  options.step = 2;
+  const auto fit = shadow::sun_from_shading(scene, images, Vector3d::UnitZ(), options);
+  const double error_deg = std::acos(std::clamp(fit.toward_sun.dot(toward_sun), -1.0, 1.0)) * 180 / M_PI;
+  CAPTURE(fit.toward_sun.transpose(), fit.score, fit.spread_deg);
+  CHECK(error_deg < 1.5);
+  CHECK(fit.boundary_pairs > 100);
+  CHECK(fit.spread_deg < 5);
 }
