@@ -3,6 +3,7 @@
 
 #include "core/error.hpp"
 #include "mesh/mesh.hpp"
+#include "mesh/mesh_support.hpp"
 #include "test_data.hpp"
 
 using namespace umbra;
@@ -87,4 +88,37 @@ TEST_CASE("PLY export keeps double precision at UTM and ECEF magnitudes", "[mesh
   for (int k = 0; k < 3; ++k) CHECK((back.vertices[back.faces[0][k]] - m.vertices[m.faces[0][k]]).norm() == 0);
   CHECK(back.object_ids.size() == 1);
   CHECK(back.face_area(0) == Approx(m.face_area(0)).epsilon(1e-6));
+}
+
+TEST_CASE("faces far from every reconstructed point are removed, with their unused vertices", "[mesh]") {
+  // A 10 x 10 grid of unit cells (200 triangles) at z = 0; points on a 0.25 grid over the left half only.
+  umbra::mesh::TriangleMesh m;
+  for (int j = 0; j <= 10; ++j)
+    for (int i = 0; i <= 10; ++i) m.vertices.emplace_back(i, j, 0);
+  for (int j = 0; j < 10; ++j)
+    for (int i = 0; i < 10; ++i) {
+      const std::uint32_t a = j * 11 + i;
+      m.faces.push_back({a, a + 1, a + 12});
+      m.faces.push_back({a, a + 12, a + 11});
+    }
+  m.object_ids.assign(m.faces.size(), 7);
+  m.source_faces.resize(m.faces.size());
+  for (std::size_t f = 0; f < m.faces.size(); ++f) m.source_faces[f] = std::uint32_t(f);
+  std::vector<Eigen::Vector3d> points;
+  for (double y = 0.125; y < 10; y += 0.25)
+    for (double x = 0.125; x < 5; x += 0.25) points.emplace_back(x, y, 0.01);
+  CHECK(umbra::mesh::median_spacing(points) == Approx(0.25).epsilon(1e-6));
+  const auto report = umbra::mesh::keep_supported_faces(m, points, 4);  // 1 unit
+  CHECK(report.distance == Approx(1.0).epsilon(1e-6));
+  // Cells with centres up to x = 5 + 1 are kept: columns 0..5 (the face centres of column 5 lie at x 5.33, 5.67).
+  CHECK(report.faces_removed == 80);
+  CHECK(m.num_faces() == 120);
+  CHECK(m.vertices.size() == 7 * 11);
+  for (std::size_t f = 0; f < m.num_faces(); ++f) {
+    CHECK(m.object_ids[f] == 7);
+    for (auto v : m.faces[f]) CHECK(m.vertices[v].x() <= 6);
+  }
+  m.validate("after support");
+  std::vector<Eigen::Vector3d> one{{0, 0, 0}};
+  CHECK_THROWS(umbra::mesh::keep_supported_faces(m, one, 4));
 }

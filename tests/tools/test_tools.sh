@@ -124,6 +124,10 @@ set -e
 [ $rc -eq 1 ] && grep -q "view3.albedo-filtered.tif" "$out/err.txt" || fail "missing albedo: exit $rc, $(cat "$out/err.txt")"
 [ ! -e "$out/bad-relit.png" ] || fail "partial output left behind by umbra-render"
 
+# Mesh support: the sample's own points support all of its faces.
+"$bin/tools/umbra-import-mesh" "$out/scene/mesh.obj" -o "$out/supported.ply" --support "$out/scene/sparse" --report "$out/supported.json"
+jq -e '.support.faces_removed == 0 and .support.points > 10' "$out/supported.json" > /dev/null || fail "mesh support: $(jq -c .support "$out/supported.json")"
+
 # Bad input: exit 1, the file named, nothing written.
 set +e
 "$bin/tools/umbra-align" "$out/scene/sparse" --mesh "$out/no-mesh.ply" -o "$out/bad-aligned.jsonl" 2> "$out/err.txt"; rc=$?
