@@ -169,25 +169,13 @@ int main(int argc, char** argv) {
     for (std::size_t t = 0; t < targets.size(); ++t) {
       const io::View& view = *targets[t];
       const sensor::Sensor& target = *target_sensors[t];
-      // The sources of this render: all but the view itself in a leave-one-out run, and only those that reach it.
-      std::vector<synth::Source*> set;
-      std::vector<const sensor::Sensor*> sensors;
-      for (auto& src : sources)
-        if (!leave_one_out || src.name != view.name) set.push_back(&src), sensors.push_back(src.sensor.get());
-      const auto reach = synth::reaches(sensors, synth::visible_points(scene, target, footprint_step));
       std::vector<std::string> unused = left_out;
-      synth::SourceSet used;
-      std::vector<synth::Source*> mutable_used;
-      for (std::size_t i = 0; i < set.size(); ++i) {
-        if (!reach[i]) {
-          unused.push_back(set[i]->name);
-          continue;
-        }
-        used.push_back(set[i]);
-        mutable_used.push_back(set[i]);  // normalised for this render (renders run one after another)
-      }
+      const std::vector<synth::Source*> mutable_used = synth::sources_for(
+          sources, synth::visible_points(scene, target, footprint_step), leave_one_out ? view.name : "", unused);
+      const synth::SourceSet used(mutable_used.begin(), mutable_used.end());
       if (used.empty()) fail(views_path, view.name, "no other real image can see what this view sees");
       stages.start("normalisation and default values");
+      // Normalised for this render: renders run one after another over the same sources.
       const auto transforms = synth::normalise(mutable_used, mesh, synth::parse_normalisation(normalisation));
       if (!transforms_path.empty() && !leave_one_out) write_report(transforms_path, transforms);
       if (!transforms.empty() && transforms[0].contains("converged") && !transforms[0]["converged"].get<bool>())
@@ -205,23 +193,7 @@ int main(int argc, char** argv) {
       const std::string path =
           leave_one_out ? out_dir + "/" + std::filesystem::path(view.name).stem().string() + ".png" : out_path;
       const auto written = synth::write_outputs(path, result, options.layers, out_options);
-      nlohmann::json report = {{"view", view.name},
-                               {"width", target.width()},
-                               {"height", target.height()},
-                               {"sources", nlohmann::json::array()},
-                               {"left_out", unused},
-                               {"relit", relight},
-                               {"rays", result.rays},
-                               {"shadow_rays", result.shadow_rays},
-                               {"samples_per_pixel", double(result.rays) / (double(target.width()) * target.height())},
-                               {"pixels", {{"default_filled", result.pixels_default},
-                                           {"neighbourhood_failed", result.pixels_neighbourhood_failed},
-                                           {"tangential", result.pixels_tangential},
-                                           {"no_information", result.pixels_no_information},
-                                           {"refined", result.pixels_refined}}},
-                               {"render_seconds", result.seconds},
-                               {"outputs", written}};
-      for (const auto* s : used) report["sources"].push_back(s->name);
+      nlohmann::json report = synth::render_report(result, target, view, used, unused, relight, written);
       const std::string compare_name = leave_one_out ? view.name : compare_with;
       if (!compare_name.empty()) {
         stages.start("compare");

@@ -151,6 +151,29 @@ nlohmann::json agreement_json(const Agreement& a) {
 
 }  // namespace
 
+nlohmann::json render_report(const RenderResult& r, const sensor::Sensor& target, const io::View& view,
+                             const SourceSet& used, const std::vector<std::string>& left_out, bool relit,
+                             const nlohmann::json& written) {
+  nlohmann::json report = {{"view", view.name},
+                           {"width", target.width()},
+                           {"height", target.height()},
+                           {"sources", nlohmann::json::array()},
+                           {"left_out", left_out},
+                           {"relit", relit},
+                           {"rays", r.rays},
+                           {"shadow_rays", r.shadow_rays},
+                           {"samples_per_pixel", double(r.rays) / (double(target.width()) * target.height())},
+                           {"pixels", {{"default_filled", r.pixels_default},
+                                       {"neighbourhood_failed", r.pixels_neighbourhood_failed},
+                                       {"tangential", r.pixels_tangential},
+                                       {"no_information", r.pixels_no_information},
+                                       {"refined", r.pixels_refined}}},
+                           {"render_seconds", r.seconds},
+                           {"outputs", written}};
+  for (const Source* s : used) report["sources"].push_back(s->name);
+  return report;
+}
+
 nlohmann::json compare_with_view(const RenderResult& r, const io::View& view, const SourceSet& sources,
                                  const sensor::Sensor& target, const mesh::TriangleMesh& mesh, bool srgb) {
   if (view.image.empty()) fail(view.name, "", "--compare needs a view with an image");

@@ -27,6 +27,12 @@ struct OutputOptions {
 nlohmann::json write_outputs(const std::string& path, const RenderResult& result, const Layers& layers,
                              const OutputOptions& options);
 
+// What a render did, as the tool reports it: size, sources used and left out, rays, shadow rays, samples per
+// pixel, pixel counts per mask bit, time, and the files written.
+nlohmann::json render_report(const RenderResult& result, const sensor::Sensor& target, const io::View& view,
+                             const SourceSet& used, const std::vector<std::string>& left_out, bool relit,
+                             const nlohmann::json& written);
+
 // NCC and PSNR of the render against the real image of `view`, on the pixels some source sees (mask without
 // default or no-information bits), overall and per object; and the same for the nearest source photo (camera
 // centres) taken as it is, the baseline a render must beat. Needs the mask and object layers. `srgb`: the render

@@ -310,4 +310,19 @@ std::vector<Source> load_sources(const raycast::Scene& scene, const std::vector<
   return out;
 }
 
+std::vector<Source*> sources_for(std::vector<Source>& sources, const std::vector<Eigen::Vector3d>& points,
+                                 const std::string& leave_out, std::vector<std::string>& left_out) {
+  std::vector<Source*> candidates;
+  std::vector<const sensor::Sensor*> sensors;
+  for (auto& s : sources)
+    if (s.name != leave_out) candidates.push_back(&s), sensors.push_back(s.sensor.get());
+  const auto reach = reaches(sensors, points);
+  std::vector<Source*> out;
+  for (std::size_t i = 0; i < candidates.size(); ++i) {
+    if (reach[i]) out.push_back(candidates[i]);
+    else left_out.push_back(candidates[i]->name);
+  }
+  return out;
+}
+
 }  // namespace umbra::synth

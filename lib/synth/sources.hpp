@@ -57,18 +57,15 @@ Normalisation parse_normalisation(const std::string& name);  // "none", "gain", 
 
 // Histogram normalisation across the sources before mapping: per source and channel, the gain (and offset)
 // that brings its values at the faces' centres onto the median of all sources' values there, by least squares
-// (once more without the residuals beyond 3 robust sigmas) over the faces that two or more sources see clearly
-// (the whole 3x3 neighbourhood on the face). Sets Source::gain/offset; returns the transforms as data
-// ([{name, gain: [..], offset: [..], faces}]); a source sharing fewer than 10 faces is left as it is.
+// (Cauchy-weighted, alternated with the references until the transforms settle, at most 50 rounds) over the
+// faces that two or more sources see clearly (the whole 3x3 neighbourhood on the face). Sets Source::gain/offset;
+// returns the transforms as data ([{name, gain, offset, faces, rounds, converged}]); a source sharing fewer than
+// 10 faces is left as it is.
 nlohmann::json normalise(const std::vector<Source*>& sources, const mesh::TriangleMesh& mesh, Normalisation mode);
 
-}  // namespace umbra::synth
-
-namespace umbra::synth {
-
 // The sources of a render: of `views`, those that can see one of `points` (the new view's, visible_points()),
-// each with its item buffer (k×k supersampled, or adaptively: k×k only where faces meet) and the image `image_of(view)` names. The others are not loaded;
-// their names go to `left_out`. With `buffer_dir`, item buffers umbra-itembuf wrote there (NAME.ids.tif,
+// each with its item buffer (k×k supersampled, or adaptively: k×k only where faces meet) and the image
+// `image_of(view)` names. The others are not loaded; their names go to `left_out`. With `buffer_dir`, item buffers umbra-itembuf wrote there (NAME.ids.tif,
 // NAME.depth.tif, range depth) are read instead of cast, after a check against 2000 freshly cast rays (same face
 // and depth, or the file is refused as made from another mesh, pose or depth kind). Throws umbra::Error naming
 // the view whose image and camera differ in size.
@@ -78,5 +75,11 @@ std::vector<Source> load_sources(const raycast::Scene& scene, const std::vector<
                                  const std::vector<Eigen::Vector3d>& points, int supersampling,
                                  std::vector<std::string>& left_out, const std::string& buffer_dir = "",
                                  bool adaptive = false);
+
+// The sources of one render: all of `sources` but the one named `leave_out` (a leave-one-out run renders each
+// view from the others), and of those only the ones that reach `points` (the target's visible_points()); the
+// names of the others go to `left_out`.
+std::vector<Source*> sources_for(std::vector<Source>& sources, const std::vector<Eigen::Vector3d>& points,
+                                 const std::string& leave_out, std::vector<std::string>& left_out);
 
 }  // namespace umbra::synth
