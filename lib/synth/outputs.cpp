@@ -28,8 +28,9 @@ io::Image<std::uint8_t> stretched(const io::Image<float>& image) {
   const double lo = values.empty() ? 0 : quantile(values, 0.005), hi = values.empty() ? 1 : quantile(values, 0.995);
   io::Image<std::uint8_t> out(image.width, image.height, image.channels, 0);
   for (std::size_t i = 0; i < image.pixels.size(); ++i)
-    if (std::isfinite(image.pixels[i]))
-      out.pixels[i] = std::uint8_t(std::lround(255 * std::clamp((image.pixels[i] - lo) / std::max(hi - lo, 1e-12), 0.0, 1.0)));
+    if (std::isfinite(image.pixels[i]))  // a constant layer (one sample everywhere) shows as mid grey
+      out.pixels[i] = hi > lo ? std::uint8_t(std::lround(255 * std::clamp((image.pixels[i] - lo) / (hi - lo), 0.0, 1.0)))
+                              : std::uint8_t(128);
   return out;
 }
 
