@@ -20,4 +20,16 @@ struct Agreement {
 // differ, or fewer than 2 pixels are left.
 Agreement compare_images(const io::Image<float>& a, const io::Image<float>& b, const io::Image<std::uint8_t>& use);
 
+// Where the render must move to best match the real image: the luminance NCC of render(x, y) against
+// real(x + dx, y + dy) over integer shifts within ±radius, the peak refined by a parabola on each axis. A render
+// textured from other photos through the mesh carries the mesh's and the cameras' errors: a shift away from zero
+// is a registration error measured on the images themselves, shading included.
+struct ShiftSearch {
+  double best_dx = 0, best_dy = 0;
+  double ncc_at_zero = 0, ncc_at_best = 0;
+  int radius = 0;
+};
+ShiftSearch best_shift(const io::Image<float>& rendered, const io::Image<float>& real, const io::Image<std::uint8_t>& use,
+                       int radius = 3);
+
 }  // namespace umbra::synth

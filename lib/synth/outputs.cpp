@@ -187,6 +187,9 @@ nlohmann::json compare_with_view(const RenderResult& r, const io::View& view, co
   io::Image<float> rendered = r.image;
   if (srgb) io::linear_to_srgb(rendered);
   out["render"] = agreement_json(compare_images(rendered, real, use));
+  const ShiftSearch shift = best_shift(rendered, real, use);
+  out["render"]["best_shift_px"] = {shift.best_dx, shift.best_dy};
+  out["render"]["ncc_at_best_shift"] = shift.ncc_at_best;
   std::map<std::uint32_t, io::Image<std::uint8_t>> per_object;
   for (std::size_t i = 0; i < use.pixels.size(); ++i) {
     if (!use.pixels[i]) continue;

@@ -90,6 +90,9 @@ awk '/Stats Avg/ { for (i = 3; i <= 5; i++) if ($i < 0.7218 * 0.98 || $i > 0.721
   --stats > "$out/loo.jsonl"
 jq -e -s 'length == 5 and .[4].median_ncc > 0.9 and .[4].median_baseline_ncc < 0.5 and (.[4].stats | length) > 3' \
   "$out/loo.jsonl" > /dev/null || fail "leave-one-out on the sample: $(tail -1 "$out/loo.jsonl" | jq -c '[.median_ncc, .median_baseline_ncc]')"
+# Each photo against the model textured from the others: the cameras are right, so the best shift is ~0.
+jq -e -s '.[0:4] | all(.compare.render.best_shift_px | all(fabs < 0.5))' "$out/loo.jsonl" > /dev/null \
+  || fail "leave-one-out shifts: $(jq -c -s '[.[0:4][] | .compare.render.best_shift_px]' "$out/loo.jsonl")"
 "$bin/tools/umbra-render" --views "$out/views.jsonl" --mesh "$out/mesh.ply" --like view2.png --only view2.png \
   --albedo-dir "$out/albedo" --light "$out/light.json" --toward-sun $sun --output-encoding srgb \
   -o "$out/relit/view2.png" --compare view2.png --truth all --previews > "$out/relit.json"
