@@ -53,6 +53,11 @@ int main(int argc, char** argv) {
                                         "to a face turned down, with --up) or creases-other")
       ->check(CLI::IsMember({"all", "creases", "outlines", "creases-under", "creases-other"}));
   std::vector<double> up;
+  std::vector<int> box;
+  app.add_option("--boundary-box", box,
+                 "--register scores only the boundaries in columns X0..X1 and rows Y0..Y1 (X0 Y0 X1 Y1, exclusive):\n"
+                 "where in the image an offset comes from (a zoom error flips sign across the principal point)")
+      ->expected(4);
   app.add_option("--up", up, "the scene's up (x y z) for creases-under / creases-other (umbra-estimate-up)")->expected(3);
   app.add_option("--crease-deg", boundary.crease_deg, "angle between faces that draws a boundary");
   app.add_option("--overlay", overlay_path, "PNG of the photo with the model's boundaries (needs --view)");
@@ -121,7 +126,12 @@ int main(int argc, char** argv) {
           if (score == "oriented") {
             const auto scored_strength =
                 kinds == "all" ? strength : registration::model_edge_strength(buffer.ids, buffer.depth, mesh, scored);
-            const auto r = registration::align_edges(photo, registration::model_boundaries(scored_strength), radius);
+            io::Image<float> scored_boundaries = registration::model_boundaries(scored_strength);
+            if (box.size() == 4)  // only the boundaries inside this part of the image
+              for (int y = 0; y < scored_boundaries.height; ++y)
+                for (int x = 0; x < scored_boundaries.width; ++x)
+                  if (x < box[0] || y < box[1] || x >= box[2] || y >= box[3]) scored_boundaries.at(x, y) = 0;
+            const auto r = registration::align_edges(photo, scored_boundaries, radius);
             line["registration"] = {{"score", "oriented"},
                                     {"score_at_zero", r.score_at_zero},
                                     {"best_shift_px", {r.best_dx, r.best_dy}},
