@@ -1,5 +1,6 @@
 // umbra-render: a new view of the real scene, textured from the real images, under their light or a new sun,
 // with ground truth beside it.
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
 
@@ -99,7 +100,9 @@ int main(int argc, char** argv) {
     } else if (out_path.empty()) {
       throw UsageError("where to write the image: -o FILE");
     } else if (!like.empty()) {
-      target_view = io::find_view(views_path, like);
+      const auto it = std::find_if(real.begin(), real.end(), [&](const io::View& v) { return v.name == like; });
+      if (it == real.end()) fail(views_path, "", "no view named '" + like + "' (--like)");
+      target_view = *it;
     } else if (!new_path.empty()) {
       const auto all = io::read_views(new_path);
       if (new_view.empty() && all.size() != 1)
@@ -148,12 +151,13 @@ int main(int argc, char** argv) {
     } else {
       targets.push_back(&target_view);
     }
-    std::vector<Eigen::Vector3d> points;
+    std::vector<Eigen::Vector3d> points;  // of all targets: which sources to load
+    std::vector<std::vector<Eigen::Vector3d>> target_points;  // per target: which sources each render uses
     std::vector<std::unique_ptr<sensor::Sensor>> target_sensors;
     for (const io::View* t : targets) {
       target_sensors.push_back(sensor::make_sensor(*t, frame));
-      const auto p = synth::visible_points(scene, *target_sensors.back(), footprint_step);
-      points.insert(points.end(), p.begin(), p.end());
+      target_points.push_back(synth::visible_points(scene, *target_sensors.back(), footprint_step));
+      points.insert(points.end(), target_points.back().begin(), target_points.back().end());
     }
     stages.start("load sources and their item buffers");
     std::vector<std::string> left_out;
@@ -171,7 +175,7 @@ int main(int argc, char** argv) {
       const sensor::Sensor& target = *target_sensors[t];
       std::vector<std::string> unused = left_out;
       const std::vector<synth::Source*> mutable_used = synth::sources_for(
-          sources, synth::visible_points(scene, target, footprint_step), leave_one_out ? view.name : "", unused);
+          sources, target_points[t], leave_one_out ? view.name : "", unused);
       const synth::SourceSet used(mutable_used.begin(), mutable_used.end());
       if (used.empty()) fail(views_path, view.name, "no other real image can see what this view sees");
       stages.start("normalisation and default values");
@@ -197,7 +201,9 @@ int main(int argc, char** argv) {
       const std::string compare_name = leave_one_out ? view.name : compare_with;
       if (!compare_name.empty()) {
         stages.start("compare");
-        report["compare"] = synth::compare_with_view(result, io::find_view(views_path, compare_name), used, target,
+        const auto real_view = std::find_if(real.begin(), real.end(), [&](const io::View& v) { return v.name == compare_name; });
+        if (real_view == real.end()) fail(views_path, "", "no view named '" + compare_name + "' to compare with");
+        report["compare"] = synth::compare_with_view(result, *real_view, used, target,
                                                      mesh, encoding == "srgb");
         nccs.push_back(report["compare"]["render"]["ncc"]);
         if (report["compare"]["baseline"].is_object()) baselines.push_back(report["compare"]["baseline"]["ncc"]);

@@ -64,9 +64,9 @@ class Evaluator {
   }
 
   int channels() const { return channels_; }
-  std::size_t shadow_rays() const { return shadow_rays_; }
 
-  Sample at(const Eigen::Vector2d& pixel, std::vector<Candidate>& scratch) const {
+  // `shadow_rays` counts the rays toward the sun this sample casts (per thread: no shared counter here).
+  Sample at(const Eigen::Vector2d& pixel, std::vector<Candidate>& scratch, std::size_t& shadow_rays) const {
     Sample s;
     s.colour.fill(options_.background);
     s.albedo.fill(NAN);
@@ -119,7 +119,7 @@ class Evaluator {
     if (cosine <= 0) {
       s.shade = shadow::kAttached;
     } else {
-      ++shadow_rays_;
+      ++shadow_rays;
       s.shade = shadow::blocked_toward_sun(scene_, x, s.normal, r.toward_sun, shadow_offset_) ? shadow::kCast
                                                                                                : shadow::kLit;
     }
@@ -140,7 +140,6 @@ class Evaluator {
   const RenderOptions& options_;
   int channels_;
   double shadow_offset_ = 0;
-  mutable std::atomic<std::size_t> shadow_rays_{0};
 };
 
 bool disagree(const std::vector<Sample>& samples, int channels, const RenderOptions& o) {
@@ -198,18 +197,19 @@ RenderResult render_view(const raycast::Scene& scene, const sensor::Sensor& targ
   if (L.samples) out.samples = io::Image<std::uint32_t>(w, h, 1, 0);
   const bool any_layer = L.depth || L.normal || L.face || L.object || L.shading || L.albedo || L.source || L.mask;
   const auto& objects = scene.mesh().object_ids;
-  std::atomic<std::size_t> rays{0}, n_default{0}, n_neighbourhood{0}, n_tangential{0}, n_none{0}, n_refined{0};
+  std::atomic<std::size_t> rays{0}, shadow_rays{0};
+  std::atomic<std::size_t> n_default{0}, n_neighbourhood{0}, n_tangential{0}, n_none{0}, n_refined{0};
 
   tbb::parallel_for(tbb::blocked_range<int>(0, h), [&](const tbb::blocked_range<int>& rows) {
     std::vector<Candidate> scratch;
     std::vector<Sample> samples;
-    std::size_t local_rays = 0, d = 0, nb = 0, t = 0, none = 0, refined = 0;
+    std::size_t local_rays = 0, local_shadow = 0, d = 0, nb = 0, t = 0, none = 0, refined = 0;
     // Adaptive: the pixel corners, shared with the neighbours (two rows of them at a time), and the centre
     // detect disagreement; a straight edge through a pixel always separates one of its corners from another.
     std::vector<Sample> upper, lower;
     auto corner_row = [&](int cy, std::vector<Sample>& row) {
       row.clear();
-      for (int cx = 0; cx <= w; ++cx) row.push_back(eval.at({double(cx), double(cy)}, scratch));
+      for (int cx = 0; cx <= w; ++cx) row.push_back(eval.at({double(cx), double(cy)}, scratch, local_shadow));
       local_rays += std::size_t(w) + 1;
     };
     if (options.adaptive) corner_row(rows.begin(), upper);
@@ -221,7 +221,7 @@ RenderResult render_view(const raycast::Scene& scene, const sensor::Sensor& targ
         const std::size_t rays_before = local_rays;
         std::optional<Sample> centre;
         if (any_layer || centre_in_grid) {
-          centre = eval.at({x + 0.5, y + 0.5}, scratch);
+          centre = eval.at({x + 0.5, y + 0.5}, scratch, local_shadow);
           ++local_rays;
         }
         auto grid = [&](int n) {
@@ -232,7 +232,7 @@ RenderResult render_view(const raycast::Scene& scene, const sensor::Sensor& targ
                 samples.push_back(*centre);
                 continue;
               }
-              samples.push_back(eval.at({x + (sx + 0.5) / n, y + (sy + 0.5) / n}, scratch));
+              samples.push_back(eval.at({x + (sx + 0.5) / n, y + (sy + 0.5) / n}, scratch, local_shadow));
               ++local_rays;
             }
         };
@@ -294,10 +294,11 @@ RenderResult render_view(const raycast::Scene& scene, const sensor::Sensor& targ
       if (options.adaptive) std::swap(upper, lower);
     }
     rays += local_rays;
+    shadow_rays += local_shadow;
     n_default += d, n_neighbourhood += nb, n_tangential += t, n_none += none, n_refined += refined;
   });
   out.rays = rays;
-  out.shadow_rays = eval.shadow_rays();
+  out.shadow_rays = shadow_rays;
   out.pixels_default = n_default, out.pixels_neighbourhood_failed = n_neighbourhood;
   out.pixels_tangential = n_tangential, out.pixels_no_information = n_none, out.pixels_refined = n_refined;
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -86,15 +86,17 @@ struct TextureError {
   std::size_t pixels = 0;
 };
 
-// Relative error of the render against the known texture where the render says a source saw the point.
-TextureError texture_error(const raycast::Scene& scene, const sensor::Sensor& target, const synth::RenderResult& r) {
+// Relative error of the render against the known texture where the render says a source saw the point, on
+// every `step`-th pixel.
+TextureError texture_error(const raycast::Scene& scene, const sensor::Sensor& target, const synth::RenderResult& r,
+                           double (*value)(const Vector3d&) = texture, int step = 1) {
   std::vector<double> errors;
-  for (int y = 0; y < r.image.height; ++y)
-    for (int x = 0; x < r.image.width; ++x) {
+  for (int y = 0; y < r.image.height; y += step)
+    for (int x = 0; x < r.image.width; x += step) {
       if (r.mask.at(x, y) & (synth::kDefaultFilled | synth::kNoInformation)) continue;
       const auto ray = target.ray({x + 0.5, y + 0.5});
       const auto hit = scene.intersect(ray->origin, ray->direction);
-      const double truth = texture(ray->origin + hit->distance * ray->direction);
+      const double truth = value(ray->origin + hit->distance * ray->direction);
       errors.push_back(std::abs(r.image.at(x, y) - truth) / truth);
     }
   TextureError e;
@@ -172,20 +174,10 @@ TEST_CASE("render: an RPC view renders back to the known texture from another RP
   const auto target = rpc_view(0.01, -0.05);
   auto options = with_layers("mask");
   const auto r = synth::render_view(scene, *target, set, defaults, options);
-  std::vector<double> errors;
-  for (int y = 0; y < r.image.height; y += 2)
-    for (int x = 0; x < r.image.width; x += 2) {
-      if (r.mask.at(x, y) & (synth::kDefaultFilled | synth::kNoInformation)) continue;
-      const auto ray = target->ray({x + 0.5, y + 0.5});
-      const auto hit = scene.intersect(ray->origin, ray->direction);
-      const double truth = coarse_texture(ray->origin + hit->distance * ray->direction);
-      errors.push_back(std::abs(r.image.at(x, y) - truth) / truth);
-    }
-  CHECK(errors.size() > 100000);
-  double mean = 0;
-  for (double e : errors) mean += e / errors.size();
-  CHECK(median(errors) < 0.005);
-  CHECK(mean < 0.01);
+  const auto e = texture_error(scene, *target, r, coarse_texture, 2);
+  CHECK(e.pixels > 100000);
+  CHECK(e.median < 0.005);
+  CHECK(e.mean < 0.01);
 }
 
 TEST_CASE("render: the priority criterion takes the source seen from the new view's direction", "[synth]") {
