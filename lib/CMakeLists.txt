@@ -30,8 +30,8 @@ umbra_library(raycast
   SOURCES raycast/scene.cpp raycast/item_buffer.cpp
   DEPS umbra_sensor umbra_mesh embree TBB::tbb)
 umbra_library(register
-  SOURCES register/edges.cpp register/registration.cpp register/model_alignment.cpp register/keypoint_transfer.cpp register/edge_alignment.cpp
-  DEPS umbra_raycast umbra_io umbra_sensor)
+  SOURCES register/edges.cpp register/registration.cpp register/model_alignment.cpp register/keypoint_transfer.cpp register/edge_alignment.cpp register/mesh_bundle.cpp
+  DEPS umbra_raycast umbra_io umbra_sensor Ceres::ceres)
 umbra_library(ortho
   SOURCES ortho/ortho.cpp
   DEPS umbra_raycast umbra_geo)

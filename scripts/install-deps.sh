@@ -5,7 +5,7 @@ packages=(
   build-essential cmake pkg-config
   libembree-dev libtbb-dev libopenimageio-dev openimageio-tools libopencv-dev
   libeigen3-dev libcgal-dev libopenmesh-dev libgeographiclib-dev
-  catch2 nlohmann-json3-dev libcli11-dev libgeotiff-dev libtiff-dev liberfa-dev
+  catch2 nlohmann-json3-dev libcli11-dev libgeotiff-dev libtiff-dev liberfa-dev libceres-dev
   gdal-bin jq
 )
 sudo_cmd=()

@@ -12,6 +12,7 @@
 #include "mesh/mesh.hpp"
 #include "raycast/scene.hpp"
 #include "register/keypoint_transfer.hpp"
+#include "register/mesh_bundle.hpp"
 #include "register/model_alignment.hpp"
 
 namespace {
@@ -56,6 +57,40 @@ nlohmann::json report_json(const registration::AlignmentReport& r, const std::ve
           {"per_image", per_image}};
 }
 
+nlohmann::json bundle_json(const registration::MeshBundleReport& r) {
+  nlohmann::json rounds = nlohmann::json::array();
+  for (const auto& round : r.rounds)
+    rounds.push_back({{"surface_points", round.surface_points},
+                      {"sigma_px", round.sigma_px},
+                      {"distance_sigma_px", round.distance_sigma_px},
+                      {"change_p95_px", round.change_p95_px},
+                      {"solver_iterations", round.solver_iterations},
+                      {"solver_termination", round.solver_termination}});
+  nlohmann::json cameras = nlohmann::json::object();
+  for (std::size_t i = 0; i < r.intrinsics_before.size(); ++i)
+    cameras[r.intrinsics_before[i].first] = {{"before", r.intrinsics_before[i].second},
+                                             {"after", r.intrinsics_after[i].second}};
+  for (const auto& [id, sigma] : r.intrinsics_sigma) cameras[id]["sigma"] = sigma;
+  nlohmann::json images = nlohmann::json::object();
+  for (const auto& image : r.images)
+    images[image.name] = {{"reprojection_before_px", image.reprojection_before_px},
+                          {"reprojection_after_px", image.reprojection_after_px},
+                          {"rotation_change_deg", image.rotation_change_deg},
+                          {"centre_change", image.centre_change}};
+  return {{"converged", r.converged},
+          {"refined_intrinsics", r.refined},
+          {"cameras", cameras},
+          {"reprojection_before_px", r.reprojection_before_px},
+          {"reprojection_after_px", r.reprojection_after_px},
+          {"surface_median_before", r.surface_median_before},
+          {"surface_median_after", r.surface_median_after},
+          {"surface_points_before", r.surface_points_before},
+          {"surface_points_after", r.surface_points_after},
+          {"condition", r.condition},
+          {"rounds", rounds},
+          {"per_image", images}};
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -69,6 +104,8 @@ int main(int argc, char** argv) {
   std::string model_dir, mesh_path, image_dir, output = "-", report_path, model_out;
   bool rigid = false, check_only = false;
   registration::AlignmentOptions options;
+  bool adjust = false;
+  registration::MeshBundleOptions bundle;
   app.add_option("MODEL_DIR", model_dir, "COLMAP model folder (binary or text)")->required();
   app.add_option("--mesh", mesh_path, "the mesh to align to")->required();
   app.add_option("--images", image_dir, "folder of the photos; each view's image path is IMAGES/NAME");
@@ -78,6 +115,16 @@ int main(int argc, char** argv) {
   app.add_flag("--rigid", rigid, "fit a rigid motion (keep the model's scale)");
   app.add_flag("--check-only", check_only, "only report how well model and mesh agree; move nothing, write no views");
   app.add_option("--max-iterations", options.max_iterations, "bound on the re-weighted iterations")->check(CLI::Range(1, 1000));
+
+  app.add_flag("--adjust", adjust,
+               "after the motion, bundle-adjust intrinsics, poses and points with the points held to the mesh, so\n"
+               "that the mesh projects where the photos show it (a mesh made with another calibration)");
+  app.add_option("--intrinsics", bundle.intrinsics,
+                 "with --adjust: the camera parameters to refine, by the model's names (fx,fy,cx,cy,k1,...), 'all'\n"
+                 "(default) or 'none'")
+      ->delimiter(',');
+  app.add_option("--max-rounds", bundle.max_rounds, "with --adjust: bound on the association rounds")
+      ->check(CLI::Range(1, 100));
 
   return run_tool(app, argc, argv, [&] {
     options.similarity = !rigid;
@@ -109,8 +156,19 @@ int main(int argc, char** argv) {
     const auto& motion = report.target_from_model;
     for (auto& [id, image] : model.images) image.cam_from_world = registration::moved_camera(image.cam_from_world, motion);
     for (auto& [id, point] : model.points3d) point.xyz = motion * point.xyz;
-    const auto views = io::views_from_colmap(model, image_dir);
     nlohmann::json json = report_json(report, names);
+    if (adjust) {
+      if (bundle.intrinsics == std::vector<std::string>{"none"}) bundle.intrinsics.clear();
+      const auto adjusted = registration::adjust_to_mesh(scene, model, bundle);
+      json["mesh_bundle"] = bundle_json(adjusted);
+      if (!adjusted.converged)
+        log("warning: the mesh bundle adjustment did not converge in " + std::to_string(bundle.max_rounds) +
+            " rounds (see the report's rounds)");
+      log("mesh bundle: reprojection " + std::to_string(adjusted.reprojection_before_px) + " -> " +
+          std::to_string(adjusted.reprojection_after_px) + " px, median point-to-mesh distance " +
+          std::to_string(adjusted.surface_median_before) + " -> " + std::to_string(adjusted.surface_median_after));
+    }
+    const auto views = io::views_from_colmap(model, image_dir);
     json["keypoint_transfer_before"] = transfer_report_json(transfer_before, model);
     json["keypoint_transfer_after"] = transfer_report_json(registration::transfer_keypoints(scene, model), model);
 

@@ -60,8 +60,11 @@ int main(int argc, char** argv) {
       ->expected(4);
   app.add_option("--up", up, "the scene's up (x y z) for creases-under / creases-other (umbra-estimate-up)")->expected(3);
   app.add_option("--crease-deg", boundary.crease_deg, "angle between faces that draws a boundary");
+  app.add_flag("--mesh-ends", boundary.mesh_ends,
+               "also count outlines where the mesh itself ends (its open border): where a reconstruction stopped,\n"
+               "not an edge of the scene, so left out by default");
   app.add_option("--overlay", overlay_path, "PNG of the photo with the model's boundaries (needs --view)");
-  app.add_flag("--overlays", overlays, "write OUT_DIR/NAME.overlay.png for every view");
+  app.add_flag("--overlays", overlays, "write OUT_DIR/NAME.overlay.png for every view (the --boundaries kinds)");
   app.add_flag("--no-packets", no_packets, "trace one ray at a time (benchmark baseline)");
 
   return run_tool(app, argc, argv, [&] {
@@ -78,6 +81,8 @@ int main(int argc, char** argv) {
     if (!frame_path.empty()) frame = geo::Frame::read(frame_path);
     const mesh::TriangleMesh mesh = mesh::read_mesh(mesh_path);
     const raycast::Scene scene(mesh);
+    const std::vector<bool> border_faces = mesh::faces_at_open_border(mesh);
+    boundary.border_faces = &border_faces;
     std::filesystem::create_directories(out_dir);
     raycast::ItemBufferOptions options;
     options.supersampling = supersampling;
@@ -117,6 +122,8 @@ int main(int argc, char** argv) {
       if (do_register || wants_overlay) {
         if (view.image.empty()) fail(views_path, view.name, "the view has no image to compare with");
         const io::Image<float> strength = registration::model_edge_strength(buffer.ids, buffer.depth, mesh, boundary);
+        const io::Image<float> scored_strength =
+            kinds == "all" ? strength : registration::model_edge_strength(buffer.ids, buffer.depth, mesh, scored);
         if (do_register) {
           const io::Image<float> photo = io::to_gray(io::read_image_float(view.image));
           if (photo.width != view.width() || photo.height != view.height())
@@ -124,8 +131,6 @@ int main(int argc, char** argv) {
                                      " but its camera is " + std::to_string(view.width()) + "x" +
                                      std::to_string(view.height()));
           if (score == "oriented") {
-            const auto scored_strength =
-                kinds == "all" ? strength : registration::model_edge_strength(buffer.ids, buffer.depth, mesh, scored);
             io::Image<float> scored_boundaries = registration::model_boundaries(scored_strength);
             if (box.size() == 4)  // only the boundaries inside this part of the image
               for (int y = 0; y < scored_boundaries.height; ++y)
@@ -156,7 +161,8 @@ int main(int argc, char** argv) {
         }
         if (wants_overlay) {
           const std::string path = overlay_path.empty() ? base + ".overlay.png" : overlay_path;
-          io::write_image(path, registration::overlay(io::read_image_preview(view.image), registration::model_boundaries(strength)));
+          io::write_image(path, registration::overlay(io::read_image_preview(view.image),
+                                                              registration::model_boundaries(scored_strength)));
           line["overlay"] = path;
         }
       }

@@ -65,7 +65,7 @@ struct Lens {
   std::optional<double> fov_omega;
 };
 
-Lens make_lens(Model model, const std::vector<double>& p) {
+Lens make_lens(Model model, const double* p) {
   Lens lens{0, 0, 0, 0, Projection::Perspective, {}, std::nullopt};
   const bool one_focal = model == Model::SimplePinhole || model == Model::SimpleRadial || model == Model::Radial ||
                          model == Model::SimpleRadialFisheye || model == Model::RadialFisheye;
@@ -164,7 +164,7 @@ Camera::Camera(Model model, int width, int height, std::vector<double> params)
     if (!std::isfinite(params_[i]))
       throw Error(std::string(info_->name) + ": parameter " + std::to_string(i + 1) + " of (" + info_->params_info +
                   ") is not a finite number");
-  const Lens lens = make_lens(model, params_);
+  const Lens lens = make_lens(model, params_.data());
   if (!(lens.fx > 0) || !(lens.fy > 0))
     throw Error(std::string(info_->name) + ": focal lengths must be positive");
   if (lens.fov_omega && !(*lens.fov_omega >= 0 && *lens.fov_omega < M_PI))
@@ -208,25 +208,40 @@ std::optional<UndistortResult> Camera::undistort(const Eigen::Vector2d& d) const
   return camera::undistort(distortion_, d, fold_radius_);
 }
 
-std::optional<Eigen::Vector2d> Camera::project(const Eigen::Vector3d& p) const {
+namespace {
+
+// Ideal normalised coordinates of a point in the camera frame, or nothing where the projection has none.
+std::optional<Eigen::Vector2d> ideal_coordinates(Projection projection, const Eigen::Vector3d& p) {
   if (!p.allFinite()) return std::nullopt;
-  Eigen::Vector2d m;
-  if (projection_ == Projection::Perspective) {
+  if (projection == Projection::Perspective) {
     if (!(p.z() > 0)) return std::nullopt;
-    m = p.head<2>() / p.z();
-  } else {
-    const double rxy = p.head<2>().norm();
-    const double theta = std::atan2(rxy, p.z());
-    if (rxy == 0) {
-      if (!(p.z() > 0)) return std::nullopt;
-      m.setZero();
-    } else {
-      m = p.head<2>() * (theta / rxy);
-    }
+    return Eigen::Vector2d(p.head<2>() / p.z());
   }
-  if (!(m.norm() < fold_radius_)) return std::nullopt;
-  const Eigen::Vector2d d = distort(m);
+  const double rxy = p.head<2>().norm();
+  const double theta = std::atan2(rxy, p.z());
+  if (rxy == 0) {
+    if (!(p.z() > 0)) return std::nullopt;
+    return Eigen::Vector2d::Zero();
+  }
+  return Eigen::Vector2d(p.head<2>() * (theta / rxy));
+}
+
+}  // namespace
+
+std::optional<Eigen::Vector2d> Camera::project(const Eigen::Vector3d& p) const {
+  const auto m = ideal_coordinates(projection_, p);
+  if (!m || !(m->norm() < fold_radius_)) return std::nullopt;
+  const Eigen::Vector2d d = distort(*m);
   return Eigen::Vector2d(fx_ * d.x() + cx_, fy_ * d.y() + cy_);
+}
+
+std::optional<Eigen::Vector2d> Camera::project_with(const double* params, const Eigen::Vector3d& p) const {
+  const Lens lens = make_lens(model(), params);
+  const auto m = ideal_coordinates(lens.projection, p);
+  if (!m || !(m->norm() < fold_radius_)) return std::nullopt;
+  const Eigen::Vector2d d = lens.fov_omega ? Eigen::Vector2d(*m * fov_factor(*lens.fov_omega, m->squaredNorm()))
+                                           : lens.distortion.apply(*m);
+  return Eigen::Vector2d(lens.fx * d.x() + lens.cx, lens.fy * d.y() + lens.cy);
 }
 
 std::optional<RayReport> Camera::ray_report(const Eigen::Vector2d& pixel) const {

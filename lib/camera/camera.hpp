@@ -66,6 +66,9 @@ class Camera {
   // Pixel coordinates of a point in the camera frame, or nothing where the model cannot image it
   // (behind a perspective camera, beyond the fold of the distortion, beyond 180 degrees).
   std::optional<Eigen::Vector2d> project(const Eigen::Vector3d& point_in_cam) const;
+  // The same projection with other values of this model's parameters (as many as params()) and this camera's
+  // fold radius: what a refinement of the intrinsics differentiates. Cheap, and validates nothing.
+  std::optional<Eigen::Vector2d> project_with(const double* params, const Eigen::Vector3d& point_in_cam) const;
   // Unit direction of the ray through a pixel position, or nothing where the distortion folds or the
   // inverse does not converge.
   std::optional<Eigen::Vector3d> ray(const Eigen::Vector2d& pixel) const;

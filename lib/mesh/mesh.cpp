@@ -1,5 +1,7 @@
 #include "mesh/mesh.hpp"
 
+#include <map>
+
 #include <Eigen/Geometry>
 
 #include "core/error.hpp"
@@ -52,6 +54,22 @@ nlohmann::json RepairReport::to_json() const {
           {"unreferenced_vertices_removed", unreferenced_vertices_removed},
           {"output_vertices", output_vertices},
           {"output_faces", output_faces}};
+}
+
+std::vector<bool> faces_at_open_border(const TriangleMesh& mesh) {
+  std::map<std::pair<std::uint32_t, std::uint32_t>, int> edge_uses;
+  for (const auto& f : mesh.faces)
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t a = f[std::size_t(k)], b = f[std::size_t((k + 1) % 3)];
+      ++edge_uses[{std::min(a, b), std::max(a, b)}];
+    }
+  std::vector<bool> border_vertex(mesh.vertices.size(), false);
+  for (const auto& [edge, uses] : edge_uses)
+    if (uses == 1) border_vertex[edge.first] = border_vertex[edge.second] = true;
+  std::vector<bool> out(mesh.faces.size(), false);
+  for (std::size_t i = 0; i < mesh.faces.size(); ++i)
+    for (auto v : mesh.faces[i]) out[i] = out[i] || border_vertex[v];
+  return out;
 }
 
 }  // namespace umbra::mesh

@@ -26,6 +26,10 @@ struct TriangleMesh {
   void validate(const std::string& where) const;
 };
 
+// Per face: whether it touches the mesh's open border (a vertex of an edge that only one face has). Where a
+// multi-view-stereo or scanned mesh ends is where the reconstruction stopped, not an edge of the scene.
+std::vector<bool> faces_at_open_border(const TriangleMesh& mesh);
+
 struct ImportReport {
   std::string format;
   std::size_t file_vertices = 0, file_faces = 0;  // as the reader saw them

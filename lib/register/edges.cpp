@@ -15,9 +15,14 @@ io::Image<float> model_edge_strength(const io::Image<std::uint32_t>& ids, const 
   auto strength = [&](int x0, int y0, int x1, int y1) -> float {
     const std::uint32_t a = ids.at(x0, y0), b = ids.at(x1, y1);
     if (a == b) return 0;
-    if (a == 0 || b == 0) return options.silhouettes ? 1.f : 0.f;
+    auto outline = [&](std::uint32_t near) {
+      if (!options.silhouettes) return 0.f;
+      const bool mesh_end = options.border_faces && (*options.border_faces)[near - 1];
+      return mesh_end && !options.mesh_ends ? 0.f : 1.f;
+    };
+    if (a == 0 || b == 0) return outline(a == 0 ? b : a);
     const double da = depth.at(x0, y0), db = depth.at(x1, y1);
-    if (std::abs(da - db) > options.depth_jump * std::min(da, db)) return options.silhouettes ? 1.f : 0.f;
+    if (std::abs(da - db) > options.depth_jump * std::min(da, db)) return outline(da < db ? a : b);
     if (mesh.object_ids[a - 1] != mesh.object_ids[b - 1]) return options.object_changes ? 1.f : 0.f;
     if (!options.creases) return 0.f;
     if (options.crease_side != BoundaryOptions::CreaseSide::Any) {

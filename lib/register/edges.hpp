@@ -3,6 +3,7 @@
 // and the photo's gradient magnitude.
 #include <Eigen/Core>
 #include <cstdint>
+#include <vector>
 
 #include "io/image.hpp"
 #include "mesh/mesh.hpp"
@@ -15,6 +16,10 @@ struct BoundaryOptions {
   // Which kinds of boundary count (residuals are reported per kind: an object's outline against unmodelled
   // ground is a weaker edge in a photo than a crease between two of its own faces).
   bool silhouettes = true;      // model against nothing, and occlusion steps
+  // Faces at the mesh's open border (mesh::faces_at_open_border), when known: a silhouette or occlusion step
+  // whose near face is one of them is where the mesh ends, and counts only with mesh_ends.
+  const std::vector<bool>* border_faces = nullptr;
+  bool mesh_ends = false;
   bool object_changes = true;   // faces of different objects side by side
   bool creases = true;          // folds between faces of one object
   // Creases by the faces either side: next to a face turned down (n·up < -0.5, the underside of a ledge or a

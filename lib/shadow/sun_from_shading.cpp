@@ -67,7 +67,7 @@ Prepared prepare(const raycast::Scene& scene, const ShadingImage& image, const S
     for (int gx = 0; gx < gw; ++gx) {
       const int a = index[std::size_t(gy) * gw + gx];
       if (a < 0) continue;
-      for (const auto [dx, dy] : {std::pair{1, 0}, std::pair{0, 1}}) {
+      for (const auto& [dx, dy] : {std::pair{1, 0}, std::pair{0, 1}}) {
         if (gx + dx >= gw || gy + dy >= gh) continue;
         const std::size_t j = std::size_t(gy + dy) * gw + gx + dx;
         const int b = index[j];

@@ -2,6 +2,7 @@
 
 #include "raycast/item_buffer.hpp"
 #include "register/edges.hpp"
+#include "town_scene.hpp"
 
 using namespace umbra;
 using Eigen::Vector3d;
@@ -67,4 +68,46 @@ TEST_CASE("creases split by whether a face turned down meets them (ledge undersi
   CHECK(marked(above, above.other, 0, 1.1));
   CHECK_FALSE(marked(above, above.under, -0.2, 1.1));
   CHECK_FALSE(marked(above, above.under, 0, 1.1));
+}
+
+TEST_CASE("outlines where the mesh itself ends are told apart from the scene's silhouettes", "[register]") {
+  // An open plate (x in [-2, -0.5], a reconstruction that stops there) beside a closed box (x in [0.5, 2]),
+  // both facing a camera on -y, against nothing.
+  mesh::TriangleMesh m;
+  m.vertices = {{-2, 0, 0}, {-0.5, 0, 0}, {-0.5, 0, 1.5}, {-2, 0, 1.5}};
+  m.faces = {{0, 1, 2}, {0, 2, 3}};
+  umbra::testing::add_box(m, {0.5, 0, 0}, {2, 1.5, 1.5});
+  m.object_ids.assign(m.faces.size(), 0);
+  m.source_faces.resize(m.faces.size());
+  for (std::size_t i = 0; i < m.faces.size(); ++i) m.source_faces[i] = std::uint32_t(i);
+  const auto border = mesh::faces_at_open_border(m);
+  REQUIRE(border.size() == 14);
+  CHECK(border[0]);
+  CHECK(border[1]);
+  for (std::size_t i = 2; i < 14; ++i) CHECK_FALSE(border[i]);  // the box is closed
+
+  const raycast::Scene scene(m);
+  Eigen::Matrix3d r;
+  r << 1, 0, 0, 0, 0, -1, 0, 1, 0;
+  const Vector3d eye(0, -6, 0.75);
+  const camera::Camera cam(camera::Model::Pinhole, 200, 200, {50, 50, 100, 100});
+  const auto buffer = raycast::render_item_buffer(scene, cam, Rigid3{Eigen::Quaterniond(r), -(r * eye)});
+  auto column_of = [&](double x) { return int(100 + 50 * x / 6); };
+  auto marked_near = [&](const io::Image<float>& b, int column) {
+    for (int dx = -1; dx <= 1; ++dx)
+      if (b.at(column + dx, 100) > 0) return true;
+    return false;
+  };
+  registration::BoundaryOptions o;
+  o.border_faces = &border;
+  const auto scene_edges = registration::model_boundaries(registration::model_edge_strength(buffer.ids, buffer.depth, m, o));
+  CHECK_FALSE(marked_near(scene_edges, column_of(-2)));  // where the plate stops
+  CHECK_FALSE(marked_near(scene_edges, column_of(-0.5)));
+  CHECK(marked_near(scene_edges, column_of(0.5)));  // the box's silhouette
+  CHECK(marked_near(scene_edges, column_of(2)));
+  o.mesh_ends = true;
+  const auto all_edges = registration::model_boundaries(registration::model_edge_strength(buffer.ids, buffer.depth, m, o));
+  CHECK(marked_near(all_edges, column_of(-2)));
+  CHECK(marked_near(all_edges, column_of(-0.5)));
+  CHECK(marked_near(all_edges, column_of(0.5)));
 }

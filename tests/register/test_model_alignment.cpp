@@ -3,54 +3,16 @@
 
 #include "register/keypoint_transfer.hpp"
 #include "register/model_alignment.hpp"
+#include "town_scene.hpp"
 #include "test_data.hpp"
 
 using namespace umbra;
 using Eigen::Vector3d;
+using umbra::testing::ground_only;
+using umbra::testing::look_at;
+using umbra::testing::town;
 
 namespace {
-
-void add_box(mesh::TriangleMesh& m, const Vector3d& lo, const Vector3d& hi) {
-  const auto base = std::uint32_t(m.vertices.size());
-  for (int i = 0; i < 8; ++i)
-    m.vertices.emplace_back(i & 1 ? hi.x() : lo.x(), i & 2 ? hi.y() : lo.y(), i & 4 ? hi.z() : lo.z());
-  const std::uint32_t faces[12][3] = {{0, 2, 3}, {0, 3, 1}, {4, 5, 7}, {4, 7, 6}, {0, 1, 5}, {0, 5, 4},
-                                      {2, 6, 7}, {2, 7, 3}, {0, 4, 6}, {0, 6, 2}, {1, 3, 7}, {1, 7, 5}};
-  for (const auto& f : faces) m.faces.push_back({base + f[0], base + f[1], base + f[2]});
-}
-
-// Ground plane z = 0 with three boxes standing on it: every direction of a motion moves some surface.
-mesh::TriangleMesh town() {
-  mesh::TriangleMesh m;
-  m.vertices = {{-10, -10, 0}, {10, -10, 0}, {10, 10, 0}, {-10, 10, 0}};
-  m.faces = {{0, 1, 2}, {0, 2, 3}};
-  add_box(m, {-3, -2, 0}, {-1, 1, 3});
-  add_box(m, {1, -1, 0}, {2.5, 2, 2});
-  add_box(m, {-1, 3, 0}, {3, 4, 1.5});
-  m.object_ids.assign(m.faces.size(), 0);
-  m.source_faces.resize(m.faces.size());
-  for (std::size_t i = 0; i < m.faces.size(); ++i) m.source_faces[i] = std::uint32_t(i);
-  return m;
-}
-
-mesh::TriangleMesh ground_only() {
-  mesh::TriangleMesh m;
-  m.vertices = {{-10, -10, 0}, {10, -10, 0}, {10, 10, 0}, {-10, 10, 0}};
-  m.faces = {{0, 1, 2}, {0, 2, 3}};
-  m.object_ids = {0, 0};
-  m.source_faces = {0, 1};
-  return m;
-}
-
-Rigid3 look_at(const Vector3d& eye, const Vector3d& target) {
-  const Vector3d z = (target - eye).normalized();
-  const Vector3d x = z.cross(Vector3d::UnitZ()).normalized();
-  const Vector3d y = z.cross(x);
-  Eigen::Matrix3d world_from_cam;
-  world_from_cam << x, y, z;
-  const Eigen::Matrix3d r = world_from_cam.transpose();
-  return {Eigen::Quaterniond(r), -(r * eye)};
-}
 
 // Points on the surface seen from cameras on a ring, as an SfM model would have them.
 std::vector<registration::PointObservation> surface_points(const raycast::Scene& scene, double noise) {
@@ -170,29 +132,13 @@ TEST_CASE("a moved camera sees the moved scene exactly as before", "[register]")
 TEST_CASE("keypoint transfer through the mesh: zero for exact data, signed for a shifted mesh", "[register]") {
   const auto mesh = town();
   const raycast::Scene scene(mesh);
-  io::ColmapModel model;
-  model.cameras.emplace(1, io::ColmapCamera{1, camera::Camera(camera::Model::Pinhole, 800, 600, {700, 700, 400, 300})});
-  // Surface points seen by all four cameras become tracks with exact keypoints.
+  // Surface points seen by at least two of four cameras become tracks with exact keypoints.
   std::vector<Rigid3> poses;
   for (int c = 0; c < 4; ++c) poses.push_back(look_at({10 - 1.5 * c, -9, 5}, {0, 1, 1}));
-  for (int c = 0; c < 4; ++c) model.images[std::uint32_t(c + 1)] = {std::uint32_t(c + 1), poses[std::size_t(c)], 1, "v" + std::to_string(c), {}};
-  std::uint64_t next = 1;
-  for (const auto& o : surface_points(scene, 0)) {
-    io::ColmapPoint3D p;
-    p.id = next;
-    p.xyz = o.point;
-    for (auto& [id, image] : model.images) {
-      const Vector3d in_cam = image.cam_from_world * o.point;
-      const auto px = model.cameras.at(1).camera.project(in_cam);
-      if (!px || px->x() < 0 || px->y() < 0 || px->x() > 800 || px->y() > 600) continue;
-      const auto hit = scene.intersect(camera_center(image.cam_from_world),
-                                       (o.point - camera_center(image.cam_from_world)).normalized());
-      if (!hit || std::abs(hit->distance - (o.point - camera_center(image.cam_from_world)).norm()) > 1e-6) continue;
-      p.track.push_back({id, std::uint32_t(image.points2d.size())});
-      image.points2d.push_back({*px, next});
-    }
-    if (p.track.size() >= 2) model.points3d[next++] = p;
-  }
+  std::vector<Vector3d> points;
+  for (const auto& o : surface_points(scene, 0)) points.push_back(o.point);
+  const io::ColmapModel model = umbra::testing::observed_model(
+      scene, camera::Camera(camera::Model::Pinhole, 800, 600, {700, 700, 400, 300}), poses, points);
   REQUIRE(model.points3d.size() > 500);
   const auto exact = registration::transfer_keypoints(scene, model);
   CHECK(exact.overall.transfers > 1000);

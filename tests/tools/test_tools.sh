@@ -34,6 +34,20 @@ jq -e '.converged and (.mesh_from_model.translation | map(fabs) | max) < 1e-4 an
 "$bin/tools/umbra-align" "$out/scene/sparse" --mesh "$out/mesh.ply" --check-only | jq -e '.keypoint_transfer.overall.median_error_px < 1' > /dev/null \
   || fail "keypoint transfer check"
 
+# The sample's keypoints come from the cameras it states: the mesh bundle keeps them within the standard errors
+# it reports (4 views and 90 points know the focal lengths only to a few pixels, and it says so), and its points
+# stay within a fraction of a pixel (0.01 units at their range of ~20) of the surface.
+"$bin/tools/umbra-align" "$out/scene/sparse" --mesh "$out/mesh.ply" --images "$out/scene/images" -o "$out/adjusted.jsonl" \
+  --report "$out/adjust.json" --adjust
+jq -e '.mesh_bundle | .converged and (.refined_intrinsics | length) == 8 and .reprojection_after_px < 0.3
+       and .surface_median_after < 0.01
+       and (.cameras["1"] as $c | [range(8)] | all(($c.after[.] - $c.before[.] | fabs) < 4 * $c.sigma[.] and $c.sigma[.] > 0))' \
+  "$out/adjust.json" > /dev/null || fail "mesh bundle on the sample scene: $(jq -c '.mesh_bundle.cameras' "$out/adjust.json")"
+[ "$(wc -l < "$out/adjusted.jsonl")" -eq 4 ] || fail "adjusted views"
+"$bin/tools/umbra-align" "$out/scene/sparse" --mesh "$out/mesh.ply" --adjust --intrinsics fx,k9 -o "$out/bad-adjusted.jsonl" 2> "$out/err.txt" && fail "unknown intrinsic accepted"
+grep -q "no parameter 'k9'" "$out/err.txt" || fail "unknown intrinsic: $(cat "$out/err.txt")"
+[ ! -e "$out/bad-adjusted.jsonl" ] || fail "partial output left behind by umbra-align --adjust"
+
 # A georeferenced model made from figures, its DSM as a GeoTIFF that GIS tools read, and frame conversions.
 "$bin/tools/umbra-make-pyramid" --lat 29.97917 --lon 31.13417 --base-height 75 --side 230.3 --height 138.5 \
   --slope-deg 51.84 --ground 400 -o "$out/pyramid.ply" --frame-out "$out/pyramid-frame.json"
