@@ -14,7 +14,8 @@ MESH ?= coarse
 MESH_FILE := $(if $(filter refine,$(MESH)),$(DATA)/mesh/scene_mesh_refine.ply,$(DATA)/mesh/scene_mesh.ply)
 
 .PHONY: all
-all: $(OUT)/itembuf-$(MESH).jsonl $(OUT)/itembuf-$(MESH)-aligned.jsonl $(OUT)/check-text.json
+all: $(OUT)/itembuf-$(MESH).jsonl $(OUT)/itembuf-$(MESH)-aligned.jsonl $(OUT)/itembuf-$(MESH)-adjusted.jsonl \
+     $(OUT)/itembuf-$(MESH)-adjusted-ncc.jsonl $(OUT)/check-text.json
 
 $(OUT)/views.jsonl $(OUT)/check-binary.json &:
 	mkdir -p $(OUT)
@@ -41,4 +42,20 @@ $(OUT)/views-aligned-$(MESH).jsonl $(OUT)/align-$(MESH).json &: $(OUT)/mesh-$(ME
 
 $(OUT)/itembuf-$(MESH)-aligned.jsonl: $(OUT)/views-aligned-$(MESH).jsonl $(OUT)/mesh-$(MESH).ply
 	$(BIN)/tools/umbra-itembuf --views $< --mesh $(OUT)/mesh-$(MESH).ply --out-dir $(OUT)/buffers-$(MESH)-aligned --register --overlays > $@.tmp
+	mv $@.tmp $@
+
+# The mesh was made by OpenMVS with its own calibration: a similarity cannot remove that. Bundle-adjusting the
+# intrinsics, poses and points with the points held to the mesh gives the cameras under which the mesh projects
+# where the photos show it (report: intrinsics before/after with standard errors, reprojection, distances).
+$(OUT)/views-adjusted-$(MESH).jsonl $(OUT)/adjust-$(MESH).json &: $(OUT)/mesh-$(MESH).ply
+	$(BIN)/tools/umbra-align $(DATA)/colmap/sparse --mesh $(OUT)/mesh-$(MESH).ply --images $(DATA)/images --adjust \
+	  -o $(OUT)/views-adjusted-$(MESH).jsonl --report $(OUT)/adjust-$(MESH).json
+
+$(OUT)/itembuf-$(MESH)-adjusted.jsonl: $(OUT)/views-adjusted-$(MESH).jsonl $(OUT)/mesh-$(MESH).ply
+	$(BIN)/tools/umbra-itembuf --views $< --mesh $(OUT)/mesh-$(MESH).ply --out-dir $(OUT)/buffers-$(MESH)-adjusted --register --overlays > $@.tmp
+	mv $@.tmp $@
+
+# The same check with the gradient-magnitude correlation score.
+$(OUT)/itembuf-$(MESH)-adjusted-ncc.jsonl: $(OUT)/views-adjusted-$(MESH).jsonl $(OUT)/mesh-$(MESH).ply
+	$(BIN)/tools/umbra-itembuf --views $< --mesh $(OUT)/mesh-$(MESH).ply --out-dir $(OUT)/buffers-$(MESH)-adjusted-ncc --register --score ncc > $@.tmp
 	mv $@.tmp $@

@@ -35,5 +35,9 @@ add_test(NAME giza_pipeline
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_giza.sh ${CMAKE_BINARY_DIR} ${UMBRA_DATA_DIR}
                  ${CMAKE_BINARY_DIR}/test-scratch/giza ${CMAKE_SOURCE_DIR})
 set_tests_properties(giza_pipeline PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:")
+add_test(NAME sceaux_registration
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_sceaux.sh ${CMAKE_BINARY_DIR} ${UMBRA_DATA_DIR}
+                 ${CMAKE_BINARY_DIR}/test-scratch/sceaux ${CMAKE_SOURCE_DIR})
+set_tests_properties(sceaux_registration PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:")
 umbra_test(test_render SOURCES synth/test_render.cpp DEPS umbra_synth umbra_test_main)
 umbra_test(test_edges SOURCES register/test_edges.cpp DEPS umbra_register umbra_test_main)

@@ -73,17 +73,40 @@ nlohmann::json sun_from_shadows(const std::string& pairs_path, const std::vector
   for (std::size_t i = 0; i < j["pairs"].size(); ++i) {
     const auto& p = j["pairs"][i];
     const std::string where = pairs_path + ": pair " + std::to_string(i);
-    if (!p.contains("view") || !p["view"].is_string()) throw Error(where + ": view: expected a view name");
-    const io::View* view = nullptr;
-    for (const auto& v : views)
-      if (v.name == p["view"]) view = &v;
-    if (!view) throw Error(where + ": no view named " + p["view"].dump());
-    const auto sensor = sensor::make_sensor(*view, frame);
+    // The view of corner_pixel and tip_pixel (points on the mesh, seen in one view).
+    auto view_of_pair = [&]() -> const io::View& {
+      if (!p.contains("view") || !p["view"].is_string()) throw Error(where + ": view: expected a view name");
+      for (const auto& v : views)
+        if (v.name == p["view"]) return v;
+      throw Error(where + ": no view named " + p["view"].dump());
+    };
     auto surface = [&](const Eigen::Vector2d& pixel, const char* what) {
-      const auto ray = sensor->ray(pixel);
+      const auto ray = sensor::make_sensor(view_of_pair(), frame)->ray(pixel);
       const auto hit = ray ? scene.intersect(ray->origin, ray->direction) : std::nullopt;
       if (!hit) throw Error(where + ": " + what + " pixel sees no model");
       return Eigen::Vector3d(ray->origin + hit->distance * ray->direction);
+    };
+    nlohmann::json triangulations = nlohmann::json::object();
+    // A point the mesh lacks (a post, a bollard, a shadow on ground the mesh does not cover): triangulated from
+    // its pixel in two or more views.
+    auto triangulated = [&](const nlohmann::json& list, const std::string& field) {
+      if (!list.is_array() || list.size() < 2)
+        throw Error(where + ": " + field + ": expected [{\"view\", \"pixel\"}, ...] in two or more views");
+      std::vector<sensor::WorldRay> rays;
+      for (const auto& c : list) {
+        if (!c.contains("view") || !c.contains("pixel")) throw Error(where + ": " + field + ": each needs view and pixel");
+        const io::View* other = nullptr;
+        for (const auto& v : views)
+          if (v.name == c["view"]) other = &v;
+        if (!other) throw Error(where + ": " + field + ": no view named " + c["view"].dump());
+        const auto ray = sensor::make_sensor(*other, frame)->ray(pixel2(c["pixel"], where, field + ".pixel"));
+        if (!ray) throw Error(where + ": " + field + ": no ray through that pixel of " + other->name);
+        rays.push_back(*ray);
+      }
+      const auto t = sensor::triangulate(rays);
+      triangulations[field] = {{"views", rays.size()}, {"rms_distance", t.rms_distance},
+                               {"max_angle_deg", t.max_angle_deg}};
+      return t.point;
     };
     shadow::ShadowPair pair;
     if (p.contains("corner")) {
@@ -91,28 +114,21 @@ nlohmann::json sun_from_shadows(const std::string& pairs_path, const std::vector
     } else if (p.contains("corner_pixel")) {
       pair.corner = surface(pixel2(p["corner_pixel"], where, "corner_pixel"), "the corner");
     } else if (p.contains("corner_pixels")) {
-      // A corner the mesh lacks (a post, a bollard): triangulated from its pixel in two or more views.
-      if (!p["corner_pixels"].is_array()) throw Error(where + ": corner_pixels: expected [{\"view\", \"pixel\"}, ...]");
-      std::vector<sensor::WorldRay> rays;
-      for (const auto& c : p["corner_pixels"]) {
-        if (!c.contains("view") || !c.contains("pixel")) throw Error(where + ": corner_pixels: each needs view and pixel");
-        const io::View* other = nullptr;
-        for (const auto& v : views)
-          if (v.name == c["view"]) other = &v;
-        if (!other) throw Error(where + ": corner_pixels: no view named " + c["view"].dump());
-        const auto ray = sensor::make_sensor(*other, frame)->ray(pixel2(c["pixel"], where, "corner_pixels.pixel"));
-        if (!ray) throw Error(where + ": corner_pixels: no ray through that pixel of " + other->name);
-        rays.push_back(*ray);
-      }
-      pair.corner = sensor::triangulate(rays).point;
+      pair.corner = triangulated(p["corner_pixels"], "corner_pixels");
     } else {
       throw Error(where + ": give corner [x, y, z], corner_pixel [column, row], or corner_pixels (two or more views)");
     }
-    if (!p.contains("tip_pixel")) throw Error(where + ": tip_pixel: missing");
-    pair.tip = surface(pixel2(p["tip_pixel"], where, "tip_pixel"), "the shadow tip");
+    if (p.contains("tip_pixel")) {
+      pair.tip = surface(pixel2(p["tip_pixel"], where, "tip_pixel"), "the shadow tip");
+    } else if (p.contains("tip_pixels")) {
+      pair.tip = triangulated(p["tip_pixels"], "tip_pixels");
+    } else {
+      throw Error(where + ": give tip_pixel [column, row], or tip_pixels (two or more views) for a tip off the mesh");
+    }
     pairs.push_back(pair);
-    used.push_back({{"view", view->name}, {"corner", {pair.corner.x(), pair.corner.y(), pair.corner.z()}},
+    used.push_back({{"view", p.value("view", "")}, {"corner", {pair.corner.x(), pair.corner.y(), pair.corner.z()}},
                     {"tip", {pair.tip.x(), pair.tip.y(), pair.tip.z()}}});
+    if (!triangulations.empty()) used.back()["triangulated"] = triangulations;
   }
   const auto estimate = shadow::estimate_sun(pairs);
   Eigen::Vector3d up = frame ? frame->up() : Eigen::Vector3d::UnitZ();

@@ -1,5 +1,7 @@
 #include "geo/up_estimate.hpp"
 
+#include <Eigen/Eigenvalues>
+
 #include <cmath>
 
 #include "core/error.hpp"
@@ -50,6 +52,35 @@ UpFromGround up_from_ground(const mesh::TriangleMesh& mesh, const Eigen::Vector3
     if (moved < 1e-6) return out;
   }
   throw Error("up from ground: no convergence in 20 iterations");
+}
+
+UpFromWalls up_from_walls(const mesh::TriangleMesh& mesh, const Eigen::Vector3d& initial, double max_tilt_deg) {
+  double total_area = 0;
+  for (std::size_t f = 0; f < mesh.num_faces(); ++f) total_area += mesh.face_area(f);
+  if (!(total_area > 0)) throw Error("up from walls: the mesh has no area");
+  const double max_sin = std::sin(max_tilt_deg * M_PI / 180);
+  Eigen::Vector3d up = initial.normalized();
+  for (int iteration = 1; iteration <= 20; ++iteration) {
+    Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+    double area = 0;
+    for (std::size_t f = 0; f < mesh.num_faces(); ++f) {
+      const Eigen::Vector3d n = mesh.face_normal(f);
+      if (!n.allFinite() || std::abs(n.dot(up)) > max_sin) continue;
+      const double a = mesh.face_area(f);
+      scatter += a * n * n.transpose();
+      area += a;
+    }
+    if (!(area > 0)) throw Error("up from walls: no face within " + std::to_string(max_tilt_deg) + " degrees of vertical");
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(scatter);
+    Eigen::Vector3d next = eig.eigenvectors().col(0);
+    if (next.dot(initial) < 0) next = -next;
+    const double moved = std::atan2(next.cross(up).norm(), next.dot(up));
+    up = next;
+    if (moved < 1e-6)
+      return {up, area / total_area, std::asin(std::sqrt(std::max(0.0, eig.eigenvalues()(0) / area))) * 180 / M_PI,
+              eig.eigenvalues()(1) / area, iteration};
+  }
+  throw Error("up from walls: no convergence in 20 iterations");
 }
 
 }  // namespace umbra::geo

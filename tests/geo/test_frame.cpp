@@ -102,3 +102,37 @@ TEST_CASE("up from level cameras and from the ground", "[geo]") {
   CHECK_THROWS(umbra::geo::up_from_cameras({}));
   CHECK_THROWS_WITH(umbra::geo::up_from_ground(m, east), Catch::Contains("no face"));
 }
+
+TEST_CASE("up from plumb walls does not follow a sloping ground", "[geo]") {
+  using Eigen::Vector3d;
+  const Vector3d up = Vector3d(0.1, -0.2, 1).normalized();
+  const Vector3d east = up.cross(Vector3d::UnitX()).normalized(), north = up.cross(east);
+  // Two walls at right angles (a facade and a pavilion's side) on a ground that slopes 8 degrees: the ground's
+  // normal is 8 degrees off, the walls' common direction is up.
+  const Vector3d slope_up = (up + std::tan(8 * M_PI / 180) * north).normalized();
+  umbra::mesh::TriangleMesh m;
+  auto quad = [&](const Vector3d& a, const Vector3d& b, const Vector3d& c, const Vector3d& d) {
+    const auto base = std::uint32_t(m.vertices.size());
+    m.vertices.insert(m.vertices.end(), {a, b, c, d});
+    m.faces.push_back({base, base + 1, base + 2});
+    m.faces.push_back({base, base + 2, base + 3});
+  };
+  const Vector3d across = slope_up.cross(east).normalized();  // in the sloping ground, perpendicular to east
+  quad(-20 * east - 20 * across, 20 * east - 20 * across, 20 * east + 20 * across, -20 * east + 20 * across);
+  quad(-10 * east, 10 * east, 10 * east + 8 * up, -10 * east + 8 * up);               // facade, facing north
+  quad(10 * east, 10 * east - 6 * north, 10 * east - 6 * north + 8 * up, 10 * east + 8 * up);  // side, facing east
+  m.object_ids.assign(m.faces.size(), 0);
+  m.source_faces.resize(m.faces.size());
+  for (std::size_t i = 0; i < m.faces.size(); ++i) m.source_faces[i] = std::uint32_t(i);
+  const auto ground = umbra::geo::up_from_ground(m, up);
+  CHECK(std::acos(ground.up.dot(up)) * 180 / M_PI > 7.9);
+  const auto walls = umbra::geo::up_from_walls(m, ground.up);
+  CHECK((walls.up - up).norm() < 1e-9);
+  CHECK(walls.rms_deg < 1e-6);
+  CHECK(walls.second_spread > 0.1);
+  umbra::mesh::TriangleMesh flat = m;  // the ground alone has no walls
+  flat.faces.resize(2);
+  flat.object_ids.resize(2);
+  flat.source_faces.resize(2);
+  CHECK_THROWS_WITH(umbra::geo::up_from_walls(flat, up), Catch::Contains("no face"));
+}
