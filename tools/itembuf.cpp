@@ -122,8 +122,9 @@ int main(int argc, char** argv) {
       if (do_register || wants_overlay) {
         if (view.image.empty()) fail(views_path, view.name, "the view has no image to compare with");
         const io::Image<float> strength = registration::model_edge_strength(buffer.ids, buffer.depth, mesh, boundary);
-        const io::Image<float> scored_strength =
-            kinds == "all" ? strength : registration::model_edge_strength(buffer.ids, buffer.depth, mesh, scored);
+        io::Image<float> other_kinds;  // only when --boundaries scores a subset
+        if (kinds != "all") other_kinds = registration::model_edge_strength(buffer.ids, buffer.depth, mesh, scored);
+        const io::Image<float>& scored_strength = kinds == "all" ? strength : other_kinds;
         if (do_register) {
           const io::Image<float> photo = io::to_gray(io::read_image_float(view.image));
           if (photo.width != view.width() || photo.height != view.height())

@@ -296,12 +296,15 @@ MeshBundleReport adjust_to_mesh(const raycast::Scene& scene, io::ColmapModel& mo
     for (std::size_t s = 0; s < states.size(); ++s) per_image[s] = count[s] ? per_image[s] / double(count[s]) : NAN;
     return n ? total / double(n) : NAN;
   };
-  // Model units per pixel at each point: its range from its viewer times the viewer's angle per pixel.
+  // Model units per pixel at each point: its range from its viewer times the viewer's angle per pixel (the
+  // cameras' own, unrefined: a scale, not a measurement).
+  std::vector<double> angle_per_pixel;
+  for (const auto& s : states) angle_per_pixel.push_back(pixel_angle(*s.camera));
   auto pixel_sizes = [&](const std::vector<Eigen::Vector3d>& viewer) {
     std::vector<double> out(points.size());
     for (std::size_t i = 0; i < points.size(); ++i)
       out[i] = (Eigen::Vector3d(points[i][0], points[i][1], points[i][2]) - viewer[i]).norm() *
-               pixel_angle(*states[nearest_image[i]].camera);
+               angle_per_pixel[nearest_image[i]];
     return out;
   };
   double gate_px = 0;  // fixed in the first round: a point that far from the surface belongs to another one
