@@ -9,13 +9,14 @@ BUILD ?= build
 JOBS ?= $(shell nproc)
 DEMO ?= demo-out
 
-.PHONY: all deps build test demo bench clean
+.PHONY: all deps build test demo bench docs clean
 all: build
 
+# Installs the Debian packages that are missing (as root), or prints the one command that does.
 deps:
-	./scripts/install-deps.sh
+	@./scripts/install-deps.sh
 
-build:
+build: deps
 	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release
 	cmake --build $(BUILD) -j $(JOBS)
 
@@ -29,6 +30,10 @@ demo: build
 BENCH_ARGS ?=
 bench: build
 	$(BUILD)/benchmarks/umbra-bench $(BENCH_ARGS)
+
+# The reference pages' usage sections from the tools' --help (the tool_examples test checks they agree).
+docs: build
+	./scripts/tool-docs.sh $(BUILD)
 
 clean:
 	rm -rf $(BUILD) $(DEMO)

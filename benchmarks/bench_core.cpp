@@ -10,7 +10,8 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.hpp"
-#include "core/tool.hpp"
+#include "core/progress.hpp"
+#include "common/tool_app.hpp"
 #include "io/views.hpp"
 #include "mesh/mesh.hpp"
 #include "raycast/item_buffer.hpp"
@@ -63,7 +64,7 @@ io::View built_view() {
   return v;
 }
 
-double differing_fraction(const io::Image<std::uint32_t>& a, const io::Image<std::uint32_t>& b) {
+double differing_fraction(const Image<std::uint32_t>& a, const Image<std::uint32_t>& b) {
   std::size_t n = 0;
   for (std::size_t i = 0; i < a.pixels.size(); ++i) n += a.pixels[i] != b.pixels[i];
   return double(n) / double(a.pixels.size());
@@ -106,12 +107,10 @@ void bench_cameras() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{
-      "Prints error against run time for item buffers and cameras (JSON lines). Ratios are against a baseline run\n"
-      "in the same process. Example:\n"
-      "  umbra-bench\n"
-      "  umbra-bench --views sceaux-out/views.jsonl --mesh sceaux-out/mesh-refine.ply --reference-k 4",
-      "umbra-bench"};
+  umbra::cli::ToolApp app("umbra-bench",
+                   "Prints error against run time for item buffers and cameras (JSON lines). Ratios are against a baseline run\n"
+                   "in the same process.");
+  app.example("umbra-bench --reference-k 2 --repeat 1");
   std::string views_path, mesh_path, only_view;
   int reference_k = 7, repeat = 2;
   app.add_option("--views", views_path, "views file (default: a built scene)");
@@ -119,8 +118,8 @@ int main(int argc, char** argv) {
   app.add_option("--view", only_view, "view name (default: the first)");
   app.add_option("--reference-k", reference_k, "supersampling of the reference item buffer")->check(CLI::Range(2, 16));
   app.add_option("--repeat", repeat, "timed runs per setting (the fastest is reported)")->check(CLI::Range(1, 20));
-  return run_tool(app, argc, argv, [&] {
-    if (views_path.empty() != mesh_path.empty()) throw Error("--views and --mesh go together");
+  return app.run(argc, argv, [&] {
+    if (views_path.empty() != mesh_path.empty()) throw UsageError("--views and --mesh go together");
     mesh::TriangleMesh mesh = mesh_path.empty() ? built_scene() : mesh::read_mesh(mesh_path);
     io::View view = built_view();
     if (!views_path.empty()) {

@@ -23,7 +23,7 @@ std::unique_ptr<sensor::Sensor> looking_at(const Eigen::Vector3d& eye, int w, in
 synth::Source source(const raycast::Scene& scene, std::unique_ptr<sensor::Sensor> sensor, const std::string& name) {
   synth::Source s;
   s.name = name;
-  s.image = io::Image<float>(sensor->width(), sensor->height(), 1, 0.f);
+  s.image = Image<float>(sensor->width(), sensor->height(), 1, 0.f);
   for (int y = 0; y < s.image.height; ++y)
     for (int x = 0; x < s.image.width; ++x) {
       const auto ray = sensor->ray({x + 0.5, y + 0.5});

@@ -8,8 +8,8 @@ function(umbra_library name)
 endfunction()
 
 umbra_library(core
-  SOURCES core/error.cpp core/atomic_file.cpp core/tool.cpp
-  DEPS Eigen3::Eigen nlohmann_json::nlohmann_json CLI11::CLI11)
+  SOURCES core/error.cpp core/atomic_file.cpp core/progress.cpp core/json_reader.cpp
+  DEPS Eigen3::Eigen nlohmann_json::nlohmann_json TBB::tbb)
 umbra_library(geo
   SOURCES geo/frame.cpp geo/crs.cpp geo/geotiff.cpp geo/up_estimate.cpp
   DEPS umbra_core umbra_camera umbra_mesh ${GeographicLib_LIBRARIES} geotiff TIFF::TIFF)
@@ -30,7 +30,7 @@ umbra_library(raycast
   SOURCES raycast/scene.cpp raycast/item_buffer.cpp
   DEPS umbra_sensor umbra_mesh embree TBB::tbb)
 umbra_library(register
-  SOURCES register/edges.cpp register/registration.cpp register/model_alignment.cpp register/keypoint_transfer.cpp register/edge_alignment.cpp register/mesh_bundle.cpp
+  SOURCES register/edges.cpp register/registration.cpp register/model_alignment.cpp register/keypoint_transfer.cpp register/edge_alignment.cpp register/mesh_bundle.cpp register/multi_view.cpp register/model_to_mesh.cpp register/view_score.cpp
   DEPS umbra_raycast umbra_io umbra_sensor Ceres::ceres)
 umbra_library(ortho
   SOURCES ortho/ortho.cpp
@@ -39,11 +39,11 @@ umbra_library(sun
   SOURCES sun/sun.cpp
   DEPS umbra_geo erfa)
 umbra_library(shadow
-  SOURCES shadow/shadow_buffer.cpp shadow/shadow_check.cpp shadow/sun_from_shadows.cpp shadow/sun_from_shading.cpp
+  SOURCES shadow/shadow_buffer.cpp shadow/shadow_check.cpp shadow/sun_from_shadows.cpp shadow/sun_from_shading.cpp shadow/shadow_pairs.cpp
   DEPS umbra_raycast)
 umbra_library(light
   SOURCES light/light.cpp
   DEPS umbra_shadow)
 umbra_library(synth
-  SOURCES synth/sources.cpp synth/selection.cpp synth/render.cpp synth/compare.cpp synth/outputs.cpp
+  SOURCES synth/sources.cpp synth/selection.cpp synth/render.cpp synth/compare.cpp synth/outputs.cpp synth/render_job.cpp
   DEPS umbra_light umbra_shadow umbra_raycast umbra_geo)

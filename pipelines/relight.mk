@@ -1,8 +1,10 @@
 # A scene under a new sun: pseudo-albedo of every real view (umbra-albedo, with the light fitted by
 # umbra-fit-light), then the new view(s) rendered from it with shadow rays toward the new sun.
 # Settings of a scene in variables; -j safe; `make -n` is a dry run.
-#   make -f pipelines/relight.mk VIEWS=views.jsonl MESH=mesh.ply LIGHT=light.json SUN="-0.5 -0.7 0.6" \
+#   make -f pipelines/relight.mk VIEWS=views.jsonl MESH=mesh.ply LIGHT=light.json SUN_FILE=sun.json \
 #        NEW_SUN="0.6 0.5 0.6" NEW=new.jsonl OUT=out
+# The real images' sun: SUN_FILE (umbra-sun's JSON, or a measured sun), SUN="x y z", or neither (each view's
+# utc_time in FRAME).
 SHELL := bash
 .SHELLFLAGS := -eu -o pipefail -c
 .DELETE_ON_ERROR:
@@ -17,12 +19,14 @@ NEW ?= new.jsonl
 OUT ?= relight-out
 FRAME ?=
 SUN ?=
+SUN_FILE ?=
 NEW_SUN ?=
+SUN_FILE ?=
 ALBEDO_ARGS ?=
 RENDER_ARGS ?= --output-encoding srgb
 TRUTH ?= all
 FRAME_ARG := $(if $(FRAME),--frame $(FRAME),)
-SUN_ARG := $(if $(SUN),--toward-sun $(SUN),)
+SUN_ARG := $(if $(SUN_FILE),--sun $(SUN_FILE),$(if $(SUN),--toward-sun $(SUN),))
 NEW_SUN_ARG := $(if $(NEW_SUN),--toward-sun $(NEW_SUN),)
 NAMES := $(shell jq -r 'select(.image != "") | .name' $(VIEWS) 2>/dev/null)
 STEMS := $(basename $(NAMES))
@@ -32,7 +36,7 @@ all: $(OUT)/relit.json
 albedo: $(STEMS:%=$(OUT)/albedo/%.albedo.json)
 
 # One pseudo-albedo per real view (each under its own sun: the same SUN, or each view's time).
-$(OUT)/albedo/%.albedo.json: $(VIEWS) $(MESH) $(LIGHT)
+$(OUT)/albedo/%.albedo.json: $(VIEWS) $(MESH) $(LIGHT) $(SUN_FILE)
 	mkdir -p $(OUT)/albedo
 	$(BIN)/tools/umbra-albedo --views $(VIEWS) --view $(filter $*.%,$(NAMES)) --mesh $(MESH) $(FRAME_ARG) $(SUN_ARG) \
 	  --light $(LIGHT) --out-dir $(OUT)/albedo $(ALBEDO_ARGS) > $@.tmp

@@ -11,9 +11,9 @@ OUT ?= demo-out
 SCENE := $(OUT)/scene
 
 .PHONY: all
-all: $(OUT)/itembuf.jsonl $(OUT)/albedo.jsonl $(OUT)/relit/relit.json
+all: $(OUT)/itembuf.jsonl $(OUT)/shadows.jsonl $(OUT)/albedo.jsonl $(OUT)/relit/relit.json
 
-$(SCENE)/sparse/points3D.txt $(SCENE)/mesh.obj &:
+$(SCENE)/sparse/points3D.txt $(SCENE)/mesh.obj $(SCENE)/sun.json &:
 	$(BIN)/samples/umbra-make-sample $(SCENE)
 
 $(OUT)/views.jsonl $(OUT)/colmap-check.json &: $(SCENE)/sparse/points3D.txt
@@ -28,19 +28,20 @@ $(OUT)/itembuf.jsonl: $(OUT)/views.jsonl $(OUT)/mesh.ply
 	mv $@.tmp $@
 	@echo "demo: outputs in $(OUT)/ (overlays: $(OUT)/buffers/*.overlay.png)"
 
-# The real shadows removed: shadow buffers under the sample's sun, the light fitted on view2 (textured ground:
-# one pair per face and 12 px block), its pseudo-albedo with previews (albedo/view2.original.png, .albedo.png).
-SUN := -0.5 -0.7 0.6
-$(OUT)/shadows.jsonl: $(OUT)/views.jsonl $(OUT)/mesh.ply
-	$(BIN)/tools/umbra-shadowbuf --views $(OUT)/views.jsonl --mesh $(OUT)/mesh.ply --toward-sun $(SUN) --out-dir $(OUT)/shadows > $@.tmp
+# The real shadows removed: shadow buffers under the sample's sun (its sun file, as umbra-sun writes one), the
+# light fitted on view2 (textured ground: one pair per face and 12 px block), its pseudo-albedo with previews
+# (albedo/view2.original.png, .albedo.png). umbra-albedo casts its own shadow rays: it needs no shadow buffer.
+SUN_FILE := $(SCENE)/sun.json
+$(OUT)/shadows.jsonl: $(OUT)/views.jsonl $(OUT)/mesh.ply $(SUN_FILE)
+	$(BIN)/tools/umbra-shadowbuf --views $(OUT)/views.jsonl --mesh $(OUT)/mesh.ply --sun $(SUN_FILE) --out-dir $(OUT)/shadows > $@.tmp
 	mv $@.tmp $@
 
-$(OUT)/light.json: $(OUT)/views.jsonl $(OUT)/mesh.ply
-	$(BIN)/tools/umbra-fit-light --views $(OUT)/views.jsonl --view view2.png --mesh $(OUT)/mesh.ply --toward-sun $(SUN) \
+$(OUT)/light.json: $(OUT)/views.jsonl $(OUT)/mesh.ply $(SUN_FILE)
+	$(BIN)/tools/umbra-fit-light --views $(OUT)/views.jsonl --view view2.png --mesh $(OUT)/mesh.ply --sun $(SUN_FILE) \
 	  --block 12 --min-pixels 8 --gap 2 -o $@
 
-$(OUT)/albedo.jsonl: $(OUT)/light.json $(OUT)/shadows.jsonl
-	$(BIN)/tools/umbra-albedo --views $(OUT)/views.jsonl --view view2.png --mesh $(OUT)/mesh.ply --toward-sun $(SUN) \
+$(OUT)/albedo.jsonl: $(OUT)/light.json
+	$(BIN)/tools/umbra-albedo --views $(OUT)/views.jsonl --view view2.png --mesh $(OUT)/mesh.ply --sun $(SUN_FILE) \
 	  --light $< --out-dir $(OUT)/albedo > $@.tmp
 	mv $@.tmp $@
 	@echo "demo: shadows in $(OUT)/shadows/, pseudo-albedo previews in $(OUT)/albedo/"
@@ -54,5 +55,5 @@ $(OUT)/new.jsonl: $(OUT)/views.jsonl
 
 $(OUT)/relit/relit.json: $(OUT)/light.json $(OUT)/new.jsonl $(OUT)/mesh.ply
 	$(MAKE) -f pipelines/relight.mk BIN=$(BIN) VIEWS=$(OUT)/views.jsonl MESH=$(OUT)/mesh.ply LIGHT=$(OUT)/light.json \
-	  SUN="$(SUN)" NEW_SUN="$(NEW_SUN)" NEW=$(OUT)/new.jsonl OUT=$(OUT)/relit
+	  SUN_FILE=$(SUN_FILE) NEW_SUN="$(NEW_SUN)" NEW=$(OUT)/new.jsonl OUT=$(OUT)/relit
 	@echo "demo: relit new view in $(OUT)/relit/relit.png, ground truth beside it (previews: $(OUT)/relit/*.preview.png)"

@@ -1,3 +1,3 @@
 # The generator of the project's own sample scene (the README demo runs on its output).
 add_executable(umbra-make-sample make_sample_scene.cpp)
-target_link_libraries(umbra-make-sample PRIVATE umbra_raycast umbra_io)
+target_link_libraries(umbra-make-sample PRIVATE umbra_toolkit umbra_raycast umbra_io)

@@ -7,7 +7,9 @@
 #include <fstream>
 
 #include "core/error.hpp"
-#include "core/tool.hpp"
+#include "common/tool_app.hpp"
+#include "core/atomic_file.hpp"
+#include "core/progress.hpp"
 #include "io/colmap_model.hpp"
 #include "io/image.hpp"
 #include "mesh/mesh.hpp"
@@ -109,19 +111,55 @@ std::uint8_t to_u8(double v) {
   return std::uint8_t(std::clamp(std::lround(255 * encoded), 0L, 255L));
 }
 
+// The sun as a sun file (what umbra-sun writes), so that the pipelines read it instead of pasting numbers.
+void write_sun_file(const std::string& path, const Vector3d& toward_sun) {
+  TextOutput out(path);
+  out.stream() << nlohmann::json{{"toward_sun_frame", {toward_sun.x(), toward_sun.y(), toward_sun.z()}},
+                                 {"source", "umbra-make-sample: the sun its photos were lit by"}}.dump(2)
+               << '\n';
+  out.commit();
+}
+
+// Shadow pairs for umbra-sun --from-shadows: each box's top corners and where their shadows fall on the ground
+// plane, given as the pixel of the tip in every photo that sees it on the ground (not hidden, not on a box).
+void write_shadow_pairs(const std::string& path, const raycast::Scene& scene, const mesh::TriangleMesh& mesh,
+                        const camera::Camera& cam, const io::ColmapModel& model, const Vector3d& sun) {
+  nlohmann::json pairs = nlohmann::json::array();
+  for (const auto& b : kBoxes)
+    for (int c = 0; c < 4; ++c) {
+      const Vector3d corner(c & 1 ? b.hi.x() : b.lo.x(), c & 2 ? b.hi.y() : b.lo.y(), b.hi.z());
+      const Vector3d tip = corner - corner.z() / sun.z() * sun;
+      if (scene.intersect(tip + 1e-6 * Vector3d::UnitZ(), sun, 0, (corner - tip).norm() * (1 - 1e-6))) continue;
+      for (const auto& [id, image] : model.images) {
+        const auto pixel = cam.project(image.cam_from_world * tip);
+        if (!pixel || pixel->x() < 8 || pixel->y() < 8 || pixel->x() > cam.width() - 8 || pixel->y() > cam.height() - 8)
+          continue;
+        const Vector3d centre = camera_center(image.cam_from_world);
+        const auto hit = scene.intersect(centre, (tip - centre).normalized());
+        if (!hit || mesh.object_ids[hit->face] != 0 || std::abs(hit->distance - (tip - centre).norm()) > 1e-3) continue;
+        pairs.push_back({{"view", image.name}, {"corner", {corner.x(), corner.y(), corner.z()}},
+                         {"tip_pixel", {pixel->x(), pixel->y()}}});
+      }
+    }
+  TextOutput out(path);
+  out.stream() << nlohmann::json{{"up", {0, 0, 1}}, {"pairs", pairs}}.dump(2) << '\n';
+  out.commit();
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"Writes umbra's sample scene: OUT/mesh.obj, OUT/images/*.png, OUT/sparse/{cameras,images,points3D}.txt,\n"
-               "OUT/truth/viewN.albedo.tif (the albedo behind each photo; light: 0.35 + 0.65 δ·cosθ, sun toward -0.5 -0.7 0.6).\n"
-               "Example:\n  umbra-make-sample demo-out/scene",
-               "umbra-make-sample"};
+  cli::ToolApp app("umbra-make-sample",
+                   "Writes umbra's sample scene: OUT/mesh.obj, OUT/images/*.png, OUT/sparse/{cameras,images,points3D}.txt,\n"
+                   "OUT/truth/viewN.albedo.tif (the albedo behind each photo; light: 0.35 + 0.65 δ·cosθ), OUT/sun.json (the\n"
+                   "sun, toward -0.5 -0.7 0.6) and OUT/shadow-pairs.json (box corners and their shadow tips, for umbra-sun).");
+  app.example("umbra-make-sample demo-out/scene");
   std::string out_dir;
   int width = 640, height = 480;
   app.add_option("OUT_DIR", out_dir, "folder to write the scene into")->required();
   app.add_option("--width", width, "photo width")->check(CLI::Range(64, 8192));
   app.add_option("--height", height, "photo height")->check(CLI::Range(64, 8192));
-  return run_tool(app, argc, argv, [&] {
+  return app.run(argc, argv, [&] {
     namespace fs = std::filesystem;
     fs::create_directories(fs::path(out_dir) / "images");
     fs::create_directories(fs::path(out_dir) / "sparse");
@@ -142,8 +180,8 @@ int main(int argc, char** argv) {
       const auto image_id = std::uint32_t(i + 1);
       const Rigid3 cam_from_world = look_at(eyes[i], {0, 0, 2});
       const Rigid3 world_from_cam = cam_from_world.inverse();
-      io::Image<std::uint8_t> photo(width, height, 3);
-      io::Image<float> truth_albedo(width, height, 3, NAN);  // ground truth beside the photo: NaN on the sky
+      Image<std::uint8_t> photo(width, height, 3);
+      Image<float> truth_albedo(width, height, 3, NAN);  // ground truth beside the photo: NaN on the sky
       for (int y = 0; y < height; ++y)
         for (int x = 0; x < width; ++x) {
           Vector3d colour(0.55, 0.7, 0.9);  // sky
@@ -202,6 +240,8 @@ int main(int argc, char** argv) {
     model.source = out_dir + "/sparse";
     io::check_consistency(model);
     io::write_colmap_text(model, out_dir + "/sparse");
+    write_sun_file(out_dir + "/sun.json", sun);
+    write_shadow_pairs(out_dir + "/shadow-pairs.json", scene, mesh, cam, model, sun);
     log("wrote " + std::to_string(model.images.size()) + " photos, " + std::to_string(model.points3d.size()) +
         " points and " + std::to_string(mesh.num_faces()) + " faces to " + out_dir);
   });

@@ -41,3 +41,9 @@ add_test(NAME sceaux_registration
 set_tests_properties(sceaux_registration PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:")
 umbra_test(test_render SOURCES synth/test_render.cpp DEPS umbra_synth umbra_test_main)
 umbra_test(test_edges SOURCES register/test_edges.cpp DEPS umbra_register umbra_test_main)
+umbra_test(test_multi_view SOURCES register/test_multi_view.cpp DEPS umbra_register umbra_test_main)
+umbra_test(test_shadow_pairs SOURCES shadow/test_shadow_pairs.cpp DEPS umbra_shadow umbra_test_main)
+umbra_test(test_json_reader SOURCES core/test_json_reader.cpp DEPS umbra_core umbra_test_main)
+add_test(NAME tool_examples
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_examples.sh ${CMAKE_BINARY_DIR} ${CMAKE_BINARY_DIR}/test-scratch/examples
+                 ${CMAKE_SOURCE_DIR} ${UMBRA_DATA_DIR})

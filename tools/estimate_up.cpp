@@ -2,36 +2,39 @@
 #include <iostream>
 
 #include "core/error.hpp"
-#include "core/tool.hpp"
+#include "common/scene_options.hpp"
+#include "common/tool_app.hpp"
 #include "geo/frame.hpp"
 #include "geo/up_estimate.hpp"
 #include "io/views.hpp"
 
+using namespace umbra;
+
 int main(int argc, char** argv) {
-  CLI::App app{
-      "Estimates up for a local (not georeferenced) scene two ways: the mean image-up direction of the cameras,\n"
-      "and the normal of the dominant near-horizontal surface of the mesh (area-weighted, iterated from the\n"
-      "cameras' estimate); prints both and the angle between them, and writes a local frame file with the ground's\n"
-      "up. Example:\n"
-      "  umbra-estimate-up --views views.jsonl --mesh scene.ply --frame-out frame.json",
-      "umbra-estimate-up"};
-  std::string views_path, mesh_path, frame_out;
+  cli::ToolApp app("umbra-estimate-up",
+                   "Estimates up for a local (not georeferenced) scene: the mean image-up direction of the cameras, the normal\n"
+                   "of the dominant near-horizontal surface of the mesh (area-weighted, iterated from the cameras' estimate), and\n"
+                   "the direction most nearly perpendicular to the walls' normals; prints them and the angles between them, and\n"
+                   "writes a local frame file with the one --frame-up names.");
+  app.example("umbra-estimate-up --views demo-out/views.jsonl --mesh demo-out/mesh.ply --frame-out demo-out/frame-local.json \\\n"
+              "      --frame-up walls");
+  std::string frame_out;
   double max_tilt = 15;
-  app.add_option("--views", views_path, "views file (central cameras)")->required();
-  app.add_option("--mesh", mesh_path, "the model")->required();
+  cli::SceneOptions scene;
+  scene.add_views(app, true, "views file (central cameras)");
+  scene.add_mesh(app);
   app.add_option("--max-tilt-deg", max_tilt, "faces within this of up count as ground")->check(CLI::Range(1.0, 60.0));
   app.add_option("--frame-out", frame_out, "local frame file to write, with the up of --frame-up");
   std::string frame_up = "ground";
   app.add_option("--frame-up", frame_up, "which estimate the frame file takes: ground, walls or cameras")
       ->check(CLI::IsMember({"ground", "walls", "cameras"}));
-  return umbra::run_tool(app, argc, argv, [&] {
-    using namespace umbra;
+  return app.run(argc, argv, [&] {
     std::vector<Rigid3> poses;
-    for (const auto& v : io::read_views(views_path))
+    for (const auto& v : scene.read_views())
       if (v.camera) poses.push_back(v.cam_from_world);
-    if (poses.empty()) fail(views_path, "", "no central cameras");
+    if (poses.empty()) fail(scene.views_path, "", "no central cameras");
     const auto cameras = geo::up_from_cameras(poses);
-    const mesh::TriangleMesh mesh = mesh::read_mesh(mesh_path);
+    const mesh::TriangleMesh mesh = mesh::read_mesh(scene.mesh_path);
     const auto ground = geo::up_from_ground(mesh, cameras.up, max_tilt);
     const auto walls = geo::up_from_walls(mesh, ground.up, max_tilt);
     auto angle_of = [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {

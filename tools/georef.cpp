@@ -3,22 +3,26 @@
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
-#include "core/tool.hpp"
+#include "core/progress.hpp"
+#include "common/tool_app.hpp"
 #include "geo/frame.hpp"
 #include "io/views.hpp"
 #include "mesh/mesh.hpp"
 
+using namespace umbra;
+
 int main(int argc, char** argv) {
-  CLI::App app{
-      "Converts a mesh or a views file from one frame to another (frame files: enu, utm, ecef). Meshes convert\n"
-      "vertex by vertex in double; views need a rigid motion (enu/ecef on both sides). --to-enu-centre puts an\n"
-      "ENU origin at the centre of the mesh's bounds (on the ellipsoid height of that point) and writes its frame\n"
-      "file: the usual first step for a mesh in UTM or ECEF. With COLMAP: `colmap model_aligner` georeferences a\n"
-      "photo model (ECEF or ENU reference positions); umbra-import-colmap then umbra-georef takes it into the\n"
-      "scene's frame. Examples:\n"
-      "  umbra-georef --from utm36n.json --to-enu-centre --frame-out frame.json --mesh city.ply -o city-enu.ply\n"
-      "  umbra-georef --from ecef.json --to frame.json --views views-ecef.jsonl -o views.jsonl",
-      "umbra-georef"};
+  cli::ToolApp app("umbra-georef",
+                   "Converts a mesh or a views file from one frame to another (frame files: enu, utm, ecef). Meshes convert\n"
+                   "vertex by vertex in double; views need a rigid motion (enu/ecef on both sides). --to-enu-centre puts an\n"
+                   "ENU origin at the centre of the mesh's bounds (on the ellipsoid height of that point) and writes its frame\n"
+                   "file: the usual first step for a mesh in UTM or ECEF. With COLMAP: `colmap model_aligner` georeferences a\n"
+                   "photo model (ECEF or ENU reference positions); umbra-import-colmap then umbra-georef takes it into the\n"
+                   "scene's frame.");
+  app.example("umbra-georef --from demo-out/pyramid-frame.json --to samples/frames/utm36n.json --mesh demo-out/pyramid.ply \\\n"
+              "      -o demo-out/pyramid-utm.ply");
+  app.example("umbra-georef --from samples/frames/utm36n.json --to-enu-centre --frame-out demo-out/pyramid-frame-back.json \\\n"
+              "      --mesh demo-out/pyramid-utm.ply -o demo-out/pyramid-back.ply");
   std::string from_path, to_path, frame_out, mesh_path, views_path, output;
   bool to_enu_centre = false;
   app.add_option("--from", from_path, "frame file of the input")->required();
@@ -26,12 +30,13 @@ int main(int argc, char** argv) {
   app.add_flag("--to-enu-centre", to_enu_centre, "output in an ENU frame at the centre of the mesh")->excludes(to);
   app.add_option("--frame-out", frame_out, "write the output's frame file");
   auto* mesh_opt = app.add_option("--mesh", mesh_path, "mesh to convert");
-  app.add_option("--views", views_path, "views file to convert")->excludes(mesh_opt);
+  auto* views_opt = app.add_option("--views", views_path, "views file to convert")->excludes(mesh_opt);
+  app.get_option("--to-enu-centre")->excludes(views_opt);
   app.add_option("-o,--output", output, "converted mesh (PLY) or views ('-' for stdout)")->required();
-  return umbra::run_tool(app, argc, argv, [&] {
+  return app.run(argc, argv, [&] {
     using namespace umbra;
-    if (mesh_path.empty() == views_path.empty()) throw Error("give --mesh or --views");
-    if (to_path.empty() && !to_enu_centre) throw Error("give --to or --to-enu-centre");
+    if (mesh_path.empty() == views_path.empty()) throw UsageError("give --mesh or --views");
+    if (to_path.empty() && !to_enu_centre) throw UsageError("give --to or --to-enu-centre");
     const geo::Frame from = geo::Frame::read(from_path);
     if (!from.georeferenced()) fail(from_path, "type", "a local frame cannot be converted; georeference it first");
     if (!mesh_path.empty()) {
@@ -51,7 +56,6 @@ int main(int argc, char** argv) {
       log("converted " + std::to_string(mesh.vertices.size()) + " vertices");
       return;
     }
-    if (to_enu_centre) throw Error("--to-enu-centre needs a mesh; give --to for views");
     const geo::Frame target = geo::Frame::read(to_path);
     const auto motion = geo::rigid_between(from, target);
     if (!motion) throw Error("views move rigidly only between enu and ecef frames (UTM is a map projection)");

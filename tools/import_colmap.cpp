@@ -6,7 +6,8 @@
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
-#include "core/tool.hpp"
+#include "core/progress.hpp"
+#include "common/tool_app.hpp"
 #include "io/colmap_model.hpp"
 #include "io/reprojection.hpp"
 #include "io/views.hpp"
@@ -39,13 +40,15 @@ nlohmann::json check_report(const umbra::io::ColmapModel& model, bool per_point)
 
 }  // namespace
 
+using namespace umbra;
+
 int main(int argc, char** argv) {
-  CLI::App app{
-      "Reads a COLMAP sparse model (binary or text) and writes the views file: one JSON line per registered image.\n"
-      "Example:\n"
-      "  umbra-import-colmap sparse/0 --images photos -o views.jsonl --check check.json\n"
-      "  umbra-import-colmap sparse/0 --images photos | jq .name",
-      "umbra-import-colmap"};
+  cli::ToolApp app("umbra-import-colmap",
+                   "Reads a COLMAP sparse model (binary or text) and writes the views file: one JSON line per registered image.\n"
+                   "--check reprojects every point with umbra's own camera models and compares with COLMAP's errors.");
+  app.example("umbra-import-colmap demo-out/scene/sparse --images demo-out/scene/images -o demo-out/views.jsonl \\\n"
+              "      --check-output demo-out/colmap-check.json");
+  app.example("umbra-import-colmap demo-out/scene/sparse --images demo-out/scene/images | jq -r .name");
   std::string model_dir, image_dir, output = "-", format = "auto", check_output;
   bool check = false, per_point = false, allow_missing = false;
   app.add_option("MODEL_DIR", model_dir, "COLMAP model folder (cameras, images, points3D)")->required();
@@ -57,7 +60,7 @@ int main(int argc, char** argv) {
   app.add_flag("--per-point", per_point, "include every point's error in the check")->needs(check_flag);
   app.add_flag("--allow-missing-images", allow_missing, "do not fail when an image file is absent from --images");
 
-  return umbra::run_tool(app, argc, argv, [&] {
+  return app.run(argc, argv, [&] {
     using umbra::io::ColmapFormat;
     const umbra::io::ColmapModel model =
         format == "auto" ? umbra::io::read_colmap_model(model_dir)

@@ -3,19 +3,21 @@
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
-#include "core/tool.hpp"
+#include "core/progress.hpp"
+#include "common/tool_app.hpp"
 #include "io/colmap_model.hpp"
 #include "mesh/mesh.hpp"
 #include "mesh/mesh_support.hpp"
 
+using namespace umbra;
+
 int main(int argc, char** argv) {
-  CLI::App app{
-      "Reads a mesh (PLY ascii/binary, OBJ, OFF, STL), triangulates polygons, removes degenerate and duplicate faces\n"
-      "and unreferenced vertices, and writes a binary PLY whose face order is the item buffer's face index.\n"
-      "Per-face object ids come from a PLY face property 'object_id' or from OBJ groups.\n"
-      "Example:\n"
-      "  umbra-import-mesh scene.obj -o scene.ply --report repair.json",
-      "umbra-import-mesh"};
+  cli::ToolApp app("umbra-import-mesh",
+                   "Reads a mesh (PLY ascii/binary, OBJ, OFF, STL), triangulates polygons, removes degenerate and duplicate faces\n"
+                   "and unreferenced vertices, and writes a binary PLY whose face order is the item buffer's face index.\n"
+                   "Per-face object ids come from a PLY face property 'object_id' or from OBJ groups.");
+  app.example("umbra-import-mesh demo-out/scene/mesh.obj -o demo-out/mesh.ply --report demo-out/mesh-report.json");
+  app.example("umbra-import-mesh demo-out/scene/mesh.obj -o demo-out/supported.ply --support demo-out/scene/sparse");
   std::string input, output, report_path;
   bool no_repair = false;
   app.add_option("MESH", input, "input mesh")->required();
@@ -28,7 +30,7 @@ int main(int argc, char** argv) {
                  "COLMAP model (in the mesh's frame) whose 3D points must support each face: faces farther than\n"
                  "--support-factor x the points' median spacing from every point are removed (MVS skins over sky)");
   app.add_option("--support-factor", support_factor, "support distance in point spacings")->check(CLI::Range(0.5, 1000.0));
-  return umbra::run_tool(app, argc, argv, [&] {
+  return app.run(argc, argv, [&] {
     umbra::mesh::ImportReport imported;
     umbra::mesh::TriangleMesh mesh = umbra::mesh::read_mesh(input, &imported);
     nlohmann::json report = {{"input", input}, {"import", imported.to_json()}};
@@ -46,6 +48,6 @@ int main(int argc, char** argv) {
     report["faces"] = mesh.num_faces();
     report["vertices"] = mesh.vertices.size();
     umbra::mesh::write_ply(output, mesh);
-    umbra::write_report(report_path, report);
+    cli::write_report(report_path, report);
   });
 }

@@ -5,19 +5,21 @@
 #include "camera/rpc.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
-#include "core/tool.hpp"
+#include "core/progress.hpp"
+#include "common/tool_app.hpp"
 #include "geo/geotiff.hpp"
 #include "io/image.hpp"
 #include "io/views.hpp"
 
+using namespace umbra;
+
 int main(int argc, char** argv) {
-  CLI::App app{
-      "Reads satellite images (GeoTIFF) and their RPC (an OSSIM .geom beside the image, or the TIFF's RPC tag)\n"
-      "and writes the views file. A crop's offset in its full product comes from the TIFF's ModelTransformation\n"
-      "or tie point. Example:\n"
-      "  umbra-import-rpc img1.tif img2.tif -o views.jsonl\n"
-      "  umbra-import-rpc img1.tif --geom img1.geom --utc 2013-02-08T08:36:09.1Z",
-      "umbra-import-rpc"};
+  cli::ToolApp app("umbra-import-rpc",
+                   "Reads satellite images (GeoTIFF) and their RPC (an OSSIM .geom beside the image, or the TIFF's RPC tag)\n"
+                   "and writes the views file. A crop's offset in its full product comes from the TIFF's ModelTransformation\n"
+                   "or tie point.");
+  app.example("umbra-import-rpc ../shared/data/giza/img1.tif ../shared/data/giza/img2.tif \\\n"
+              "      --utc 2013-02-08T08:36:09.1Z --utc 2013-02-08T08:36:00Z -o demo-out/giza-views.jsonl");
   std::vector<std::string> images, geoms;
   std::string output = "-";
   std::vector<std::string> times;
@@ -27,10 +29,10 @@ int main(int argc, char** argv) {
   app.add_option("--utc", times, "acquisition time per image (ISO 8601), written to the views");
   app.add_flag("--full-product", full_product, "the images are whole products: no crop offset");
   app.add_option("-o,--output", output, "views file ('-' for stdout)");
-  return umbra::run_tool(app, argc, argv, [&] {
+  return app.run(argc, argv, [&] {
     using namespace umbra;
-    if (!geoms.empty() && geoms.size() != images.size()) throw Error("--geom: give one per image or none");
-    if (!times.empty() && times.size() != images.size()) throw Error("--utc: give one per image or none");
+    if (!geoms.empty() && geoms.size() != images.size()) throw UsageError("--geom: give one per image or none");
+    if (!times.empty() && times.size() != images.size()) throw UsageError("--utc: give one per image or none");
     std::vector<io::View> views;
     for (std::size_t i = 0; i < images.size(); ++i) {
       const std::string& image = images[i];

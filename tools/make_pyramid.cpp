@@ -4,18 +4,20 @@
 #include <iostream>
 
 #include "core/error.hpp"
-#include "core/tool.hpp"
+#include "core/progress.hpp"
+#include "common/tool_app.hpp"
 #include "geo/frame.hpp"
 #include "mesh/mesh.hpp"
 
+using namespace umbra;
+
 int main(int argc, char** argv) {
-  CLI::App app{
-      "Writes a square pyramid with its sides facing the cardinal directions (turned by --azimuth-deg), truncated\n"
-      "at --height when --slope-deg makes it taller, standing on a ground square, in the ENU frame of its base\n"
-      "centre (object 0: ground, 1: pyramid). Example (Khufu):\n"
-      "  umbra-make-pyramid --lat 29.97917 --lon 31.13417 --base-height 75 --side 230.3 --height 138.5 \\\n"
-      "      --slope-deg 51.84 --ground 700 -o pyramid.ply --frame-out frame.json",
-      "umbra-make-pyramid"};
+  cli::ToolApp app("umbra-make-pyramid",
+                   "Writes a square pyramid with its sides facing the cardinal directions (turned by --azimuth-deg), truncated\n"
+                   "at --height when --slope-deg makes it taller, standing on a ground square, in the ENU frame of its base\n"
+                   "centre (object 0: ground, 1: pyramid). The example is Khufu's from its public figures.");
+  app.example("umbra-make-pyramid --lat 29.97917 --lon 31.13417 --base-height 75 --side 230.3 --height 138.5 \\\n"
+              "      --slope-deg 51.84 --ground 700 -o demo-out/pyramid.ply --frame-out demo-out/pyramid-frame.json");
   double lat = 0, lon = 0, base_height = 0, side = 0, height = 0, slope_deg = 0, azimuth_deg = 0, ground = 0;
   int ground_cells = 8;
   std::string output, frame_out;
@@ -31,7 +33,7 @@ int main(int argc, char** argv) {
   app.add_option("--ground-cells", ground_cells, "ground squares per side")->check(CLI::Range(1, 1000));
   app.add_option("-o,--output", output, "mesh (binary PLY)")->required();
   app.add_option("--frame-out", frame_out, "frame file of the mesh's coordinates")->required();
-  return umbra::run_tool(app, argc, argv, [&] {
+  return app.run(argc, argv, [&] {
     using namespace umbra;
     const geo::Frame frame = geo::Frame::enu({lat, lon, base_height});
     const double half = side / 2;
@@ -43,7 +45,7 @@ int main(int argc, char** argv) {
                     " over a base of " + std::to_string(side) + " m");
       top_half = std::max(top_half, 0.0);
     }
-    if (ground > 0 && ground < side * 1.01) throw Error("--ground must be larger than --side");
+    if (ground > 0 && ground < side * 1.01) throw UsageError("--ground must be larger than --side");
     const double turn = azimuth_deg * M_PI / 180;
     // East-north coordinates of a point (u, v) of the base's own axes, turned clockwise from north.
     auto en = [&](double u, double v) {

@@ -2,20 +2,23 @@
 #include <iostream>
 
 #include "core/error.hpp"
-#include "core/tool.hpp"
+#include "common/tool_app.hpp"
 #include "geo/geotiff.hpp"
 #include "io/views.hpp"
 #include "ortho/ortho.hpp"
 #include "sensor/view_sensor.hpp"
+#include "io/image.hpp"
+
+using namespace umbra;
 
 int main(int argc, char** argv) {
-  CLI::App app{
-      "Looks straight down on a georeferenced model through a map grid and writes the DSM (float32 GeoTIFF, height\n"
-      "above the WGS84 ellipsoid of the highest surface per cell) and, from a real view, the orthoimage (the view's\n"
-      "pixel where it sees the cell's surface; nodata where it does not). Example:\n"
-      "  umbra-ortho --mesh pyramid.ply --frame frame.json --cell 0.5 --dsm dsm.tif \\\n"
-      "      --views registered.jsonl --view img1.tif --ortho ortho1.tif",
-      "umbra-ortho"};
+  cli::ToolApp app("umbra-ortho",
+                   "Looks straight down on a georeferenced model through a map grid and writes the DSM (float32 GeoTIFF, height\n"
+                   "above the WGS84 ellipsoid of the highest surface per cell) and, from a real view, the orthoimage (the view's\n"
+                   "pixel where it sees the cell's surface; nodata where it does not).");
+  app.example("umbra-ortho --mesh demo-out/pyramid.ply --frame demo-out/pyramid-frame.json --cell 2 --dsm demo-out/pyramid-dsm.tif");
+  app.example("umbra-ortho --mesh demo-out/giza-pyramid-registered.ply --frame demo-out/pyramid-frame.json --cell 1 \\\n"
+              "      --views demo-out/giza-registered.jsonl --view img1.tif --ortho demo-out/giza-ortho1.tif");
   std::string mesh_path, frame_path, crs_name = "utm", dsm_path, ortho_path, views_path, view_name;
   double cell = 1, nodata = -9999;
   int zone = 0;
@@ -28,13 +31,13 @@ int main(int argc, char** argv) {
   app.add_option("--cell", cell, "cell size: metres (utm) or degrees (geographic)")->check(CLI::PositiveNumber);
   app.add_option("--nodata", nodata, "value of cells without data");
   app.add_option("--dsm", dsm_path, "DSM GeoTIFF to write");
-  app.add_option("--ortho", ortho_path, "orthoimage GeoTIFF to write (needs --views and --view)");
-  app.add_option("--views", views_path, "views file with the source view");
-  app.add_option("--view", view_name, "name of the source view");
-  return umbra::run_tool(app, argc, argv, [&] {
+  auto* ortho_opt = app.add_option("--ortho", ortho_path, "orthoimage GeoTIFF to write (needs --views and --view)");
+  auto* views_opt = app.add_option("--views", views_path, "views file with the source view")->needs(ortho_opt);
+  auto* view_opt = app.add_option("--view", view_name, "name of the source view")->needs(ortho_opt);
+  ortho_opt->needs(views_opt)->needs(view_opt);
+  return app.run(argc, argv, [&] {
     using namespace umbra;
-    if (dsm_path.empty() && ortho_path.empty()) throw Error("nothing to write: give --dsm and/or --ortho");
-    if (!ortho_path.empty() && (views_path.empty() || view_name.empty())) throw Error("--ortho needs --views and --view");
+    if (dsm_path.empty() && ortho_path.empty()) throw UsageError("nothing to write: give --dsm and/or --ortho");
     const geo::Frame frame = geo::Frame::read(frame_path);
     if (!frame.georeferenced() || !frame.cartesian())
       fail(frame_path, "type", "products need a georeferenced Cartesian frame (enu or ecef); convert with umbra-georef");
@@ -51,7 +54,7 @@ int main(int argc, char** argv) {
     const geo::MapGrid grid = ortho::grid_over(mesh, frame, crs, cell);
 
     std::unique_ptr<sensor::Sensor> source_sensor;
-    io::Image<float> source_image;
+    Image<float> source_image;
     std::optional<ortho::Source> source;
     if (!ortho_path.empty()) {
       const io::View v = io::find_view(views_path, view_name);

@@ -3,54 +3,60 @@
 #include <iostream>
 
 #include "core/error.hpp"
-#include "core/tool.hpp"
+#include "core/progress.hpp"
+#include "common/scene_options.hpp"
+#include "common/tool_app.hpp"
+#include "io/view_files.hpp"
 #include "io/views.hpp"
 #include "shadow/shadow_check.hpp"
 #include "sensor/view_sensor.hpp"
 #include "sun/sun.hpp"
+#include "io/image.hpp"
+
+using namespace umbra;
 
 int main(int argc, char** argv) {
-  CLI::App app{
-      "Per pixel of each view: δ·cosθ (float TIFF: 0 in shade, 1 where no model, else the cosine of the sun's\n"
-      "incidence), and cast and attached shadow masks (PNG). The sun comes from each view's utc_time at the\n"
-      "frame's origin (umbra-sun), or from --toward-sun. --compare checks the predicted cast shadow on an object\n"
-      "(the ground) against the image's dark region. Example:\n"
-      "  umbra-shadowbuf --views registered.jsonl --mesh pyramid.ply --frame frame.json --out-dir shadows --compare 0",
-      "umbra-shadowbuf"};
-  std::string views_path, mesh_path, frame_path, out_dir, only_view;
-  std::vector<double> toward;
+  cli::ToolApp app("umbra-shadowbuf",
+                   "Per pixel of each view: δ·cosθ (float TIFF: 0 in shade, 1 where no model, else the cosine of the sun's\n"
+                   "incidence), and cast and attached shadow masks (PNG). The sun comes from each view's utc_time at the\n"
+                   "frame's origin (umbra-sun), or from --toward-sun / --sun. --compare checks the predicted cast shadow on an\n"
+                   "object (the ground) against the image's dark region.");
+  app.example("umbra-shadowbuf --views demo-out/views.jsonl --mesh demo-out/mesh.ply --sun demo-out/scene/sun.json \\\n"
+              "      --out-dir demo-out/shadows");
+  app.example("umbra-shadowbuf --views demo-out/giza-registered.jsonl --mesh demo-out/pyramid.ply --frame demo-out/pyramid-frame.json \\\n"
+              "      --out-dir demo-out/giza-shadows --compare 0");
+  std::string out_dir;
+  cli::SceneOptions scene;
   double relative_offset = 1e-5;
   int compare_object = -1;
-  app.add_option("--views", views_path, "views file")->required();
-  app.add_option("--mesh", mesh_path, "the model")->required();
-  app.add_option("--frame", frame_path, "the scene's frame file");
+  scene.add_views(app);
+  scene.add_mesh(app);
+  scene.add_frame(app);
   app.add_option("--out-dir", out_dir, "folder for NAME.shadow.tif, NAME.cast.png, NAME.attached.png")->required();
-  app.add_option("--view", only_view, "only this view");
-  app.add_option("--toward-sun", toward, "direction toward the sun in the frame (x y z), instead of the time")->expected(3);
+  scene.add_view(app, true);
+  scene.add_sun(app);
   app.add_option("--offset", relative_offset, "shadow-ray offset relative to the scene's extent")->check(CLI::Range(1e-9, 1e-2));
   app.add_option("--compare", compare_object, "object id whose cast shadow is compared with the image's dark region");
-  return umbra::run_tool(app, argc, argv, [&] {
+  return app.run(argc, argv, [&] {
     using namespace umbra;
-    std::optional<geo::Frame> frame;
-    if (!frame_path.empty()) frame = geo::Frame::read(frame_path);
-    const mesh::TriangleMesh mesh = mesh::read_mesh(mesh_path);
-    const raycast::Scene scene(mesh);
+    const auto frame = scene.read_frame();
+    const auto loaded = scene.read_mesh();
+    const mesh::TriangleMesh& mesh = loaded->mesh;
     std::filesystem::create_directories(out_dir);
-    bool any = false;
-    for (const auto& view : io::read_views(views_path)) {
-      if (!only_view.empty() && view.name != only_view) continue;
-      any = true;
-      const Eigen::Vector3d sun_direction = sun::toward_sun_given_or_of_view(toward, view.name, view.utc_time, frame);
+    const auto views = scene.read_views();
+    Progress progress("shadow buffers", views.size(), "views");
+    for (const auto& view : views) {
+      const Eigen::Vector3d sun_direction = scene.toward_sun_for(view, frame);
       nlohmann::json line = {{"name", view.name}};
-      if (toward.empty())  // the time-based sun is in the ENU frame: report its azimuth and apparent elevation
+      if (!scene.sun_given())  // the time-based sun is in the ENU frame: report its azimuth and apparent elevation
         line["sun"] = {{"azimuth_deg", std::fmod(std::atan2(sun_direction.x(), sun_direction.y()) * 180 / M_PI + 360, 360)},
                        {"apparent_elevation_deg", std::asin(sun_direction.z()) * 180 / M_PI}};
       const auto sensor = sensor::make_sensor(view, frame);
       shadow::ShadowOptions options;
       options.relative_offset = relative_offset;
-      const auto buffer = shadow::render_shadow_buffer(scene, *sensor, sun_direction, options);
-      const std::string base = out_dir + "/" + std::filesystem::path(view.name).stem().string();
-      io::Image<std::uint8_t> cast(buffer.mask.width, buffer.mask.height, 1, 0), attached = cast;
+      const auto buffer = shadow::render_shadow_buffer(*loaded->scene, *sensor, sun_direction, options);
+      const io::ViewFiles files(out_dir, view.name);
+      Image<std::uint8_t> cast(buffer.mask.width, buffer.mask.height, 1, 0), attached = cast;
       std::size_t counts[4] = {0, 0, 0, 0};
       for (std::size_t i = 0; i < buffer.mask.pixels.size(); ++i) {
         cast.pixels[i] = buffer.mask.pixels[i] == shadow::kCast ? 255 : 0;
@@ -66,18 +72,18 @@ int main(int argc, char** argv) {
       line["offset"] = buffer.offset;
       line["seconds"] = buffer.seconds;
       if (compare_object >= 0) {
-        if (view.image.empty()) fail(views_path, view.name, "--compare needs the view's image");
+        if (view.image.empty()) fail(scene.views_path, view.name, "--compare needs the view's image");
         const auto image = io::to_gray(io::read_image_float(view.image));
         const auto a = shadow::compare_cast_shadow(image, mesh, buffer, std::uint32_t(compare_object));
         line["compare"] = {{"object", compare_object}, {"threshold", a.threshold}, {"predicted_px", a.predicted},
                            {"dark_px", a.dark}, {"both_px", a.both}, {"iou", a.iou},
                            {"window", {a.window[0], a.window[1], a.window[2], a.window[3]}}};
       }
-      io::write_image(base + ".shadow.tif", buffer.delta_cos);
-      io::write_image(base + ".cast.png", cast);
-      io::write_image(base + ".attached.png", attached);
-      std::cout << line.dump() << std::endl;
+      io::write_image(files.shadow(), buffer.delta_cos);
+      io::write_image(files.cast(), cast);
+      io::write_image(files.attached(), attached);
+      cli::print_line(line);
+      progress.advance();
     }
-    if (!any) fail(views_path, "", only_view.empty() ? "no views" : "no view named '" + only_view + "'");
   });
 }

@@ -52,7 +52,7 @@ TiffHandle open(const std::string& path) {
 
 // Writes a float32 single-band image with whatever tags `tag` sets, atomically.
 template <typename Tag>
-void write_float_tiff(const std::string& path, const io::Image<float>& image, double nodata, Tag tag) {
+void write_float_tiff(const std::string& path, const Image<float>& image, double nodata, Tag tag) {
   if (image.channels != 1) fail(path, "", "GeoTIFF output takes one band");
   register_tags();
   AtomicFile file(path);
@@ -83,7 +83,7 @@ void write_float_tiff(const std::string& path, const io::Image<float>& image, do
 
 }  // namespace
 
-void write_geotiff(const std::string& path, const io::Image<float>& image, const MapGrid& grid, double nodata) {
+void write_geotiff(const std::string& path, const Image<float>& image, const MapGrid& grid, double nodata) {
   if (grid.width != image.width || grid.height != image.height) fail(path, "", "grid and image sizes differ");
   write_float_tiff(path, image, nodata, [&](TIFF* tif) {
     const double tie[6] = {0, 0, 0, grid.x0, grid.y0, 0};
@@ -108,7 +108,7 @@ void write_geotiff(const std::string& path, const io::Image<float>& image, const
   });
 }
 
-void write_rpc_tiff(const std::string& path, const io::Image<float>& image, const camera::RpcCoefficients& rpc,
+void write_rpc_tiff(const std::string& path, const Image<float>& image, const camera::RpcCoefficients& rpc,
                     double nodata) {
   write_float_tiff(path, image, nodata, [&](TIFF* tif) {
     double v[92] = {-1, -1, rpc.line_off, rpc.samp_off, rpc.lat_off, rpc.lon_off, rpc.height_off, rpc.line_scale,

@@ -7,7 +7,7 @@
 
 #include "camera/rpc.hpp"
 #include "geo/crs.hpp"
-#include "io/image.hpp"
+#include "core/image.hpp"
 
 namespace umbra::geo {
 
@@ -22,11 +22,11 @@ std::optional<camera::RpcCoefficients> read_tiff_rpc(const std::string& tiff_pat
 
 // A single-band float32 GeoTIFF: north-up grid in its CRS (EPSG code, tie point, pixel scale, pixel-is-area),
 // nodata written as GDAL's GDAL_NODATA tag. Atomic: nothing is left behind on failure.
-void write_geotiff(const std::string& path, const io::Image<float>& image, const MapGrid& grid, double nodata);
+void write_geotiff(const std::string& path, const Image<float>& image, const MapGrid& grid, double nodata);
 
 // A float32 image in sensor geometry that keeps its RPC (RPCCoefficientTag, GDAL's layout), so GIS tools can
 // orthorectify it; `rpc` must already refer to this image's pixels (no crop offset left).
-void write_rpc_tiff(const std::string& path, const io::Image<float>& image, const camera::RpcCoefficients& rpc,
+void write_rpc_tiff(const std::string& path, const Image<float>& image, const camera::RpcCoefficients& rpc,
                     double nodata);
 
 }  // namespace umbra::geo

@@ -4,18 +4,9 @@
 #include <string>
 #include <vector>
 
+#include "core/image.hpp"
+
 namespace umbra::io {
-
-template <typename T>
-struct Image {
-  int width = 0, height = 0, channels = 1;
-  std::vector<T> pixels;  // row-major, interleaved channels
-
-  Image() = default;
-  Image(int w, int h, int c, T fill = T{}) : width(w), height(h), channels(c), pixels(std::size_t(w) * h * c, fill) {}
-  T& at(int x, int y, int c = 0) { return pixels[(std::size_t(y) * width + x) * channels + c]; }
-  const T& at(int x, int y, int c = 0) const { return pixels[(std::size_t(y) * width + x) * channels + c]; }
-};
 
 // Reads any format OpenImageIO knows, converted to float (8-bit images scaled to 0..1).
 Image<float> read_image_float(const std::string& path);

@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "core/error.hpp"
+#include "core/json_reader.hpp"
 
 namespace umbra::io {
 
@@ -132,8 +133,20 @@ json view_to_json(const View& view) {
   return j;
 }
 
+namespace {
+
+std::optional<std::string> utc_time_of(const json& j, const std::string& where) {
+  if (!j.contains("utc_time")) return std::nullopt;
+  if (!j["utc_time"].is_string())
+    throw Error(located(where, "", "utc_time: expected an ISO 8601 string, got " + j["utc_time"].dump()));
+  return j["utc_time"].get<std::string>();
+}
+
+}  // namespace
+
 View view_from_json(const json& j, const std::string& where) {
   const json& name = field(j, "name", where);
+  warn_unknown_keys(j, {"name", "image", "camera", "cam_from_world", "utc_time"}, where);
   if (!name.is_string()) throw Error(located(where, "", "name: expected a string"));
   std::string image;
   if (j.contains("image")) {
@@ -143,8 +156,10 @@ View view_from_json(const json& j, const std::string& where) {
   const json& camera_json = field(j, "camera", where);
   if (camera_json.is_object() && camera_json.contains("model") && camera_json["model"] == "RPC") {
     View view{name.get<std::string>(), image, std::nullopt, Rigid3{}, std::nullopt, {0, 0}, std::nullopt};
+    warn_unknown_keys(camera_json, {"model", "width", "height", "crop_offset", "pixel_centre", "image_shift", "rpc"}, where,
+                      "camera.");
     view.rpc = rpc_from_json(camera_json, where, view.rpc_image_shift);
-    if (j.contains("utc_time")) view.utc_time = j["utc_time"].get<std::string>();
+    view.utc_time = utc_time_of(j, where);
     return view;
   }
   const json& pose = field(j, "cam_from_world", where);
@@ -155,8 +170,9 @@ View view_from_json(const json& j, const std::string& where) {
   if (!std::isfinite(norm) || std::abs(norm - 1) > 1e-6 || !cam_from_world.translation.allFinite())
     throw Error(located(where, "", "cam_from_world: expected a unit quaternion and a finite translation"));
   cam_from_world.rotation.normalize();
+  warn_unknown_keys(camera_json, {"model", "width", "height", "params"}, where, "camera.");
   View view{name.get<std::string>(), image, camera_from_json(camera_json, where), cam_from_world, std::nullopt, {0, 0}, std::nullopt};
-  if (j.contains("utc_time")) view.utc_time = j["utc_time"].get<std::string>();
+  view.utc_time = utc_time_of(j, where);
   return view;
 }
 

@@ -1,3 +1,4 @@
+#include "core/robust.hpp"
 #include "core/statistics.hpp"
 #include "light/light.hpp"
 
@@ -17,9 +18,9 @@ namespace {
 enum State : std::uint8_t { kOther = 0, kSunHorizontal = 1, kShadeHorizontal = 2 };
 
 // Square dilation of a 0/1 mask by `radius` pixels (separable running maximum).
-io::Image<std::uint8_t> dilate(const io::Image<std::uint8_t>& mask, int radius) {
+Image<std::uint8_t> dilate(const Image<std::uint8_t>& mask, int radius) {
   const int w = mask.width, h = mask.height;
-  io::Image<std::uint8_t> rows(w, h, 1, 0), out(w, h, 1, 0);
+  Image<std::uint8_t> rows(w, h, 1, 0), out(w, h, 1, 0);
   for (int y = 0; y < h; ++y) {
     int last = -1000000;  // column of the latest set pixel seen from the left
     std::vector<int> next(std::size_t(w), 1000000);
@@ -92,7 +93,7 @@ LightModel LightModel::read(const std::string& path) {
   return from_json(j, path);
 }
 
-std::vector<SamplePair> sample_pairs(const io::Image<float>& image, const mesh::TriangleMesh& mesh,
+std::vector<SamplePair> sample_pairs(const Image<float>& image, const mesh::TriangleMesh& mesh,
                                      const shadow::ShadowBuffer& shadow, const Eigen::Vector3d& up,
                                      const FitOptions& options) {
   const int w = image.width, h = image.height, channels = image.channels;
@@ -100,7 +101,7 @@ std::vector<SamplePair> sample_pairs(const io::Image<float>& image, const mesh::
   if (ids.width != w || ids.height != h || shadow.mask.width != w || shadow.mask.height != h)
     throw Error("light fit: image, item buffer and shadow buffer differ in size");
   const double horizontal = std::cos(options.horizontal_deg * M_PI / 180);
-  io::Image<std::uint8_t> state(w, h, 1, kOther);
+  Image<std::uint8_t> state(w, h, 1, kOther);
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       const auto id = ids.at(x, y);
@@ -114,7 +115,7 @@ std::vector<SamplePair> sample_pairs(const io::Image<float>& image, const mesh::
     }
   const int g = options.boundary_gap;
   // Clean pixels: the whole neighbourhood in the same state, away from shadow edges (penumbra, registration).
-  io::Image<std::uint8_t> clean(w, h, 1, 0), shade_mask(w, h, 1, 0);
+  Image<std::uint8_t> clean(w, h, 1, 0), shade_mask(w, h, 1, 0);
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       const auto s = state.at(x, y);
@@ -128,7 +129,7 @@ std::vector<SamplePair> sample_pairs(const io::Image<float>& image, const mesh::
     }
   // One pair per horizontal face: its clean shady pixels against its clean sunlit pixels within `band` of them
   // (the same surface, close by, so the same albedo as far as the model knows).
-  const io::Image<std::uint8_t> near = dilate(shade_mask, options.band);
+  const Image<std::uint8_t> near = dilate(shade_mask, options.band);
   struct Samples {
     std::vector<std::vector<double>> sun, shade;
     long sx = 0, sy = 0;
@@ -208,12 +209,12 @@ LightModel fit_light(const std::vector<SamplePair>& pairs, double cos_theta1, co
       for (int iteration = 0; iteration < 50; ++iteration) {
         std::vector<double> residuals;
         for (const auto& p : pairs) residuals.push_back(std::abs(p.shade[c] - (u + v * p.sun[c])));
-        sigma = std::max(1.4826 * median(residuals), 1e-12 * median(suns));
+        sigma = std::max(robust_sigma(residuals), 1e-12 * median(suns));
         Eigen::Matrix2d normal = Eigen::Matrix2d::Zero();
         Eigen::Vector2d rhs = Eigen::Vector2d::Zero();
         for (const auto& p : pairs) {
           const double r = p.shade[c] - (u + v * p.sun[c]);
-          const double weight = iteration == 0 ? 1.0 : 1 / (1 + std::pow(r / (2.385 * sigma), 2));
+          const double weight = iteration == 0 ? 1.0 : cauchy_weight(r, sigma);
           const Eigen::Vector2d row(1, p.sun[c]);
           normal += weight * row * row.transpose();
           rhs += weight * row * p.shade[c];
@@ -252,7 +253,7 @@ LightModel fit_light(const std::vector<SamplePair>& pairs, double cos_theta1, co
   return model;
 }
 
-AlbedoResult pseudo_albedo(const io::Image<float>& image, const shadow::ShadowBuffer& shadow, const LightModel& light,
+AlbedoResult pseudo_albedo(const Image<float>& image, const shadow::ShadowBuffer& shadow, const LightModel& light,
                            bool sky_view) {
   const int w = image.width, h = image.height, channels = image.channels;
   if (shadow.mask.width != w || shadow.mask.height != h) throw Error("albedo: image and shadow buffer differ in size");
@@ -260,8 +261,8 @@ AlbedoResult pseudo_albedo(const io::Image<float>& image, const shadow::ShadowBu
     throw Error("albedo: the light file has " + std::to_string(light.channels.size()) + " channels, the image " +
                 std::to_string(channels));
   AlbedoResult out;
-  out.albedo = io::Image<float>(w, h, channels, NAN);
-  out.out_of_range = io::Image<std::uint8_t>(w, h, 1, 0);
+  out.albedo = Image<float>(w, h, channels, NAN);
+  out.out_of_range = Image<std::uint8_t>(w, h, 1, 0);
   std::vector<double> values;
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x)
@@ -315,7 +316,7 @@ AlbedoResult pseudo_albedo(const io::Image<float>& image, const shadow::ShadowBu
   return out;
 }
 
-AlbedoCheck check_albedo(const io::Image<float>& image, const io::Image<float>& albedo, const mesh::TriangleMesh& mesh,
+AlbedoCheck check_albedo(const Image<float>& image, const Image<float>& albedo, const mesh::TriangleMesh& mesh,
                          const shadow::ShadowBuffer& shadow, std::uint32_t ground, std::uint32_t object, int gap) {
   const int w = image.width, h = image.height;
   const auto& ids = shadow.ids;
@@ -336,7 +337,7 @@ AlbedoCheck check_albedo(const io::Image<float>& image, const io::Image<float>& 
   };
   // Sunlit ground "next to" the cast shadow: within `band` pixels of it (a square dilation of the shadow).
   constexpr int band = 20;
-  io::Image<std::uint8_t> cast(w, h, 1, 0);
+  Image<std::uint8_t> cast(w, h, 1, 0);
   bool any_cast = false;
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x)
@@ -345,7 +346,7 @@ AlbedoCheck check_albedo(const io::Image<float>& image, const io::Image<float>& 
         any_cast = true;
       }
   if (!any_cast) throw Error("albedo check: no cast shadow on the ground object in this view");
-  const io::Image<std::uint8_t> near = dilate(cast, band);
+  const Image<std::uint8_t> near = dilate(cast, band);
   std::vector<double> gs_i, gl_i, gs_a, gl_a, fs_i, fl_i, fs_a, fl_a;
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
@@ -377,6 +378,41 @@ AlbedoCheck check_albedo(const io::Image<float>& image, const io::Image<float>& 
   c.faces_shaded_px = fs_i.size();
   c.faces_sunlit_px = fl_i.size();
   return c;
+}
+
+namespace {
+
+struct Box {
+  int x0, y0, x1, y1;
+};
+
+Box parse_box(const std::string& text) {
+  Box b{};
+  char tail = 0;
+  if (std::sscanf(text.c_str(), "%d,%d,%d,%d%c", &b.x0, &b.y0, &b.x1, &b.y1, &tail) != 4 || b.x1 <= b.x0 || b.y1 <= b.y0)
+    throw Error("region '" + text + "': expected x0,y0,x1,y1 with x1 > x0 and y1 > y0 (pixels, x1 and y1 excluded)");
+  return b;
+}
+
+std::vector<double> region_median(const Image<float>& image, const Box& b) {
+  if (b.x0 < 0 || b.y0 < 0 || b.x1 > image.width || b.y1 > image.height)
+    throw Error("region " + std::to_string(b.x0) + "," + std::to_string(b.y0) + "," + std::to_string(b.x1) + "," +
+                std::to_string(b.y1) + " leaves the " + std::to_string(image.width) + "x" + std::to_string(image.height) + " image");
+  std::vector<double> out;
+  for (int c = 0; c < image.channels; ++c) {
+    std::vector<double> v;
+    for (int y = b.y0; y < b.y1; ++y)
+      for (int x = b.x0; x < b.x1; ++x) v.push_back(image.at(x, y, c));
+    std::nth_element(v.begin(), v.begin() + std::ptrdiff_t(v.size() / 2), v.end());
+    out.push_back(v[v.size() / 2]);
+  }
+  return out;
+}
+
+}  // namespace
+
+SamplePair pair_from_regions(const Image<float>& image, const std::string& sunlit, const std::string& shady) {
+  return {region_median(image, parse_box(sunlit)), region_median(image, parse_box(shady)), 0, 0};
 }
 
 }  // namespace umbra::light

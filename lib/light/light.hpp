@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "io/image.hpp"
+#include "core/image.hpp"
 #include "mesh/mesh.hpp"
 #include "shadow/shadow_buffer.hpp"
 
@@ -51,7 +51,7 @@ struct FitOptions {
 
 // Pairs from the image's item and shadow buffers: one per near-horizontal face with both cast-shadow pixels and
 // sunlit pixels next to them, away from shadow edges.
-std::vector<SamplePair> sample_pairs(const io::Image<float>& image, const mesh::TriangleMesh& mesh,
+std::vector<SamplePair> sample_pairs(const Image<float>& image, const mesh::TriangleMesh& mesh,
                                      const shadow::ShadowBuffer& shadow,
                                      const Eigen::Vector3d& up, const FitOptions& options);
 
@@ -66,16 +66,16 @@ inline double intensity_of(const ChannelLight& l, double albedo, bool in_shade, 
 }
 
 struct AlbedoResult {
-  io::Image<float> albedo;            // pseudo-albedo, channels as the image
-  io::Image<float> filtered;          // out-of-range values replaced from their in-range neighbours
-  io::Image<std::uint8_t> out_of_range;  // 255 where the paper's filter rejected the value
+  Image<float> albedo;            // pseudo-albedo, channels as the image
+  Image<float> filtered;          // out-of-range values replaced from their in-range neighbours
+  Image<std::uint8_t> out_of_range;  // 255 where the paper's filter rejected the value
   double low = 0, high = 0;           // the normal range (per all channels)
 };
 
 // A = I / (a + b·δ·cosθ) where lit or without model, (I - u) / v in shade (attached or cast). With sky_view, the
 // ambient terms are scaled by the share of the sky a tilted face sees, V = (1 + n·up) / 2 (isotropic sky; 1 on
 // the horizontal surfaces the coefficients were fitted on), which the paper's model leaves out.
-AlbedoResult pseudo_albedo(const io::Image<float>& image, const shadow::ShadowBuffer& shadow, const LightModel& light,
+AlbedoResult pseudo_albedo(const Image<float>& image, const shadow::ShadowBuffer& shadow, const LightModel& light,
                            bool sky_view = false);
 
 // The real check of a pseudo-albedo image: medians of one object's cast-shadow pixels against its sunlit pixels
@@ -86,7 +86,11 @@ struct AlbedoCheck {
   double faces_shaded_original = 0, faces_sunlit_original = 0, faces_shaded_albedo = 0, faces_sunlit_albedo = 0;
   std::size_t ground_shadow_px = 0, ground_sun_px = 0, faces_shaded_px = 0, faces_sunlit_px = 0;
 };
-AlbedoCheck check_albedo(const io::Image<float>& image, const io::Image<float>& albedo, const mesh::TriangleMesh& mesh,
+AlbedoCheck check_albedo(const Image<float>& image, const Image<float>& albedo, const mesh::TriangleMesh& mesh,
                          const shadow::ShadowBuffer& shadow, std::uint32_t ground, std::uint32_t object, int gap = 4);
+
+// A sunlit/shady pair from two regions of the image, each "x0,y0,x1,y1" (pixels, x1 and y1 excluded): their
+// per-channel medians. Throws naming the region when it is malformed or leaves the image.
+SamplePair pair_from_regions(const Image<float>& image, const std::string& sunlit, const std::string& shady);
 
 }  // namespace umbra::light

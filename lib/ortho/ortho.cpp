@@ -12,7 +12,7 @@ namespace umbra::ortho {
 
 namespace {
 
-float bilinear(const io::Image<float>& im, const Eigen::Vector2d& pixel) {
+float bilinear(const Image<float>& im, const Eigen::Vector2d& pixel) {
   // Pixel centres at +0.5 (umbra's convention).
   const double x = pixel.x() - 0.5, y = pixel.y() - 0.5;
   const int x0 = int(std::floor(x)), y0 = int(std::floor(y));
@@ -60,9 +60,9 @@ Products render_products(const raycast::Scene& scene, const mesh::TriangleMesh& 
   const double margin = std::max(1.0, 0.1 * (top - bottom));
   const sensor::OrthoSensor camera(grid, frame, top + margin, bottom - margin);
   Products out;
-  out.dsm = io::Image<float>(grid.width, grid.height, 1, NAN);
-  out.ids = io::Image<std::uint32_t>(grid.width, grid.height, 1, 0);
-  if (source) out.ortho = io::Image<float>(grid.width, grid.height, 1, NAN);
+  out.dsm = Image<float>(grid.width, grid.height, 1, NAN);
+  out.ids = Image<std::uint32_t>(grid.width, grid.height, 1, 0);
+  if (source) out.ortho = Image<float>(grid.width, grid.height, 1, NAN);
   std::atomic<std::size_t> seen{0}, hidden{0};
   const auto [lo, hi] = mesh.bounds();
   const double tolerance = 1e-3 * (hi - lo).norm();  // a point seen by the source lies this close to its first hit

@@ -6,7 +6,7 @@
 
 #include "geo/crs.hpp"
 #include "geo/frame.hpp"
-#include "io/image.hpp"
+#include "core/image.hpp"
 #include "mesh/mesh.hpp"
 #include "raycast/item_buffer.hpp"
 #include "raycast/scene.hpp"
@@ -19,13 +19,13 @@ geo::MapGrid grid_over(const mesh::TriangleMesh& mesh, const geo::Frame& frame, 
 
 struct Source {
   const sensor::Sensor* sensor;
-  const io::Image<float>* image;  // grey, the view's size
+  const Image<float>* image;  // grey, the view's size
 };
 
 struct Products {
-  io::Image<float> dsm;     // NaN where no surface
-  io::Image<float> ortho;   // NaN where no surface or not seen by the source (empty without a source)
-  io::Image<std::uint32_t> ids;  // face + 1 seen from above
+  Image<float> dsm;     // NaN where no surface
+  Image<float> ortho;   // NaN where no surface or not seen by the source (empty without a source)
+  Image<std::uint32_t> ids;  // face + 1 seen from above
   std::size_t cells_seen = 0, cells_hidden = 0;  // by the source
   double seconds = 0;
 };

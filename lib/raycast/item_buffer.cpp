@@ -70,8 +70,8 @@ ItemBuffer render_item_buffer(const Scene& scene, const sensor::Sensor& sensor, 
   if (options.depth == DepthKind::Z && !sensor.axial_depth({Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ()}, 1))
     throw Error("item buffer: z depth needs a central camera; use range depth for this sensor");
   ItemBuffer out;
-  out.ids = io::Image<std::uint32_t>(width, height, 1, 0);
-  out.depth = io::Image<float>(width, height, 1, std::numeric_limits<float>::quiet_NaN());
+  out.ids = Image<std::uint32_t>(width, height, 1, 0);
+  out.depth = Image<float>(width, height, 1, std::numeric_limits<float>::quiet_NaN());
   std::atomic<std::size_t> without_ray{0};
 
   tbb::parallel_for(tbb::blocked_range<int>(0, height), [&](const tbb::blocked_range<int>& rows) {

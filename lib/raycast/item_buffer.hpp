@@ -5,7 +5,7 @@
 
 #include "camera/camera.hpp"
 #include "core/rigid.hpp"
-#include "io/image.hpp"
+#include "core/image.hpp"
 #include "raycast/scene.hpp"
 #include "sensor/sensor.hpp"
 
@@ -25,8 +25,8 @@ struct ItemBufferOptions {
 };
 
 struct ItemBuffer {
-  io::Image<std::uint32_t> ids;  // face index + 1, 0 where nothing is visible
-  io::Image<float> depth;        // NaN where nothing is visible
+  Image<std::uint32_t> ids;  // face index + 1, 0 where nothing is visible
+  Image<float> depth;        // NaN where nothing is visible
   std::size_t rays = 0;
   std::size_t pixels_without_ray = 0;  // pixels the camera model cannot invert (beyond a fold)
   std::size_t pixels_refined = 0;      // adaptive: pixels that got k×k samples

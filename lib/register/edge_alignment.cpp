@@ -22,17 +22,17 @@ struct EdgePixel {
 };
 
 struct Gradient {
-  io::Image<float> gx, gy;
+  Image<float> gx, gy;
   double unit = 1;        // median magnitude
   double saturation = kSaturation;  // in units
 };
 
 // Boundary pixels with the normal of their line, from the structure tensor of the blurred boundary map (lines
 // have no sign, tensors do not need one); corners and crossings, where no single normal holds, are left out.
-std::vector<EdgePixel> boundary_pixels(const io::Image<float>& boundaries, int border) {
+std::vector<EdgePixel> boundary_pixels(const Image<float>& boundaries, int border) {
   const int w = boundaries.width, h = boundaries.height;
-  const io::Image<float> soft = blur(boundaries, 2);
-  io::Image<float> jxx(w, h, 1, 0.f), jxy(w, h, 1, 0.f), jyy(w, h, 1, 0.f);
+  const Image<float> soft = blur(boundaries, 2);
+  Image<float> jxx(w, h, 1, 0.f), jxy(w, h, 1, 0.f), jyy(w, h, 1, 0.f);
   for (int y = 1; y + 1 < h; ++y)
     for (int x = 1; x + 1 < w; ++x) {
       const float gx = 0.5f * (soft.at(x + 1, y) - soft.at(x - 1, y)), gy = 0.5f * (soft.at(x, y + 1) - soft.at(x, y - 1));
@@ -58,10 +58,10 @@ std::vector<EdgePixel> boundary_pixels(const io::Image<float>& boundaries, int b
 }
 
 // Sobel gradient of a lightly blurred photo, with its median magnitude as the unit of scores.
-Gradient photo_gradient(const io::Image<float>& photo) {
+Gradient photo_gradient(const Image<float>& photo) {
   const int w = photo.width, h = photo.height;
-  const io::Image<float> g = blur(photo, 1);
-  Gradient out{io::Image<float>(w, h, 1, 0.f), io::Image<float>(w, h, 1, 0.f), 1};
+  const Image<float> g = blur(photo, 1);
+  Gradient out{Image<float>(w, h, 1, 0.f), Image<float>(w, h, 1, 0.f), 1};
   std::vector<float> magnitudes;
   for (int y = 1; y + 1 < h; ++y)
     for (int x = 1; x + 1 < w; ++x) {
@@ -83,7 +83,7 @@ Gradient photo_gradient(const io::Image<float>& photo) {
   return out;
 }
 
-float bilinear(const io::Image<float>& im, double x, double y) {
+float bilinear(const Image<float>& im, double x, double y) {
   const int x0 = std::clamp(int(std::floor(x)), 0, im.width - 2), y0 = std::clamp(int(std::floor(y)), 0, im.height - 2);
   const double fx = x - x0, fy = y - y0;
   return float((1 - fy) * ((1 - fx) * im.at(x0, y0) + fx * im.at(x0 + 1, y0)) +
@@ -92,7 +92,7 @@ float bilinear(const io::Image<float>& im, double x, double y) {
 
 }  // namespace
 
-EdgeResiduals edge_residuals(const io::Image<float>& photo, const io::Image<float>& boundaries, int reach,
+EdgeResiduals edge_residuals(const Image<float>& photo, const Image<float>& boundaries, int reach,
                              double min_strength) {
   if (photo.width != boundaries.width || photo.height != boundaries.height)
     throw Error("edge residuals: the photo and the model's boundary map differ in size");
@@ -100,7 +100,7 @@ EdgeResiduals edge_residuals(const io::Image<float>& photo, const io::Image<floa
   const Gradient g = photo_gradient(photo);
   // Boundary pixels come in pairs either side of the model's edge: measure from the edge itself, the peak of
   // the blurred boundary map across the pair.
-  const io::Image<float> soft = blur(boundaries, 1);
+  const Image<float> soft = blur(boundaries, 1);
   EdgeResiduals out;
   out.edge_pixels = edges.size();
   std::vector<double> offsets;
@@ -135,7 +135,7 @@ EdgeResiduals edge_residuals(const io::Image<float>& photo, const io::Image<floa
   return out;
 }
 
-EdgeAlignment align_edges(const io::Image<float>& photo, const io::Image<float>& boundaries, int radius) {
+EdgeAlignment align_edges(const Image<float>& photo, const Image<float>& boundaries, int radius) {
   if (photo.width != boundaries.width || photo.height != boundaries.height)
     throw Error("edge alignment: the photo and the model's boundary map differ in size");
   EdgeAlignment result;

@@ -5,7 +5,7 @@
 // left out), as long as they do not run parallel to a model boundary close by.
 #include <vector>
 
-#include "io/image.hpp"
+#include "core/image.hpp"
 
 namespace umbra::registration {
 
@@ -19,7 +19,7 @@ struct EdgeAlignment {
 };
 
 // boundaries: the model's boundary map (non-zero on boundary pixels) seen through the camera; photo: grey.
-EdgeAlignment align_edges(const io::Image<float>& photo, const io::Image<float>& boundaries, int radius);
+EdgeAlignment align_edges(const Image<float>& photo, const Image<float>& boundaries, int radius);
 
 // How far the photo's edges lie from the model's boundaries: per boundary pixel, the offset along its normal
 // (within ±reach px, sub-pixel) where the photo's gradient across it peaks.
@@ -30,7 +30,7 @@ struct EdgeResiduals {
   double within_1px = 0;         // fraction of them with |offset| <= 1 px
 };
 // min_strength: the least peak response (in median gradient magnitudes) that counts as an image edge.
-EdgeResiduals edge_residuals(const io::Image<float>& photo, const io::Image<float>& boundaries, int reach = 5,
+EdgeResiduals edge_residuals(const Image<float>& photo, const Image<float>& boundaries, int reach = 5,
                              double min_strength = 2);
 
 }  // namespace umbra::registration

@@ -6,10 +6,10 @@
 
 namespace umbra::registration {
 
-io::Image<float> model_edge_strength(const io::Image<std::uint32_t>& ids, const io::Image<float>& depth,
+Image<float> model_edge_strength(const Image<std::uint32_t>& ids, const Image<float>& depth,
                                      const mesh::TriangleMesh& mesh, const BoundaryOptions& options) {
   const int w = ids.width, h = ids.height;
-  io::Image<float> out(w, h, 1, 0.f);
+  Image<float> out(w, h, 1, 0.f);
   const double crease_chord = std::max(2 * std::sin(options.crease_deg * M_PI / 360), 1e-3);
   const Eigen::Vector3d up = options.up.normalized();
   auto strength = [&](int x0, int y0, int x1, int y1) -> float {
@@ -44,15 +44,15 @@ io::Image<float> model_edge_strength(const io::Image<std::uint32_t>& ids, const 
   return out;
 }
 
-io::Image<float> model_boundaries(const io::Image<float>& strength) {
-  io::Image<float> out = strength;
+Image<float> model_boundaries(const Image<float>& strength) {
+  Image<float> out = strength;
   for (auto& v : out.pixels) v = v >= 1 ? 1.f : 0.f;
   return out;
 }
 
-io::Image<float> gradient_magnitude(const io::Image<float>& g) {
+Image<float> gradient_magnitude(const Image<float>& g) {
   const int w = g.width, h = g.height;
-  io::Image<float> out(w, h, 1, 0.f);
+  Image<float> out(w, h, 1, 0.f);
   tbb::parallel_for(1, h - 1, [&](int y) {
     for (int x = 1; x < w - 1; ++x) {
       const float gx = (g.at(x + 1, y - 1) + 2 * g.at(x + 1, y) + g.at(x + 1, y + 1)) -
@@ -65,8 +65,8 @@ io::Image<float> gradient_magnitude(const io::Image<float>& g) {
   return out;
 }
 
-io::Image<float> blur(const io::Image<float>& image, int passes) {
-  io::Image<float> a = image, b = image;
+Image<float> blur(const Image<float>& image, int passes) {
+  Image<float> a = image, b = image;
   const int w = image.width, h = image.height;
   constexpr float kKernel[5] = {1 / 16.f, 4 / 16.f, 6 / 16.f, 4 / 16.f, 1 / 16.f};
   for (int p = 0; p < passes; ++p) {

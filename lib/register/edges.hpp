@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "io/image.hpp"
+#include "core/image.hpp"
 #include "mesh/mesh.hpp"
 
 namespace umbra::registration {
@@ -33,17 +33,17 @@ struct BoundaryOptions {
 // Edge strength of the model seen through a camera: 1 on silhouettes and occlusion steps, else the chord |n_a - n_b| between the
 // neighbouring faces' normals relative to the chord at crease_deg, clamped to 1. Every fold of the surface
 // counts in proportion to how much it would change the shading, so noisy meshes give no hard threshold effects.
-io::Image<float> model_edge_strength(const io::Image<std::uint32_t>& ids, const io::Image<float>& depth,
+Image<float> model_edge_strength(const Image<std::uint32_t>& ids, const Image<float>& depth,
                                      const mesh::TriangleMesh& mesh, const BoundaryOptions& options = {});
 
 // The hard boundaries drawn on overlays: silhouettes, occlusion steps, object changes and creases sharper than
 // crease_deg (strength 1). Both pixels either side of a change are marked, so lines are centred on the edge.
-io::Image<float> model_boundaries(const io::Image<float>& strength);
+Image<float> model_boundaries(const Image<float>& strength);
 
 // Sobel gradient magnitude of a grey image.
-io::Image<float> gradient_magnitude(const io::Image<float>& gray);
+Image<float> gradient_magnitude(const Image<float>& gray);
 
 // Separable binomial blur [1 4 6 4 1]/16, `passes` times.
-io::Image<float> blur(const io::Image<float>& image, int passes = 1);
+Image<float> blur(const Image<float>& image, int passes = 1);
 
 }  // namespace umbra::registration

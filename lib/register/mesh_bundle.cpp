@@ -12,13 +12,13 @@
 #include <thread>
 
 #include "core/error.hpp"
+#include "core/robust.hpp"
 #include "core/statistics.hpp"
 
 namespace umbra::registration {
 
 namespace {
 
-constexpr double kCauchy = 2.385;  // Cauchy scale in sigmas (95% efficiency at Gaussian noise)
 constexpr double kMinSigmaPx = 0.02;
 constexpr double kMaxCondition = 1e8;
 
@@ -110,13 +110,6 @@ std::vector<SurfaceMatch> match_surface(const raycast::Scene& scene, const std::
     out[i] = {true, surface, normal, normal.dot(point - surface)};
   });
   return out;
-}
-
-double robust_sigma(const std::vector<double>& values) {
-  std::vector<double> a;
-  a.reserve(values.size());
-  for (double v : values) a.push_back(std::abs(v));
-  return 1.4826 * median(a);
 }
 
 // How well the surface terms pin a similarity of the points: the condition of their 7x7 normal matrix
@@ -366,14 +359,14 @@ MeshBundleReport adjust_to_mesh(const raycast::Scene& scene, io::ColmapModel& mo
       cost->AddParameterBlock(3);
       cost->AddParameterBlock(int(s.camera->params().size()));
       cost->SetNumResiduals(2);
-      problem.AddResidualBlock(cost, new ceres::CauchyLoss(kCauchy),
+      problem.AddResidualBlock(cost, new ceres::CauchyLoss(kCauchyScale),
                                {s.pose, observations[i].point, s.intrinsics});
     }
     for (std::size_t i = 0; i < points.size(); ++i)
       if (used[i])
         problem.AddResidualBlock(new SurfaceDistance(matches[i].surface, matches[i].normal,
                                                      1 / (options.surface_sigma_px * pixel_size[i])),
-                                 new ceres::CauchyLoss(kCauchy), points[i]);
+                                 new ceres::CauchyLoss(kCauchyScale), points[i]);
     for (auto& [id, values] : intrinsics) {
       if (!problem.HasParameterBlock(values.data())) continue;
       const auto& free = refined.at(id);

@@ -1,3 +1,4 @@
+#include "core/robust.hpp"
 #include "core/statistics.hpp"
 #include "register/model_alignment.hpp"
 
@@ -25,7 +26,6 @@ Rigid3 moved_camera(const Rigid3& cam_from_model, const Similarity3& target_from
 namespace {
 
 constexpr int kScaleIterations = 5;
-constexpr double kCauchy = 2.385;      // Cauchy weight scale (95% efficiency at Gaussian noise), in sigmas
 constexpr double kRejectSigmas = 8;    // beyond this a point is another surface's, not noise
 constexpr double kCasterResolution = 1e-6;  // relative precision of float ray hits: the floor of noise and of steps
 
@@ -89,7 +89,7 @@ AlignmentReport align_points_to_surface(const raycast::Scene& scene, const std::
       throw Error("alignment: only " + std::to_string(magnitudes.size()) + " of " + std::to_string(observations.size()) +
                   " rays from the cameras through their points meet the mesh; are the model and the mesh in the same frame?");
     // Robust scale of the distances; frozen after a few iterations so that the re-weighted fit can converge.
-    if (iteration < kScaleIterations) sigma = std::max(1.4826 * median(magnitudes), kCasterResolution * size);
+    if (iteration < kScaleIterations) sigma = std::max(robust_sigma(magnitudes), kCasterResolution * size);
     const double gate = 3 * sigma;
     if (iteration == 0) {
       before_by_observation.resize(current.size());
@@ -102,7 +102,7 @@ AlignmentReport align_points_to_surface(const raycast::Scene& scene, const std::
     std::size_t inliers = 0;
     for (const auto& r : current) {
       if (!r.hit || std::abs(r.distance) > kRejectSigmas * sigma) continue;
-      const double weight = 1 / (1 + std::pow(r.distance / (kCauchy * sigma), 2));
+      const double weight = cauchy_weight(r.distance, sigma);
       const Eigen::Vector3d arm = (r.point - moved_centre) / size;
       Eigen::Matrix<double, 7, 1> row;
       row << arm.cross(r.normal), r.normal, options.similarity ? r.normal.dot(arm) : 0.0;

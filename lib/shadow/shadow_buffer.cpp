@@ -22,11 +22,11 @@ ShadowBuffer render_shadow_buffer(const raycast::Scene& scene, const sensor::Sen
   const auto start = std::chrono::steady_clock::now();
   const int w = sensor.width(), h = sensor.height();
   ShadowBuffer out;
-  out.delta_cos = io::Image<float>(w, h, 1, 1.f);
-  out.cos_incidence = io::Image<float>(w, h, 1, NAN);
-  out.mask = io::Image<std::uint8_t>(w, h, 1, kNoModel);
-  out.cos_up = io::Image<float>(w, h, 1, NAN);
-  out.ids = io::Image<std::uint32_t>(w, h, 1, 0);
+  out.delta_cos = Image<float>(w, h, 1, 1.f);
+  out.cos_incidence = Image<float>(w, h, 1, NAN);
+  out.mask = Image<std::uint8_t>(w, h, 1, kNoModel);
+  out.cos_up = Image<float>(w, h, 1, NAN);
+  out.ids = Image<std::uint32_t>(w, h, 1, 0);
   const Eigen::Vector3d up = options.up.normalized();
   out.offset = shadow_ray_offset(scene.mesh(), options.relative_offset);
   std::atomic<std::size_t> rays{0};

@@ -4,7 +4,7 @@
 // away from the sun are in their own (attached) shadow without a ray; cast shadow needs the ray.
 #include <cstdint>
 
-#include "io/image.hpp"
+#include "core/image.hpp"
 #include "mesh/mesh.hpp"
 #include "raycast/item_buffer.hpp"
 #include "raycast/scene.hpp"
@@ -15,11 +15,11 @@ namespace umbra::shadow {
 enum Mask : std::uint8_t { kLit = 0, kAttached = 1, kCast = 2, kNoModel = 3 };
 
 struct ShadowBuffer {
-  io::Image<float> delta_cos;        // δ·cosθ
-  io::Image<float> cos_incidence;    // cosθ (NaN without model), whether lit or not
-  io::Image<float> cos_up;           // cosine between the seen face's normal and up (NaN without model)
-  io::Image<std::uint8_t> mask;      // Mask per pixel
-  io::Image<std::uint32_t> ids;      // the item buffer of the same rays (face + 1, 0 = no model)
+  Image<float> delta_cos;        // δ·cosθ
+  Image<float> cos_incidence;    // cosθ (NaN without model), whether lit or not
+  Image<float> cos_up;           // cosine between the seen face's normal and up (NaN without model)
+  Image<std::uint8_t> mask;      // Mask per pixel
+  Image<std::uint32_t> ids;      // the item buffer of the same rays (face + 1, 0 = no model)
   std::size_t shadow_rays = 0;
   double offset = 0;                 // how far shadow rays start off the surface (scene units)
   double seconds = 0;

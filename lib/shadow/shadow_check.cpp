@@ -42,7 +42,7 @@ double otsu_threshold(const std::vector<float>& values) {
   return lo + (best_bin + 1) * (hi - lo) / kBins;
 }
 
-ShadowAgreement compare_cast_shadow(const io::Image<float>& image, const mesh::TriangleMesh& mesh,
+ShadowAgreement compare_cast_shadow(const Image<float>& image, const mesh::TriangleMesh& mesh,
                                     const ShadowBuffer& shadow, std::uint32_t object, double margin) {
   const int w = image.width, h = image.height;
   const auto& ids = shadow.ids;

@@ -2,7 +2,7 @@
 // The real check of a shadow buffer: the predicted cast shadow on one object (the ground) against the dark
 // region of the real image, thresholded where its histogram splits best (Otsu), inside a window around the
 // prediction (the rest of the image holds shadows of things the model does not have).
-#include "io/image.hpp"
+#include "core/image.hpp"
 #include "mesh/mesh.hpp"
 #include "raycast/item_buffer.hpp"
 #include "shadow/shadow_buffer.hpp"
@@ -18,7 +18,7 @@ struct ShadowAgreement {
 
 // object: the object id whose shadowed pixels are compared (0: the ground); faces come from the shadow
 // buffer's own item buffer. margin: how far the window extends around the predicted shadow, relative to its size.
-ShadowAgreement compare_cast_shadow(const io::Image<float>& image, const mesh::TriangleMesh& mesh,
+ShadowAgreement compare_cast_shadow(const Image<float>& image, const mesh::TriangleMesh& mesh,
                                     const ShadowBuffer& shadow, std::uint32_t object, double margin = 0.15);
 
 // Otsu's threshold of the finite values (256 bins between their minimum and maximum).

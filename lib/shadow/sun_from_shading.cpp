@@ -168,4 +168,25 @@ ShadingFit sun_from_shading(const raycast::Scene& scene, const std::vector<Shadi
   return fit;
 }
 
+nlohmann::json sun_from_shading_report(const raycast::Scene& scene, const std::vector<ShadingImage>& images,
+                                       const std::vector<std::string>& names, const Eigen::Vector3d& up,
+                                       const ShadingOptions& options) {
+  if (images.empty()) throw Error("--from-shading: no view with an image (check --view)");
+  auto describe = [&](const ShadingFit& f) {
+    const Eigen::Vector3d& d = f.toward_sun;
+    return nlohmann::json{{"toward_sun_frame", {d.x(), d.y(), d.z()}},
+                          {"elevation_above_up_deg", std::asin(std::clamp(d.dot(up), -1.0, 1.0)) * 180 / M_PI},
+                          {"t_score", f.score}, {"boundary_pairs", f.boundary_pairs}, {"mean_log_step", f.mean_step},
+                          {"spread_deg", f.spread_deg}, {"directions_evaluated", f.evaluated}};
+  };
+  nlohmann::json out = {{"up", {up.x(), up.y(), up.z()}}, {"views", nlohmann::json::array()}};
+  for (std::size_t i = 0; i < images.size(); ++i) {
+    auto j = describe(sun_from_shading(scene, {images[i]}, up, options));
+    j["name"] = names[i];
+    out["views"].push_back(j);
+  }
+  out["all"] = describe(sun_from_shading(scene, images, up, options));
+  return out;
+}
+
 }  // namespace umbra::shadow

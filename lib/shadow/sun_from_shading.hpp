@@ -7,9 +7,11 @@
 // prediction crosses at random add as much negative as positive). A grid over the sky, then finer grids around
 // the best direction (bounded: a fixed number of levels), per image and for all images together.
 #include <Eigen/Core>
+#include <nlohmann/json.hpp>
+#include <string>
 #include <vector>
 
-#include "io/image.hpp"
+#include "core/image.hpp"
 #include "raycast/scene.hpp"
 #include "sensor/sensor.hpp"
 
@@ -17,7 +19,7 @@ namespace umbra::shadow {
 
 struct ShadingImage {
   const sensor::Sensor* sensor = nullptr;
-  io::Image<float> luminance;  // linear light (decoded from sRGB for photos), the sensor's size
+  Image<float> luminance;  // linear light (decoded from sRGB for photos), the sensor's size
 };
 
 struct ShadingOptions {
@@ -42,5 +44,11 @@ struct ShadingFit {
 // Throws umbra::Error when no image has samples on the model.
 ShadingFit sun_from_shading(const raycast::Scene& scene, const std::vector<ShadingImage>& images,
                             const Eigen::Vector3d& up, const ShadingOptions& options = {});
+
+// umbra-sun --from-shading's report: the fit of each image alone (named by `names`) and of all together, with
+// elevations above `up`.
+nlohmann::json sun_from_shading_report(const raycast::Scene& scene, const std::vector<ShadingImage>& images,
+                                       const std::vector<std::string>& names, const Eigen::Vector3d& up,
+                                       const ShadingOptions& options = {});
 
 }  // namespace umbra::shadow

@@ -3,6 +3,7 @@
 #include <erfa.h>
 #include <erfam.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <regex>
@@ -148,6 +149,44 @@ Eigen::Vector3d toward_sun_given_or_of_view(const std::vector<double>& given, co
   const Eigen::Vector3d d(given[0], given[1], given[2]);
   if (!(d.norm() > 0) || !d.allFinite()) throw Error("the sun's direction must be a finite non-zero vector");
   return d.normalized();
+}
+
+nlohmann::json sun_report(const SunPosition& p, const geo::Geodetic& place, const std::optional<geo::Frame>& frame) {
+  nlohmann::json j = {{"azimuth_deg", p.azimuth_deg},
+                      {"elevation_deg", p.elevation_deg},
+                      {"apparent_elevation_deg", p.apparent_elevation_deg},
+                      {"apparent_zenith_deg", 90 - p.apparent_elevation_deg},
+                      {"refraction_deg", p.refraction_deg},
+                      {"distance_au", p.distance_au},
+                      {"above_horizon", p.above_horizon},
+                      {"toward_sun_enu", {p.toward_sun_enu.x(), p.toward_sun_enu.y(), p.toward_sun_enu.z()}}};
+  if (!p.above_horizon) j["warning"] = "the sun is below the horizon: no direct light";
+  if (frame) {
+    // The place's east-north-up axes expressed in the frame's axes (they differ by the distance over the
+    // Earth's radius; exact through ECEF).
+    const auto motion = geo::rigid_between(geo::Frame::ecef(), *frame);
+    const double phi = place.lat_deg * M_PI / 180, lambda = place.lon_deg * M_PI / 180;
+    const Eigen::Vector3d east(-std::sin(lambda), std::cos(lambda), 0);
+    const Eigen::Vector3d north(-std::sin(phi) * std::cos(lambda), -std::sin(phi) * std::sin(lambda), std::cos(phi));
+    const Eigen::Vector3d up(std::cos(phi) * std::cos(lambda), std::cos(phi) * std::sin(lambda), std::sin(phi));
+    const Eigen::Vector3d ecef = p.toward_sun_enu.x() * east + p.toward_sun_enu.y() * north + p.toward_sun_enu.z() * up;
+    const Eigen::Vector3d in_frame = motion->rotation * ecef;
+    j["toward_sun_frame"] = {in_frame.x(), in_frame.y(), in_frame.z()};
+  }
+  return j;
+}
+
+nlohmann::json time_based_sun_beside(const Eigen::Vector3d& measured, const std::vector<std::optional<std::string>>& times,
+                                     const std::vector<std::string>& names, const std::optional<geo::Frame>& frame,
+                                     const SunOptions& options) {
+  if (!frame || frame->kind() != geo::Frame::Kind::Enu) return nullptr;
+  for (std::size_t i = 0; i < times.size(); ++i) {
+    if (!times[i]) continue;
+    const auto p = sun_position(parse_time(*times[i]), frame->origin(), options);
+    return {{"view", names[i]}, {"azimuth_deg", p.azimuth_deg}, {"apparent_elevation_deg", p.apparent_elevation_deg},
+            {"angle_to_measured_deg", std::acos(std::clamp(measured.dot(p.toward_sun_enu), -1.0, 1.0)) * 180 / M_PI}};
+  }
+  return nullptr;
 }
 
 }  // namespace umbra::sun

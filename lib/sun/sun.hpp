@@ -4,6 +4,7 @@
 // precession-nutation, Earth rotation and annual aberration from ERFA (IAU 2006/2000A); diurnal parallax from the
 // observer's geocentric position; refraction as NREL's SPA has it, so that SPA's published test case is met.
 #include <Eigen/Core>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -49,5 +50,15 @@ Eigen::Vector3d toward_sun_of_view(const std::string& view_name, const std::opti
 Eigen::Vector3d toward_sun_given_or_of_view(const std::vector<double>& given, const std::string& view_name,
                                             const std::optional<std::string>& utc_time,
                                             const std::optional<geo::Frame>& frame);
+
+// umbra-sun's report of a position: azimuth, elevations, refraction, distance, the direction in ENU and, with a
+// georeferenced frame, in the frame's axes (exact through ECEF); a warning when the sun is below the horizon.
+nlohmann::json sun_report(const SunPosition& position, const geo::Geodetic& place, const std::optional<geo::Frame>& frame);
+
+// The time-based sun beside a measured direction (ENU frame): which view's time, azimuth, apparent elevation and
+// the angle to the measured direction. Null when no view has a time or the frame has no north.
+nlohmann::json time_based_sun_beside(const Eigen::Vector3d& measured, const std::vector<std::optional<std::string>>& times,
+                                     const std::vector<std::string>& names, const std::optional<geo::Frame>& frame,
+                                     const SunOptions& options = {});
 
 }  // namespace umbra::sun

@@ -4,7 +4,7 @@
 // image's largest value there (satellite radiances).
 #include <cstdint>
 
-#include "io/image.hpp"
+#include "core/image.hpp"
 
 namespace umbra::synth {
 
@@ -18,7 +18,7 @@ struct Agreement {
 
 // `b` is the real image. Pixels where `use` is non-zero and both images are finite. Throws umbra::Error when sizes or channels
 // differ, or fewer than 2 pixels are left.
-Agreement compare_images(const io::Image<float>& a, const io::Image<float>& b, const io::Image<std::uint8_t>& use);
+Agreement compare_images(const Image<float>& a, const Image<float>& b, const Image<std::uint8_t>& use);
 
 // Where the render must move to best match the real image: the luminance NCC of render(x, y) against
 // real(x + dx, y + dy) over integer shifts within ±radius, the peak refined by a parabola on each axis. A render
@@ -29,7 +29,7 @@ struct ShiftSearch {
   double ncc_at_zero = 0, ncc_at_best = 0;
   int radius = 0;
 };
-ShiftSearch best_shift(const io::Image<float>& rendered, const io::Image<float>& real, const io::Image<std::uint8_t>& use,
+ShiftSearch best_shift(const Image<float>& rendered, const Image<float>& real, const Image<std::uint8_t>& use,
                        int radius = 3);
 
 }  // namespace umbra::synth

@@ -10,6 +10,7 @@
 #include "geo/geotiff.hpp"
 #include "shadow/shadow_buffer.hpp"
 #include "synth/compare.hpp"
+#include "io/image.hpp"
 
 namespace umbra::synth {
 
@@ -21,12 +22,12 @@ std::string lower_extension(const std::string& path) {
   return e;
 }
 
-io::Image<std::uint8_t> stretched(const io::Image<float>& image) {
+Image<std::uint8_t> stretched(const Image<float>& image) {
   std::vector<double> values;
   for (float v : image.pixels)
     if (std::isfinite(v)) values.push_back(v);
   const double lo = values.empty() ? 0 : quantile(values, 0.005), hi = values.empty() ? 1 : quantile(values, 0.995);
-  io::Image<std::uint8_t> out(image.width, image.height, image.channels, 0);
+  Image<std::uint8_t> out(image.width, image.height, image.channels, 0);
   for (std::size_t i = 0; i < image.pixels.size(); ++i)
     if (std::isfinite(image.pixels[i]))  // a constant layer (one sample everywhere) shows as mid grey
       out.pixels[i] = hi > lo ? std::uint8_t(std::lround(255 * std::clamp((image.pixels[i] - lo) / (hi - lo), 0.0, 1.0)))
@@ -41,8 +42,8 @@ std::array<std::uint8_t, 3> colour_of(std::uint32_t v) {
   return {std::uint8_t(64 + (h & 0x7f)), std::uint8_t(64 + ((h >> 8) & 0x7f)), std::uint8_t(64 + ((h >> 16) & 0x7f))};
 }
 
-io::Image<std::uint8_t> coloured(const io::Image<std::uint32_t>& ids) {
-  io::Image<std::uint8_t> out(ids.width, ids.height, 3, 0);
+Image<std::uint8_t> coloured(const Image<std::uint32_t>& ids) {
+  Image<std::uint8_t> out(ids.width, ids.height, 3, 0);
   for (int y = 0; y < ids.height; ++y)
     for (int x = 0; x < ids.width; ++x) {
       const auto c = colour_of(ids.at(x, y));
@@ -63,7 +64,7 @@ nlohmann::json write_outputs(const std::string& path, const RenderResult& r, con
   if (!std::filesystem::path(path).parent_path().empty())
     std::filesystem::create_directories(std::filesystem::path(path).parent_path());
   nlohmann::json out = {{"image", path}, {"layers", nlohmann::json::object()}, {"previews", nlohmann::json::object()}};
-  io::Image<float> image = r.image;
+  Image<float> image = r.image;
   if (o.srgb && bits != 32) io::linear_to_srgb(image);
   if (o.rpc && bits == 32 && image.channels == 1 && ext != ".exr")
     geo::write_rpc_tiff(path, image, *o.rpc, NAN);
@@ -75,7 +76,7 @@ nlohmann::json write_outputs(const std::string& path, const RenderResult& r, con
     out["layers"][name] = p;
     return p;
   };
-  auto preview = [&](const std::string& name, const io::Image<std::uint8_t>& img) {
+  auto preview = [&](const std::string& name, const Image<std::uint8_t>& img) {
     if (!o.previews) return;
     const std::string p = base + "." + name + ".preview.png";
     io::write_image(p, img);
@@ -89,7 +90,7 @@ nlohmann::json write_outputs(const std::string& path, const RenderResult& r, con
   }
   if (L.normal) {
     io::write_image(layer("normal", ".normal.tif"), r.normal);
-    io::Image<std::uint8_t> n(r.normal.width, r.normal.height, 3, 0);
+    Image<std::uint8_t> n(r.normal.width, r.normal.height, 3, 0);
     for (std::size_t i = 0; i < r.normal.pixels.size(); ++i)
       if (std::isfinite(r.normal.pixels[i])) n.pixels[i] = std::uint8_t(std::lround(127.5 * (r.normal.pixels[i] + 1)));
     preview("normal", n);
@@ -105,7 +106,7 @@ nlohmann::json write_outputs(const std::string& path, const RenderResult& r, con
   if (L.shading) {
     io::write_image(layer("cos_incidence", ".cos.tif"), r.cos_incidence);
     io::write_image(layer("shadow_mask", ".shadow.png"), r.shadow_mask);
-    io::Image<std::uint8_t> s(r.shadow_mask.width, r.shadow_mask.height, 1, 0);
+    Image<std::uint8_t> s(r.shadow_mask.width, r.shadow_mask.height, 1, 0);
     const std::uint8_t grey[4] = {255, 110, 40, 0};  // lit, attached, cast, no model
     for (std::size_t i = 0; i < s.pixels.size(); ++i) s.pixels[i] = grey[r.shadow_mask.pixels[i] & 3];
     preview("shadow", s);
@@ -122,7 +123,7 @@ nlohmann::json write_outputs(const std::string& path, const RenderResult& r, con
   if (L.mask) {
     io::write_image(layer("mask", ".mask.png"), r.mask);
     // white: a source sees it; blue: default-filled; red: neighbourhood failed; yellow: tangential; black: none
-    io::Image<std::uint8_t> m(r.mask.width, r.mask.height, 3, 255);
+    Image<std::uint8_t> m(r.mask.width, r.mask.height, 3, 255);
     for (int y = 0; y < m.height; ++y)
       for (int x = 0; x < m.width; ++x) {
         const auto b = r.mask.at(x, y);
@@ -137,7 +138,7 @@ nlohmann::json write_outputs(const std::string& path, const RenderResult& r, con
   }
   if (L.samples) {
     io::write_image(layer("samples", ".samples.tif"), r.samples);
-    io::Image<float> f(r.samples.width, r.samples.height, 1);
+    Image<float> f(r.samples.width, r.samples.height, 1);
     for (std::size_t i = 0; i < f.pixels.size(); ++i) f.pixels[i] = float(r.samples.pixels[i]);
     preview("samples", stretched(f));
   }
@@ -179,18 +180,18 @@ nlohmann::json compare_with_view(const RenderResult& r, const io::View& view, co
                                  const sensor::Sensor& target, const mesh::TriangleMesh& mesh, bool srgb) {
   if (view.image.empty()) fail(view.name, "", "--compare needs a view with an image");
   if (r.mask.pixels.empty() || r.object.pixels.empty()) throw Error("compare: the render has no mask or object layer");
-  const io::Image<float> real = io::read_image_float(view.image);
-  io::Image<std::uint8_t> use(r.image.width, r.image.height, 1, 0);
+  const Image<float> real = io::read_image_float(view.image);
+  Image<std::uint8_t> use(r.image.width, r.image.height, 1, 0);
   for (std::size_t i = 0; i < use.pixels.size(); ++i)
     use.pixels[i] = (r.mask.pixels[i] & (kDefaultFilled | kNoInformation)) == 0;
   nlohmann::json out = {{"with", view.name}, {"render_srgb_encoded", srgb}};
-  io::Image<float> rendered = r.image;
+  Image<float> rendered = r.image;
   if (srgb) io::linear_to_srgb(rendered);
   out["render"] = agreement_json(compare_images(rendered, real, use));
   const ShiftSearch shift = best_shift(rendered, real, use);
   out["render"]["best_shift_px"] = {shift.best_dx, shift.best_dy};
   out["render"]["ncc_at_best_shift"] = shift.ncc_at_best;
-  std::map<std::uint32_t, io::Image<std::uint8_t>> per_object;
+  std::map<std::uint32_t, Image<std::uint8_t>> per_object;
   for (std::size_t i = 0; i < use.pixels.size(); ++i) {
     if (!use.pixels[i]) continue;
     auto& m = per_object.try_emplace(r.object.pixels[i] - 1, use.width, use.height, 1, std::uint8_t(0)).first->second;

@@ -179,22 +179,22 @@ RenderResult render_view(const raycast::Scene& scene, const sensor::Sensor& targ
   const Evaluator eval(scene, target, sources, defaults, options);
   const int w = target.width(), h = target.height(), channels = eval.channels();
   RenderResult out;
-  out.image = io::Image<float>(w, h, channels, options.background);
-  if (L.depth) out.depth = io::Image<float>(w, h, 1, NAN);
-  if (L.normal) out.normal = io::Image<float>(w, h, 3, NAN);
-  if (L.face) out.face = io::Image<std::uint32_t>(w, h, 1, 0);
-  if (L.object) out.object = io::Image<std::uint32_t>(w, h, 1, 0);
+  out.image = Image<float>(w, h, channels, options.background);
+  if (L.depth) out.depth = Image<float>(w, h, 1, NAN);
+  if (L.normal) out.normal = Image<float>(w, h, 3, NAN);
+  if (L.face) out.face = Image<std::uint32_t>(w, h, 1, 0);
+  if (L.object) out.object = Image<std::uint32_t>(w, h, 1, 0);
   if (L.shading) {
-    out.cos_incidence = io::Image<float>(w, h, 1, NAN);
-    out.shadow_mask = io::Image<std::uint8_t>(w, h, 1, shadow::kNoModel);
+    out.cos_incidence = Image<float>(w, h, 1, NAN);
+    out.shadow_mask = Image<std::uint8_t>(w, h, 1, shadow::kNoModel);
   }
-  if (L.albedo) out.albedo = io::Image<float>(w, h, channels, NAN);
+  if (L.albedo) out.albedo = Image<float>(w, h, channels, NAN);
   if (L.source) {
-    out.source = io::Image<std::uint32_t>(w, h, 1, 0);
-    out.source_pixel = io::Image<float>(w, h, 2, NAN);
+    out.source = Image<std::uint32_t>(w, h, 1, 0);
+    out.source_pixel = Image<float>(w, h, 2, NAN);
   }
-  if (L.mask) out.mask = io::Image<std::uint8_t>(w, h, 1, kNoInformation);
-  if (L.samples) out.samples = io::Image<std::uint32_t>(w, h, 1, 0);
+  if (L.mask) out.mask = Image<std::uint8_t>(w, h, 1, kNoInformation);
+  if (L.samples) out.samples = Image<std::uint32_t>(w, h, 1, 0);
   const bool any_layer = L.depth || L.normal || L.face || L.object || L.shading || L.albedo || L.source || L.mask;
   const auto& objects = scene.mesh().object_ids;
   std::atomic<std::size_t> rays{0}, shadow_rays{0};

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "io/image.hpp"
+#include "core/image.hpp"
 #include "light/light.hpp"
 #include "raycast/scene.hpp"
 #include "sensor/sensor.hpp"
@@ -54,10 +54,10 @@ struct RenderOptions {
 };
 
 struct RenderResult {
-  io::Image<float> image;
-  io::Image<float> depth, normal, cos_incidence, albedo, source_pixel;
-  io::Image<std::uint32_t> face, object, source, samples;
-  io::Image<std::uint8_t> shadow_mask, mask;
+  Image<float> image;
+  Image<float> depth, normal, cos_incidence, albedo, source_pixel;
+  Image<std::uint32_t> face, object, source, samples;
+  Image<std::uint8_t> shadow_mask, mask;
   std::size_t rays = 0, shadow_rays = 0;
   std::size_t pixels_default = 0, pixels_neighbourhood_failed = 0, pixels_tangential = 0, pixels_no_information = 0;
   std::size_t pixels_refined = 0;  // adaptive: pixels whose corners and centre disagreed

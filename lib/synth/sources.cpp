@@ -7,8 +7,11 @@
 #include <filesystem>
 
 #include "core/error.hpp"
+#include "core/robust.hpp"
 #include "core/statistics.hpp"
 #include "sensor/view_sensor.hpp"
+#include "io/image.hpp"
+#include "io/view_files.hpp"
 
 namespace umbra::synth {
 
@@ -124,8 +127,8 @@ LineFit fit_line(const std::vector<double>& m, const std::vector<double>& ref, b
     }
     std::vector<double> residuals;
     for (std::size_t i = 0; i < m.size(); ++i) residuals.push_back(std::abs(ref[i] - fit.gain * m[i] - fit.offset));
-    if (pass == 0) sigma = std::max(1.4826 * median(residuals), 1e-12);
-    for (std::size_t i = 0; i < m.size(); ++i) w[i] = 1 / (1 + std::pow(residuals[i] / (2.385 * sigma), 2));
+    if (pass == 0) sigma = std::max(robust_sigma(residuals), 1e-12);
+    for (std::size_t i = 0; i < m.size(); ++i) w[i] = cauchy_weight(residuals[i], sigma);
   }
   return fit;
 }
@@ -237,10 +240,10 @@ namespace {
 // A cached item buffer must be this mesh's, seen by this sensor, with range depth: 2000 pixels spread over the
 // image are cast again and must agree (face, and depth to 1e-4 relative) where the cache has a face.
 void check_cached_buffer(const raycast::Scene& scene, const sensor::Sensor& sensor, const raycast::ItemBuffer& b,
-                         const std::string& stem) {
+                         const std::string& ids_path) {
   if (b.ids.width != sensor.width() || b.ids.height != sensor.height() || b.depth.width != b.ids.width ||
       b.depth.height != b.ids.height)
-    fail(stem + ".ids.tif", "", "item buffer of " + std::to_string(b.ids.width) + "x" + std::to_string(b.ids.height) +
+    fail(ids_path, "", "item buffer of " + std::to_string(b.ids.width) + "x" + std::to_string(b.ids.height) +
                                     " pixels, the view has " + std::to_string(sensor.width()) + "x" +
                                     std::to_string(sensor.height()));
   std::size_t checked = 0, wrong = 0;
@@ -250,7 +253,7 @@ void check_cached_buffer(const raycast::Scene& scene, const sensor::Sensor& sens
     const int y = int((k + 0.5) / 2000 * sensor.height());
     const std::uint32_t id = b.ids.at(x, y);
     if (id == 0) continue;
-    if (id > scene.mesh().num_faces()) fail(stem + ".ids.tif", "", "face id " + std::to_string(id) + " beyond the mesh");
+    if (id > scene.mesh().num_faces()) fail(ids_path, "", "face id " + std::to_string(id) + " beyond the mesh");
     const auto ray = sensor.ray({x + 0.5, y + 0.5});
     const auto hit = ray ? scene.intersect(ray->origin, ray->direction) : std::nullopt;
     ++checked;
@@ -258,7 +261,7 @@ void check_cached_buffer(const raycast::Scene& scene, const sensor::Sensor& sens
   }
   // Supersampled buffers keep the majority face, which differs from the centre ray near edges: a few percent.
   if (checked > 0 && wrong > checked / 10)
-    fail(stem + ".ids.tif", "", std::to_string(wrong) + " of " + std::to_string(checked) +
+    fail(ids_path, "", std::to_string(wrong) + " of " + std::to_string(checked) +
                                     " checked pixels disagree with this mesh and view (another mesh, pose, or z depth?)");
 }
 
@@ -292,11 +295,11 @@ std::vector<Source> load_sources(const raycast::Scene& scene, const std::vector<
       throw Error(path + ": " + std::to_string(s.image.width) + "x" + std::to_string(s.image.height) +
                   " pixels, but view " + s.name + "'s camera has " + std::to_string(s.sensor->width()) + "x" +
                   std::to_string(s.sensor->height()));
-    const std::string stem = buffer_dir + "/" + std::filesystem::path(views[i].name).stem().string();
-    if (!buffer_dir.empty() && std::filesystem::exists(stem + ".ids.tif")) {
-      s.buffer.ids = io::read_image_u32(stem + ".ids.tif");
-      s.buffer.depth = io::read_image_float(stem + ".depth.tif");
-      check_cached_buffer(scene, *s.sensor, s.buffer, stem);
+    const io::ViewFiles cached(buffer_dir, views[i].name);
+    if (!buffer_dir.empty() && std::filesystem::exists(cached.ids())) {
+      s.buffer.ids = io::read_image_u32(cached.ids());
+      s.buffer.depth = io::read_image_float(cached.depth());
+      check_cached_buffer(scene, *s.sensor, s.buffer, cached.ids());
     } else {
       raycast::ItemBufferOptions options;
       options.supersampling = supersampling;

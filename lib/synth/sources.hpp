@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "geo/frame.hpp"
-#include "io/image.hpp"
+#include "core/image.hpp"
 #include "io/views.hpp"
 #include "mesh/mesh.hpp"
 #include "raycast/item_buffer.hpp"
@@ -23,7 +23,7 @@ namespace umbra::synth {
 struct Source {
   std::string name;
   std::unique_ptr<sensor::Sensor> sensor;
-  io::Image<float> image;       // values mapped onto the model
+  Image<float> image;       // values mapped onto the model
   raycast::ItemBuffer buffer;   // ids and range depth at the image's own pixels
   std::vector<double> gain, offset;  // per channel: value' = gain·value + offset (identity without normalisation)
 

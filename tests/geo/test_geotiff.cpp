@@ -51,7 +51,7 @@ TEST_CASE("CRS: UTM zones, hemispheres and round trips", "[geo]") {
 
 TEST_CASE("GeoTIFF output: gdalinfo reads the CRS, geotransform, corners and nodata", "[geo]") {
   const auto dir = scratch_dir("geotiff_out");
-  io::Image<float> image(40, 30, 1, 5.f);
+  Image<float> image(40, 30, 1, 5.f);
   image.at(3, 4) = NAN;
   geo::MapGrid grid;
   grid.crs = geo::Crs::utm(36, true);
@@ -108,7 +108,7 @@ TEST_CASE("RPC TIFF output keeps the RPC for GIS tools and for umbra", "[geo]") 
     rpc.samp_den[std::size_t(i)] = i == 0 ? 1 : -1e-4 * i;
   }
   const std::string path = (dir / "rpc.tif").string();
-  geo::write_rpc_tiff(path, io::Image<float>(16, 8, 1, 1.f), rpc, -9999);
+  geo::write_rpc_tiff(path, Image<float>(16, 8, 1, 1.f), rpc, -9999);
   const auto back = geo::read_tiff_rpc(path);
   REQUIRE(back);
   CHECK(back->line_off == rpc.line_off);
@@ -162,7 +162,7 @@ TEST_CASE("RPC written by umbra: GDAL's own RPC transformer agrees with umbra's 
   const Eigen::Vector2d shift(3.5, -3.8);
   const auto dir = scratch_dir("geotiff_gdal_rpc");
   const std::string path = (dir / "view.tif").string();
-  geo::write_rpc_tiff(path, io::Image<float>(800, 801, 1, 0.f), crop.image_coefficients(shift), -9999);
+  geo::write_rpc_tiff(path, Image<float>(800, 801, 1, 0.f), crop.image_coefficients(shift), -9999);
   for (const camera::GroundPoint g : {camera::GroundPoint{31.13417, 29.97917, 213.5}, camera::GroundPoint{31.1320, 29.9770, 75},
                                       camera::GroundPoint{31.1360, 29.9805, 120}}) {
     const auto ours = crop.project(g);

@@ -12,18 +12,18 @@ light::SamplePair pair(double sun, double shade) { return {{sun}, {shade}, 0, 0}
 // A shadow buffer and an image made from a known light: lit pixels A·(a + b·cos), shady u + v·A.
 struct Scene {
   shadow::ShadowBuffer buffer;
-  io::Image<float> image, truth;
+  Image<float> image, truth;
 };
 
 Scene synthetic(double a, double b, double u, double v, double cos_theta) {
   Scene s;
   const int w = 40, h = 30;
-  s.buffer.delta_cos = io::Image<float>(w, h, 1, float(cos_theta));
+  s.buffer.delta_cos = Image<float>(w, h, 1, float(cos_theta));
   s.buffer.cos_incidence = s.buffer.delta_cos;
-  s.buffer.cos_up = io::Image<float>(w, h, 1, 1.f);
-  s.buffer.mask = io::Image<std::uint8_t>(w, h, 1, shadow::kLit);
-  s.image = io::Image<float>(w, h, 1);
-  s.truth = io::Image<float>(w, h, 1);
+  s.buffer.cos_up = Image<float>(w, h, 1, 1.f);
+  s.buffer.mask = Image<std::uint8_t>(w, h, 1, shadow::kLit);
+  s.image = Image<float>(w, h, 1);
+  s.truth = Image<float>(w, h, 1);
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       const double albedo = 100 + 10 * x + 3 * y;

@@ -62,7 +62,7 @@ TEST_CASE("orthoimage: the tower hides ground from an oblique view, which is lef
   r << x.transpose(), y.transpose(), z.transpose();
   const sensor::CentralSensor camera(camera::Camera(camera::Model::SimplePinhole, 400, 300, {300, 200, 150}),
                                      Rigid3{Eigen::Quaterniond(r), -(r * eye)});
-  io::Image<float> image(400, 300, 1);
+  Image<float> image(400, 300, 1);
   for (int v = 0; v < 300; ++v)
     for (int u = 0; u < 400; ++u) image.at(u, v) = float(u);
   const auto products = ortho::render_products(scene, mesh, frame, grid, ortho::Source{&camera, &image});

@@ -37,7 +37,7 @@ TEST_CASE("creases split by whether a face turned down meets them (ledge undersi
   o.depth_jump = 0.5;  // the ledge's few centimetres are no occlusion step here
   o.up = Vector3d::UnitZ();
   struct Seen {
-    io::Image<float> under, other;
+    Image<float> under, other;
     double eye_z;
   };
   auto look_from = [&](double eye_z) {
@@ -50,7 +50,7 @@ TEST_CASE("creases split by whether a face turned down meets them (ledge undersi
     seen.other = registration::model_boundaries(registration::model_edge_strength(buffer.ids, buffer.depth, m, o));
     return seen;
   };
-  auto marked = [](const Seen& seen, const io::Image<float>& b, double y, double z) {
+  auto marked = [](const Seen& seen, const Image<float>& b, double y, double z) {
     const int row = int(100 - 400 * (z - seen.eye_z) / (y + 4));
     for (int dy = -1; dy <= 1; ++dy)
       if (b.at(100, row + dy) > 0) return true;
@@ -93,7 +93,7 @@ TEST_CASE("outlines where the mesh itself ends are told apart from the scene's s
   const camera::Camera cam(camera::Model::Pinhole, 200, 200, {50, 50, 100, 100});
   const auto buffer = raycast::render_item_buffer(scene, cam, Rigid3{Eigen::Quaterniond(r), -(r * eye)});
   auto column_of = [&](double x) { return int(100 + 50 * x / 6); };
-  auto marked_near = [&](const io::Image<float>& b, int column) {
+  auto marked_near = [&](const Image<float>& b, int column) {
     for (int dx = -1; dx <= 1; ++dx)
       if (b.at(column + dx, 100) > 0) return true;
     return false;

@@ -170,7 +170,7 @@ TEST_CASE("sun from shading: images lit by a known sun give it back", "[shadow]"
     sensors.push_back(std::make_unique<sensor::CentralSensor>(
         camera::Camera(camera::Model::SimplePinhole, 400, 300, {500, 200, 150}), Rigid3{Eigen::Quaterniond(r), -(r * eye)}));
     const auto buffer = shadow::render_shadow_buffer(scene, *sensors.back(), toward_sun);
-    io::Image<float> image(400, 300, 1, 0.f);
+    Image<float> image(400, 300, 1, 0.f);
     for (int py = 0; py < 300; ++py)
       for (int px = 0; px < 400; ++px) {
         const double albedo = 0.5 + 0.2 * std::sin(0.37 * px) * std::cos(0.23 * py);

@@ -5,6 +5,7 @@
 #include "core/error.hpp"
 #include "core/statistics.hpp"
 #include "synth/render.hpp"
+#include "io/image.hpp"
 
 using namespace umbra;
 using Eigen::Vector3d;
@@ -55,7 +56,7 @@ synth::Source make_source(const raycast::Scene& scene, std::unique_ptr<sensor::S
                           double (*value)(const Vector3d&) = texture) {
   synth::Source s;
   s.name = name;
-  s.image = io::Image<float>(sensor->width(), sensor->height(), 1, 0.f);
+  s.image = Image<float>(sensor->width(), sensor->height(), 1, 0.f);
   for (int y = 0; y < s.image.height; ++y)
     for (int x = 0; x < s.image.width; ++x) {
       const auto ray = sensor->ray({x + 0.5, y + 0.5});
@@ -314,7 +315,7 @@ TEST_CASE("render: adaptive supersampling matches a 16x16 reference with far few
   const double pixels = double(target->width()) * target->height();
   const double adaptive_spp = adaptive.rays / pixels;
   if (std::getenv("UMBRA_DUMP")) {
-    io::Image<float> f(adaptive.samples.width, adaptive.samples.height, 1);
+    Image<float> f(adaptive.samples.width, adaptive.samples.height, 1);
     for (std::size_t i = 0; i < f.pixels.size(); ++i) f.pixels[i] = adaptive.samples.pixels[i] / 340.f;
     io::write_image("/tmp/adaptive_samples.png", f, 8);
     io::write_image("/tmp/adaptive_image.png", adaptive.image, 8);

@@ -172,4 +172,18 @@ set +e
 set -e
 [ $rc -eq 2 ] || fail "wrong command line: exit $rc, expected 2"
 "$bin/tools/umbra-itembuf" --help | grep -q "Example" || fail "--help shows an example"
+# A wrong-typed field names file, line and field; a misspelt key is reported, not silently ignored.
+jq -c '.utc_time = 12' "$out/views.jsonl" > "$out/bad-time.jsonl"
+set +e
+"$bin/tools/umbra-shadowbuf" --views "$out/bad-time.jsonl" --mesh "$out/mesh.ply" --out-dir "$out/b3" 2> "$out/err.txt"; rc=$?
+set -e
+[ $rc -eq 1 ] && grep -q "bad-time.jsonl:1: utc_time: expected an ISO 8601 string" "$out/err.txt" || fail "utc_time of the wrong type: exit $rc, $(cat "$out/err.txt")"
+jq -c '.utc_tme = "2010-10-12T12:43:07Z"' "$out/views.jsonl" > "$out/typo.jsonl"
+"$bin/tools/umbra-itembuf" --views "$out/typo.jsonl" --mesh "$out/mesh.ply" --view view1.png --out-dir "$out/b4" > /dev/null 2> "$out/err.txt"
+grep -q "typo.jsonl:1: unknown key 'utc_tme'" "$out/err.txt" || fail "a misspelt key must be reported: $(cat "$out/err.txt")"
+# Conflicting options are a command-line mistake (exit 2), not a data error.
+set +e
+"$bin/tools/umbra-sun" --from-shadows "$out/pairs.json" 2> "$out/err.txt"; rc=$?
+set -e
+[ $rc -eq 2 ] || fail "umbra-sun --from-shadows without --views: exit $rc, expected 2"
 echo "tool tests passed"

@@ -1,0 +1,177 @@
+#include "register/multi_view.hpp"
+
+#include <Eigen/Dense>
+#include <tuple>
+
+#include "core/error.hpp"
+#include "core/progress.hpp"
+#include "raycast/item_buffer.hpp"
+#include "register/edge_alignment.hpp"
+#include "register/edges.hpp"
+#include "sensor/view_sensor.hpp"
+
+namespace umbra::registration {
+
+namespace {
+
+Image<float> boundaries_of(const raycast::Scene& scene, const mesh::TriangleMesh& mesh, const sensor::Sensor& s) {
+  const auto buffer = raycast::render_item_buffer(scene, s);
+  return model_boundaries(model_edge_strength(buffer.ids, buffer.depth, mesh));
+}
+
+// Edge residuals over all boundaries, and separately over creases (an object's own folds) and outlines.
+nlohmann::json residuals_by_kind(const raycast::Scene& scene, const mesh::TriangleMesh& mesh, const sensor::Sensor& s,
+                                 const Image<float>& photo) {
+  BoundaryOptions creases, outlines;
+  creases.silhouettes = creases.object_changes = false;
+  outlines.creases = false;
+  // Two readings: any image edge within 5 px (texture included), and strong edges (above the score's
+  // saturation, 4 median gradients) within 3 px, which is where the model's edge has a counterpart at all.
+  // One item buffer serves the three kinds of boundary.
+  const auto buffer = raycast::render_item_buffer(scene, s);
+  auto json_of = [&](const BoundaryOptions& kinds) {
+    const auto map = model_boundaries(model_edge_strength(buffer.ids, buffer.depth, mesh, kinds));
+    nlohmann::json j;
+    for (const auto& [name, reach, strength] : {std::tuple{"any_within_5px", 5, 2.0}, std::tuple{"strong_within_3px", 3, 4.0}}) {
+      const auto r = edge_residuals(photo, map, reach, strength);
+      j[name] = {{"edge_pixels", r.edge_pixels}, {"with_photo_edge", r.with_peak},
+                 {"median_abs_px", r.median_abs_px}, {"within_1px", r.within_1px}};
+    }
+    return j;
+  };
+  return {{"all", json_of({})}, {"creases", json_of(creases)}, {"outlines", json_of(outlines)}};
+}
+
+// An RPC view can take a sub-pixel shift: re-render at the estimate until the update is small.
+void refine_rpc_shift(const io::View& view, const Image<float>& photo, const raycast::Scene& scene,
+                      const mesh::TriangleMesh& mesh, const std::optional<geo::Frame>& frame,
+                      const MultiViewOptions& options, EdgeAlignment& alignment, ViewShift& out) {
+  io::View trial = view;
+  Eigen::Vector2d total(alignment.best_dx, alignment.best_dy);
+  for (; out.refinements < options.max_refinements; ++out.refinements) {
+    trial.rpc_image_shift = view.rpc_image_shift + total;
+    const auto refined = align_edges(photo, boundaries_of(scene, mesh, *sensor::make_sensor(trial, frame)), 3);
+    const Eigen::Vector2d update(refined.best_dx, refined.best_dy);
+    out.last_refinement_px = update.norm();
+    total += update;
+    alignment.sigma_dx = refined.sigma_dx;
+    alignment.sigma_dy = refined.sigma_dy;
+    if (out.last_refinement_px < options.refinement_tolerance_px) break;
+  }
+  out.refinement_settled = out.last_refinement_px < options.refinement_tolerance_px;
+  if (!out.refinement_settled)
+    log(view.name + ": the shift refinement did not settle below " + std::to_string(options.refinement_tolerance_px) +
+        " px (last update " + std::to_string(out.last_refinement_px) + " px)");
+  alignment.best_dx = total.x();
+  alignment.best_dy = total.y();
+}
+
+ViewShift shift_of_view(const io::View& view, const Image<float>& photo, const raycast::Scene& scene,
+                        const mesh::TriangleMesh& mesh, const std::optional<geo::Frame>& frame,
+                        const MultiViewOptions& options) {
+  if (photo.width != view.width() || photo.height != view.height())
+    fail(view.image, "", "image is " + std::to_string(photo.width) + "x" + std::to_string(photo.height) +
+                             " but its camera is " + std::to_string(view.width()) + "x" + std::to_string(view.height()));
+  ViewShift out;
+  out.name = view.name;
+  const auto s = sensor::make_sensor(view, frame);
+  auto alignment = align_edges(photo, boundaries_of(scene, mesh, *s), options.radius);
+  out.residuals_before = residuals_by_kind(scene, mesh, *s, photo);
+  if (view.rpc) refine_rpc_shift(view, photo, scene, mesh, frame, options, alignment, out);
+  const auto [lo, hi] = mesh.bounds();
+  const Eigen::Vector3d centre = 0.5 * (lo + hi);
+  const double step = std::max(1e-3 * (hi - lo).norm(), 1e-9);
+  const auto p0 = s->project(centre);
+  if (!p0) fail(view.name, "", "the model's centre does not project into this view");
+  for (int axis = 0; axis < 3; ++axis) {
+    const auto p = s->project(centre + step * Eigen::Vector3d::Unit(axis));
+    if (!p) fail(view.name, "", "the model's centre leaves the view when moved");
+    out.jacobian.col(axis) = (*p - *p0) / step;
+  }
+  out.shift_px = {alignment.best_dx, alignment.best_dy};
+  out.sigma_px = {alignment.sigma_dx, alignment.sigma_dy};
+  out.peak_ratio = alignment.peak_ratio;
+  out.score_at_zero = alignment.score_at_zero;
+  out.best_score = alignment.best_score;
+  return out;
+}
+
+// The translation that explains the shifts best (weighted by their sigmas, floored at 0.1 px). One view
+// constrains two directions only: the translation is then the minimum-norm one (horizontal for a nadir view).
+std::pair<Eigen::Vector3d, double> common_translation(const std::vector<ViewShift>& shifts) {
+  Eigen::Matrix3d normal = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
+  for (const auto& v : shifts) {
+    const Eigen::Vector2d sigma(std::max(v.sigma_px.x(), 0.1), std::max(v.sigma_px.y(), 0.1));
+    for (int r = 0; r < 2; ++r) {
+      const Eigen::RowVector3d row = v.jacobian.row(r) / sigma[r];
+      normal += row.transpose() * row;
+      rhs += row.transpose() * (v.shift_px[r] / sigma[r]);
+    }
+  }
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(normal, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Vector3d translation = Eigen::Vector3d::Zero();
+  const double largest = svd.singularValues()(0);
+  for (int k = 0; k < 3; ++k)
+    if (svd.singularValues()(k) > 1e-9 * largest)
+      translation += svd.matrixV().col(k) * (svd.matrixU().col(k).dot(rhs) / svd.singularValues()(k));
+  return {translation, largest / std::max(svd.singularValues()(2), 1e-300)};
+}
+
+}  // namespace
+
+MultiViewResult register_views(const std::vector<io::View>& views, const std::vector<Image<float>>& photos,
+                               const mesh::TriangleMesh& mesh, const std::optional<geo::Frame>& frame,
+                               const MultiViewOptions& options) {
+  if (photos.size() != views.size()) throw Error("registration: one photo per view expected");
+  if (views.empty()) throw Error("registration: no views");
+  const raycast::Scene scene(mesh);
+  MultiViewResult result;
+  result.views = views;
+  Progress progress("registering views", views.size(), "views");
+  for (std::size_t i = 0; i < views.size(); ++i) {
+    result.report.views.push_back(shift_of_view(views[i], photos[i], scene, mesh, frame, options));
+    if (views[i].rpc) result.views[i].rpc_image_shift += result.report.views.back().shift_px;
+    progress.advance();
+  }
+  std::tie(result.report.model_translation, result.report.condition) = common_translation(result.report.views);
+  result.moved = mesh;
+  for (auto& v : result.moved.vertices) v += result.report.model_translation;
+  const raycast::Scene moved_scene(result.moved);
+  for (std::size_t i = 0; i < views.size(); ++i) {
+    ViewShift& v = result.report.views[i];
+    v.explained_px = v.jacobian * result.report.model_translation;
+    v.disagreement_px = (v.shift_px - v.explained_px).norm();
+    if (views[i].rpc)
+      v.residuals_after_shift = residuals_by_kind(scene, mesh, *sensor::make_sensor(result.views[i], frame), photos[i]);
+    // The model moved instead of the image: the view as given.
+    v.residuals_after_translation = residuals_by_kind(moved_scene, result.moved, *sensor::make_sensor(views[i], frame), photos[i]);
+  }
+  progress.done("translation " + std::to_string(result.report.model_translation.norm()));
+  return result;
+}
+
+nlohmann::json MultiViewReport::json() const {
+  nlohmann::json per_view = nlohmann::json::array();
+  for (const auto& v : views) {
+    nlohmann::json j = {{"name", v.name},
+                        {"shift_px", {v.shift_px.x(), v.shift_px.y()}},
+                        {"sigma_px", {v.sigma_px.x(), v.sigma_px.y()}},
+                        {"peak_ratio", v.peak_ratio},
+                        {"refinements", v.refinements},
+                        {"last_refinement_px", v.last_refinement_px},
+                        {"score_at_zero", v.score_at_zero},
+                        {"best_score", v.best_score},
+                        {"edge_residuals_before", v.residuals_before},
+                        {"shift_explained_by_translation_px", {v.explained_px.x(), v.explained_px.y()}},
+                        {"disagreement_px", v.disagreement_px},
+                        {"edge_residuals_after_translation", v.residuals_after_translation}};
+    if (!v.residuals_after_shift.is_null()) j["edge_residuals_after_shift"] = v.residuals_after_shift;
+    per_view.push_back(j);
+  }
+  return {{"model_translation", {model_translation.x(), model_translation.y(), model_translation.z()}},
+          {"condition", condition},
+          {"views", per_view}};
+}
+
+}  // namespace umbra::registration

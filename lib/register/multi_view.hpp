@@ -1,0 +1,58 @@
+#pragma once
+// Registration of a model with all its images at once (umbra-register): per view the image shift that puts the
+// model's boundaries on the image's edges (oriented-edge score over a window; RPC views refined at sub-pixel
+// steps by re-rendering), then the one 3D translation of the model that explains those shifts best (weighted
+// least squares over the views), with per-view disagreement and edge residuals before and after.
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <vector>
+
+#include "core/image.hpp"
+#include "geo/frame.hpp"
+#include "io/views.hpp"
+#include "mesh/mesh.hpp"
+
+namespace umbra::registration {
+
+struct MultiViewOptions {
+  int radius = 20;                        // largest shift tried, pixels
+  int max_refinements = 8;                // re-renderings of an RPC view's sub-pixel shift
+  double refinement_tolerance_px = 0.05;  // the refinement has settled when an update is below this
+};
+
+struct ViewShift {
+  std::string name;
+  Eigen::Vector2d shift_px{0, 0}, sigma_px{0, 0};
+  double peak_ratio = 0, score_at_zero = 0, best_score = 0;
+  int refinements = 0;
+  double last_refinement_px = 0;
+  bool refinement_settled = true;
+  Eigen::Matrix<double, 2, 3> jacobian;  // image motion of the model's centre per unit translation
+  Eigen::Vector2d explained_px{0, 0};   // the part of the shift the common translation explains
+  double disagreement_px = 0;
+  // Edge residuals by boundary kind (all, creases, outlines) at the model as given, after the RPC shift, and
+  // with the model moved by the common translation.
+  nlohmann::json residuals_before, residuals_after_shift, residuals_after_translation;
+};
+
+struct MultiViewReport {
+  Eigen::Vector3d model_translation{0, 0, 0};
+  double condition = 0;  // of the translation's normal matrix: large when the views leave a direction free
+  std::vector<ViewShift> views;
+  nlohmann::json json() const;
+};
+
+struct MultiViewResult {
+  MultiViewReport report;
+  std::vector<io::View> views;  // RPC views with their image shift set; central views as given
+  mesh::TriangleMesh moved;     // the model moved by the common translation
+};
+
+// photos: grey, one per view, of the view's size. Throws when a view's size differs or the model's centre leaves
+// a view.
+MultiViewResult register_views(const std::vector<io::View>& views, const std::vector<Image<float>>& photos,
+                               const mesh::TriangleMesh& mesh, const std::optional<geo::Frame>& frame,
+                               const MultiViewOptions& options = {});
+
+}  // namespace umbra::registration

@@ -1,0 +1,122 @@
+#include "synth/render_job.hpp"
+
+#include <algorithm>
+
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
+#include "core/progress.hpp"
+#include "core/stage_log.hpp"
+#include "core/statistics.hpp"
+#include "io/view_files.hpp"
+#include "sensor/view_sensor.hpp"
+#include "synth/compare.hpp"
+
+namespace umbra::synth {
+
+namespace {
+
+bool listed(const std::vector<std::string>& names, const std::string& name) {
+  return std::find(names.begin(), names.end(), name) != names.end();
+}
+
+// The real views that may texture: not excluded, in --only when it is given, with an image.
+std::vector<io::View> candidates_of(const RenderJob& job) {
+  std::vector<io::View> out;
+  for (const auto& v : job.real)
+    if (!listed(job.exclude, v.name) && (job.only.empty() || listed(job.only, v.name)) && !v.image.empty()) out.push_back(v);
+  if (out.empty()) fail(job.real_views_path, "", "no real view left to texture from (--exclude / --only)");
+  return out;
+}
+
+const io::View& real_view(const RenderJob& job, const std::string& name) {
+  const auto it = std::find_if(job.real.begin(), job.real.end(), [&](const io::View& v) { return v.name == name; });
+  if (it == job.real.end()) fail(job.real_views_path, "", "no view named '" + name + "' to compare with");
+  return *it;
+}
+
+void write_transforms(const std::string& path, const nlohmann::json& transforms) {
+  TextOutput out(path);
+  out.stream() << transforms.dump(2) << '\n';
+  out.commit();
+}
+
+// One render of `view` from the sources that reach it, written and reported.
+nlohmann::json render_target(const raycast::Scene& scene, const RenderJob& job, const io::View& view,
+                             const sensor::Sensor& target, const std::vector<Eigen::Vector3d>& points,
+                             std::vector<Source>& sources, const std::vector<std::string>& left_out, StageLog& stages) {
+  const bool leave_one_out = !job.target;
+  std::vector<std::string> unused = left_out;
+  const std::vector<Source*> mutable_used = sources_for(sources, points, leave_one_out ? view.name : "", unused);
+  const SourceSet used(mutable_used.begin(), mutable_used.end());
+  if (used.empty()) fail(job.real_views_path, view.name, "no other real image can see what this view sees");
+  stages.start("normalisation and default values");
+  // Normalised for this render: renders run one after another over the same sources.
+  const auto transforms = normalise(mutable_used, scene.mesh(), parse_normalisation(job.normalisation));
+  if (!job.transforms_path.empty() && !leave_one_out) write_transforms(job.transforms_path, transforms);
+  if (!transforms.empty() && transforms[0].contains("converged") && !transforms[0]["converged"].get<bool>())
+    log("warning: the normalisation did not converge in " + transforms[0]["rounds"].dump() +
+        " rounds; the transforms are the last round's");
+  const auto defaults = face_defaults(used, scene.mesh().num_faces());
+  stages.start("render");
+  const auto result = render_view(scene, target, used, defaults, job.render);
+  stages.start("write");
+  OutputOptions out_options = job.outputs;
+  if (view.rpc) out_options.rpc = view.rpc->image_coefficients(view.rpc_image_shift);
+  const std::string path = leave_one_out ? io::ViewFiles(job.leave_one_out_dir, view.name).render() : job.output;
+  const auto written = write_outputs(path, result, job.render.layers, out_options);
+  nlohmann::json report = render_report(result, target, view, used, unused, job.render.relight.has_value(), written);
+  const std::string compare_name = leave_one_out ? view.name : job.compare_with;
+  if (!compare_name.empty()) {
+    stages.start("compare");
+    report["compare"] = compare_with_view(result, real_view(job, compare_name), used, target, scene.mesh(), job.outputs.srgb);
+  }
+  if (job.stats && !leave_one_out) report["stats"] = stages.json();
+  return report;
+}
+
+}  // namespace
+
+nlohmann::json run_render_job(const raycast::Scene& scene, RenderJob job, const std::function<void(const nlohmann::json&)>& on_report) {
+  StageLog stages;
+  stages.start("footprint test");
+  const bool leave_one_out = !job.target;
+  const std::vector<io::View> candidates = candidates_of(job);
+  const std::vector<io::View> targets = leave_one_out ? candidates : std::vector<io::View>{*job.target};
+  std::vector<Eigen::Vector3d> points;  // of all targets: which sources to load
+  std::vector<std::vector<Eigen::Vector3d>> target_points;  // per target: which sources each render uses
+  std::vector<std::unique_ptr<sensor::Sensor>> target_sensors;
+  for (const io::View& t : targets) {
+    target_sensors.push_back(sensor::make_sensor(t, job.frame));
+    target_points.push_back(visible_points(scene, *target_sensors.back(), job.footprint_step));
+    points.insert(points.end(), target_points.back().begin(), target_points.back().end());
+  }
+  stages.start("load sources and their item buffers");
+  std::vector<std::string> left_out;
+  const auto image_of = job.image_of ? job.image_of : [](const io::View& v) { return v.image; };
+  std::vector<Source> sources = load_sources(scene, candidates, job.frame, image_of, points, job.source_supersampling,
+                                             left_out, job.source_buffers, job.source_adaptive);
+  if (sources.empty()) fail(job.real_views_path, "", "no real image can see what the new view sees");
+  nlohmann::json summary = {{"leave_one_out", nlohmann::json::array()}};
+  std::vector<double> nccs, baselines;
+  Progress progress(leave_one_out ? "leave-one-out renders" : "render", targets.size(), "views");
+  for (std::size_t t = 0; t < targets.size(); ++t) {
+    const nlohmann::json report =
+        render_target(scene, job, targets[t], *target_sensors[t], target_points[t], sources, left_out, stages);
+    if (report.contains("compare")) {
+      nccs.push_back(report["compare"]["render"]["ncc"]);
+      if (report["compare"]["baseline"].is_object()) baselines.push_back(report["compare"]["baseline"]["ncc"]);
+      summary["leave_one_out"].push_back({{"view", targets[t].name}, {"ncc", report["compare"]["render"]["ncc"]},
+                                          {"psnr_db", report["compare"]["render"]["psnr_db"]},
+                                          {"baseline", report["compare"]["baseline"]}});
+    }
+    on_report(report);
+    progress.advance();
+  }
+  if (!leave_one_out) return nullptr;
+  summary["median_ncc"] = median(nccs);
+  summary["median_baseline_ncc"] = baselines.empty() ? NAN : median(baselines);
+  if (job.stats) summary["stats"] = stages.json();
+  return summary;
+}
+
+}  // namespace umbra::synth

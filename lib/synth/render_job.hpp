@@ -1,0 +1,44 @@
+#pragma once
+// umbra-render's work: which view(s) to render (one new view, or every real view from the others), which real
+// images texture it, their normalisation, the render itself (render.hpp), its outputs and ground truth
+// (outputs.hpp), and the comparison with a real photo (compare.hpp). One report per render.
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "geo/frame.hpp"
+#include "io/views.hpp"
+#include "synth/outputs.hpp"
+#include "synth/render.hpp"
+
+namespace umbra::synth {
+
+struct RenderJob {
+  std::vector<io::View> real;         // the real views (the views file)
+  std::string real_views_path;        // for messages
+  std::optional<io::View> target;     // the new view; none: leave one out
+  std::string output;                 // the image (one target)
+  std::string leave_one_out_dir;      // leave one out: DIR/NAME.png per real view
+  std::vector<std::string> exclude, only;
+  std::optional<geo::Frame> frame;
+  std::string compare_with;           // a real view's name (one target)
+  // Relighting: each source's image is its pseudo-albedo; `image_of` names it (the views' images otherwise).
+  std::function<std::string(const io::View&)> image_of;
+  std::string source_buffers;         // umbra-itembuf's folder of cached item buffers
+  int source_supersampling = 1;
+  bool source_adaptive = false;
+  int footprint_step = 8;
+  std::string normalisation = "affine";
+  std::string transforms_path;        // where the normalisation's transforms go (one target)
+  bool stats = false;
+  OutputOptions outputs;
+  RenderOptions render;
+};
+
+// Renders every target and hands each report to `on_report` as it is done; returns the leave-one-out summary
+// (median NCC against the baseline), null for a single target.
+nlohmann::json run_render_job(const raycast::Scene& scene, RenderJob job, const std::function<void(const nlohmann::json&)>& on_report);
+
+}  // namespace umbra::synth

@@ -1,0 +1,72 @@
+// register_views on a synthetic town whose "photos" are shaded renders of the model moved by a known
+// translation: the per-view shifts and the common translation come back.
+#include <catch2/catch.hpp>
+
+#include "raycast/item_buffer.hpp"
+#include "register/multi_view.hpp"
+#include "register/town_scene.hpp"
+#include "sensor/view_sensor.hpp"
+
+using namespace umbra;
+
+namespace {
+
+// Lambertian shading of each face under a fixed light: every face boundary is an edge of the photo.
+Image<float> shaded_photo(const mesh::TriangleMesh& mesh, const io::View& view) {
+  const raycast::Scene scene(mesh);
+  const auto buffer = raycast::render_item_buffer(scene, *sensor::make_sensor(view, std::nullopt));
+  const Eigen::Vector3d light = Eigen::Vector3d(0.3, -0.5, 0.8).normalized();
+  Image<float> photo(buffer.ids.width, buffer.ids.height, 1, 0.05f);
+  for (std::size_t i = 0; i < photo.pixels.size(); ++i) {
+    const auto id = buffer.ids.pixels[i];
+    if (id == 0) continue;
+    const auto& f = mesh.faces[id - 1];
+    const Eigen::Vector3d n =
+        (mesh.vertices[f[1]] - mesh.vertices[f[0]]).cross(mesh.vertices[f[2]] - mesh.vertices[f[0]]).normalized();
+    photo.pixels[i] = float(0.2 + 0.7 * std::abs(n.dot(light)));
+  }
+  return photo;
+}
+
+io::View pinhole_view(const std::string& name, const Eigen::Vector3d& eye) {
+  io::View v;
+  v.name = name;
+  v.image = name;
+  v.camera = camera::Camera(camera::Model::Pinhole, 640, 480, {6000, 6000, 320, 240});
+  v.cam_from_world = testing::look_at(eye, {0, 1, 1});
+  return v;
+}
+
+}  // namespace
+
+TEST_CASE("register_views finds the translation that moved the model", "[register]") {
+  const mesh::TriangleMesh model = testing::town();
+  const Eigen::Vector3d truth(0.12, -0.08, 0.1);
+  mesh::TriangleMesh moved = model;
+  for (auto& v : moved.vertices) v += truth;
+  // Far and narrow, as satellites see a scene (umbra-register's use): a translation moves the whole image alike.
+  const std::vector<io::View> views = {pinhole_view("a", {-140, -120, 100}), pinhole_view("b", {130, -130, 90}),
+                                       pinhole_view("c", {20, 160, 120})};
+  std::vector<Image<float>> photos;
+  for (const auto& v : views) photos.push_back(shaded_photo(moved, v));
+  registration::MultiViewOptions options;
+  options.radius = 6;
+  const auto result = registration::register_views(views, photos, model, std::nullopt, options);
+  INFO("translation " << result.report.model_translation.transpose());
+  CHECK((result.report.model_translation - truth).norm() < 0.03);
+  for (const auto& v : result.report.views) {
+    INFO(v.name << ": shift " << v.shift_px.transpose() << ", disagreement " << v.disagreement_px);
+    CHECK(v.shift_px.norm() > 0.5);        // the motion shows in every view...
+    CHECK(v.disagreement_px < 0.5);        // ...and the one translation explains it
+  }
+  // The moved model registers with no shift left.
+  const auto again = registration::register_views(views, photos, result.moved, std::nullopt, options);
+  for (const auto& v : again.report.views) CHECK(v.shift_px.norm() < 0.35);
+  CHECK(result.report.json()["views"].size() == 3);
+}
+
+TEST_CASE("register_views refuses photos of another size", "[register]") {
+  const auto view = pinhole_view("a", {-14, -12, 10});
+  CHECK_THROWS_WITH(registration::register_views({view}, {Image<float>(100, 100, 1, 0.f)}, testing::town(), std::nullopt),
+                    Catch::Contains("100x100") && Catch::Contains("640x480"));
+}

@@ -1,0 +1,102 @@
+#include "common/scene_options.hpp"
+
+#include <algorithm>
+
+#include "core/error.hpp"
+#include "core/json_reader.hpp"
+#include "sun/sun.hpp"
+
+namespace umbra::cli {
+
+CLI::Option* SceneOptions::add_views(CLI::App& app, bool required, const std::string& help) {
+  views = app.add_option("--views", views_path, help);
+  if (required) views->required();
+  return views;
+}
+
+CLI::Option* SceneOptions::add_mesh(CLI::App& app, bool required, const std::string& help) {
+  mesh = app.add_option("--mesh", mesh_path, help);
+  if (required) mesh->required();
+  return mesh;
+}
+
+CLI::Option* SceneOptions::add_frame(CLI::App& app, const std::string& help) {
+  frame = app.add_option("--frame", frame_path, help);
+  return frame;
+}
+
+CLI::Option* SceneOptions::add_view(CLI::App& app, bool repeatable, const std::string& help) {
+  view = app.add_option("--view", view_names, help + (repeatable ? " (repeatable)" : ""));
+  if (!repeatable) view->expected(1);
+  if (views) view->needs(views);
+  return view;
+}
+
+CLI::Option* SceneOptions::add_up(CLI::App& app, const std::string& help) {
+  up_option = app.add_option("--up", up, help)->expected(3);
+  return up_option;
+}
+
+void SceneOptions::add_sun(CLI::App& app, const std::string& purpose) {
+  const std::string lead = purpose.empty() ? "" : purpose + ": ";
+  toward = app.add_option("--toward-sun", toward_sun, lead + "direction toward the sun in the frame (x y z); default each view's utc_time")
+               ->expected(3);
+  sun = app.add_option("--sun", sun_path, lead + "sun file: umbra-sun's JSON (its toward_sun_frame)");
+  sun->excludes(toward);
+}
+
+std::optional<geo::Frame> SceneOptions::read_frame() const {
+  if (frame_path.empty()) return std::nullopt;
+  return geo::Frame::read(frame_path);
+}
+
+std::vector<io::View> SceneOptions::read_views() const {
+  std::vector<io::View> all = io::read_views(views_path);
+  if (view_names.empty()) return all;
+  std::vector<io::View> selected;
+  for (const auto& name : view_names) {
+    const auto it = std::find_if(all.begin(), all.end(), [&](const io::View& v) { return v.name == name; });
+    if (it == all.end()) fail(views_path, "", "no view named '" + name + "' (--view)");
+    selected.push_back(*it);
+  }
+  return selected;
+}
+
+io::View SceneOptions::read_view() const {
+  if (view_names.size() != 1) throw UsageError("name one view with --view");
+  return read_views().front();
+}
+
+std::unique_ptr<LoadedMesh> SceneOptions::read_mesh() const {
+  auto loaded = std::make_unique<LoadedMesh>();
+  loaded->mesh = mesh::read_mesh(mesh_path);
+  loaded->scene = std::make_unique<raycast::Scene>(loaded->mesh);
+  return loaded;
+}
+
+std::optional<Eigen::Vector3d> SceneOptions::given_up() const {
+  if (up.size() != 3) return std::nullopt;
+  const Eigen::Vector3d u(up[0], up[1], up[2]);
+  if (!(u.norm() > 0) || !u.allFinite()) throw UsageError("--up: expected a non-zero direction");
+  return u.normalized();
+}
+
+Eigen::Vector3d SceneOptions::up_or_default(const std::optional<geo::Frame>& f) const {
+  if (const auto u = given_up()) return *u;
+  return f ? f->up() : Eigen::Vector3d::UnitZ();
+}
+
+Eigen::Vector3d SceneOptions::toward_sun_for(const io::View& v, const std::optional<geo::Frame>& f) const {
+  if (!sun_path.empty()) return read_sun_file(sun_path);
+  return sun::toward_sun_given_or_of_view(toward_sun, v.name, v.utc_time, f);
+}
+
+Eigen::Vector3d read_sun_file(const std::string& path) {
+  const nlohmann::json j = read_json_file(path);
+  JsonRecord record(j, path);
+  const Eigen::Vector3d d = record.vector3("toward_sun_frame");
+  if (!(d.norm() > 0)) record.fail("toward_sun_frame", "expected a non-zero direction");
+  return d.normalized();
+}
+
+}  // namespace umbra::cli

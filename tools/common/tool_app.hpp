@@ -1,0 +1,34 @@
+#pragma once
+// What every umbra executable shares (the GDAL apps' _bin side): CLI11 parsing in which every command-line
+// mistake exits 2, defaults shown in --help, examples under --help that a test runs, --quiet, and a catch-all
+// that turns an error into "umbra-x: error: ..." and exit 1. The work itself is one library call.
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace umbra::cli {
+
+class ToolApp : public CLI::App {
+ public:
+  ToolApp(const std::string& name, const std::string& description);
+
+  // A command shown under "Examples" in --help. Examples run from the project root after `make demo`
+  // (tests/tools/test_examples.sh runs every one).
+  ToolApp& example(const std::string& command);
+
+  // Parses, runs `body`, and returns the exit code: 0 done, 1 bad data or failed work, 2 wrong command line.
+  int run(int argc, char** argv, const std::function<void()>& body);
+
+ private:
+  std::vector<std::string> examples_;
+};
+
+// A tool's JSON report: to the file `path` (atomically), or to stderr when `path` is empty (stdout carries data).
+void write_report(const std::string& path, const nlohmann::json& report);
+
+// One JSON line on stdout, flushed (tools that emit a line per item stream them).
+void print_line(const nlohmann::json& line);
+
+}  // namespace umbra::cli
