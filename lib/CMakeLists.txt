@@ -21,7 +21,7 @@ umbra_library(io
   SOURCES io/colmap_model.cpp io/colmap_binary.cpp io/colmap_text.cpp io/reprojection.cpp io/views.cpp io/image.cpp
   DEPS umbra_camera OpenImageIO::OpenImageIO)
 umbra_library(mesh
-  SOURCES mesh/mesh.cpp mesh/mesh_import.cpp mesh/mesh_repair.cpp mesh/mesh_export.cpp mesh/mesh_support.cpp
+  SOURCES mesh/mesh.cpp mesh/mesh_import.cpp mesh/mesh_repair.cpp mesh/mesh_export.cpp mesh/mesh_support.cpp mesh/shapes.cpp
   DEPS umbra_core OpenMeshCore CGAL::CGAL TBB::tbb)
 umbra_library(sensor
   SOURCES sensor/sensor.cpp sensor/view_sensor.cpp

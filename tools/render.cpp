@@ -1,7 +1,5 @@
 // umbra-render: a new view of the real scene, textured from the real images, under their light or a new sun,
 // with ground truth beside it (synth/render_job.hpp).
-#include <algorithm>
-
 #include "common/scene_options.hpp"
 #include "common/tool_app.hpp"
 #include "core/error.hpp"
@@ -90,17 +88,8 @@ int main(int argc, char** argv) {
     if (!leave_one_out) {
       if (job.output.empty()) throw UsageError("where to write the image: -o FILE");
       if (like.empty() && new_path.empty()) throw UsageError("the new view: --like NAME or --new FILE");
-      if (!like.empty()) {
-        const auto it = std::find_if(job.real.begin(), job.real.end(), [&](const io::View& v) { return v.name == like; });
-        if (it == job.real.end()) fail(scene.views_path, "", "no view named '" + like + "' (--like)");
-        job.target = *it;
-      }
-      if (!new_path.empty()) {
-        const auto all = io::read_views(new_path);
-        if (new_view.empty() && all.size() != 1)
-          fail(new_path, "", "has " + std::to_string(all.size()) + " views: say which with --new-view");
-        job.target = new_view.empty() ? all.front() : io::find_view(new_path, new_view);
-      }
+      if (!like.empty()) job.target = io::pick_view(job.real, scene.views_path, like, "--like");
+      if (!new_path.empty()) job.target = io::pick_view(io::read_views(new_path), new_path, new_view, "--new-view");
     }
     job.outputs.srgb = encoding == "srgb";
     job.render.layers = synth::Layers::parse(truth);

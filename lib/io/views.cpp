@@ -203,9 +203,19 @@ std::vector<View> read_views(const std::string& path) {
 }
 
 View find_view(const std::string& path, const std::string& name) {
-  for (auto& v : read_views(path))
+  return pick_view(read_views(path), path, name);
+}
+
+const View& pick_view(const std::vector<View>& views, const std::string& path, const std::string& name,
+                      const std::string& option) {
+  const std::string asked = option.empty() ? "" : " (" + option + ")";
+  if (name.empty()) {
+    if (views.size() != 1) fail(path, "", "has " + std::to_string(views.size()) + " views: say which" + asked);
+    return views.front();
+  }
+  for (const auto& v : views)
     if (v.name == name) return v;
-  fail(path, "", "no view named '" + name + "'");
+  fail(path, "", "no view named '" + name + "'" + asked);
 }
 
 void write_views(std::ostream& out, const std::vector<View>& views) {

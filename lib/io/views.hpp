@@ -38,6 +38,10 @@ View view_from_json(const nlohmann::json& j, const std::string& where);
 std::vector<View> read_views(const std::string& path);  // "-" reads stdin
 // The view named `name` in the views file at `path`; throws umbra::Error naming the file when there is none.
 View find_view(const std::string& path, const std::string& name);
+// The view named `name` among `views` read from `path`, or with an empty name the only one; throws umbra::Error
+// naming the file (and `option`, the command-line option that asked) when there is none or several.
+const View& pick_view(const std::vector<View>& views, const std::string& path, const std::string& name,
+                      const std::string& option = "");
 void write_views(std::ostream& out, const std::vector<View>& views);
 
 camera::Camera camera_from_json(const nlohmann::json& j, const std::string& where);

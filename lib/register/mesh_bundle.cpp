@@ -207,169 +207,188 @@ std::vector<std::pair<std::string, std::vector<double>>> intrinsics_sigma(
   return out;
 }
 
-}  // namespace
-
-MeshBundleReport adjust_to_mesh(const raycast::Scene& scene, io::ColmapModel& model,
-                                const MeshBundleOptions& options) {
-  MeshBundleReport report;
-  std::map<std::uint32_t, std::vector<double>> intrinsics;
-  std::map<std::uint32_t, std::vector<int>> refined;
-  for (const auto& [id, cam] : model.cameras) {
-    intrinsics[id] = cam.camera.params();
-    refined[id] = refined_indices(cam.camera, options.intrinsics, model.source);
-    report.intrinsics_before.emplace_back(std::to_string(id), cam.camera.params());
-  }
-  if (!model.cameras.empty()) {
-    const auto names = parameter_names(model.cameras.begin()->second.camera);
-    for (int i : refined.begin()->second) report.refined.push_back(names[std::size_t(i)]);
+// The state of one adjustment: the model's parameters copied into solver blocks, and the rounds that move them.
+// Each round re-associates every 3D point with the surface, rebuilds the problem with scales from the current
+// residuals, solves it and folds the small rotations into the bases.
+class MeshBundleAdjuster {
+ public:
+  MeshBundleAdjuster(const raycast::Scene& scene, io::ColmapModel& model, const MeshBundleOptions& options)
+      : scene_(scene), model_(model), options_(options) {
+    collect_intrinsics();
+    collect_states();
+    collect_observations();
+    for (const auto& s : states_) angle_per_pixel_.push_back(pixel_angle(*s.camera));
   }
 
-  std::vector<ImageState> states;
-  std::map<std::uint32_t, std::size_t> state_of;
-  for (auto& [id, image] : model.images) {
-    const auto& cam = model.cameras.at(image.camera_id);
-    ImageState s{id, image.cam_from_world.rotation, {0, 0, 0, 0, 0, 0}, &cam.camera,
-                 intrinsics.at(image.camera_id).data()};
-    for (int i = 0; i < 3; ++i) s.pose[3 + i] = image.cam_from_world.translation[i];
-    state_of[id] = states.size();
-    states.push_back(s);
+  MeshBundleReport run() {
+    report_.reprojection_before_px = mean_errors(per_image_before_);
+    for (int round = 0; round < options_.max_rounds; ++round)
+      if (run_round(round)) break;
+    const auto viewer = viewers();
+    std::vector<bool> used;
+    double sigma = 0;
+    const auto kept = gated_surface(match_surface(scene_, points_, viewer), pixel_sizes(viewer), sigma, used);
+    report_.surface_median_after = median(kept);
+    report_.surface_points_after = kept.size();
+    report_.reprojection_after_px = mean_errors(per_image_after_);
+    write_back();
+    return report_;
   }
-  std::map<std::uint64_t, std::array<double, 3>> point_values;
-  for (const auto& [id, p] : model.points3d) point_values[id] = {p.xyz.x(), p.xyz.y(), p.xyz.z()};
 
-  std::vector<Observation> observations;
-  std::vector<double*> points;
-  std::vector<std::size_t> nearest_image;  // per point: the observing image nearest to it
-  for (auto& [id, p] : model.points3d) {
-    double* value = point_values.at(id).data();
-    double best = std::numeric_limits<double>::infinity();
-    std::size_t nearest = 0;
-    for (const auto& t : p.track) {
-      const std::size_t s = state_of.at(t.image_id);
-      const auto& image = model.images.at(t.image_id);
-      observations.push_back({s, value, image.points2d.at(t.point2d_idx).xy});
-      const double range = (camera_center(image.cam_from_world) - p.xyz).norm();
-      if (range < best) {
-        best = range;
-        nearest = s;
+ private:
+  void collect_intrinsics() {
+    for (const auto& [id, cam] : model_.cameras) {
+      intrinsics_[id] = cam.camera.params();
+      refined_[id] = refined_indices(cam.camera, options_.intrinsics, model_.source);
+      report_.intrinsics_before.emplace_back(std::to_string(id), cam.camera.params());
+    }
+    if (model_.cameras.empty()) return;
+    const auto names = parameter_names(model_.cameras.begin()->second.camera);
+    for (int i : refined_.begin()->second) report_.refined.push_back(names[std::size_t(i)]);
+  }
+
+  void collect_states() {
+    for (auto& [id, image] : model_.images) {
+      const auto& cam = model_.cameras.at(image.camera_id);
+      ImageState s{id, image.cam_from_world.rotation, {0, 0, 0, 0, 0, 0}, &cam.camera,
+                   intrinsics_.at(image.camera_id).data()};
+      for (int i = 0; i < 3; ++i) s.pose[3 + i] = image.cam_from_world.translation[i];
+      state_of_[id] = states_.size();
+      states_.push_back(s);
+    }
+  }
+
+  void collect_observations() {
+    for (const auto& [id, p] : model_.points3d) point_values_[id] = {p.xyz.x(), p.xyz.y(), p.xyz.z()};
+    for (auto& [id, p] : model_.points3d) {
+      double* value = point_values_.at(id).data();
+      double best = std::numeric_limits<double>::infinity();
+      std::size_t nearest = 0;
+      for (const auto& t : p.track) {
+        const std::size_t s = state_of_.at(t.image_id);
+        const auto& image = model_.images.at(t.image_id);
+        observations_.push_back({s, value, image.points2d.at(t.point2d_idx).xy});
+        const double range = (camera_center(image.cam_from_world) - p.xyz).norm();
+        if (range < best) {
+          best = range;
+          nearest = s;
+        }
       }
+      points_.push_back(value);
+      nearest_image_.push_back(nearest);
     }
-    points.push_back(value);
-    nearest_image.push_back(nearest);
   }
 
-  auto viewers = [&] {
+  // Per point: the centre of its nearest observing camera, as the cameras stand now.
+  std::vector<Eigen::Vector3d> viewers() const {
     std::vector<Eigen::Vector3d> out;
-    for (std::size_t s : nearest_image) {
-      const Eigen::Matrix3d r = rotation_of(states[s].pose, states[s].base);
-      out.push_back(-(r.transpose() * Eigen::Vector3d(states[s].pose[3], states[s].pose[4], states[s].pose[5])));
+    for (std::size_t s : nearest_image_) {
+      const Eigen::Matrix3d r = rotation_of(states_[s].pose, states_[s].base);
+      out.push_back(
+          -(r.transpose() * Eigen::Vector3d(states_[s].pose[3], states_[s].pose[4], states_[s].pose[5])));
     }
     return out;
-  };
-  auto projections = [&] {
-    std::vector<std::optional<Eigen::Vector2d>> out(observations.size());
-    tbb::parallel_for(std::size_t(0), observations.size(),
-                      [&](std::size_t i) { out[i] = project(states[observations[i].image], observations[i].point); });
+  }
+
+  std::vector<std::optional<Eigen::Vector2d>> projections() const {
+    std::vector<std::optional<Eigen::Vector2d>> out(observations_.size());
+    tbb::parallel_for(std::size_t(0), observations_.size(), [&](std::size_t i) {
+      out[i] = project(states_[observations_[i].image], observations_[i].point);
+    });
     return out;
-  };
-  auto mean_errors = [&](std::vector<double>& per_image) {
+  }
+
+  double mean_errors(std::vector<double>& per_image) const {
     const auto projected = projections();
-    std::vector<std::size_t> count(states.size(), 0);
-    per_image.assign(states.size(), 0.0);
+    std::vector<std::size_t> count(states_.size(), 0);
+    per_image.assign(states_.size(), 0.0);
     double total = 0;
     std::size_t n = 0;
-    for (std::size_t i = 0; i < observations.size(); ++i) {
+    for (std::size_t i = 0; i < observations_.size(); ++i) {
       if (!projected[i]) continue;
-      const double e = (*projected[i] - observations[i].keypoint).norm();
+      const double e = (*projected[i] - observations_[i].keypoint).norm();
       total += e;
       ++n;
-      per_image[observations[i].image] += e;
-      ++count[observations[i].image];
+      per_image[observations_[i].image] += e;
+      ++count[observations_[i].image];
     }
-    for (std::size_t s = 0; s < states.size(); ++s) per_image[s] = count[s] ? per_image[s] / double(count[s]) : NAN;
+    for (std::size_t s = 0; s < states_.size(); ++s)
+      per_image[s] = count[s] ? per_image[s] / double(count[s]) : NAN;
     return n ? total / double(n) : NAN;
-  };
+  }
+
   // Model units per pixel at each point: its range from its viewer times the viewer's angle per pixel (the
   // cameras' own, unrefined: a scale, not a measurement).
-  std::vector<double> angle_per_pixel;
-  for (const auto& s : states) angle_per_pixel.push_back(pixel_angle(*s.camera));
-  auto pixel_sizes = [&](const std::vector<Eigen::Vector3d>& viewer) {
-    std::vector<double> out(points.size());
-    for (std::size_t i = 0; i < points.size(); ++i)
-      out[i] = (Eigen::Vector3d(points[i][0], points[i][1], points[i][2]) - viewer[i]).norm() *
-               angle_per_pixel[nearest_image[i]];
+  std::vector<double> pixel_sizes(const std::vector<Eigen::Vector3d>& viewer) const {
+    std::vector<double> out(points_.size());
+    for (std::size_t i = 0; i < points_.size(); ++i)
+      out[i] = (Eigen::Vector3d(points_[i][0], points_[i][1], points_[i][2]) - viewer[i]).norm() *
+               angle_per_pixel_[nearest_image_[i]];
     return out;
-  };
-  double gate_px = 0;  // fixed in the first round: a point that far from the surface belongs to another one
-  auto gated_surface = [&](const std::vector<SurfaceMatch>& matches, const std::vector<double>& pixel_size,
-                           double& sigma_px, std::vector<bool>& used) {
+  }
+
+  // The points close enough to the surface to get a term; the gate is fixed in the first round (a point that
+  // far from the surface belongs to another one). Returns their |distances|.
+  std::vector<double> gated_surface(const std::vector<SurfaceMatch>& matches, const std::vector<double>& pixel_size,
+                                    double& sigma_px, std::vector<bool>& used) {
     std::vector<double> distances_px;
     for (std::size_t i = 0; i < matches.size(); ++i)
       if (matches[i].hit) distances_px.push_back(matches[i].distance / pixel_size[i]);
     sigma_px = robust_sigma(distances_px);
-    if (gate_px == 0) gate_px = options.gate_sigmas * std::max(sigma_px, options.surface_sigma_px);
+    if (gate_px_ == 0) gate_px_ = options_.gate_sigmas * std::max(sigma_px, options_.surface_sigma_px);
     used.assign(matches.size(), false);
     std::vector<double> kept;
     for (std::size_t i = 0; i < matches.size(); ++i)
-      if (matches[i].hit && std::abs(matches[i].distance / pixel_size[i]) <= gate_px) {
+      if (matches[i].hit && std::abs(matches[i].distance / pixel_size[i]) <= gate_px_) {
         used[i] = true;
         kept.push_back(std::abs(matches[i].distance));
       }
     return kept;
-  };
+  }
 
-  std::vector<double> per_image_before, per_image_after;
-  report.reprojection_before_px = mean_errors(per_image_before);
+  void check_first_round(const std::vector<SurfaceMatch>& matches, const std::vector<bool>& used,
+                         const std::vector<double>& kept) {
+    report_.surface_median_before = median(kept);
+    report_.surface_points_before = kept.size();
+    if (kept.size() < options_.min_surface_points)
+      throw Error("mesh bundle: " + std::to_string(kept.size()) + " of " + std::to_string(points_.size()) +
+                  " points meet the mesh within " + std::to_string(options_.gate_sigmas) + " sigmas, at least " +
+                  std::to_string(options_.min_surface_points) + " needed");
+    report_.condition = similarity_condition(matches, used);
+    if (!(report_.condition < kMaxCondition))
+      throw Error("mesh bundle: the surface the points meet leaves a motion of the model free (condition " +
+                  std::to_string(report_.condition) + "); it needs surfaces facing several directions");
+  }
 
-  for (int round = 0; round < options.max_rounds; ++round) {
-    MeshBundleRound r;
-    const auto viewer = viewers();
-    const auto matches = match_surface(scene, points, viewer);
-    const auto pixel_size = pixel_sizes(viewer);
-    std::vector<bool> used;
-    const auto kept = gated_surface(matches, pixel_size, r.distance_sigma_px, used);
-    r.surface_points = kept.size();
-    if (round == 0) {
-      report.surface_median_before = median(kept);
-      report.surface_points_before = kept.size();
-      if (kept.size() < options.min_surface_points)
-        throw Error("mesh bundle: " + std::to_string(kept.size()) + " of " + std::to_string(points.size()) +
-                    " points meet the mesh within " + std::to_string(options.gate_sigmas) + " sigmas, at least " +
-                    std::to_string(options.min_surface_points) + " needed");
-      report.condition = similarity_condition(matches, used);
-      if (!(report.condition < kMaxCondition))
-        throw Error("mesh bundle: the surface the points meet leaves a motion of the model free (condition " +
-                    std::to_string(report.condition) + "); it needs surfaces facing several directions");
-    }
-
-    const auto before = projections();
-    std::vector<double> components;
-    for (std::size_t i = 0; i < observations.size(); ++i)
-      if (before[i])
-        for (int k = 0; k < 2; ++k) components.push_back((*before[i] - observations[i].keypoint)[k]);
-    r.sigma_px = std::max(kMinSigmaPx, robust_sigma(components));
-
-    ceres::Problem problem;
-    for (std::size_t i = 0; i < observations.size(); ++i) {
+  void add_reprojection_terms(ceres::Problem& problem, const std::vector<std::optional<Eigen::Vector2d>>& before,
+                              double sigma_px) {
+    for (std::size_t i = 0; i < observations_.size(); ++i) {
       if (!before[i]) continue;  // a point the camera cannot image now would only make the solver fail
-      ImageState& s = states[observations[i].image];
+      ImageState& s = states_[observations_[i].image];
       auto* cost = new ceres::DynamicNumericDiffCostFunction<Reprojection, ceres::CENTRAL>(
-          new Reprojection{s.camera, s.base, observations[i].keypoint, 1 / r.sigma_px});
+          new Reprojection{s.camera, s.base, observations_[i].keypoint, 1 / sigma_px});
       cost->AddParameterBlock(6);
       cost->AddParameterBlock(3);
       cost->AddParameterBlock(int(s.camera->params().size()));
       cost->SetNumResiduals(2);
       problem.AddResidualBlock(cost, new ceres::CauchyLoss(kCauchyScale),
-                               {s.pose, observations[i].point, s.intrinsics});
+                               {s.pose, observations_[i].point, s.intrinsics});
     }
-    for (std::size_t i = 0; i < points.size(); ++i)
+  }
+
+  void add_surface_terms(ceres::Problem& problem, const std::vector<SurfaceMatch>& matches,
+                         const std::vector<bool>& used, const std::vector<double>& pixel_size) {
+    for (std::size_t i = 0; i < points_.size(); ++i)
       if (used[i])
         problem.AddResidualBlock(new SurfaceDistance(matches[i].surface, matches[i].normal,
-                                                     1 / (options.surface_sigma_px * pixel_size[i])),
-                                 new ceres::CauchyLoss(kCauchyScale), points[i]);
-    for (auto& [id, values] : intrinsics) {
+                                                     1 / (options_.surface_sigma_px * pixel_size[i])),
+                                 new ceres::CauchyLoss(kCauchyScale), points_[i]);
+  }
+
+  void hold_fixed_intrinsics(ceres::Problem& problem) {
+    for (auto& [id, values] : intrinsics_) {
       if (!problem.HasParameterBlock(values.data())) continue;
-      const auto& free = refined.at(id);
+      const auto& free = refined_.at(id);
       if (free.empty()) {
         problem.SetParameterBlockConstant(values.data());
       } else if (free.size() < values.size()) {
@@ -379,10 +398,12 @@ MeshBundleReport adjust_to_mesh(const raycast::Scene& scene, io::ColmapModel& mo
         problem.SetManifold(values.data(), new ceres::SubsetManifold(int(values.size()), fixed));
       }
     }
+  }
 
+  void solve(ceres::Problem& problem, int round, MeshBundleRound& r) const {
     ceres::Solver::Options solver;
     solver.linear_solver_type = ceres::DENSE_SCHUR;
-    solver.max_num_iterations = options.max_solver_iterations;
+    solver.max_num_iterations = options_.max_solver_iterations;
     solver.num_threads = int(std::max(1u, std::thread::hardware_concurrency()));
     solver.logging_type = ceres::SILENT;
     ceres::Solver::Summary summary;
@@ -391,65 +412,106 @@ MeshBundleReport adjust_to_mesh(const raycast::Scene& scene, io::ColmapModel& mo
     r.solver_termination = ceres::TerminationTypeToString(summary.termination_type);
     if (summary.termination_type == ceres::FAILURE || summary.termination_type == ceres::USER_FAILURE)
       throw Error("mesh bundle: the solver failed in round " + std::to_string(round + 1) + ": " + summary.message);
+  }
 
-    for (auto& s : states) {  // fold the small rotations into the bases
+  // One association + solve; true when the run is over (converged, or the last round).
+  bool run_round(int round) {
+    MeshBundleRound r;
+    const auto viewer = viewers();
+    const auto matches = match_surface(scene_, points_, viewer);
+    const auto pixel_size = pixel_sizes(viewer);
+    std::vector<bool> used;
+    const auto kept = gated_surface(matches, pixel_size, r.distance_sigma_px, used);
+    r.surface_points = kept.size();
+    if (round == 0) check_first_round(matches, used, kept);
+
+    const auto before = projections();
+    std::vector<double> components;
+    for (std::size_t i = 0; i < observations_.size(); ++i)
+      if (before[i])
+        for (int k = 0; k < 2; ++k) components.push_back((*before[i] - observations_[i].keypoint)[k]);
+    r.sigma_px = std::max(kMinSigmaPx, robust_sigma(components));
+
+    ceres::Problem problem;
+    add_reprojection_terms(problem, before, r.sigma_px);
+    add_surface_terms(problem, matches, used, pixel_size);
+    hold_fixed_intrinsics(problem);
+    solve(problem, round, r);
+
+    for (auto& s : states_) {  // fold the small rotations into the bases
       s.base = Eigen::Quaterniond(rotation_of(s.pose, s.base)).normalized();
       s.pose[0] = s.pose[1] = s.pose[2] = 0;
     }
     const auto after = projections();
     std::vector<double> change;
-    for (std::size_t i = 0; i < observations.size(); ++i)
+    for (std::size_t i = 0; i < observations_.size(); ++i)
       if (before[i] && after[i]) change.push_back((*after[i] - *before[i]).norm());
     r.change_p95_px = quantile(change, 0.95);
-    report.rounds.push_back(r);
-    report.converged = r.change_p95_px < options.round_tolerance_px;
-    if (report.converged || round + 1 == options.max_rounds) {
-      report.intrinsics_sigma = intrinsics_sigma(problem, intrinsics, refined);
-      break;
+    report_.rounds.push_back(r);
+    report_.converged = r.change_p95_px < options_.round_tolerance_px;
+    if (!report_.converged && round + 1 < options_.max_rounds) return false;
+    report_.intrinsics_sigma = intrinsics_sigma(problem, intrinsics_, refined_);
+    return true;
+  }
+
+  // Write back; the Camera constructor validates the refined parameters.
+  void write_back() {
+    for (auto& [id, cam] : model_.cameras) {
+      cam.camera = camera::Camera(cam.camera.model(), cam.camera.width(), cam.camera.height(), intrinsics_.at(id));
+      report_.intrinsics_after.emplace_back(std::to_string(id), cam.camera.params());
+    }
+    for (std::size_t k = 0; k < states_.size(); ++k) {
+      auto& image = model_.images.at(states_[k].id);
+      const Rigid3 old = image.cam_from_world;
+      image.cam_from_world.rotation = states_[k].base;
+      image.cam_from_world.translation = Eigen::Vector3d(states_[k].pose[3], states_[k].pose[4], states_[k].pose[5]);
+      MeshBundleImage summary{image.name, per_image_before_[k], per_image_after_[k], 0, 0};
+      summary.rotation_change_deg = old.rotation.angularDistance(image.cam_from_world.rotation) * 180 / M_PI;
+      summary.centre_change = (camera_center(old) - camera_center(image.cam_from_world)).norm();
+      report_.images.push_back(summary);
+    }
+    for (auto& [id, p] : model_.points3d) {
+      const auto& v = point_values_.at(id);
+      p.xyz = Eigen::Vector3d(v[0], v[1], v[2]);
+      p.error = mean_track_error(p);
     }
   }
 
-  {
-    const auto viewer = viewers();
-    const auto matches = match_surface(scene, points, viewer);
-    std::vector<bool> used;
-    double sigma = 0;
-    const auto kept = gated_surface(matches, pixel_sizes(viewer), sigma, used);
-    report.surface_median_after = median(kept);
-    report.surface_points_after = kept.size();
-  }
-  report.reprojection_after_px = mean_errors(per_image_after);
-
-  // Write back; the Camera constructor validates the refined parameters.
-  for (auto& [id, cam] : model.cameras) {
-    cam.camera = camera::Camera(cam.camera.model(), cam.camera.width(), cam.camera.height(), intrinsics.at(id));
-    report.intrinsics_after.emplace_back(std::to_string(id), cam.camera.params());
-  }
-  for (std::size_t k = 0; k < states.size(); ++k) {
-    auto& image = model.images.at(states[k].id);
-    const Rigid3 old = image.cam_from_world;
-    image.cam_from_world.rotation = states[k].base;
-    image.cam_from_world.translation = Eigen::Vector3d(states[k].pose[3], states[k].pose[4], states[k].pose[5]);
-    MeshBundleImage summary{image.name, per_image_before[k], per_image_after[k], 0, 0};
-    summary.rotation_change_deg = old.rotation.angularDistance(image.cam_from_world.rotation) * 180 / M_PI;
-    summary.centre_change = (camera_center(old) - camera_center(image.cam_from_world)).norm();
-    report.images.push_back(summary);
-  }
-  for (auto& [id, p] : model.points3d) {
-    const auto& v = point_values.at(id);
-    p.xyz = Eigen::Vector3d(v[0], v[1], v[2]);
+  double mean_track_error(const io::ColmapPoint3D& p) const {
     double total = 0;
     std::size_t n = 0;
     for (const auto& t : p.track) {
-      const auto& image = model.images.at(t.image_id);
-      const auto pixel = model.cameras.at(image.camera_id).camera.project(image.cam_from_world * p.xyz);
+      const auto& image = model_.images.at(t.image_id);
+      const auto pixel = model_.cameras.at(image.camera_id).camera.project(image.cam_from_world * p.xyz);
       if (!pixel) continue;
       total += (*pixel - image.points2d.at(t.point2d_idx).xy).norm();
       ++n;
     }
-    p.error = n ? total / double(n) : -1;
+    return n ? total / double(n) : -1;
   }
-  return report;
+
+  const raycast::Scene& scene_;
+  io::ColmapModel& model_;
+  const MeshBundleOptions& options_;
+  MeshBundleReport report_;
+  std::map<std::uint32_t, std::vector<double>> intrinsics_;
+  std::map<std::uint32_t, std::vector<int>> refined_;
+  std::vector<ImageState> states_;
+  std::map<std::uint32_t, std::size_t> state_of_;
+  std::map<std::uint64_t, std::array<double, 3>> point_values_;
+  std::vector<Observation> observations_;
+  std::vector<double*> points_;
+  std::vector<std::size_t> nearest_image_;  // per point: the observing image nearest to it
+  std::vector<double> angle_per_pixel_;
+  double gate_px_ = 0;
+  std::vector<double> per_image_before_, per_image_after_;
+};
+
+}  // namespace
+
+MeshBundleReport adjust_to_mesh(const raycast::Scene& scene, io::ColmapModel& model,
+                                const MeshBundleOptions& options) {
+  return MeshBundleAdjuster(scene, model, options).run();
 }
 
 }  // namespace umbra::registration

@@ -3,7 +3,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
-#include <atomic>
+#include <mutex>
 #include <chrono>
 #include <cmath>
 #include <sstream>
@@ -156,11 +156,7 @@ bool disagree(const std::vector<Sample>& samples, int channels, const RenderOpti
   return false;
 }
 
-}  // namespace
-
-RenderResult render_view(const raycast::Scene& scene, const sensor::Sensor& target, const SourceSet& sources,
-                         const FaceDefaults& defaults, const RenderOptions& options) {
-  const auto start = std::chrono::steady_clock::now();
+void check_options(const FaceDefaults& defaults, const RenderOptions& options) {
   const int k = options.supersampling;
   if (k < 1 || k > 16) throw Error("render: supersampling must be 1..16, got " + std::to_string(k));
   if (options.adaptive && k < 2) throw Error("render: adaptive supersampling needs a most of 2 or more samples per side");
@@ -168,139 +164,217 @@ RenderResult render_view(const raycast::Scene& scene, const sensor::Sensor& targ
     throw Error("render: the sources have " + std::to_string(defaults.channels) + " channels (1 to 4 supported)");
   if (options.selection.blend < 1 || options.selection.blend > kMaxBlend)
     throw Error("render: blend must be 1.." + std::to_string(kMaxBlend));
-  const auto& L = options.layers;
-  if (L.shading && !options.relight) throw Error("render: the shading layer needs a sun (relighting)");
+  if (options.layers.shading && !options.relight) throw Error("render: the shading layer needs a sun (relighting)");
   if (options.relight) {
     const auto n = options.relight->light.channels.size();
     if (n != 1 && int(n) != defaults.channels)
       throw Error("render: the light has " + std::to_string(n) + " channels, the sources " +
                   std::to_string(defaults.channels));
   }
+}
+
+// Counts over a band of rows (per thread: summed into the result at the end).
+struct BandCounts {
+  std::size_t rays = 0, shadow_rays = 0, defaults = 0, neighbourhood = 0, tangential = 0, none = 0, refined = 0;
+  void count_mask(std::uint8_t mask) {
+    if (mask & kDefaultFilled) ++defaults;
+    if (mask & kNeighbourhoodFailed) ++neighbourhood;
+    if (mask & kTangential) ++tangential;
+    if (mask & kNoInformation) ++none;
+  }
+};
+
+// The samples of the pixels of a band of rows, and each pixel's value: k×k, or adaptive. Adaptive: the pixel
+// corners, shared with the neighbours (two rows of them at a time), and the centre detect disagreement; a
+// straight edge through a pixel always separates one of its corners from another.
+class PixelSampler {
+ public:
+  PixelSampler(const Evaluator& eval, const RenderOptions& options, int width, bool centre_wanted, BandCounts& counts)
+      : eval_(eval), options_(options), width_(width), counts_(counts),
+        // The pixel-centre sample carries the ground truth; it is one of the k×k samples when k is odd.
+        cast_centre_(centre_wanted || options.adaptive || options.supersampling % 2 == 1) {}
+
+  void begin_band(int first_row) {
+    if (options_.adaptive) corner_row(first_row, upper_);
+  }
+  void begin_row(int y) {
+    if (options_.adaptive) corner_row(y + 1, lower_);
+  }
+  void end_row() {
+    if (options_.adaptive) std::swap(upper_, lower_);
+  }
+
+  // The pixel's value into `value`; its centre sample, when one was cast.
+  const std::optional<Sample>& pixel(int x, int y, std::array<double, kMaxChannels>& value) {
+    centre_.reset();
+    if (cast_centre_) {
+      centre_ = eval_.at({x + 0.5, y + 0.5}, scratch_, counts_.shadow_rays);
+      ++counts_.rays;
+    }
+    const int channels = eval_.channels(), k = options_.supersampling;
+    if (!options_.adaptive) {
+      grid(k, x, y);
+    } else {
+      samples_ = {upper_[x], upper_[x + 1], lower_[x], lower_[x + 1], *centre_};
+      if (!disagree(samples_, channels, options_)) {
+        // Corners and centre agree: their quincunx mean (corners 1/8, centre 1/2) is the pixel's value.
+        for (int c = 0; c < channels; ++c)
+          value[c] = 0.125 * (samples_[0].colour[c] + samples_[1].colour[c] + samples_[2].colour[c] +
+                              samples_[3].colour[c]) + 0.5 * samples_[4].colour[c];
+        return centre_;
+      }
+      ++counts_.refined;
+      for (int n = 4;; n *= 2) {
+        grid(std::min(n, k), x, y);
+        if (n >= k || !disagree(samples_, channels, options_)) break;
+      }
+    }
+    for (int c = 0; c < channels; ++c) {
+      double sum = 0;
+      for (const auto& s : samples_) sum += s.colour[c];
+      value[c] = sum / samples_.size();
+    }
+    return centre_;
+  }
+
+  // The sample whose mask the pixel counts: the centre, else the first of the grid.
+  const Sample& reference() const { return centre_ ? *centre_ : samples_.front(); }
+
+ private:
+  void corner_row(int cy, std::vector<Sample>& row) {
+    row.clear();
+    for (int cx = 0; cx <= width_; ++cx) row.push_back(eval_.at({double(cx), double(cy)}, scratch_, counts_.shadow_rays));
+    counts_.rays += std::size_t(width_) + 1;
+  }
+
+  void grid(int n, int x, int y) {
+    samples_.clear();
+    for (int sy = 0; sy < n; ++sy)
+      for (int sx = 0; sx < n; ++sx) {
+        if (centre_ && n % 2 == 1 && sx == n / 2 && sy == n / 2) {
+          samples_.push_back(*centre_);
+          continue;
+        }
+        samples_.push_back(eval_.at({x + (sx + 0.5) / n, y + (sy + 0.5) / n}, scratch_, counts_.shadow_rays));
+        ++counts_.rays;
+      }
+  }
+
+  const Evaluator& eval_;
+  const RenderOptions& options_;
+  int width_;
+  BandCounts& counts_;
+  bool cast_centre_;
+  std::vector<Candidate> scratch_;
+  std::vector<Sample> samples_, upper_, lower_;
+  std::optional<Sample> centre_;
+};
+
+// The ground-truth layers asked for, allocated at the view's size, filled from pixel-centre samples.
+class TruthRecorder {
+ public:
+  TruthRecorder(RenderResult& out, const Layers& layers, const std::vector<std::uint32_t>& objects, int w, int h,
+                int channels)
+      : out_(out), layers_(layers), objects_(objects), channels_(channels) {
+    const auto& L = layers;
+    if (L.depth) out.depth = Image<float>(w, h, 1, NAN);
+    if (L.normal) out.normal = Image<float>(w, h, 3, NAN);
+    if (L.face) out.face = Image<std::uint32_t>(w, h, 1, 0);
+    if (L.object) out.object = Image<std::uint32_t>(w, h, 1, 0);
+    if (L.shading) {
+      out.cos_incidence = Image<float>(w, h, 1, NAN);
+      out.shadow_mask = Image<std::uint8_t>(w, h, 1, shadow::kNoModel);
+    }
+    if (L.albedo) out.albedo = Image<float>(w, h, channels, NAN);
+    if (L.source) {
+      out.source = Image<std::uint32_t>(w, h, 1, 0);
+      out.source_pixel = Image<float>(w, h, 2, NAN);
+    }
+    if (L.mask) out.mask = Image<std::uint8_t>(w, h, 1, kNoInformation);
+    if (L.samples) out.samples = Image<std::uint32_t>(w, h, 1, 0);
+  }
+
+  // Layers that need the pixel-centre sample even where the sampling would not cast it.
+  bool needs_centre() const {
+    const auto& L = layers_;
+    return L.depth || L.normal || L.face || L.object || L.shading || L.albedo || L.source || L.mask;
+  }
+
+  void record_samples(int x, int y, std::size_t count) {
+    if (layers_.samples) out_.samples.at(x, y) = std::uint32_t(count);
+  }
+
+  void record(int x, int y, const Sample& s) {
+    const auto& L = layers_;
+    if (L.mask) out_.mask.at(x, y) = s.mask;
+    if (!s.hit) return;
+    if (L.depth) out_.depth.at(x, y) = float(s.range);
+    if (L.normal)
+      for (int c = 0; c < 3; ++c) out_.normal.at(x, y, c) = float(s.normal[c]);
+    if (L.face) out_.face.at(x, y) = s.face + 1;
+    if (L.object) out_.object.at(x, y) = objects_[s.face] + 1;
+    if (L.shading) {
+      out_.cos_incidence.at(x, y) = s.cos_incidence;
+      out_.shadow_mask.at(x, y) = s.shade;
+    }
+    if (L.albedo)
+      for (int c = 0; c < channels_; ++c) out_.albedo.at(x, y, c) = s.albedo[c];
+    if (L.source && s.source >= 0) {
+      out_.source.at(x, y) = std::uint32_t(s.source + 1);
+      out_.source_pixel.at(x, y, 0) = float(s.source_pixel.x());
+      out_.source_pixel.at(x, y, 1) = float(s.source_pixel.y());
+    }
+  }
+
+ private:
+  RenderResult& out_;
+  const Layers& layers_;
+  const std::vector<std::uint32_t>& objects_;
+  int channels_;
+};
+
+}  // namespace
+
+RenderResult render_view(const raycast::Scene& scene, const sensor::Sensor& target, const SourceSet& sources,
+                         const FaceDefaults& defaults, const RenderOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  check_options(defaults, options);
   const Evaluator eval(scene, target, sources, defaults, options);
   const int w = target.width(), h = target.height(), channels = eval.channels();
   RenderResult out;
   out.image = Image<float>(w, h, channels, options.background);
-  if (L.depth) out.depth = Image<float>(w, h, 1, NAN);
-  if (L.normal) out.normal = Image<float>(w, h, 3, NAN);
-  if (L.face) out.face = Image<std::uint32_t>(w, h, 1, 0);
-  if (L.object) out.object = Image<std::uint32_t>(w, h, 1, 0);
-  if (L.shading) {
-    out.cos_incidence = Image<float>(w, h, 1, NAN);
-    out.shadow_mask = Image<std::uint8_t>(w, h, 1, shadow::kNoModel);
-  }
-  if (L.albedo) out.albedo = Image<float>(w, h, channels, NAN);
-  if (L.source) {
-    out.source = Image<std::uint32_t>(w, h, 1, 0);
-    out.source_pixel = Image<float>(w, h, 2, NAN);
-  }
-  if (L.mask) out.mask = Image<std::uint8_t>(w, h, 1, kNoInformation);
-  if (L.samples) out.samples = Image<std::uint32_t>(w, h, 1, 0);
-  const bool any_layer = L.depth || L.normal || L.face || L.object || L.shading || L.albedo || L.source || L.mask;
-  const auto& objects = scene.mesh().object_ids;
-  std::atomic<std::size_t> rays{0}, shadow_rays{0};
-  std::atomic<std::size_t> n_default{0}, n_neighbourhood{0}, n_tangential{0}, n_none{0}, n_refined{0};
+  TruthRecorder truth(out, options.layers, scene.mesh().object_ids, w, h, channels);
+  std::mutex merge;
+  BandCounts total;
 
   tbb::parallel_for(tbb::blocked_range<int>(0, h), [&](const tbb::blocked_range<int>& rows) {
-    std::vector<Candidate> scratch;
-    std::vector<Sample> samples;
-    std::size_t local_rays = 0, local_shadow = 0, d = 0, nb = 0, t = 0, none = 0, refined = 0;
-    // Adaptive: the pixel corners, shared with the neighbours (two rows of them at a time), and the centre
-    // detect disagreement; a straight edge through a pixel always separates one of its corners from another.
-    std::vector<Sample> upper, lower;
-    auto corner_row = [&](int cy, std::vector<Sample>& row) {
-      row.clear();
-      for (int cx = 0; cx <= w; ++cx) row.push_back(eval.at({double(cx), double(cy)}, scratch, local_shadow));
-      local_rays += std::size_t(w) + 1;
-    };
-    if (options.adaptive) corner_row(rows.begin(), upper);
+    BandCounts counts;
+    PixelSampler sampler(eval, options, w, truth.needs_centre(), counts);
+    sampler.begin_band(rows.begin());
+    std::array<double, kMaxChannels> value{};
     for (int y = rows.begin(); y != rows.end(); ++y) {
-      if (options.adaptive) corner_row(y + 1, lower);
+      sampler.begin_row(y);
       for (int x = 0; x < w; ++x) {
-        // The pixel-centre sample carries the ground truth; it is one of the k×k samples when k is odd.
-        const bool centre_in_grid = options.adaptive || k % 2 == 1;
-        const std::size_t rays_before = local_rays;
-        std::optional<Sample> centre;
-        if (any_layer || centre_in_grid) {
-          centre = eval.at({x + 0.5, y + 0.5}, scratch, local_shadow);
-          ++local_rays;
-        }
-        auto grid = [&](int n) {
-          samples.clear();
-          for (int sy = 0; sy < n; ++sy)
-            for (int sx = 0; sx < n; ++sx) {
-              if (centre && n % 2 == 1 && sx == n / 2 && sy == n / 2) {
-                samples.push_back(*centre);
-                continue;
-              }
-              samples.push_back(eval.at({x + (sx + 0.5) / n, y + (sy + 0.5) / n}, scratch, local_shadow));
-              ++local_rays;
-            }
-        };
-        std::array<double, kMaxChannels> value{};
-        bool quincunx = false;
-        if (!options.adaptive) {
-          grid(k);
-        } else {
-          samples = {upper[x], upper[x + 1], lower[x], lower[x + 1], *centre};
-          quincunx = !disagree(samples, channels, options);
-          if (quincunx) {
-            // Corners and centre agree: their quincunx mean (corners 1/8, centre 1/2) is the pixel's value.
-            for (int c = 0; c < channels; ++c)
-              value[c] = 0.125 * (samples[0].colour[c] + samples[1].colour[c] + samples[2].colour[c] +
-                                  samples[3].colour[c]) + 0.5 * samples[4].colour[c];
-          } else {
-            ++refined;
-            for (int n = 4;; n *= 2) {
-              grid(std::min(n, k));
-              if (n >= k || !disagree(samples, channels, options)) break;
-            }
-          }
-        }
-        if (!quincunx)
-          for (int c = 0; c < channels; ++c) {
-            double sum = 0;
-            for (const auto& s : samples) sum += s.colour[c];
-            value[c] = sum / samples.size();
-          }
+        const std::size_t rays_before = counts.rays;
+        const auto& centre = sampler.pixel(x, y, value);
         for (int c = 0; c < channels; ++c) out.image.at(x, y, c) = float(value[c]);
-        const Sample& ref = centre ? *centre : samples.front();
-        if (ref.mask & kDefaultFilled) ++d;
-        if (ref.mask & kNeighbourhoodFailed) ++nb;
-        if (ref.mask & kTangential) ++t;
-        if (ref.mask & kNoInformation) ++none;
+        counts.count_mask(sampler.reference().mask);
         // Adaptive: a pixel's share of the corners it shares with its neighbours counts as one sample.
-        if (L.samples) out.samples.at(x, y) = std::uint32_t(local_rays - rays_before + (options.adaptive ? 1 : 0));
-        if (!centre) continue;
-        const Sample& s = *centre;
-        if (L.mask) out.mask.at(x, y) = s.mask;
-        if (!s.hit) continue;
-        if (L.depth) out.depth.at(x, y) = float(s.range);
-        if (L.normal)
-          for (int c = 0; c < 3; ++c) out.normal.at(x, y, c) = float(s.normal[c]);
-        if (L.face) out.face.at(x, y) = s.face + 1;
-        if (L.object) out.object.at(x, y) = objects[s.face] + 1;
-        if (L.shading) {
-          out.cos_incidence.at(x, y) = s.cos_incidence;
-          out.shadow_mask.at(x, y) = s.shade;
-        }
-        if (L.albedo)
-          for (int c = 0; c < channels; ++c) out.albedo.at(x, y, c) = s.albedo[c];
-        if (L.source && s.source >= 0) {
-          out.source.at(x, y) = std::uint32_t(s.source + 1);
-          out.source_pixel.at(x, y, 0) = float(s.source_pixel.x());
-          out.source_pixel.at(x, y, 1) = float(s.source_pixel.y());
-        }
+        truth.record_samples(x, y, counts.rays - rays_before + (options.adaptive ? 1 : 0));
+        if (centre) truth.record(x, y, *centre);
       }
-      if (options.adaptive) std::swap(upper, lower);
+      sampler.end_row();
     }
-    rays += local_rays;
-    shadow_rays += local_shadow;
-    n_default += d, n_neighbourhood += nb, n_tangential += t, n_none += none, n_refined += refined;
+    const std::lock_guard<std::mutex> lock(merge);
+    total.rays += counts.rays, total.shadow_rays += counts.shadow_rays;
+    total.defaults += counts.defaults, total.neighbourhood += counts.neighbourhood;
+    total.tangential += counts.tangential, total.none += counts.none, total.refined += counts.refined;
   });
-  out.rays = rays;
-  out.shadow_rays = shadow_rays;
-  out.pixels_default = n_default, out.pixels_neighbourhood_failed = n_neighbourhood;
-  out.pixels_tangential = n_tangential, out.pixels_no_information = n_none, out.pixels_refined = n_refined;
+  out.rays = total.rays;
+  out.shadow_rays = total.shadow_rays;
+  out.pixels_default = total.defaults, out.pixels_neighbourhood_failed = total.neighbourhood;
+  out.pixels_tangential = total.tangential, out.pixels_no_information = total.none;
+  out.pixels_refined = total.refined;
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
 }
