@@ -15,7 +15,7 @@ umbra_library(geo
   DEPS umbra_core umbra_camera umbra_mesh ${GeographicLib_LIBRARIES} geotiff TIFF::TIFF)
 target_include_directories(umbra_geo PUBLIC ${GeographicLib_INCLUDE_DIRS})
 umbra_library(camera
-  SOURCES camera/distortion.cpp camera/camera.cpp camera/rpc.cpp
+  SOURCES camera/distortion.cpp camera/camera.cpp camera/rpc.cpp camera/focal_plane.cpp
   DEPS umbra_core)
 umbra_library(io
   SOURCES io/colmap_model.cpp io/colmap_binary.cpp io/colmap_text.cpp io/reprojection.cpp io/views.cpp io/image.cpp
@@ -23,9 +23,12 @@ umbra_library(io
 umbra_library(mesh
   SOURCES mesh/mesh.cpp mesh/mesh_import.cpp mesh/mesh_repair.cpp mesh/mesh_export.cpp mesh/mesh_support.cpp mesh/shapes.cpp
   DEPS umbra_core OpenMeshCore CGAL::CGAL TBB::tbb)
+umbra_library(platform
+  SOURCES platform/trajectory.cpp platform/platform_errors.cpp platform/platform_file.cpp
+  DEPS umbra_core umbra_geo)
 umbra_library(sensor
-  SOURCES sensor/sensor.cpp sensor/view_sensor.cpp
-  DEPS umbra_camera umbra_geo umbra_io)
+  SOURCES sensor/sensor.cpp sensor/view_sensor.cpp sensor/platform_sensor.cpp
+  DEPS umbra_camera umbra_geo umbra_io umbra_platform)
 umbra_library(raycast
   SOURCES raycast/scene.cpp raycast/item_buffer.cpp
   DEPS umbra_sensor umbra_mesh embree TBB::tbb)

@@ -48,3 +48,5 @@ umbra_test(test_json_reader SOURCES core/test_json_reader.cpp DEPS umbra_core um
 add_test(NAME tool_examples
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_examples.sh ${CMAKE_BINARY_DIR} ${CMAKE_BINARY_DIR}/test-scratch/examples
                  ${CMAKE_SOURCE_DIR} ${UMBRA_DATA_DIR})
+umbra_test(test_trajectory SOURCES platform/test_trajectory.cpp DEPS umbra_platform umbra_test_main)
+umbra_test(test_platform_sensor SOURCES sensor/test_platform_sensor.cpp DEPS umbra_sensor umbra_test_main)

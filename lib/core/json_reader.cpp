@@ -68,6 +68,31 @@ int JsonRecord::positive_int(const std::string& key) {
   return v.get<int>();
 }
 
+double JsonRecord::positive_number(const std::string& key) {
+  const double d = number(key);
+  if (!(d > 0)) fail(key, "expected a positive number, got " + raw(key).dump());
+  return d;
+}
+
+double JsonRecord::number_in(const std::string& key, double lo, double hi) {
+  const double d = number(key);
+  if (!(d >= lo && d <= hi))
+    fail(key, "expected a number in [" + json(lo).dump() + ", " + json(hi).dump() + "], got " + raw(key).dump());
+  return d;
+}
+
+double JsonRecord::number_in_or(const std::string& key, double lo, double hi, double fallback) {
+  return has(key) ? number_in(key, lo, hi) : fallback;
+}
+
+long long JsonRecord::integer_in_or(const std::string& key, long long lo, long long hi, long long fallback) {
+  if (!has(key)) return fallback;
+  const json& v = raw(key);
+  if (!v.is_number_integer() || v.get<long long>() < lo || v.get<long long>() > hi)
+    fail(key, "expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + v.dump());
+  return v.get<long long>();
+}
+
 bool JsonRecord::boolean_or(const std::string& key, bool fallback) {
   if (!has(key)) return fallback;
   const json& v = raw(key);

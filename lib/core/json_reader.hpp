@@ -32,6 +32,10 @@ class JsonRecord {
   double number(const std::string& key);  // finite
   double number_or(const std::string& key, double fallback);
   int positive_int(const std::string& key);
+  double positive_number(const std::string& key);                    // finite, > 0
+  double number_in(const std::string& key, double lo, double hi);     // finite, in [lo, hi]
+  double number_in_or(const std::string& key, double lo, double hi, double fallback);
+  long long integer_in_or(const std::string& key, long long lo, long long hi, long long fallback);
   bool boolean_or(const std::string& key, bool fallback);
   std::vector<double> numbers(const std::string& key, std::size_t expected = 0);  // finite; 0: any count
   Eigen::Vector3d vector3(const std::string& key);

@@ -119,9 +119,52 @@ camera::RpcCamera rpc_from_json(const json& j, const std::string& where, Eigen::
 
 }  // namespace
 
+int PlatformCamera::height() const {
+  return focal_plane->layout() == camera::FocalPlane::Layout::Area ? focal_plane->area_rows() : lines;
+}
+
+namespace {
+
+PlatformCamera platform_camera_from_json(const json& j, const std::string& where) {
+  JsonRecord r(j, where, "camera.");
+  PlatformCamera out;
+  out.as_written = j;
+  r.string("model");
+  const json& sensor = r.raw("sensor");
+  camera::FocalPlane focal_plane = [&] {
+    if (sensor.is_string()) return camera::FocalPlane::read(sensor.get<std::string>());
+    if (sensor.is_object()) return camera::FocalPlane::from_json(sensor, where + ": camera.sensor");
+    r.fail("sensor", "expected a sensor file's path or a sensor object");
+  }();
+  out.band = r.optional_string("band").value_or("");
+  focal_plane = focal_plane.band(out.band, where + ": camera");
+  const json& platform = r.raw("platform");
+  if (platform.is_string()) {
+    out.platform = read_json_file(platform.get<std::string>());
+    out.platform_where = platform.get<std::string>();
+  } else if (platform.is_object()) {
+    out.platform = platform;
+    out.platform_where = where + ": camera.platform";
+  } else {
+    r.fail("platform", "expected a platform file's path or a platform object");
+  }
+  if (focal_plane.layout() == camera::FocalPlane::Layout::Lines) out.lines = r.positive_int("lines");
+  else if (r.has("lines")) r.fail("lines", "an area sensor's rows are its detector's");
+  if (r.has("start_time_s") && r.has("centre_on")) r.fail("centre_on", "give start_time_s or centre_on, not both");
+  if (r.has("start_time_s")) out.start_time_s = r.number("start_time_s");
+  if (r.has("centre_on")) out.centre_on = r.vector3("centre_on");
+  r.warn_unread();
+  out.focal_plane = std::make_shared<const camera::FocalPlane>(std::move(focal_plane));
+  return out;
+}
+
+}  // namespace
+
 json view_to_json(const View& view) {
   json j = {{"name", view.name}, {"image", view.image}};
-  if (view.rpc) {
+  if (view.platform_camera) {
+    j["camera"] = view.platform_camera->as_written;
+  } else if (view.rpc) {
     j["camera"] = rpc_to_json(*view.rpc, view.rpc_image_shift);
   } else {
     const auto& q = view.cam_from_world.rotation;
@@ -154,6 +197,12 @@ View view_from_json(const json& j, const std::string& where) {
     image = j["image"].get<std::string>();
   }
   const json& camera_json = field(j, "camera", where);
+  if (camera_json.is_object() && camera_json.contains("model") && camera_json["model"] == "SENSOR") {
+    View view{name.get<std::string>(), image, std::nullopt, Rigid3{}, std::nullopt, {0, 0}, std::nullopt, std::nullopt};
+    view.platform_camera = platform_camera_from_json(camera_json, where);
+    view.utc_time = utc_time_of(j, where);
+    return view;
+  }
   if (camera_json.is_object() && camera_json.contains("model") && camera_json["model"] == "RPC") {
     View view{name.get<std::string>(), image, std::nullopt, Rigid3{}, std::nullopt, {0, 0}, std::nullopt};
     warn_unknown_keys(camera_json, {"model", "width", "height", "crop_offset", "pixel_centre", "image_shift", "rpc"}, where,

@@ -5,18 +5,37 @@
 // or, for a satellite image, an RPC camera (no pose: the RPC maps geodetic points to pixels itself):
 //   "camera": {"model": "RPC", "width": W, "height": H, "crop_offset": [col, row], "pixel_centre": "integer",
 //              "image_shift": [dx, dy], "rpc": {"line_off": .., ..., "line_num": [20 numbers], ...}}
+// or a sensor that does not exist yet, on a platform (sensor/platform_sensor.hpp): files or inline objects,
+//   "camera": {"model": "SENSOR", "sensor": "pushbroom.json", "platform": "flight.json", "lines": 1000,
+//              "band": "pan", "start_time_s": -0.5 | "centre_on": [x, y, z]}
 #include <iosfwd>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "camera/camera.hpp"
+#include "camera/focal_plane.hpp"
 #include "camera/rpc.hpp"
 #include "core/rigid.hpp"
 #include "io/colmap_model.hpp"
 
 namespace umbra::io {
+
+// A sensor file on a platform file. The platform is read with the scene's frame (sensor::make_sensor).
+struct PlatformCamera {
+  std::shared_ptr<const camera::FocalPlane> focal_plane;  // the sensor file, reduced to the view's band
+  std::string band;
+  nlohmann::json platform;     // the platform file's contents
+  std::string platform_where;  // its file, or the views line, for messages
+  int lines = 0;               // rows of a line sensor's image (an area sensor's are its detector's)
+  std::optional<double> start_time_s;  // of row 0; default: the image centred on the platform's t = 0
+  std::optional<Eigen::Vector3d> centre_on;  // or: the start that puts this point on the middle row
+  nlohmann::json as_written;   // the views line's camera object, written back unchanged
+  int width() const { return focal_plane->width(); }
+  int height() const;
+};
 
 struct View {
   std::string name;
@@ -26,9 +45,10 @@ struct View {
   std::optional<camera::RpcCamera> rpc;  // an RPC camera, with
   Eigen::Vector2d rpc_image_shift{0, 0};  // a bias correction in pixels (umbra-register)
   std::optional<std::string> utc_time;
+  std::optional<PlatformCamera> platform_camera;  // or a sensor on a platform
 
-  int width() const { return camera ? camera->width() : rpc->width(); }
-  int height() const { return camera ? camera->height() : rpc->height(); }
+  int width() const { return camera ? camera->width() : rpc ? rpc->width() : platform_camera->width(); }
+  int height() const { return camera ? camera->height() : rpc ? rpc->height() : platform_camera->height(); }
 };
 
 nlohmann::json view_to_json(const View& view);
