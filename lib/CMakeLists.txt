@@ -48,5 +48,5 @@ umbra_library(light
   SOURCES light/light.cpp
   DEPS umbra_shadow)
 umbra_library(synth
-  SOURCES synth/sources.cpp synth/selection.cpp synth/render.cpp synth/compare.cpp synth/outputs.cpp synth/render_job.cpp
+  SOURCES synth/sources.cpp synth/selection.cpp synth/render.cpp synth/compare.cpp synth/outputs.cpp synth/render_job.cpp synth/ground_truth_points.cpp
   DEPS umbra_light umbra_shadow umbra_raycast umbra_geo)

@@ -58,7 +58,8 @@ int main(int argc, char** argv) {
   app.add_option("--bits", job.outputs.bits, "8, 16 or 32 (float); default 8 for .png, 32 for .tif/.exr")->check(CLI::IsMember({8, 16, 32}));
   app.add_option("--output-encoding", encoding, "linear (as computed) or srgb (encode 8/16-bit output for display)")
       ->check(CLI::IsMember({"linear", "srgb"}));
-  app.add_option("--truth", truth, "ground-truth layers: depth,normal,face,object,shading,albedo,source,mask,samples or all");
+  app.add_option("--truth", truth, "ground-truth layers: depth,normal,face,object,shading,albedo,source,mask,samples,ground,\n"
+                 "displacement (SENSOR views: against the same sensor without errors) or all (all but displacement)");
   app.add_flag("--previews", job.outputs.previews, "PNG previews of the ground-truth layers");
   app.add_option("--albedo-dir", albedo_dir, "relight: sources are DIR/NAME.albedo-filtered.tif (umbra-albedo)");
   auto* light = app.add_option("--light", light_path, "relight: light file (umbra-fit-light)");

@@ -129,6 +129,9 @@ void write_image(const std::string& path, const Image<float>& image) {
 void write_image(const std::string& path, const Image<std::uint32_t>& image) {
   write_as(path, image, OIIO::TypeDesc::UINT32, OIIO::TypeDesc::UINT32);
 }
+void write_image(const std::string& path, const Image<double>& image) {
+  write_as(path, image, OIIO::TypeDesc::DOUBLE, OIIO::TypeDesc::DOUBLE);
+}
 void write_image(const std::string& path, const Image<std::uint8_t>& image) {
   write_as(path, image, OIIO::TypeDesc::UINT8, OIIO::TypeDesc::UINT8);
 }

@@ -31,6 +31,7 @@ Image<float> to_gray(const Image<float>& image);
 
 void write_image(const std::string& path, const Image<float>& image);
 void write_image(const std::string& path, const Image<std::uint32_t>& image);
+void write_image(const std::string& path, const Image<double>& image);  // float64 TIFF: coordinates
 void write_image(const std::string& path, const Image<std::uint8_t>& image);
 // Float values stored as 8 or 16-bit integers (0..1 scaled, clamped) or as 32-bit float.
 void write_image(const std::string& path, const Image<float>& image, int bits);

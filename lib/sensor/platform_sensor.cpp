@@ -181,6 +181,17 @@ ProjectionReport PlatformSensor::project_report(const Eigen::Vector3d& x_world) 
   return best;
 }
 
+ProjectionReport PlatformSensor::project_near(const Eigen::Vector3d& x_world, const Eigen::Vector2d& guess) const {
+  const Eigen::Vector2d inside(std::clamp(guess.x(), 0.0, std::nextafter(double(width()), 0.0)),
+                               std::clamp(guess.y(), 0.0, std::nextafter(double(lines_), 0.0)));
+  if (const auto point = focal_plane_.detector_point(inside)) {
+    const auto r = solve(x_world, point->array, inside);
+    if (r.status == ProjectionReport::Status::Imaged && r.pixel.y() >= 0 && r.pixel.y() < lines_)
+      if (const auto at = focal_plane_.detector_point(r.pixel); at && at->array == point->array) return r;
+  }
+  return project_report(x_world);
+}
+
 std::optional<Eigen::Vector2d> PlatformSensor::project(const Eigen::Vector3d& x_world) const {
   const auto r = project_report(x_world);
   if (r.status != ProjectionReport::Status::Imaged) return std::nullopt;

@@ -136,6 +136,16 @@ nlohmann::json write_outputs(const std::string& path, const RenderResult& r, con
       }
     preview("mask", m);
   }
+  if (!r.ground.pixels.empty()) io::write_image(layer("ground", ".ground.tif"), r.ground);
+  if (!r.geodetic.pixels.empty()) io::write_image(layer("lonlath", ".lonlath.tif"), r.geodetic);
+  if (!r.ideal_pixel.pixels.empty()) io::write_image(layer("ideal_pixel", ".ideal-pixel.tif"), r.ideal_pixel);
+  if (!r.displacement.pixels.empty()) {
+    io::write_image(layer("displacement", ".displacement.tif"), r.displacement);
+    Image<float> size(r.displacement.width, r.displacement.height, 1, NAN);
+    for (int y = 0; y < size.height; ++y)
+      for (int x = 0; x < size.width; ++x) size.at(x, y) = std::hypot(r.displacement.at(x, y, 0), r.displacement.at(x, y, 1));
+    preview("displacement", stretched(size));
+  }
   if (L.samples) {
     io::write_image(layer("samples", ".samples.tif"), r.samples);
     Image<float> f(r.samples.width, r.samples.height, 1);

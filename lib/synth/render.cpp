@@ -20,7 +20,8 @@ Layers Layers::parse(const std::string& list) {
   while (std::getline(in, name, ',')) {
     if (name.empty()) continue;
     if (name == "all") {
-      l = Layers{true, true, true, true, true, true, true, true, true};
+      const bool displacement = l.displacement;
+      l = Layers{true, true, true, true, true, true, true, true, true, true, displacement};
     } else if (name == "depth") l.depth = true;
     else if (name == "normal") l.normal = true;
     else if (name == "face") l.face = true;
@@ -30,9 +31,12 @@ Layers Layers::parse(const std::string& list) {
     else if (name == "source") l.source = true;
     else if (name == "mask") l.mask = true;
     else if (name == "samples") l.samples = true;
+    else if (name == "ground") l.ground = true;
+    else if (name == "displacement") l.displacement = true;
     else
       throw Error("ground truth: unknown layer '" + name +
-                  "' (expected depth, normal, face, object, shading, albedo, source, mask, samples or all)");
+                  "' (expected depth, normal, face, object, shading, albedo, source, mask, samples, ground, "
+                  "displacement or all)");
   }
   return l;
 }

@@ -36,7 +36,12 @@ struct Layers {
   bool source = false;   // source index + 1 (0 = none) and the source pixel position (2 floats)
   bool mask = false;     // MaskBit per pixel
   bool samples = false;  // samples spent on the pixel
-  // "depth,normal,face,object,shading,albedo,source,mask,samples" or "all"; throws umbra::Error on a wrong name.
+  // Computed after the render from the depth (synth/ground_truth_points.hpp):
+  bool ground = false;        // the scene point seen (3 floats, frame coordinates; and lon, lat, h when georeferenced)
+  bool displacement = false;  // SENSOR views: where the ideal sensor (no errors) images that point, and the
+                              // displacement ideal - actual (2 + 2 floats); not part of "all"
+  // "depth,normal,face,object,shading,albedo,source,mask,samples,ground,displacement" or "all"; throws
+  // umbra::Error on a wrong name.
   static Layers parse(const std::string& list);
 };
 
@@ -58,6 +63,8 @@ struct RenderResult {
   Image<float> depth, normal, cos_incidence, albedo, source_pixel;
   Image<std::uint32_t> face, object, source, samples;
   Image<std::uint8_t> shadow_mask, mask;
+  Image<double> ground, geodetic, ideal_pixel;  // filled by ground_truth_points()
+  Image<float> displacement;
   std::size_t rays = 0, shadow_rays = 0;
   std::size_t pixels_default = 0, pixels_neighbourhood_failed = 0, pixels_tangential = 0, pixels_no_information = 0;
   std::size_t pixels_refined = 0;  // adaptive: pixels whose corners and centre disagreed

@@ -10,6 +10,7 @@
 #include "io/view_files.hpp"
 #include "sensor/view_sensor.hpp"
 #include "synth/compare.hpp"
+#include "synth/ground_truth_points.hpp"
 
 namespace umbra::synth {
 
@@ -58,7 +59,20 @@ nlohmann::json render_target(const raycast::Scene& scene, const RenderJob& job, 
         " rounds; the transforms are the last round's");
   const auto defaults = face_defaults(used, scene.mesh().num_faces());
   stages.start("render");
-  const auto result = render_view(scene, target, used, defaults, job.render);
+  RenderOptions options = job.render;
+  const bool points_wanted = options.layers.ground || options.layers.displacement;
+  options.layers.depth |= points_wanted;  // the ground points come from it
+  auto result = render_view(scene, target, used, defaults, options);
+  if (points_wanted) {
+    stages.start("ground truth points");
+    const auto ideal = options.layers.displacement ? sensor::make_sensor(view, job.frame, sensor::SensorErrors::None)
+                                                   : nullptr;
+    auto points = ground_truth_points(target, ideal.get(), result.depth, job.frame);
+    result.ground = std::move(points.ground);
+    result.geodetic = std::move(points.geodetic);
+    result.ideal_pixel = std::move(points.ideal_pixel);
+    result.displacement = std::move(points.displacement);
+  }
   stages.start("write");
   OutputOptions out_options = job.outputs;
   if (view.rpc) out_options.rpc = view.rpc->image_coefficients(view.rpc_image_shift);
@@ -86,6 +100,9 @@ nlohmann::json run_render_job(const raycast::Scene& scene, RenderJob job, const 
   std::vector<std::vector<Eigen::Vector3d>> target_points;  // per target: which sources each render uses
   std::vector<std::unique_ptr<sensor::Sensor>> target_sensors;
   for (const io::View& t : targets) {
+    if (job.render.layers.displacement && !t.platform_camera)
+      fail(t.name, "", "the displacement layer needs a sensor view (camera model SENSOR): other cameras have no "
+                       "errors to measure");
     target_sensors.push_back(sensor::make_sensor(t, job.frame));
     target_points.push_back(visible_points(scene, *target_sensors.back(), job.footprint_step));
     points.insert(points.end(), target_points.back().begin(), target_points.back().end());
