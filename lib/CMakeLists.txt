@@ -27,7 +27,7 @@ umbra_library(platform
   SOURCES platform/trajectory.cpp platform/platform_errors.cpp platform/platform_file.cpp
   DEPS umbra_core umbra_geo)
 umbra_library(sensor
-  SOURCES sensor/sensor.cpp sensor/view_sensor.cpp sensor/platform_sensor.cpp
+  SOURCES sensor/sensor.cpp sensor/view_sensor.cpp sensor/platform_sensor.cpp sensor/rpc_fit.cpp
   DEPS umbra_camera umbra_geo umbra_io umbra_platform)
 umbra_library(raycast
   SOURCES raycast/scene.cpp raycast/item_buffer.cpp

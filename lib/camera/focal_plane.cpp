@@ -23,12 +23,13 @@ double catmull_rom(double p0, double p1, double p2, double p3, double t) {
   return p1 + 0.5 * t * (p2 - p0 + t * (2 * p0 - 5 * p1 + 4 * p2 - p3 + t * (3 * (p1 - p2) + p3 - p0)));
 }
 
-// The default mounting: image columns to the platform's right, rows backward along the track (a line later in
-// time sees the ground ahead of the earlier one), optical axis down.
+// The default mounting: focal-plane x (image columns) to the platform's left, y forward, optical axis down. Rows
+// run with time, so along the track, and the image seen from above is not mirrored: a descending (southbound)
+// pass gives north up and east to the right, as satellite products in sensor geometry are.
 Eigen::Quaterniond default_body_from_sensor() {
   Eigen::Matrix3d r;
-  r.col(0) = Eigen::Vector3d(0, 1, 0);
-  r.col(1) = Eigen::Vector3d(-1, 0, 0);
+  r.col(0) = Eigen::Vector3d(0, -1, 0);
+  r.col(1) = Eigen::Vector3d(1, 0, 0);
   r.col(2) = Eigen::Vector3d(0, 0, 1);
   return Eigen::Quaterniond(r);
 }

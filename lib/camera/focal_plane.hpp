@@ -6,7 +6,8 @@
 // and a lens field (radial + decentering polynomial and/or a grid, bicubic) that moves where a direction lands.
 //
 // Focal-plane coordinates are millimetres: x along the detector lines (image columns), y across them (along the
-// track: image rows). The sensor frame is x, y as the focal plane, z the optical axis (forward); a focal-plane
+// track: image rows). Mounted by default with x to the platform's left and y forward (a line at y > 0 looks
+// ahead), so that images seen from above are not mirrored; "mounting" turns the sensor in the body from there. The sensor frame is x, y as the focal plane, z the optical axis (forward); a focal-plane
 // point p sees the direction (p_ideal - principal point, focal length), where p_ideal = p + Δ(p) is p corrected
 // by the lens field. Pixel positions are umbra's (pixel centres at +0.5).
 #include <Eigen/Core>

@@ -10,13 +10,15 @@
 
 namespace umbra::camera {
 
-namespace {
-
-// RPC00B: 1 L P H LP LH PH L² P² H² PLH L³ LP² LH² L²P P³ PH² L²H P²H H³ and their derivatives in L and P.
-std::array<double, 20> terms(double l, double p, double h) {
+std::array<double, 20> rpc_terms(double l, double p, double h) {
   return {1, l, p, h, l * p, l * h, p * h, l * l, p * p, h * h, p * l * h, l * l * l, l * p * p, l * h * h,
           l * l * p, p * p * p, p * h * h, l * l * h, p * p * h, h * h * h};
 }
+
+namespace {
+
+std::array<double, 20> terms(double l, double p, double h) { return rpc_terms(l, p, h); }
+// Derivatives of the RPC00B terms in L and P.
 std::array<double, 20> terms_dl(double l, double p, double h) {
   return {0, 1, 0, 0, p, h, 0, 2 * l, 0, 0, p * h, 3 * l * l, p * p, h * h, 2 * l * p, 0, 0, 2 * l * h, 0, 0};
 }

@@ -16,6 +16,10 @@ struct RpcCoefficients {
   double lat_off = 0, lat_scale = 1, lon_off = 0, lon_scale = 1, height_off = 0, height_scale = 1;
 };
 
+// The 20 cubic terms of RPC00B at normalised longitude l, latitude p and height h:
+// 1 L P H LP LH PH L² P² H² PLH L³ LP² LH² L²P P³ PH² L²H P²H H³.
+std::array<double, 20> rpc_terms(double l, double p, double h);
+
 // Reads an OSSIM keyword list (ossimRpcModel, polynomial_format B). Throws umbra::Error naming the file and the
 // keyword for a missing, repeated, extra or non-numeric coefficient, a zero scale, or another polynomial format.
 RpcCoefficients read_ossim_geom(const std::string& path);

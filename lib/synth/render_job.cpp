@@ -8,6 +8,7 @@
 #include "core/stage_log.hpp"
 #include "core/statistics.hpp"
 #include "io/view_files.hpp"
+#include "sensor/rpc_fit.hpp"
 #include "sensor/view_sensor.hpp"
 #include "synth/compare.hpp"
 #include "synth/ground_truth_points.hpp"
@@ -39,6 +40,22 @@ void write_transforms(const std::string& path, const nlohmann::json& transforms)
   TextOutput out(path);
   out.stream() << transforms.dump(2) << '\n';
   out.commit();
+}
+
+// The RPC of a simulated image is fitted over the scene's ellipsoidal heights (its bounds' corners), a metre
+// beyond them.
+sensor::RpcFitOptions rpc_fit_options(const mesh::TriangleMesh& mesh, const geo::Frame& frame) {
+  const auto [lo, hi] = mesh.bounds();
+  sensor::RpcFitOptions o;
+  o.min_height_m = INFINITY;
+  o.max_height_m = -INFINITY;
+  for (int k = 0; k < 8; ++k) {
+    const Eigen::Vector3d corner(k & 1 ? hi.x() : lo.x(), k & 2 ? hi.y() : lo.y(), k & 4 ? hi.z() : lo.z());
+    const double h = frame.geodetic_from_local(corner).h_m;
+    o.min_height_m = std::min(o.min_height_m, h - 1);
+    o.max_height_m = std::max(o.max_height_m, h + 1);
+  }
+  return o;
 }
 
 // One render of `view` from the sources that reach it, written and reported.
@@ -76,9 +93,16 @@ nlohmann::json render_target(const raycast::Scene& scene, const RenderJob& job, 
   stages.start("write");
   OutputOptions out_options = job.outputs;
   if (view.rpc) out_options.rpc = view.rpc->image_coefficients(view.rpc_image_shift);
+  std::optional<sensor::RpcFit> rpc_fit;
+  if (view.platform_camera && job.frame && job.frame->georeferenced() && job.frame->cartesian()) {
+    stages.start("RPC fit");
+    rpc_fit = sensor::fit_rpc(target, *job.frame, rpc_fit_options(scene.mesh(), *job.frame));
+    out_options.rpc = rpc_fit->rpc;
+  }
   const std::string path = leave_one_out ? io::ViewFiles(job.leave_one_out_dir, view.name).render() : job.output;
   const auto written = write_outputs(path, result, job.render.layers, out_options);
   nlohmann::json report = render_report(result, target, view, used, unused, job.render.relight.has_value(), written);
+  if (rpc_fit) report["rpc_fit"] = rpc_fit->json();
   const std::string compare_name = leave_one_out ? view.name : job.compare_with;
   if (!compare_name.empty()) {
     stages.start("compare");

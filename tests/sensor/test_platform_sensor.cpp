@@ -7,6 +7,7 @@
 #include "platform/platform_errors.hpp"
 #include "platform/platform_file.hpp"
 #include "sensor/platform_sensor.hpp"
+#include "sensor/rpc_fit.hpp"
 #include "sensor/view_sensor.hpp"
 
 using namespace umbra;
@@ -51,13 +52,13 @@ double worst_round_trip(const sensor::PlatformSensor& s, double range, int steps
 
 TEST_CASE("no errors, straight flight: the linear pushbroom model exactly (Gupta & Hartley 1997)", "[sensor]") {
   const sensor::PlatformSensor s(line_sensor(), flight(), Rigid3{}, 800, -0.4);
-  // Body x = north (+y), z = down; the sensor's x = body y = east, its y = -north, z = down. A point is imaged when
-  // it is in the line's plane (y equal to the platform's): t = (y + 200) / 50; its column is f·x/(h - z)/pitch.
+  // Body x = north (+y), z = down; the sensor's x = -body y = west, its y = north, z = down. A point is imaged when
+  // it is in the line's plane (y equal to the platform's): t = (y + 200) / 50; its column is f·(-x)/(h - z)/pitch.
   double worst = 0;
   for (const Eigen::Vector3d x : {Eigen::Vector3d(3, -195, 0), Eigen::Vector3d(-41.2, -188.8, 12.5),
                                   Eigen::Vector3d(47.7, -203.9, -30), Eigen::Vector3d(0.001, -200, 500)}) {
     const double t = (x.y() + 200) / 50;
-    const Eigen::Vector2d expected(100 * x.x() / (1000 - x.z()) / 0.01 + 500, (t + 0.4) / 0.001);
+    const Eigen::Vector2d expected(-100 * x.x() / (1000 - x.z()) / 0.01 + 500, (t + 0.4) / 0.001);
     const auto p = s.project(x);
     REQUIRE(p);
     worst = std::max(worst, (*p - expected).norm());
@@ -148,7 +149,7 @@ TEST_CASE("a known roll jitter shows as a cross-track displacement of its size a
     const auto p = ideal.project(ground);
     REQUIRE(p);
     const double roll = perturbed->angles_rad(actual.time_of_row(row)).x();
-    worst = std::max(worst, std::abs((p->x() - 500) - (-roll * 100 / 0.01)));
+    worst = std::max(worst, std::abs((p->x() - 500) - roll * 100 / 0.01));  // roll > 0 looks left: +x
     CHECK(std::abs(p->y() - row) < 0.01);  // a roll moves the ground across the track only
   }
   CHECK(worst < 1e-3);
@@ -243,4 +244,47 @@ TEST_CASE("a views line with a SENSOR camera: ideal and perturbed sensors of one
   REQUIRE(perturbed);
   CHECK((*perturbed - *centre).norm() > 0.01);
   CHECK((*perturbed - *centre).norm() < 2);
+}
+
+TEST_CASE("a fitted RPC reproduces a satellite pushbroom to a small fraction of a pixel; jitter it cannot follow",
+          "[sensor][rpc]") {
+  const auto frame = geo::Frame::enu({29.97917, 31.13417, 60});
+  const auto fp = camera::FocalPlane::from_json(
+      json::parse(R"({"type": "pushbroom", "focal_length_mm": 12905, "line_period_ms": 0.1,
+                      "arrays": [{"detectors": 1500, "pitch_um": 13}], "lens": {"k1": 2e3}})"),
+      "pleiades.json");
+  const auto orbit = platform::platform_from_json(
+      json::parse(R"({"type": "orbit", "altitude_m": 694000, "inclination_deg": 98.2,
+                      "pointing": {"roll_deg": 8, "pitch_deg": -12}})"), "orbit.json", frame);
+  const Rigid3 to_scene = *geo::rigid_between(geo::Frame::ecef(), frame);
+  const auto t = sensor::time_seeing(fp, *orbit.nominal, to_scene, Eigen::Vector3d::Zero(), -600, 600);
+  REQUIRE(t);
+  const sensor::PlatformSensor s(fp, orbit.nominal, to_scene, 1500, *t - 0.075);
+  sensor::RpcFitOptions options;
+  options.min_height_m = 40;
+  options.max_height_m = 250;
+  const auto fit = sensor::fit_rpc(s, frame, options);
+  INFO(fit.json().dump());
+  CHECK(fit.check_max_px < 0.01);
+  CHECK(fit.fit_rms_px < 0.005);
+  // The RPC's pixel for a ground point agrees with the exact model's projection.
+  const camera::RpcCamera camera(fit.rpc, s.width(), s.height());
+  const auto through = s.ray({700.3, 801.7});
+  REQUIRE(through);
+  // A ground point inside the fitted height range (the scene is 100 km from the orbit's nadir: its local z
+  // plane is far above the ellipsoid there).
+  const auto below = frame.geodetic_from_local(through->origin - through->origin.z() / through->direction.z() * through->direction);
+  const geo::Geodetic g{below.lat_deg, below.lon_deg, 96};
+  const auto exact = s.project(frame.local_from_geodetic(g));
+  REQUIRE(exact);
+  const auto by_rpc = camera.project({g.lon_deg, g.lat_deg, g.h_m});
+  REQUIRE(by_rpc);
+  CHECK((by_rpc->pixel - *exact).norm() < 0.01);
+
+  platform::PlatformErrors jitter;
+  jitter.roll.sinusoids = {{2, 80, 0}};  // 2 µrad at 80 Hz: about 2 px at 694 km, 12 periods over the image
+  auto perturbed = std::make_shared<platform::PerturbedTrajectory>(orbit.nominal, jitter, *t - 1, *t + 1);
+  const sensor::PlatformSensor shaky(fp, perturbed, to_scene, 1500, *t - 0.075);
+  const auto shaky_fit = sensor::fit_rpc(shaky, frame, options);
+  CHECK(shaky_fit.check_max_px > 0.5);
 }

@@ -186,4 +186,25 @@ set +e
 "$bin/tools/umbra-sun" --from-shadows "$out/pairs.json" 2> "$out/err.txt"; rc=$?
 set -e
 [ $rc -eq 2 ] || fail "umbra-sun --from-shadows without --views: exit $rc, expected 2"
+# A sensor that does not exist yet: the sample's line scanner, butted and distorted, on a jittering flight
+# (samples/sensors). The ideal sensor's displacement truth is finite where the model is seen, about a pixel.
+src=$(cd "$(dirname "$0")/../.." && pwd)
+(cd "$src" && "$bin/tools/umbra-render" --views "$out/views.jsonl" --mesh "$out/mesh.ply" --new samples/sensors/pushbroom.jsonl \
+   --new-view pushbroom-errors -o "$out/pushbroom.png" --truth ground,displacement,mask) > "$out/pushbroom.json"
+jq -e '.width == 800 and .height == 800' "$out/pushbroom.json" > /dev/null || fail "pushbroom render report"
+oiiotool --stats "$out/pushbroom.displacement.tif" > "$out/displacement.txt"
+python3 - "$out/displacement.txt" <<'PY' || fail "displacement truth: $(cat "$out/displacement.txt")"
+import sys
+text = open(sys.argv[1]).read()
+dev = [float(v) for v in text.split("StdDev:")[1].split("(")[0].split()]
+finite = [int(v) for v in text.split("FiniteCount:")[1].split()[:2]]
+assert 0.3 < dev[0] < 3 and dev[1] < 1 and finite[0] > 400000, (dev, finite)
+PY
+set +e
+jq -c '.camera.lines = -4' "$src/samples/sensors/pushbroom.jsonl" | head -1 > "$out/bad-sensor.jsonl"
+(cd "$src" && "$bin/tools/umbra-render" --views "$out/views.jsonl" --mesh "$out/mesh.ply" --new "$out/bad-sensor.jsonl" \
+   -o "$out/bad-sensor.png" 2> "$out/err.txt"); rc=$?
+set -e
+[ $rc -eq 1 ] && grep -q "bad-sensor.jsonl:1: camera.lines: expected a positive integer" "$out/err.txt" && [ ! -e "$out/bad-sensor.png" ] \
+  || fail "a negative line count: exit $rc, $(cat "$out/err.txt")"
 echo "tool tests passed"
