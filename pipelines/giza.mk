@@ -2,11 +2,7 @@
 # its public figures, registration (per-view image shift and one 3D translation of the model), registered item
 # buffers and overlays, DSM and orthoimages as GeoTIFFs. -j safe; `make -n` is a dry run.
 #   make -f pipelines/giza.mk OUT=giza-out
-SHELL := bash
-.SHELLFLAGS := -eu -o pipefail -c
-.DELETE_ON_ERROR:
-MAKEFLAGS += --warn-undefined-variables --no-builtin-rules
-.SUFFIXES:
+include $(dir $(lastword $(MAKEFILE_LIST)))common.mk
 .SECONDARY:
 
 BIN ?= build

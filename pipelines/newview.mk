@@ -2,11 +2,7 @@
 # Settings of a scene in variables; -j safe; `make -n` is a dry run.
 #   make -f pipelines/newview.mk VIEWS=views.jsonl MESH=mesh.ply NEW=new.jsonl OUT=out
 #   make -f pipelines/newview.mk VIEWS=views.jsonl MESH=mesh.ply OUT=out loo     # leave-one-out check
-SHELL := bash
-.SHELLFLAGS := -eu -o pipefail -c
-.DELETE_ON_ERROR:
-MAKEFLAGS += --warn-undefined-variables --no-builtin-rules
-.SUFFIXES:
+include $(dir $(lastword $(MAKEFILE_LIST)))common.mk
 
 BIN ?= build
 VIEWS ?= views.jsonl

@@ -3,11 +3,7 @@
 # detector offsets, a lens field and platform jitter beside it, with the displacement truth between the two and
 # an RPC fitted to each image's exact model (in the GeoTIFF; gdalinfo shows it). Needs the Giza pipeline's
 # registered views and mesh: make -f pipelines/giza.mk first (same OUT).
-SHELL := bash
-.SHELLFLAGS := -eu -o pipefail -c
-.DELETE_ON_ERROR:
-MAKEFLAGS += --warn-undefined-variables --no-builtin-rules
-.SUFFIXES:
+include $(dir $(lastword $(MAKEFILE_LIST)))common.mk
 
 BIN ?= build
 OUT ?= giza-out

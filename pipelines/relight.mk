@@ -5,11 +5,7 @@
 #        NEW_SUN="0.6 0.5 0.6" NEW=new.jsonl OUT=out
 # The real images' sun: SUN_FILE (umbra-sun's JSON, or a measured sun), SUN="x y z", or neither (each view's
 # utc_time in FRAME).
-SHELL := bash
-.SHELLFLAGS := -eu -o pipefail -c
-.DELETE_ON_ERROR:
-MAKEFLAGS += --warn-undefined-variables --no-builtin-rules
-.SUFFIXES:
+include $(dir $(lastword $(MAKEFILE_LIST)))common.mk
 
 BIN ?= build
 VIEWS ?= views.jsonl

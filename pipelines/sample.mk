@@ -1,10 +1,6 @@
 # The demo pipeline on the project's own sample scene: make the scene, import its COLMAP model and mesh,
 # item buffers with the model check. `make -n -f pipelines/sample.mk` shows the steps; -j safe.
-SHELL := bash
-.SHELLFLAGS := -eu -o pipefail -c
-.DELETE_ON_ERROR:
-MAKEFLAGS += --warn-undefined-variables --no-builtin-rules
-.SUFFIXES:
+include $(dir $(lastword $(MAKEFILE_LIST)))common.mk
 
 BIN ?= build
 OUT ?= demo-out

@@ -1,11 +1,7 @@
 # The geometric core on the real Sceaux castle scene (../shared/data/sceaux): views, repaired meshes, full
 # resolution item buffers, registration scores and overlays for all 11 photos. -j safe; `make -n` is a dry run.
 #   make -f pipelines/sceaux.mk MESH=refine
-SHELL := bash
-.SHELLFLAGS := -eu -o pipefail -c
-.DELETE_ON_ERROR:
-MAKEFLAGS += --warn-undefined-variables --no-builtin-rules
-.SUFFIXES:
+include $(dir $(lastword $(MAKEFILE_LIST)))common.mk
 
 BIN ?= build
 DATA ?= ../shared/data/sceaux
