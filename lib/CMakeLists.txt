@@ -27,8 +27,11 @@ umbra_library(platform
   SOURCES platform/trajectory.cpp platform/platform_errors.cpp platform/platform_file.cpp
   DEPS umbra_core umbra_geo)
 umbra_library(sensor
-  SOURCES sensor/sensor.cpp sensor/view_sensor.cpp sensor/platform_sensor.cpp sensor/rpc_fit.cpp
+  SOURCES sensor/sensor.cpp sensor/view_sensor.cpp sensor/platform_sensor.cpp sensor/rpc_fit.cpp sensor/ray_height.cpp
   DEPS umbra_camera umbra_geo umbra_io umbra_platform)
+umbra_library(calibration
+  SOURCES calibration/pushbroom_fit.cpp
+  DEPS umbra_sensor Ceres::ceres)
 umbra_library(raycast
   SOURCES raycast/scene.cpp raycast/item_buffer.cpp
   DEPS umbra_sensor umbra_mesh embree TBB::tbb)

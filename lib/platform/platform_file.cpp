@@ -17,7 +17,10 @@ Pointing read_pointing(JsonRecord& r) {
   JsonRecord q = r.object("pointing");
   p.roll_deg = q.number_in_or("roll_deg", -90, 90, 0);
   p.pitch_deg = q.number_in_or("pitch_deg", -90, 90, 0);
-  p.yaw_deg = q.number_in_or("yaw_deg", -180, 180, 0);
+  p.yaw_deg = q.number_in_or("yaw_deg", -360, 360, 0);
+  p.roll_rate_deg_s = q.number_in_or("roll_rate_deg_s", -90, 90, 0);
+  p.pitch_rate_deg_s = q.number_in_or("pitch_rate_deg_s", -90, 90, 0);
+  p.yaw_rate_deg_s = q.number_in_or("yaw_rate_deg_s", -90, 90, 0);
   q.warn_unread();
   return p;
 }

@@ -26,27 +26,27 @@ Eigen::Quaterniond world_from_track(const Eigen::Vector3d& forward, const Eigen:
 
 }  // namespace
 
-Eigen::Quaterniond Pointing::track_from_body() const {
-  return (Eigen::AngleAxisd(yaw_deg * kDeg, Eigen::Vector3d::UnitZ()) *
-          Eigen::AngleAxisd(pitch_deg * kDeg, Eigen::Vector3d::UnitY()) *
-          Eigen::AngleAxisd(roll_deg * kDeg, Eigen::Vector3d::UnitX()))
+Eigen::Quaterniond Pointing::track_from_body(double t) const {
+  return (Eigen::AngleAxisd((yaw_deg + yaw_rate_deg_s * t) * kDeg, Eigen::Vector3d::UnitZ()) *
+          Eigen::AngleAxisd((pitch_deg + pitch_rate_deg_s * t) * kDeg, Eigen::Vector3d::UnitY()) *
+          Eigen::AngleAxisd((roll_deg + roll_rate_deg_s * t) * kDeg, Eigen::Vector3d::UnitX()))
       .normalized();
 }
 
 FlightLine::FlightLine(const Eigen::Vector3d& start, const Eigen::Vector3d& velocity, const Eigen::Vector3d& up,
                        const Pointing& pointing)
-    : start_(start), velocity_(velocity) {
+    : start_(start), velocity_(velocity), pointing_(pointing) {
   if (!start.allFinite() || !velocity.allFinite() || !(velocity.norm() > 0))
     throw Error("flight line: the start must be finite and the velocity finite and non-zero");
   const Eigen::Vector3d down = -up.normalized();
   if (std::abs(velocity.normalized().dot(down)) > 1 - 1e-9)
     throw Error("flight line: the velocity is vertical; a track frame needs a horizontal direction");
-  world_from_body_ = world_from_track(velocity, down) * pointing.track_from_body();
+  world_from_track_ = world_from_track(velocity, down);
 }
 
 std::optional<PlatformPose> FlightLine::pose(double t) const {
   if (!std::isfinite(t)) return std::nullopt;
-  return PlatformPose{start_ + t * velocity_, world_from_body_};
+  return PlatformPose{start_ + t * velocity_, world_from_track_ * pointing_.track_from_body(t)};
 }
 
 CircularOrbit::CircularOrbit(const OrbitSpec& spec) : spec_(spec) {
@@ -71,7 +71,6 @@ CircularOrbit::CircularOrbit(const OrbitSpec& spec) : spec_(spec) {
   const double cos_beta = (spec.ascending ? 1 : -1) * std::sqrt(std::max(0.0, 1 - sin_beta * sin_beta));
   const Eigen::Vector3d north = (z - sin_phi * p0_) / cos_phi, east = z.cross(p0_) / cos_phi;
   q0_ = (cos_beta * north + sin_beta * east).normalized();
-  track_from_body_ = spec.pointing.track_from_body();
 }
 
 Eigen::Vector3d CircularOrbit::inertial_position(double t) const {
@@ -86,7 +85,7 @@ std::optional<PlatformPose> CircularOrbit::pose(double t) const {
   const double u = mean_motion_ * t;
   const Eigen::Vector3d inertial_velocity = earth * (radius_ * mean_motion_ * (-std::sin(u) * p0_ + std::cos(u) * q0_));
   const Eigen::Vector3d forward = spec_.yaw_steering ? ground_velocity(t) : inertial_velocity;
-  return PlatformPose{position, world_from_track(forward, -position) * track_from_body_};
+  return PlatformPose{position, world_from_track(forward, -position) * spec_.pointing.track_from_body(t)};
 }
 
 Eigen::Vector3d CircularOrbit::ground_velocity(double t) const {

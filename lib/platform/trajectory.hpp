@@ -23,9 +23,12 @@ struct PlatformPose {
   Eigen::Quaterniond world_from_body;
 };
 
+// Angles at t = 0 and their rates (an agile satellite steering during an acquisition).
 struct Pointing {
   double roll_deg = 0, pitch_deg = 0, yaw_deg = 0;
-  Eigen::Quaterniond track_from_body() const;
+  double roll_rate_deg_s = 0, pitch_rate_deg_s = 0, yaw_rate_deg_s = 0;
+  Eigen::Quaterniond track_from_body(double t = 0) const;
+  bool steered() const { return roll_rate_deg_s != 0 || pitch_rate_deg_s != 0 || yaw_rate_deg_s != 0; }
 };
 
 class Trajectory {
@@ -50,7 +53,8 @@ class FlightLine final : public Trajectory {
 
  private:
   Eigen::Vector3d start_, velocity_;
-  Eigen::Quaterniond world_from_body_;
+  Eigen::Quaterniond world_from_track_;
+  Pointing pointing_;
 };
 
 // A circular Keplerian orbit (WGS84's GM) in ECEF, with the Earth turning under it at WGS84's rate (both from
@@ -82,7 +86,6 @@ class CircularOrbit final : public Trajectory {
   OrbitSpec spec_;
   double radius_, mean_motion_, earth_rate_;
   Eigen::Vector3d p0_, q0_;  // unit: the position at t = 0 and the direction of motion, in the plane
-  Eigen::Quaterniond track_from_body_;
 };
 
 struct TrajectorySample {

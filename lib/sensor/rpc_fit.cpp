@@ -6,32 +6,16 @@
 #include <vector>
 
 #include "core/error.hpp"
+#include "sensor/ray_height.hpp"
 
 namespace umbra::sensor {
 
 namespace {
 
-constexpr int kMaxHeightIterations = 60;
-
 struct Correspondence {
   geo::Geodetic ground;
   Eigen::Vector2d pixel;  // umbra convention
 };
-
-// The point of the ray at ellipsoidal height h: secant on the range, a bounded number of steps.
-std::optional<geo::Geodetic> at_height(const WorldRay& ray, const geo::Frame& frame, double h) {
-  auto height = [&](double s) { return frame.geodetic_from_local(ray.origin + s * ray.direction).h_m; };
-  double s0 = 0, h0 = height(0) - h;
-  double s1 = 1000, h1 = height(s1) - h;
-  for (int i = 0; i < kMaxHeightIterations; ++i) {
-    if (std::abs(h1) < 1e-6) return frame.geodetic_from_local(ray.origin + s1 * ray.direction);
-    if (!(std::abs(h1 - h0) > 0)) return std::nullopt;
-    const double s2 = s1 - h1 * (s1 - s0) / (h1 - h0);
-    if (!std::isfinite(s2)) return std::nullopt;
-    s0 = s1, h0 = h1, s1 = s2, h1 = height(s2) - h;
-  }
-  return std::nullopt;
-}
 
 std::vector<Correspondence> sample(const Sensor& sensor, const geo::Frame& frame, const RpcFitOptions& o, double shift) {
   std::vector<Correspondence> out;
@@ -45,7 +29,7 @@ std::vector<Correspondence> sample(const Sensor& sensor, const geo::Frame& frame
                                     sensor.height() * std::clamp((j + 0.5 + shift) / (n + 2 * shift), 0.0, 1.0));
         const auto ray = sensor.ray(pixel);
         if (!ray) continue;
-        if (const auto g = at_height(*ray, frame, h)) out.push_back({*g, pixel});
+        if (const auto x = point_at_height(*ray, frame, h)) out.push_back({frame.geodetic_from_local(*x), pixel});
       }
   }
   return out;
