@@ -18,6 +18,7 @@
 
 namespace umbra::bench {
 void bench_render_supersampling(const raycast::Scene& scene);
+void bench_pushbroom(const raycast::Scene& scene);
 }
 
 namespace {
@@ -180,5 +181,6 @@ int main(int argc, char** argv) {
               << std::endl;
     bench_cameras();
     if (views_path.empty()) bench::bench_render_supersampling(scene);
+    bench::bench_pushbroom(scene);
   });
 }

@@ -30,7 +30,7 @@ umbra_library(sensor
   SOURCES sensor/sensor.cpp sensor/view_sensor.cpp sensor/platform_sensor.cpp sensor/rpc_fit.cpp sensor/ray_height.cpp
   DEPS umbra_camera umbra_geo umbra_io umbra_platform)
 umbra_library(calibration
-  SOURCES calibration/pushbroom_fit.cpp
+  SOURCES calibration/pushbroom_fit.cpp calibration/frame_sensor.cpp
   DEPS umbra_sensor Ceres::ceres)
 umbra_library(raycast
   SOURCES raycast/scene.cpp raycast/item_buffer.cpp

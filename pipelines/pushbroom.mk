@@ -24,7 +24,7 @@ all: $(P)/img2-physical-from-img1.json $(P)/img2-physical-errors.json $(P)/backw
 $(P)/img2-physical.jsonl $(P)/img2-physical-fit.json &: $(OUT)/registered.jsonl $(OUT)/frame.json
 	mkdir -p $(P)
 	$(BIN)/tools/umbra-fit-sensor --views $(OUT)/registered.jsonl --view img2.tif --frame $(OUT)/frame.json \
-	  --heights $(HEIGHTS) --altitude $(ALTITUDE) -o $(P)/img2-physical.jsonl --report $(P)/img2-physical-fit.json
+	  --heights $(HEIGHTS) --altitude $(ALTITUDE) --name img2-physical -o $(P)/img2-physical.jsonl --report $(P)/img2-physical-fit.json
 
 $(P)/img2-physical-from-img1.json: $(P)/img2-physical.jsonl
 	$(RENDER) --new $< -o $(P)/img2-physical-from-img1.tif --compare img2.tif --truth source,mask --previews > $@.tmp

@@ -113,10 +113,11 @@ RpcFit fit_rpc(const Sensor& sensor, const geo::Frame& frame, const RpcFitOption
   const auto start = std::chrono::steady_clock::now();
   if (!frame.georeferenced() || !frame.cartesian())
     throw Error("RPC fit: the scene's frame must be georeferenced and Cartesian (enu or ecef)");
-  if (options.grid < 4 || options.heights < 2) throw Error("RPC fit: the grid needs 4 positions per side and 2 heights");
+  // The cubic in height needs 4 levels: on 3 (normalised -1, 0, 1) H³ equals H and the fit cannot tell them apart.
+  if (options.grid < 4 || options.heights < 4) throw Error("RPC fit: the grid needs 4 positions per side and 4 heights");
   if (!(options.max_height_m > options.min_height_m)) throw Error("RPC fit: the height range is empty");
   const auto points = sample(sensor, frame, options, 0);
-  if (points.size() < 100)
+  if (points.size() < 40)  // 39 unknowns per rational polynomial
     throw Error("RPC fit: only " + std::to_string(points.size()) + " rays of the sensor meet the height range");
   RpcFit fit;
   set_normalisation(fit.rpc, points);

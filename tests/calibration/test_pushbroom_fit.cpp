@@ -1,6 +1,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
+#include "calibration/frame_sensor.hpp"
 #include "calibration/pushbroom_fit.hpp"
 #include "platform/platform_file.hpp"
 #include "sensor/platform_sensor.hpp"
@@ -56,4 +57,26 @@ TEST_CASE("a physical pushbroom fitted to a known one: sub-millipixel with its o
   const auto wrong = calibration::fit_pushbroom(target, frame, options);
   INFO(wrong.report().dump());
   CHECK(wrong.check_max_px < 0.05);  // the rays' convergence over the relief tells the distance only a little
+}
+
+TEST_CASE("a COLMAP camera as a frame sensor file: its rays within a small fraction of a pixel", "[calibration]") {
+  const Rigid3 cam_from_world{Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 2, 0.5).normalized())),
+                              {1.5, -0.4, 12}};
+  for (const auto& cam : {camera::Camera(camera::Model::Pinhole, 640, 480, {520, 515, 322, 236}),
+                          camera::Camera(camera::Model::OpenCV, 640, 480, {500, 505, 318, 243, -0.28, 0.09, 0.001, -0.0012}),
+                          camera::Camera(camera::Model::SimpleRadial, 800, 600, {700, 401, 297, 0.05})}) {
+    const auto fit = calibration::frame_sensor_from_camera(cam, cam_from_world);
+    INFO(cam.info().name << ": " << fit.max_error_px << " px at most, " << fit.rms_error_px << " rms");
+    CHECK(fit.max_error_px < 0.02);
+    // Through the views file and back, a point projects where the camera puts it.
+    const auto view = fit.view("v", "");
+    CHECK(view.width() == cam.width());
+    CHECK(view.height() == cam.height());
+    const auto s = sensor::make_sensor(view, std::nullopt);
+    const Eigen::Vector3d x = cam_from_world.inverse() * Eigen::Vector3d(0.7, -0.5, 6);
+    const auto expected = cam.project(cam_from_world * x);
+    const auto p = s->project(x);
+    REQUIRE(p);
+    CHECK((*p - *expected).norm() < 0.02);
+  }
 }
