@@ -62,6 +62,17 @@ int main(int argc, char** argv) {
     std::vector<io::View> views = io::read_views(views_path);
     for (auto& v : views) {
       if (v.rpc) continue;  // an RPC maps geodetic positions itself: it does not depend on the scene's frame
+      if (v.platform_camera) {
+        // Orbits and ECEF ephemerides do not depend on the scene's frame; a flight line, scene samples and a
+        // centre_on point are in its coordinates.
+        const auto& pc = *v.platform_camera;
+        const bool ecef = pc.platform.value("type", "") == "orbit" ||
+                          (pc.platform.value("type", "") == "samples" && pc.platform.value("coordinates", "scene") == "ecef");
+        if (!ecef || pc.centre_on)
+          fail(views_path, v.name, "its platform (or centre_on) is in the scene's coordinates: umbra-georef does not "
+                                   "convert platform files; give it in ECEF (an orbit or ECEF samples)");
+        continue;
+      }
       v.cam_from_world = v.cam_from_world * motion->inverse();
     }
     TextOutput out(output);

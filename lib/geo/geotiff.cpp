@@ -53,7 +53,7 @@ TiffHandle open(const std::string& path) {
 // Writes a float32 single-band image with whatever tags `tag` sets, atomically.
 template <typename Tag>
 void write_float_tiff(const std::string& path, const Image<float>& image, double nodata, Tag tag) {
-  if (image.channels != 1) fail(path, "", "GeoTIFF output takes one band");
+  if (image.channels < 1 || image.channels > 16) fail(path, "", "GeoTIFF output takes 1 to 16 bands");
   register_tags();
   AtomicFile file(path);
   {
@@ -61,7 +61,11 @@ void write_float_tiff(const std::string& path, const Image<float>& image, double
     if (!tif) fail(path, "", "cannot create the TIFF");
     TIFFSetField(tif.get(), TIFFTAG_IMAGEWIDTH, std::uint32_t(image.width));
     TIFFSetField(tif.get(), TIFFTAG_IMAGELENGTH, std::uint32_t(image.height));
-    TIFFSetField(tif.get(), TIFFTAG_SAMPLESPERPIXEL, std::uint16_t(1));
+    TIFFSetField(tif.get(), TIFFTAG_SAMPLESPERPIXEL, std::uint16_t(image.channels));
+    if (image.channels > 1) {  // bands beyond the first are plain data to GDAL, not alpha
+      std::vector<std::uint16_t> extra(std::size_t(image.channels - 1), EXTRASAMPLE_UNSPECIFIED);
+      TIFFSetField(tif.get(), TIFFTAG_EXTRASAMPLES, std::uint16_t(extra.size()), extra.data());
+    }
     TIFFSetField(tif.get(), TIFFTAG_BITSPERSAMPLE, std::uint16_t(32));
     TIFFSetField(tif.get(), TIFFTAG_SAMPLEFORMAT, SAMPLEFORMAT_IEEEFP);
     TIFFSetField(tif.get(), TIFFTAG_PHOTOMETRIC, PHOTOMETRIC_MINISBLACK);
@@ -72,9 +76,14 @@ void write_float_tiff(const std::string& path, const Image<float>& image, double
     std::snprintf(nodata_text, sizeof nodata_text, "%.17g", nodata);
     TIFFSetField(tif.get(), kGdalNoData, nodata_text);
     tag(tif.get());
-    std::vector<float> row(std::size_t(image.width));
+    const int c = image.channels;
+    std::vector<float> row(std::size_t(image.width) * std::size_t(c));
     for (int y = 0; y < image.height; ++y) {
-      for (int x = 0; x < image.width; ++x) row[std::size_t(x)] = std::isfinite(image.at(x, y)) ? image.at(x, y) : float(nodata);
+      for (int x = 0; x < image.width; ++x)
+        for (int k = 0; k < c; ++k) {
+          const float v = image.at(x, y, k);
+          row[std::size_t(x) * std::size_t(c) + std::size_t(k)] = std::isfinite(v) ? v : float(nodata);
+        }
       if (TIFFWriteScanline(tif.get(), row.data(), std::uint32_t(y), 0) < 0) fail(path, "row " + std::to_string(y), "write failed");
     }
   }

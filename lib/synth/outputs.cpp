@@ -66,7 +66,7 @@ nlohmann::json write_outputs(const std::string& path, const RenderResult& r, con
   nlohmann::json out = {{"image", path}, {"layers", nlohmann::json::object()}, {"previews", nlohmann::json::object()}};
   Image<float> image = r.image;
   if (o.srgb && bits != 32) io::linear_to_srgb(image);
-  if (o.rpc && bits == 32 && image.channels == 1 && ext != ".exr")
+  if (o.rpc && bits == 32 && ext != ".exr")
     geo::write_rpc_tiff(path, image, *o.rpc, NAN);
   else
     io::write_image(path, image, bits);
