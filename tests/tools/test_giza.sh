@@ -33,4 +33,31 @@ gdalinfo "$out/render/img2-from-img1.tif" | grep -q "RPC Metadata" || fail "the 
 # A sun from the west changes which faces and which ground are in shade.
 oiiotool "$out/render/img1-relit-from-img1.shadow.png" "$out/render/img1-west.shadow.png" --sub --abs --printstats \
   | grep -q 'Stats Avg: 0\.0*[1-9]' || fail "a western sun must move the shadows"
+# Sensors that do not exist yet (pipelines/pushbroom.mk): img2's RPC as a physical pushbroom, well under a
+# pixel; img2 rendered through it from img1 as well as through the RPC; the perturbed sensor's displacement truth;
+# GDAL's RPC transformer on the simulated image agrees with the exact model's ground truth.
+P=$out/pushbroom
+make -s -C "$source_dir" -f pipelines/pushbroom.mk BIN="$bin" OUT="$out" -j2 "$P/img2-physical-from-img1.json" \
+  "$P/img2-physical-errors.json" >> "$out.log" 2>&1 || { cat "$out.log"; fail "pushbroom pipeline"; }
+jq -e '.check_max_px < 0.05 and .converged' "$P/img2-physical-fit.json" > /dev/null \
+  || fail "physical pushbroom fit: $(jq -c '[.check_rms_px, .check_max_px, .converged]' "$P/img2-physical-fit.json")"
+rpc_ncc=$(jq '.compare.render.ncc' "$out/render/img2-from-img1.json")
+jq -e --argjson rpc "$rpc_ncc" '.compare.render.ncc > $rpc - 0.002' "$P/img2-physical-from-img1.json" > /dev/null \
+  || fail "img2 through the physical pushbroom: $(jq -c '.compare.render.ncc' "$P/img2-physical-from-img1.json") against the RPC's $rpc_ncc"
+oiiotool --stats "$P/img2-physical-errors.displacement.tif" | grep -q "StdDev: [01]\." || fail "displacement truth of the perturbed sensor"
+gdalinfo "$P/img2-physical-from-img1.tif" | grep -q "RPC Metadata" || fail "the simulated image carries no RPC"
+"$bin/tools/umbra-render" --views "$out/registered.jsonl" --mesh "$out/pyramid.ply" --frame "$out/frame.json" \
+  --new "$P/img2-physical.jsonl" --only img1.tif -o "$P/ground-check.tif" --truth ground -q > /dev/null
+python3 - "$P" <<'PY' || fail "GDAL's RPC transformer against the exact model"
+import math, subprocess, sys
+p = sys.argv[1]
+for x, y in [(100, 100), (400, 400), (700, 650)]:
+    lon, lat, h = map(float, subprocess.run(["gdallocationinfo", "-valonly", p + "/ground-check.lonlath.tif", str(x), str(y)],
+                                            capture_output=True, text=True, check=True).stdout.split())
+    # Ground to pixel: GDAL evaluates the RPC directly (its pixel-to-ground inverse stops at 0.1 px by default).
+    out = subprocess.run(["gdaltransform", "-i", "-rpc", p + "/ground-check.tif"],
+                         input="%.12f %.12f %.6f\n" % (lon, lat, h), capture_output=True, text=True, check=True).stdout.split()
+    miss = math.hypot(float(out[0]) - (x + 0.5), float(out[1]) - (y + 0.5))
+    assert miss < 0.001, (x, y, miss)  # pixels
+PY
 echo "giza pipeline passed"
