@@ -25,7 +25,7 @@ umbra_library(mesh
   DEPS umbra_core OpenMeshCore CGAL::CGAL TBB::tbb)
 umbra_library(platform
   SOURCES platform/trajectory.cpp platform/platform_errors.cpp platform/platform_file.cpp
-  DEPS umbra_core umbra_geo)
+  DEPS umbra_core umbra_geo umbra_sun)
 umbra_library(sensor
   SOURCES sensor/sensor.cpp sensor/view_sensor.cpp sensor/platform_sensor.cpp sensor/rpc_fit.cpp sensor/ray_height.cpp
   DEPS umbra_camera umbra_geo umbra_io umbra_platform)

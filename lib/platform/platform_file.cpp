@@ -103,11 +103,18 @@ std::shared_ptr<const Trajectory> read_orbit(JsonRecord& r, const std::optional<
     r.fail("direction", "expected \"ascending\" or \"descending\", got \"" + direction + "\"");
   spec.ascending = direction == "ascending";
   spec.yaw_steering = r.boolean_or("yaw_steering", true);
+  if (r.has("local_time_of_node_h") != r.has("epoch_utc"))
+    r.fail(r.has("epoch_utc") ? "local_time_of_node_h" : "epoch_utc",
+           "missing: a plane from the node's local time needs both local_time_of_node_h and epoch_utc");
+  if (r.has("local_time_of_node_h")) {
+    spec.local_time_of_node_h = r.number_in("local_time_of_node_h", 0, 23.9999);
+    spec.epoch_utc = r.string("epoch_utc");
+  }
   spec.pointing = read_pointing(r);
   try {
     return std::make_shared<CircularOrbit>(spec);
   } catch (const Error& e) {
-    r.fail("inclination_deg", e.what());
+    r.fail(spec.local_time_of_node_h ? "epoch_utc" : "inclination_deg", e.what());
   }
 }
 

@@ -6,6 +6,7 @@
 
 #include "core/error.hpp"
 #include "geo/frame.hpp"
+#include "sun/sun.hpp"
 
 namespace umbra::platform {
 
@@ -59,6 +60,10 @@ CircularOrbit::CircularOrbit(const OrbitSpec& spec) : spec_(spec) {
   p0_ /= radius_;
   mean_motion_ = std::sqrt(GeographicLib::Constants::WGS84_GM() / (radius_ * radius_ * radius_));
   earth_rate_ = GeographicLib::Constants::WGS84_omega();
+  if (spec.local_time_of_node_h) {
+    plane_from_node_time();
+    return;
+  }
   // The direction of motion at t = 0, at azimuth β from the local (geocentric) north: the orbit's normal
   // n = p0 × q has n·z = cos φ sin β, which must be cos i (φ the geocentric latitude of p0).
   const Eigen::Vector3d z = Eigen::Vector3d::UnitZ();
@@ -71,6 +76,33 @@ CircularOrbit::CircularOrbit(const OrbitSpec& spec) : spec_(spec) {
   const double cos_beta = (spec.ascending ? 1 : -1) * std::sqrt(std::max(0.0, 1 - sin_beta * sin_beta));
   const Eigen::Vector3d north = (z - sin_phi * p0_) / cos_phi, east = z.cross(p0_) / cos_phi;
   q0_ = (cos_beta * north + sin_beta * east).normalized();
+}
+
+void CircularOrbit::plane_from_node_time() {
+  const double lt = *spec_.local_time_of_node_h;
+  if (!(lt >= 0 && lt < 24)) throw Error("orbit: the local time of the node must lie in [0, 24) hours");
+  const sun::UtcTime epoch = sun::parse_time(spec_.epoch_utc);
+  const double i = spec_.inclination_deg * kDeg;
+  // Argument of latitude at t = 0: on the pass's half of the orbit, at the geocentric latitude of `over`.
+  const double sin_u = p0_.z() / std::sin(i);
+  if (std::abs(sin_u) > 1)
+    throw Error("orbit: an inclination of " + std::to_string(spec_.inclination_deg) + " deg never reaches latitude " +
+                std::to_string(spec_.over_lat_deg) + " deg");
+  const double u0 = spec_.ascending ? std::asin(sin_u) : M_PI - std::asin(sin_u);
+  const double node_u = spec_.ascending ? 0 : M_PI;  // the node this pass crosses
+  const double t_node = std::remainder(node_u - u0, 2 * M_PI) / mean_motion_;
+  // The node's longitude when it is crossed: the subsolar point's plus 15 degrees an hour after noon; in the
+  // inertial axes (those of ECEF at t = 0) the Earth has turned by ω·t_node by then.
+  const Eigen::Vector3d sun_dir = sun::geocentric_sun(epoch, t_node).toward_ecef;
+  const double node_longitude = std::atan2(sun_dir.y(), sun_dir.x()) + (lt - 12) * 15 * kDeg + earth_rate_ * t_node;
+  const double raan = spec_.ascending ? node_longitude : node_longitude + M_PI;
+  const Eigen::Vector3d n(std::cos(raan), std::sin(raan), 0);
+  const Eigen::Vector3d m(-std::sin(raan) * std::cos(i), std::cos(raan) * std::cos(i), std::sin(i));
+  const Eigen::Vector3d over = p0_;
+  p0_ = std::cos(u0) * n + std::sin(u0) * m;
+  q0_ = -std::sin(u0) * n + std::cos(u0) * m;
+  cross_track_m_ = geo::ecef_from_geodetic({spec_.over_lat_deg, spec_.over_lon_deg, 0}).norm() *
+                   std::acos(std::clamp(over.dot(p0_), -1.0, 1.0));
 }
 
 Eigen::Vector3d CircularOrbit::inertial_position(double t) const {

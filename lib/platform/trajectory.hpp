@@ -62,8 +62,14 @@ class FlightLine final : public Trajectory {
 // orbit's plane has the given inclination, crossing that latitude northbound (ascending) or southbound. The track
 // frame: z toward the geocentre, x along the velocity (inertial, or relative to the ground with yaw steering, so
 // that the detector line stays across the ground track).
+//
+// Or, as mission planning gives it: the local solar time of the pass's own node (descending or ascending) at a UTC
+// epoch. The plane then follows from the sun (ERFA, lib/sun); at t = 0 the satellite crosses the latitude of
+// `over` on that pass, wherever the Earth has turned it (cross_track_m() says how far from `over`).
 struct OrbitSpec {
   double over_lat_deg = 0, over_lon_deg = 0;
+  std::optional<double> local_time_of_node_h;  // apparent local solar time, hours
+  std::string epoch_utc;                       // ISO 8601, with local_time_of_node_h
   double altitude_m = 0;
   double inclination_deg = 98;
   bool ascending = false;
@@ -77,6 +83,8 @@ class CircularOrbit final : public Trajectory {
   std::optional<PlatformPose> pose(double t) const override;
   Coordinates coordinates() const override { return Coordinates::Ecef; }
   double period_s() const { return 2 * M_PI / mean_motion_; }
+  // Ground distance from `over` to the point below the satellite at t = 0 (0 unless planned from a node time).
+  double cross_track_m() const { return cross_track_m_; }
   double radius_m() const { return radius_; }
   // Velocity in ECEF (relative to the ground), m/s.
   Eigen::Vector3d ground_velocity(double t) const;
@@ -84,7 +92,8 @@ class CircularOrbit final : public Trajectory {
  private:
   Eigen::Vector3d inertial_position(double t) const;  // in the ECEF axes of t = 0
   OrbitSpec spec_;
-  double radius_, mean_motion_, earth_rate_;
+  void plane_from_node_time();
+  double radius_, mean_motion_, earth_rate_, cross_track_m_ = 0;
   Eigen::Vector3d p0_, q0_;  // unit: the position at t = 0 and the direction of motion, in the plane
 };
 

@@ -68,12 +68,12 @@ UtcTime parse_time(const std::string& text) {
   return t;
 }
 
-SunPosition sun_position(const UtcTime& time, const geo::Geodetic& where, const SunOptions& options) {
-  if (!(std::abs(where.lat_deg) <= 90) || !(std::abs(where.lon_deg) <= 360) || !std::isfinite(where.h_m))
-    throw Error("sun: the place is not a valid geodetic position");
+GeocentricSun geocentric_sun(const UtcTime& time, double seconds_after, const SunOptions& options) {
   double utc1 = 0, utc2 = 0;
   if (eraDtf2d("UTC", time.year, time.month, time.day, time.hour, time.minute, time.second, &utc1, &utc2) < 0)
     throw Error("sun: time " + time.text() + " is not a valid UTC time");
+  if (!std::isfinite(seconds_after) || std::abs(seconds_after) > 1e9) throw Error("sun: time offset out of range");
+  utc2 += seconds_after / 86400.0;
   double ut11 = 0, ut12 = 0, tt1 = 0, tt2 = 0;
   if (eraUtcut1(utc1, utc2, options.dut1_s, &ut11, &ut12) < 0) throw Error("sun: UT1 conversion failed");
   if (options.delta_t_s) {
@@ -100,6 +100,15 @@ SunPosition sun_position(const UtcTime& time, const geo::Geodetic& where, const 
   eraC2t06a(tt1, tt2, ut11, ut12, 0, 0, c2t);
   double terrestrial[3];
   eraRxp(c2t, apparent, terrestrial);
+  return {Eigen::Vector3d(terrestrial[0], terrestrial[1], terrestrial[2]).normalized(), distance};
+}
+
+SunPosition sun_position(const UtcTime& time, const geo::Geodetic& where, const SunOptions& options) {
+  if (!(std::abs(where.lat_deg) <= 90) || !(std::abs(where.lon_deg) <= 360) || !std::isfinite(where.h_m))
+    throw Error("sun: the place is not a valid geodetic position");
+  const GeocentricSun sun = geocentric_sun(time, 0, options);
+  const double distance = sun.distance_au;
+  const double terrestrial[3] = {sun.toward_ecef.x(), sun.toward_ecef.y(), sun.toward_ecef.z()};
   // Topocentric: from the observer's geocentric position, so that the solar parallax (8.8") is in.
   double observer[3];
   if (eraGd2gc(ERFA_WGS84, radians(where.lon_deg), radians(where.lat_deg), where.h_m, observer) != 0)

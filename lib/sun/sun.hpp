@@ -42,6 +42,14 @@ struct SunPosition {
 
 SunPosition sun_position(const UtcTime& time, const geo::Geodetic& where, const SunOptions& options = {});
 
+// The apparent sun seen from the geocentre `seconds_after` the UTC time: a unit direction in ECEF (ITRS, polar
+// motion neglected) and the distance. Its longitude is the subsolar point's, which local solar times count from.
+struct GeocentricSun {
+  Eigen::Vector3d toward_ecef;
+  double distance_au;
+};
+GeocentricSun geocentric_sun(const UtcTime& time, double seconds_after = 0, const SunOptions& options = {});
+
 // The sun of a view: from its utc_time at the (ENU) frame's origin, as a unit direction in the frame. Throws
 // umbra::Error naming the view without a time, with a frame that has no north, or with the sun below the horizon.
 Eigen::Vector3d toward_sun_of_view(const std::string& view_name, const std::optional<std::string>& utc_time,

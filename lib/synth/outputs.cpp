@@ -54,6 +54,33 @@ Image<std::uint8_t> coloured(const Image<std::uint32_t>& ids) {
 
 }  // namespace
 
+namespace {
+
+// white: a source sees it; blue: default-filled; red: neighbourhood failed; yellow: tangential; black: none
+Image<std::uint8_t> mask_colours(const Image<std::uint8_t>& mask) {
+  Image<std::uint8_t> m(mask.width, mask.height, 3, 255);
+  for (int y = 0; y < m.height; ++y)
+    for (int x = 0; x < m.width; ++x) {
+      const auto b = mask.at(x, y);
+      std::array<std::uint8_t, 3> c{255, 255, 255};
+      if (b & kTangential) c = {230, 200, 40};
+      if (b & kNeighbourhoodFailed) c = {220, 60, 60};
+      if (b & kDefaultFilled) c = {60, 90, 220};
+      if (b & kNoInformation) c = {0, 0, 0};
+      for (int k = 0; k < 3; ++k) m.at(x, y, k) = c[k];
+    }
+  return m;
+}
+
+Image<float> vector_lengths(const Image<float>& vectors) {
+  Image<float> size(vectors.width, vectors.height, 1, NAN);
+  for (int y = 0; y < size.height; ++y)
+    for (int x = 0; x < size.width; ++x) size.at(x, y) = std::hypot(vectors.at(x, y, 0), vectors.at(x, y, 1));
+  return size;
+}
+
+}  // namespace
+
 nlohmann::json write_outputs(const std::string& path, const RenderResult& r, const Layers& L, const OutputOptions& o) {
   const std::string ext = lower_extension(path);
   if (ext != ".png" && ext != ".tif" && ext != ".tiff" && ext != ".exr")
@@ -122,29 +149,14 @@ nlohmann::json write_outputs(const std::string& path, const RenderResult& r, con
   }
   if (L.mask) {
     io::write_image(layer("mask", ".mask.png"), r.mask);
-    // white: a source sees it; blue: default-filled; red: neighbourhood failed; yellow: tangential; black: none
-    Image<std::uint8_t> m(r.mask.width, r.mask.height, 3, 255);
-    for (int y = 0; y < m.height; ++y)
-      for (int x = 0; x < m.width; ++x) {
-        const auto b = r.mask.at(x, y);
-        std::array<std::uint8_t, 3> c{255, 255, 255};
-        if (b & kTangential) c = {230, 200, 40};
-        if (b & kNeighbourhoodFailed) c = {220, 60, 60};
-        if (b & kDefaultFilled) c = {60, 90, 220};
-        if (b & kNoInformation) c = {0, 0, 0};
-        for (int k = 0; k < 3; ++k) m.at(x, y, k) = c[k];
-      }
-    preview("mask", m);
+    preview("mask", mask_colours(r.mask));
   }
   if (!r.ground.pixels.empty()) io::write_image(layer("ground", ".ground.tif"), r.ground);
   if (!r.geodetic.pixels.empty()) io::write_image(layer("lonlath", ".lonlath.tif"), r.geodetic);
   if (!r.ideal_pixel.pixels.empty()) io::write_image(layer("ideal_pixel", ".ideal-pixel.tif"), r.ideal_pixel);
   if (!r.displacement.pixels.empty()) {
     io::write_image(layer("displacement", ".displacement.tif"), r.displacement);
-    Image<float> size(r.displacement.width, r.displacement.height, 1, NAN);
-    for (int y = 0; y < size.height; ++y)
-      for (int x = 0; x < size.width; ++x) size.at(x, y) = std::hypot(r.displacement.at(x, y, 0), r.displacement.at(x, y, 1));
-    preview("displacement", stretched(size));
+    preview("displacement", stretched(vector_lengths(r.displacement)));
   }
   if (L.samples) {
     io::write_image(layer("samples", ".samples.tif"), r.samples);

@@ -7,6 +7,7 @@
 #include "platform/platform_errors.hpp"
 #include "platform/platform_file.hpp"
 #include "platform/trajectory.hpp"
+#include "sun/sun.hpp"
 
 using namespace umbra;
 using nlohmann::json;
@@ -147,4 +148,37 @@ TEST_CASE("platform files: each mistake names the file and the field", "[platfor
   CHECK_THAT(error_of(R"({"type": "flight_line", "start": [0, 0, 1], "heading_deg": 0, "speed_m_s": 3,
                           "errors": {"roll": {"sinusoids": [{"amplitude_urad": 1, "frequency_hz": -2}]}}})"),
              Catch::Contains("errors.roll.sinusoids[0].frequency_hz"));
+}
+
+TEST_CASE("orbit from the local time of its node: the node is crossed at that solar time", "[platform][sun]") {
+  platform::OrbitSpec spec;
+  spec.over_lat_deg = 29.97917;
+  spec.over_lon_deg = 31.13417;
+  spec.altitude_m = 694000;
+  spec.inclination_deg = 98.2;
+  spec.local_time_of_node_h = 10.5;
+  spec.epoch_utc = "2013-02-08T08:36:00Z";
+  const platform::CircularOrbit orbit(spec);
+  const auto p0 = orbit.pose(0)->position;
+  CHECK(std::asin(p0.normalized().z()) * 180 / M_PI ==
+        Approx(std::asin(geo::ecef_from_geodetic({spec.over_lat_deg, spec.over_lon_deg, 694000}).normalized().z()) * 180 /
+               M_PI).margin(1e-9));
+  // Southbound to the equator: find the crossing, then the local solar time below the satellite there.
+  double lo = 0, hi = 1500;
+  for (int k = 0; k < 200; ++k) {
+    const double mid = 0.5 * (lo + hi);
+    (orbit.pose(mid)->position.z() > 0 ? lo : hi) = mid;
+  }
+  const Eigen::Vector3d node = orbit.pose(lo)->position;
+  CHECK(std::abs(node.z()) < 1e-3);
+  const Eigen::Vector3d sun = sun::geocentric_sun(sun::parse_time(spec.epoch_utc), lo).toward_ecef;
+  const double hours = std::remainder(std::atan2(node.y(), node.x()) - std::atan2(sun.y(), sun.x()), 2 * M_PI) * 12 / M_PI + 12;
+  CHECK(hours == Approx(10.5).margin(1e-6));
+  CHECK(orbit.cross_track_m() > 0);
+  CHECK(std::isfinite(orbit.cross_track_m()));
+  INFO("cross-track distance from Giza: " << orbit.cross_track_m() << " m");
+  CHECK_THROWS_WITH(platform::platform_from_json(json::parse(R"({"type": "orbit", "altitude_m": 694000,
+                        "inclination_deg": 98.2, "over": {"lat": 30, "lon": 31}, "local_time_of_node_h": 10.5})"),
+                                                 "o.json", std::nullopt),
+                    Catch::Contains("epoch_utc: missing"));
 }
