@@ -288,3 +288,26 @@ TEST_CASE("a fitted RPC reproduces a satellite pushbroom to a small fraction of 
   const auto shaky_fit = sensor::fit_rpc(shaky, frame, options);
   CHECK(shaky_fit.check_max_px > 0.5);
 }
+
+TEST_CASE("bands as separate lines: a line 0.1 mm ahead sees the ground 20 rows earlier; lateral colour scales columns",
+          "[sensor]") {
+  const auto fp = camera::FocalPlane::from_json(
+      json::parse(R"({"type": "pushbroom", "focal_length_mm": 100, "line_period_ms": 1,
+                      "arrays": [{"detectors": 1000, "pitch_um": 10, "band": "red"},
+                                 {"detectors": 1000, "pitch_um": 10, "band": "nir", "centre_mm": [0, 0.1],
+                                  "lateral_colour": 2e-4}]})"), "bands.json");
+  CHECK(fp.bands() == std::vector<std::string>{"nir", "red"});
+  CHECK_THROWS_WITH(fp.band("", "views.jsonl:1"), Catch::Contains("several bands"));
+  CHECK_THROWS_WITH(fp.band("blue", "views.jsonl:1"), Catch::Contains("no band 'blue'"));
+  const sensor::PlatformSensor red(fp.band("red", "v"), flight(), Rigid3{}, 800, -0.4);
+  const sensor::PlatformSensor nir(fp.band("nir", "v"), flight(), Rigid3{}, 800, -0.4);
+  const Eigen::Vector3d x(-3.5, -190, 0);  // 350 px left of the track: columns 850
+  const auto a = red.project(x), b = nir.project(x);
+  REQUIRE(a);
+  REQUIRE(b);
+  // 0.1 mm ahead is 1 mrad (1.0002 with the band's lateral colour): 1 m ahead on the ground from 1000 m, flown
+  // over in 20 ms, 20 lines of 1 ms sooner.
+  CHECK(b->y() - a->y() == Approx(-20 * (1 + 2e-4)).margin(1e-6));
+  // Lateral colour: the nir image is 2e-4 larger about the principal point: 350 px out, 0.07 px farther.
+  CHECK(b->x() - a->x() == Approx(-(a->x() - 500) * 2e-4 / (1 + 2e-4)).margin(1e-6));
+}
