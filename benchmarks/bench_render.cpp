@@ -20,22 +20,10 @@ std::unique_ptr<sensor::Sensor> looking_at(const Eigen::Vector3d& eye, int w, in
                                                  Rigid3{Eigen::Quaterniond(r), -(r * eye)});
 }
 
+// The sharp two-tone texture: boxes bright, ground dark.
 synth::Source source(const raycast::Scene& scene, std::unique_ptr<sensor::Sensor> sensor, const std::string& name) {
-  synth::Source s;
-  s.name = name;
-  s.image = Image<float>(sensor->width(), sensor->height(), 1, 0.f);
-  for (int y = 0; y < s.image.height; ++y)
-    for (int x = 0; x < s.image.width; ++x) {
-      const auto ray = sensor->ray({x + 0.5, y + 0.5});
-      if (!ray) continue;
-      if (const auto hit = scene.intersect(ray->origin, ray->direction))
-        s.image.at(x, y) = (ray->origin + hit->distance * ray->direction).z() > 0.2 ? 0.9f : 0.2f;
-    }
-  s.buffer = raycast::render_item_buffer(scene, *sensor);
-  s.gain = {1.0};
-  s.offset = {0.0};
-  s.sensor = std::move(sensor);
-  return s;
+  return synth::textured_source(scene, std::move(sensor), name,
+                                [](const Eigen::Vector3d& x) { return x.z() > 0.2 ? 0.9 : 0.2; });
 }
 
 }  // namespace

@@ -63,6 +63,11 @@ Normalisation parse_normalisation(const std::string& name);  // "none", "gain", 
 // 10 faces is left as it is.
 nlohmann::json normalise(const std::vector<Source*>& sources, const mesh::TriangleMesh& mesh, Normalisation mode);
 
+// A real image made from a known texture (tests, benchmarks, checks against analytic truth): each pixel the
+// texture where its centre ray meets the model (0 where it meets nothing), with its item buffer, gain 1, offset 0.
+Source textured_source(const raycast::Scene& scene, std::unique_ptr<sensor::Sensor> sensor, const std::string& name,
+                       const std::function<double(const Eigen::Vector3d&)>& texture);
+
 // The sources of a render: of `views`, those that can see one of `points` (the new view's, visible_points()),
 // each with its item buffer (k×k supersampled, or adaptively: k×k only where faces meet) and the image
 // `image_of(view)` names. The others are not loaded; their names go to `left_out`. With `buffer_dir`, item buffers umbra-itembuf wrote there (NAME.ids.tif,

@@ -34,20 +34,7 @@ synth::Source nadir_photo(const raycast::Scene& scene) {
   const Rigid3 cam_from_world{Eigen::Quaterniond(Eigen::AngleAxisd(M_PI, Vector3d::UnitX())), {0, 0, 100}};
   auto sensor = std::make_unique<sensor::CentralSensor>(
       camera::Camera(camera::Model::Pinhole, 1400, 1400, {10000, 10000, 700, 700}), cam_from_world);
-  synth::Source s;
-  s.name = "nadir";
-  s.image = Image<float>(1400, 1400, 1, 0.f);
-  for (int y = 0; y < 1400; ++y)
-    for (int x = 0; x < 1400; ++x) {
-      const auto ray = sensor->ray({x + 0.5, y + 0.5});
-      if (const auto hit = scene.intersect(ray->origin, ray->direction))
-        s.image.at(x, y) = float(ground_texture(ray->origin + hit->distance * ray->direction));
-    }
-  s.buffer = raycast::render_item_buffer(scene, *sensor);
-  s.gain = {1.0};
-  s.offset = {0.0};
-  s.sensor = std::move(sensor);
-  return s;
+  return synth::textured_source(scene, std::move(sensor), "nadir", ground_texture);
 }
 
 }  // namespace

@@ -51,24 +51,10 @@ Rigid3 look_at(const Vector3d& eye, const Vector3d& target) {
   return {Eigen::Quaterniond(r), -(r * eye)};
 }
 
-// A real image of the scene with the known texture: each pixel the texture where its centre ray meets the model.
+// A real image of the scene with the known texture.
 synth::Source make_source(const raycast::Scene& scene, std::unique_ptr<sensor::Sensor> sensor, const std::string& name,
                           double (*value)(const Vector3d&) = texture) {
-  synth::Source s;
-  s.name = name;
-  s.image = Image<float>(sensor->width(), sensor->height(), 1, 0.f);
-  for (int y = 0; y < s.image.height; ++y)
-    for (int x = 0; x < s.image.width; ++x) {
-      const auto ray = sensor->ray({x + 0.5, y + 0.5});
-      if (!ray) continue;
-      if (const auto hit = scene.intersect(ray->origin, ray->direction))
-        s.image.at(x, y) = float(value(ray->origin + hit->distance * ray->direction));
-    }
-  s.buffer = raycast::render_item_buffer(scene, *sensor);
-  s.gain = {1.0};
-  s.offset = {0.0};
-  s.sensor = std::move(sensor);
-  return s;
+  return synth::textured_source(scene, std::move(sensor), name, value);
 }
 
 std::unique_ptr<sensor::Sensor> pinhole(const Vector3d& eye, int w = 320, int h = 240) {
