@@ -8,6 +8,9 @@
 #include "platform/platform_file.hpp"
 #include "sensor/platform_sensor.hpp"
 #include "sensor/rpc_fit.hpp"
+#include "sensor/ray_height.hpp"
+#include "geo/geotiff.hpp"
+#include "test_data.hpp"
 #include "sensor/view_sensor.hpp"
 
 using namespace umbra;
@@ -310,4 +313,44 @@ TEST_CASE("bands as separate lines: a line 0.1 mm ahead sees the ground 20 rows 
   CHECK(b->y() - a->y() == Approx(-20 * (1 + 2e-4)).margin(1e-6));
   // Lateral colour: the nir image is 2e-4 larger about the principal point: 350 px out, 0.07 px farther.
   CHECK(b->x() - a->x() == Approx(-(a->x() - 500) * 2e-4 / (1 + 2e-4)).margin(1e-6));
+}
+
+TEST_CASE("GDAL's RPC transformer on a simulated satellite image agrees with the exact model within the fit's error",
+          "[sensor][rpc][gdal]") {
+  const auto frame = geo::Frame::enu({29.97917, 31.13417, 60});
+  const auto fp = camera::FocalPlane::from_json(
+      json::parse(R"({"type": "pushbroom", "focal_length_mm": 18000, "line_period_ms": 0.074,
+                      "arrays": [{"detectors": 600, "pitch_um": 13}]})"), "pleiades.json");
+  const auto orbit = platform::platform_from_json(
+      json::parse(R"({"type": "orbit", "altitude_m": 694000, "inclination_deg": 98.2, "pointing": {"pitch_deg": -10}})"),
+      "orbit.json", frame);
+  const Rigid3 to_scene = *geo::rigid_between(geo::Frame::ecef(), frame);
+  const auto t = sensor::time_seeing(fp, *orbit.nominal, to_scene, Eigen::Vector3d::Zero(), -120, 120);
+  REQUIRE(t);
+  const sensor::PlatformSensor s(fp, orbit.nominal, to_scene, 500, *t - 0.0185);
+  sensor::RpcFitOptions options;
+  options.min_height_m = 40;
+  options.max_height_m = 250;
+  const auto fit = sensor::fit_rpc(s, frame, options);
+  const auto dir = scratch_dir("pushbroom_gdal_rpc");
+  const std::string path = (dir / "simulated.tif").string();
+  geo::write_rpc_tiff(path, Image<float>(s.width(), s.height(), 1, 0.f), fit.rpc, -9999);
+  for (const Eigen::Vector2d pixel : {Eigen::Vector2d(20.5, 30.5), Eigen::Vector2d(300.5, 250.5), Eigen::Vector2d(577.2, 480.9)})
+    for (const double h : {60.0, 200.0}) {
+      const auto ray = s.ray(pixel);
+      const auto x = sensor::point_at_height(*ray, frame, h);
+      REQUIRE(x);
+      const auto g = frame.geodetic_from_local(*x);
+      char point[128];
+      std::snprintf(point, sizeof point, "%.12f %.12f %.6f", g.lon_deg, g.lat_deg, g.h_m);
+      const std::string command = "echo '" + std::string(point) + "' | gdaltransform -i -rpc '" + path + "' 2>/dev/null";
+      FILE* pipe = popen(command.c_str(), "r");
+      REQUIRE(pipe);
+      double gx = 0, gy = 0;
+      const int read = std::fscanf(pipe, "%lf %lf", &gx, &gy);
+      pclose(pipe);
+      REQUIRE(read == 2);
+      INFO("pixel " << pixel.transpose() << " at " << h << " m: GDAL " << gx << " " << gy << "; fit check " << fit.check_max_px);
+      CHECK((Eigen::Vector2d(gx, gy) - pixel).norm() < fit.check_max_px + 1e-3);
+    }
 }
