@@ -29,6 +29,9 @@ umbra_library(platform
 umbra_library(sensor
   SOURCES sensor/sensor.cpp sensor/view_sensor.cpp sensor/platform_sensor.cpp sensor/rpc_fit.cpp sensor/ray_height.cpp
   DEPS umbra_camera umbra_geo umbra_io umbra_platform)
+umbra_library(plan
+  SOURCES plan/acquisition.cpp
+  DEPS umbra_io)
 umbra_library(calibration
   SOURCES calibration/pushbroom_fit.cpp calibration/frame_sensor.cpp
   DEPS umbra_sensor Ceres::ceres)
@@ -51,5 +54,5 @@ umbra_library(light
   SOURCES light/light.cpp
   DEPS umbra_shadow)
 umbra_library(synth
-  SOURCES synth/sources.cpp synth/selection.cpp synth/render.cpp synth/compare.cpp synth/outputs.cpp synth/render_job.cpp synth/ground_truth_points.cpp
+  SOURCES synth/sources.cpp synth/selection.cpp synth/render.cpp synth/compare.cpp synth/outputs.cpp synth/render_job.cpp synth/ground_truth_points.cpp synth/pair_truth.cpp
   DEPS umbra_light umbra_shadow umbra_raycast umbra_geo)

@@ -52,3 +52,4 @@ umbra_test(test_trajectory SOURCES platform/test_trajectory.cpp DEPS umbra_platf
 umbra_test(test_platform_sensor SOURCES sensor/test_platform_sensor.cpp DEPS umbra_sensor umbra_test_main)
 umbra_test(test_pushbroom_fit SOURCES calibration/test_pushbroom_fit.cpp DEPS umbra_calibration umbra_test_main)
 umbra_test(test_pushbroom_render SOURCES synth/test_pushbroom_render.cpp DEPS umbra_synth umbra_test_main)
+umbra_test(test_acquisition SOURCES plan/test_acquisition.cpp DEPS umbra_plan umbra_synth umbra_test_main)

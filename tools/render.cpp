@@ -37,6 +37,8 @@ int main(int argc, char** argv) {
   app.example("umbra-render --views demo-out/views.jsonl --mesh demo-out/mesh.ply --new demo-out/new.jsonl \\\n"
               "      --albedo-dir demo-out/relit/albedo --light demo-out/light.json --toward-sun 0.6 0.5 0.6 \\\n"
               "      -o demo-out/relit-east.png --output-encoding srgb --truth all --previews");
+  app.example("umbra-render --views demo-out/views.jsonl --mesh demo-out/mesh.ply --new demo-out/plan-pair.jsonl \\\n"
+              "      --new-view plan-left --pair plan-right -o demo-out/pair-left.png --previews");
   cli::SceneOptions scene;
   synth::RenderJob job;
   std::string new_path, new_view, like, albedo_dir, light_path, truth, encoding = "linear", visibility = "depth";
@@ -47,6 +49,9 @@ int main(int argc, char** argv) {
   scene.add_frame(app, "the scene's frame file (RPC views, sun from a time)");
   auto* new_opt = app.add_option("--new", new_path, "views file of the new view(s) (virtual views)");
   app.add_option("--new-view", new_view, "which view of --new (default: its only one)")->needs(new_opt);
+  std::string pair_name;
+  app.add_option("--pair", pair_name, "another view of --new: where each pixel's point falls in it, visibility, disparity")
+      ->needs(new_opt);
   auto* like_opt = app.add_option("--like", like, "the new view is the camera of this real view")->excludes(new_opt);
   app.add_option("--exclude", job.exclude, "real views not used as sources (repeatable)");
   app.add_option("--only", job.only, "use only these real views as sources (repeatable)");
@@ -90,7 +95,11 @@ int main(int argc, char** argv) {
       if (job.output.empty()) throw UsageError("where to write the image: -o FILE");
       if (like.empty() && new_path.empty()) throw UsageError("the new view: --like NAME or --new FILE");
       if (!like.empty()) job.target = io::pick_view(job.real, scene.views_path, like, "--like");
-      if (!new_path.empty()) job.target = io::pick_view(io::read_views(new_path), new_path, new_view, "--new-view");
+      if (!new_path.empty()) {
+        const auto all = io::read_views(new_path);
+        job.target = io::pick_view(all, new_path, new_view, "--new-view");
+        if (!pair_name.empty()) job.pair = io::pick_view(all, new_path, pair_name, "--pair");
+      }
     }
     job.outputs.srgb = encoding == "srgb";
     job.render.layers = synth::Layers::parse(truth);

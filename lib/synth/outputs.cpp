@@ -158,6 +158,12 @@ nlohmann::json write_outputs(const std::string& path, const RenderResult& r, con
     io::write_image(layer("displacement", ".displacement.tif"), r.displacement);
     preview("displacement", stretched(vector_lengths(r.displacement)));
   }
+  if (!r.pair_pixel.pixels.empty()) {
+    io::write_image(layer("pair_pixel", ".pair-pixel.tif"), r.pair_pixel);
+    io::write_image(layer("disparity", ".disparity.tif"), r.disparity);
+    io::write_image(layer("pair_visibility", ".pair-visibility.png"), r.pair_visibility);
+    preview("disparity", stretched(r.disparity));
+  }
   if (L.samples) {
     io::write_image(layer("samples", ".samples.tif"), r.samples);
     Image<float> f(r.samples.width, r.samples.height, 1);

@@ -23,7 +23,8 @@ struct OutputOptions {
 
 // `path`'s extension picks the format; layers go to the same name with .depth.tif, .normal.tif, .face.tif,
 // .object.tif, .cos.tif, .shadow.png, .albedo.tif, .source.tif, .source-pixel.tif, .mask.png, .samples.tif, and
-// (float64) .ground.tif, .lonlath.tif, .ideal-pixel.tif with (float) .displacement.tif.
+// (float64) .ground.tif, .lonlath.tif, .ideal-pixel.tif with (float) .displacement.tif; with a pair,
+// .pair-pixel.tif (float64), .disparity.tif and .pair-visibility.png (synth/pair_truth.hpp).
 // Returns {"image": path, "layers": {name: path}, "previews": {...}}.
 nlohmann::json write_outputs(const std::string& path, const RenderResult& result, const Layers& layers,
                              const OutputOptions& options);

@@ -65,6 +65,9 @@ struct RenderResult {
   Image<std::uint8_t> shadow_mask, mask;
   Image<double> ground, geodetic, ideal_pixel;  // filled by ground_truth_points()
   Image<float> displacement;
+  Image<double> pair_pixel;  // filled by pair_truth() (render_job with a pair view)
+  Image<float> disparity;
+  Image<std::uint8_t> pair_visibility;
   std::size_t rays = 0, shadow_rays = 0;
   std::size_t pixels_default = 0, pixels_neighbourhood_failed = 0, pixels_tangential = 0, pixels_no_information = 0;
   std::size_t pixels_refined = 0;  // adaptive: pixels whose corners and centre disagreed

@@ -12,6 +12,7 @@
 #include "sensor/view_sensor.hpp"
 #include "synth/compare.hpp"
 #include "synth/ground_truth_points.hpp"
+#include "synth/pair_truth.hpp"
 
 namespace umbra::synth {
 
@@ -78,7 +79,7 @@ nlohmann::json render_target(const raycast::Scene& scene, const RenderJob& job, 
   stages.start("render");
   RenderOptions options = job.render;
   const bool points_wanted = options.layers.ground || options.layers.displacement;
-  options.layers.depth |= points_wanted;  // the ground points come from it
+  options.layers.depth |= points_wanted || job.pair.has_value();  // the ground points and the pair truth come from it
   auto result = render_view(scene, target, used, defaults, options);
   if (points_wanted) {
     stages.start("ground truth points");
@@ -89,6 +90,14 @@ nlohmann::json render_target(const raycast::Scene& scene, const RenderJob& job, 
     result.geodetic = std::move(points.geodetic);
     result.ideal_pixel = std::move(points.ideal_pixel);
     result.displacement = std::move(points.displacement);
+  }
+  std::optional<PairTruth> pair;
+  if (job.pair && !leave_one_out) {
+    stages.start("pair truth");
+    pair = pair_truth(scene, target, *sensor::make_sensor(*job.pair, job.frame), result.depth);
+    result.pair_pixel = std::move(pair->position_in_b);
+    result.disparity = std::move(pair->disparity);
+    result.pair_visibility = std::move(pair->visibility);
   }
   stages.start("write");
   OutputOptions out_options = job.outputs;
@@ -103,6 +112,9 @@ nlohmann::json render_target(const raycast::Scene& scene, const RenderJob& job, 
   const auto written = write_outputs(path, result, job.render.layers, out_options);
   nlohmann::json report = render_report(result, target, view, used, unused, job.render.relight.has_value(), written);
   if (rpc_fit) report["rpc_fit"] = rpc_fit->json();
+  if (pair)
+    report["pair"] = {{"with", job.pair->name}, {"visible", pair->visible}, {"hidden", pair->hidden},
+                      {"outside", pair->outside}};
   const std::string compare_name = leave_one_out ? view.name : job.compare_with;
   if (!compare_name.empty()) {
     stages.start("compare");

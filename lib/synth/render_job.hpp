@@ -19,6 +19,7 @@ struct RenderJob {
   std::vector<io::View> real;         // the real views (the views file)
   std::string real_views_path;        // for messages
   std::optional<io::View> target;     // the new view; none: leave one out
+  std::optional<io::View> pair;       // the other view of a pair: correspondence truth toward it (pair_truth.hpp)
   std::string output;                 // the image (one target)
   std::string leave_one_out_dir;      // leave one out: DIR/NAME.png per real view
   std::vector<std::string> exclude, only;

@@ -37,7 +37,7 @@ run_example() {
 }
 
 tools="umbra-make-sample umbra-import-colmap umbra-import-mesh umbra-align umbra-estimate-up umbra-sun umbra-fit-light
-       umbra-albedo umbra-render umbra-make-pyramid umbra-georef umbra-import-rpc umbra-register umbra-fit-sensor umbra-ortho
+       umbra-albedo umbra-plan umbra-render umbra-make-pyramid umbra-georef umbra-import-rpc umbra-register umbra-fit-sensor umbra-ortho
        umbra-itembuf umbra-shadowbuf umbra-bench"
 for tool in $tools; do
   help=$("$tool" --help) || fail "$tool --help exits non-zero"

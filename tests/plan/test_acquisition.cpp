@@ -1,0 +1,99 @@
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "core/error.hpp"
+#include "plan/acquisition.hpp"
+#include "raycast/item_buffer.hpp"
+#include "sensor/view_sensor.hpp"
+#include "synth/pair_truth.hpp"
+
+using namespace umbra;
+using Eigen::Vector3d;
+
+namespace {
+
+// A 200 m ground square at z = 0 with a 6 m box (4 m high) on it at the origin.
+mesh::TriangleMesh plane_and_box() {
+  mesh::TriangleMesh m;
+  m.vertices = {{-100, -100, 0}, {100, -100, 0}, {100, 100, 0}, {-100, 100, 0}};
+  m.faces = {{0, 1, 2}, {0, 2, 3}};
+  const std::uint32_t base = 4;
+  for (int i = 0; i < 8; ++i) m.vertices.emplace_back(i & 1 ? 3 : -3, i & 2 ? 3 : -3, i & 4 ? 4 : 0);
+  const std::uint32_t faces[10][3] = {{4, 5, 7}, {4, 7, 6}, {0, 1, 5}, {0, 5, 4}, {2, 6, 7},
+                                      {2, 7, 3}, {0, 4, 6}, {0, 6, 2}, {1, 3, 7}, {1, 7, 5}};
+  for (const auto& f : faces) m.faces.push_back({base + f[0], base + f[1], base + f[2]});
+  m.object_ids.assign(m.faces.size(), 0);
+  m.source_faces.resize(m.faces.size());
+  for (std::size_t i = 0; i < m.faces.size(); ++i) m.source_faces[i] = std::uint32_t(i);
+  return m;
+}
+
+}  // namespace
+
+TEST_CASE("look_at: the camera sees its target at the principal point, image up toward up", "[plan]") {
+  const camera::Camera cam(camera::Model::Pinhole, 640, 480, {500, 500, 320, 240});
+  const Rigid3 pose = plan::look_at({10, -30, 20}, {1, 2, 3}, {0, 0, 1});
+  const auto centre = cam.project(pose * Vector3d(1, 2, 3));
+  REQUIRE(centre);
+  CHECK((*centre - Eigen::Vector2d(320, 240)).norm() < 1e-9);
+  const auto above = cam.project(pose * Vector3d(1, 2, 4));
+  CHECK(above->y() < 240);  // up is up in the image
+  CHECK_THROWS_AS(plan::look_at({0, 0, 10}, {0, 0, 0}, {0, 0, 1}), Error);
+}
+
+TEST_CASE("a rectified pair over a plane and a box: disparities f·B/Z exactly, occlusions beside the box",
+          "[plan][synth]") {
+  const auto mesh = plane_and_box();
+  const raycast::Scene scene(mesh);
+  const camera::Camera cam(camera::Model::Pinhole, 400, 300, {400, 400, 200, 150});
+  plan::StereoPair pair;
+  pair.distance = 50;
+  pair.base_to_height = 0.2;  // B = 10 m
+  pair.converged = false;
+  const auto views = plan::stereo_pair("s", cam, pair);
+  REQUIRE(views.size() == 2);
+  const auto a = sensor::make_sensor(views[0], std::nullopt), b = sensor::make_sensor(views[1], std::nullopt);
+  const auto buffer = raycast::render_item_buffer(scene, *a);
+  const auto truth = synth::pair_truth(scene, *a, *b, buffer.depth);
+  double worst_ground = 0, worst_top = 0;
+  std::size_t ground = 0, top = 0;
+  for (int y = 0; y < 300; ++y)
+    for (int x = 0; x < 400; ++x) {
+      if (truth.visibility.at(x, y) != synth::kPairVisible) continue;
+      CHECK(std::abs(truth.position_in_b.at(x, y, 1) - (y + 0.5)) < 1e-9);  // rectified: same row
+      const float d = truth.disparity.at(x, y);
+      const std::uint32_t face = buffer.ids.at(x, y) - 1;
+      if (face < 2) worst_ground = std::max(worst_ground, std::abs(d - 400.0 * 10 / 50)), ++ground;
+      if (face == 2 || face == 3) worst_top = std::max(worst_top, std::abs(d - 400.0 * 10 / 46)), ++top;
+    }
+  CHECK(ground > 50000);
+  CHECK(top > 1000);
+  CHECK(worst_ground < 1e-3);
+  CHECK(worst_top < 1e-3);
+  CHECK(truth.hidden > 100);   // the ground beside the box that the right camera cannot see
+  CHECK(truth.outside > 10000);  // a band of A (80 px of disparity wide) beyond the edge of B's image
+}
+
+TEST_CASE("converged pair and camera path: both see the target centred; the path passes through its key frames",
+          "[plan]") {
+  const camera::Camera cam(camera::Model::Pinhole, 640, 480, {500, 500, 320, 240});
+  plan::StereoPair pair;
+  pair.target = {5, 5, 2};
+  pair.distance = 80;
+  pair.base_to_height = 0.5;
+  const auto views = plan::stereo_pair("c", cam, pair);
+  for (const auto& v : views) CHECK((*cam.project(v.cam_from_world * pair.target) - Eigen::Vector2d(320, 240)).norm() < 1e-9);
+  const Vector3d c0 = camera_center(views[0].cam_from_world), c1 = camera_center(views[1].cam_from_world);
+  CHECK((c1 - c0).norm() == Approx(40));
+  const std::vector<plan::KeyFrame> keys = {{{-30, -30, 20}, {0, 0, 0}}, {{30, -30, 25}, {0, 0, 0}}, {{30, 30, 15}, {0, 0, 2}}};
+  const auto path = plan::camera_path("m", cam, keys, {0, 0, 1}, 61);
+  REQUIRE(path.size() == 61);
+  CHECK(path[30].name == "m-0030");
+  CHECK((camera_center(path[0].cam_from_world) - keys[0].eye).norm() < 1e-9);
+  CHECK((camera_center(path[30].cam_from_world) - keys[1].eye).norm() < 1e-9);
+  CHECK((camera_center(path[60].cam_from_world) - keys[2].eye).norm() < 1e-9);
+  double largest_step = 0;
+  for (std::size_t i = 1; i < path.size(); ++i)
+    largest_step = std::max(largest_step, path[i].cam_from_world.rotation.angularDistance(path[i - 1].cam_from_world.rotation));
+  CHECK(largest_step < 0.1);  // smooth: no frame turns by more than 6 degrees
+}

@@ -1,0 +1,117 @@
+// umbra-plan: virtual views for acquisitions nobody has made: a camera placed by where it is and what it looks at,
+// a stereo pair by base-to-height ratio, a camera path through key frames (plan/acquisition.hpp). Writes a views
+// file that umbra-render and umbra-itembuf take with --new.
+#include "common/scene_options.hpp"
+#include "common/tool_app.hpp"
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
+#include "plan/acquisition.hpp"
+
+using namespace umbra;
+
+namespace {
+
+struct CameraOptions {
+  std::string like;
+  std::string model = "SIMPLE_PINHOLE";
+  int width = 1000, height = 1000;
+  std::vector<double> params;
+  double focal = 1000;
+};
+
+camera::Camera camera_of(const CameraOptions& o, const cli::SceneOptions& scene) {
+  if (!o.like.empty()) {
+    for (const auto& v : scene.read_views())
+      if (v.name == o.like) {
+        if (!v.camera) fail(scene.views_path, v.name, "--like needs a central camera (not an RPC or sensor view)");
+        return *v.camera;
+      }
+    fail(scene.views_path, "", "no view named '" + o.like + "' (--like)");
+  }
+  const camera::ModelInfo* info = camera::find_model(o.model);
+  if (!info) throw UsageError("--model: unknown camera model '" + o.model + "'");
+  std::vector<double> params = o.params;
+  if (params.empty()) {
+    if (info->model != camera::Model::SimplePinhole && info->model != camera::Model::Pinhole)
+      throw UsageError("--model " + o.model + " needs --params (" + info->params_info + ")");
+    params = info->model == camera::Model::SimplePinhole
+                 ? std::vector<double>{o.focal, o.width / 2.0, o.height / 2.0}
+                 : std::vector<double>{o.focal, o.focal, o.width / 2.0, o.height / 2.0};
+  }
+  return camera::Camera(info->model, o.width, o.height, params);
+}
+
+Eigen::Vector3d vec(const std::vector<double>& v) { return {v[0], v[1], v[2]}; }
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  cli::ToolApp app("umbra-plan",
+                   "Writes virtual views (a views file) for acquisitions: a camera at --eye looking at --target, a stereo pair\n"
+                   "by base-to-height ratio (converged on the target, or parallel and rectified), or a camera path through key\n"
+                   "frames for a sequence. Cameras are SIMPLE_PINHOLE from --width --height --focal, another COLMAP model with\n"
+                   "--model --params, or the intrinsics of a real view (--like with --views).");
+  app.example("umbra-plan look-at --eye 12 -20 14 --target 0 0 2 --width 640 --height 480 --focal 600 -o demo-out/plan-one.jsonl");
+  app.example("umbra-plan stereo --target 0 0 0 --distance 40 --base-to-height 0.25 --rectified --width 640 --height 480 \\\n"
+              "      --focal 700 -o demo-out/plan-pair.jsonl");
+  app.example("umbra-plan path --key 30 -30 25 0 0 0 --key 30 30 20 0 0 2 --key -30 30 25 0 0 0 --frames 60 \\\n"
+              "      --views demo-out/views.jsonl --like view1.png -o demo-out/plan-path.jsonl");
+  cli::SceneOptions scene;
+  CameraOptions cam;
+  std::string output = "-", name = "plan";
+  std::vector<double> up{0, 0, 1};
+  scene.add_views(app, false, "views file of the real views (for --like)");
+  app.add_option("--like", cam.like, "take the intrinsics of this real view");
+  app.add_option("--model", cam.model, "COLMAP camera model")->excludes("--like");
+  app.add_option("--width", cam.width, "image width")->check(CLI::Range(1, 1 << 16));
+  app.add_option("--height", cam.height, "image height")->check(CLI::Range(1, 1 << 16));
+  app.add_option("--focal", cam.focal, "focal length in pixels (SIMPLE_PINHOLE, PINHOLE)")->check(CLI::PositiveNumber);
+  app.add_option("--params", cam.params, "the model's parameters, in COLMAP's order");
+  app.add_option("--up", up, "the scene's up")->expected(3);
+  app.add_option("--name", name, "name of the view (pairs: NAME-left, NAME-right; paths: NAME-0000 ...)");
+  app.add_option("-o,--output", output, "views file ('-': stdout)");
+  app.require_subcommand(1);
+  app.fallthrough();  // the camera and output options may follow the subcommand
+  std::vector<double> eye, target{0, 0, 0}, base{1, 0, 0}, keys;
+  double distance = 100, ratio = 0.3;
+  bool rectified = false;
+  int frames = 60;
+  auto* one = app.add_subcommand("look-at", "one camera at --eye looking at --target");
+  one->add_option("--eye", eye, "camera centre")->expected(3)->required();
+  one->add_option("--target", target, "the point it looks at")->expected(3);
+  auto* stereo = app.add_subcommand("stereo", "a pair above --target at --distance, base = ratio x distance");
+  stereo->add_option("--target", target, "the point both look at")->expected(3);
+  stereo->add_option("--distance", distance, "from the base's middle to the target, along up")->check(CLI::PositiveNumber);
+  stereo->add_option("--base-to-height", ratio, "base-to-height ratio")->check(CLI::PositiveNumber);
+  stereo->add_option("--base-direction", base, "direction of the base (made horizontal)")->expected(3);
+  stereo->add_flag("--rectified", rectified, "parallel optical axes looking down (disparity = column difference)");
+  auto* path = app.add_subcommand("path", "a camera path through key frames (smooth positions, slerped rotations)");
+  path->add_option("--key", keys, "a key frame: eye x y z, target x y z (repeatable, at least 2)")->expected(6)
+      ->allow_extra_args(false)->take_all()->required();
+  path->add_option("--frames", frames, "number of frames")->check(CLI::Range(2, 1000000));
+  return app.run(argc, argv, [&] {
+    const camera::Camera camera = camera_of(cam, scene);
+    std::vector<io::View> views;
+    if (*one) {
+      views.push_back(plan::virtual_view(name, camera, plan::look_at(vec(eye), vec(target), vec(up))));
+    } else if (*stereo) {
+      plan::StereoPair p;
+      p.target = vec(target);
+      p.up = vec(up);
+      p.base_direction = vec(base);
+      p.distance = distance;
+      p.base_to_height = ratio;
+      p.converged = !rectified;
+      views = plan::stereo_pair(name, camera, p);
+    } else {
+      if (keys.size() < 12 || keys.size() % 6 != 0) throw UsageError("--key: at least two key frames of 6 numbers each");
+      std::vector<plan::KeyFrame> frames_in;
+      for (std::size_t k = 0; k < keys.size(); k += 6)
+        frames_in.push_back({{keys[k], keys[k + 1], keys[k + 2]}, {keys[k + 3], keys[k + 4], keys[k + 5]}});
+      views = plan::camera_path(name, camera, frames_in, vec(up), frames);
+    }
+    TextOutput out(output);
+    io::write_views(out.stream(), views);
+    out.commit();
+  });
+}
