@@ -1,7 +1,7 @@
 # One thin main per executable; the work is in lib/. common/ is the command-line side they share.
-add_library(umbra_toolkit STATIC common/tool_app.cpp common/scene_options.cpp)
+add_library(umbra_toolkit STATIC common/tool_app.cpp common/scene_options.cpp common/selection_options.cpp)
 target_include_directories(umbra_toolkit PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(umbra_toolkit PUBLIC umbra_raycast umbra_sun umbra_io CLI11::CLI11)
+target_link_libraries(umbra_toolkit PUBLIC umbra_raycast umbra_sun umbra_io umbra_synth CLI11::CLI11)
 
 function(umbra_tool name source)
   add_executable(${name} ${source})

@@ -1,5 +1,6 @@
 // umbra-render: a new view of the real scene, textured from the real images, under their light or a new sun,
 // with ground truth beside it (synth/render_job.hpp).
+#include "common/selection_options.hpp"
 #include "common/scene_options.hpp"
 #include "common/tool_app.hpp"
 #include "core/error.hpp"
@@ -8,23 +9,6 @@
 
 using namespace umbra;
 
-namespace {
-
-void add_selection_options(CLI::App& app, synth::SelectionOptions& sel, std::string& visibility) {
-  app.add_flag("--no-priority{false}", sel.priority, "selection: ignore the view direction");
-  app.add_option("--priority-weight", sel.priority_weight, "selection: weight of the view direction");
-  app.add_flag("--no-orientation{false}", sel.orientation, "selection: ignore how frontal the source sees the surface");
-  app.add_option("--orientation-weight", sel.orientation_weight, "selection: weight of the orientation");
-  app.add_flag("--no-neighbourhood{false}", sel.neighbourhood, "selection: no neighbourhood test");
-  app.add_flag("--no-defaults{false}", sel.defaults, "selection: unseen points stay empty instead of their face's mean");
-  app.add_option("--blend", sel.blend, "1: best source; n: blend the n best (unstructured lumigraph)")->check(CLI::Range(1, 8));
-  app.add_option("--resolution-weight", sel.resolution_weight, "blend: weight of the resolution penalty");
-  app.add_option("--visibility", visibility, "face (the paper's test) or depth (same face or same depth)")
-      ->check(CLI::IsMember({"face", "depth"}));
-  app.add_option("--depth-tolerance", sel.depth_tolerance, "depth visibility: relative tolerance");
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   cli::ToolApp app("umbra-render",
@@ -80,7 +64,7 @@ int main(int argc, char** argv) {
   app.add_option("--source-buffers", job.source_buffers, "reuse the real views' item buffers umbra-itembuf wrote in this folder");
   app.add_option("--source-supersampling", job.source_supersampling, "k x k samples per pixel of the real images' item buffers")->check(CLI::Range(1, 16));
   app.add_flag("--source-adaptive", job.source_adaptive, "the real images' item buffers: k x k only where faces meet");
-  add_selection_options(app, job.render.selection, visibility);
+  cli::add_selection_options(app, job.render.selection, visibility);
   app.add_option("--normalise", job.normalisation, "histogram normalisation of the sources: none, gain, affine")
       ->check(CLI::IsMember({"none", "gain", "affine"}));
   app.add_option("--transforms", job.transforms_path, "write the normalisation's per-image transforms (JSON)")->excludes(loo);

@@ -1,0 +1,13 @@
+#pragma once
+// umbra-render's texture-selection options (synth/selection.hpp), declared once.
+#include <CLI/CLI.hpp>
+#include <string>
+
+#include "synth/selection.hpp"
+
+namespace umbra::cli {
+
+// `visibility` receives "face" or "depth".
+void add_selection_options(CLI::App& app, synth::SelectionOptions& selection, std::string& visibility);
+
+}  // namespace umbra::cli
