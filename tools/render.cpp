@@ -23,6 +23,8 @@ int main(int argc, char** argv) {
               "      -o demo-out/relit-east.png --output-encoding srgb --truth all --previews");
   app.example("umbra-render --views demo-out/views.jsonl --mesh demo-out/mesh.ply --new demo-out/plan-pair.jsonl \\\n"
               "      --new-view plan-left --pair plan-right -o demo-out/pair-left.png --previews");
+  app.example("umbra-render --views demo-out/views.jsonl --mesh demo-out/mesh.ply --new demo-out/plan-path.jsonl --sequence \\\n"
+              "      --out-dir demo-out/movie");
   cli::SceneOptions scene;
   synth::RenderJob job;
   std::string new_path, new_view, like, albedo_dir, light_path, truth, encoding = "linear", visibility = "depth";
@@ -34,16 +36,18 @@ int main(int argc, char** argv) {
   auto* new_opt = app.add_option("--new", new_path, "views file of the new view(s) (virtual views)");
   app.add_option("--new-view", new_view, "which view of --new (default: its only one)")->needs(new_opt);
   std::string pair_name;
-  app.add_option("--pair", pair_name, "another view of --new: where each pixel's point falls in it, visibility, disparity")
+  auto* pair = app.add_option("--pair", pair_name, "another view of --new: where each pixel's point falls in it, visibility, disparity")
       ->needs(new_opt);
   auto* like_opt = app.add_option("--like", like, "the new view is the camera of this real view")->excludes(new_opt);
   app.add_option("--exclude", job.exclude, "real views not used as sources (repeatable)");
   app.add_option("--only", job.only, "use only these real views as sources (repeatable)");
   auto* out_opt = app.add_option("-o,--output", job.output, "image: .png/.tif (8, 16 bits or float), .exr; truth beside it");
   auto* loo = app.add_flag("--leave-one-out", leave_one_out, "render every real view from the others and compare (--out-dir)");
-  auto* dir = app.add_option("--out-dir", job.leave_one_out_dir, "folder for --leave-one-out renders (NAME.png and truth)");
+  auto* dir = app.add_option("--out-dir", job.leave_one_out_dir, "folder for --leave-one-out or --sequence renders (NAME.png and truth)");
   loo->needs(dir)->excludes(new_opt)->excludes(like_opt)->excludes(out_opt);
-  dir->needs(loo);
+  bool sequence = false;
+  app.add_flag("--sequence", sequence, "render every view of --new into --out-dir, the sources loaded once (a movie, a dataset)")
+      ->needs(new_opt)->needs(dir)->excludes(out_opt)->excludes(loo)->excludes(pair);
   app.add_option("--bits", job.outputs.bits, "8, 16 or 32 (float); default 8 for .png, 32 for .tif/.exr")->check(CLI::IsMember({8, 16, 32}));
   app.add_option("--output-encoding", encoding, "linear (as computed) or srgb (encode 8/16-bit output for display)")
       ->check(CLI::IsMember({"linear", "srgb"}));
@@ -75,7 +79,12 @@ int main(int argc, char** argv) {
     job.real_views_path = scene.views_path;
     job.real = io::read_views(scene.views_path);
     job.frame = scene.read_frame();
-    if (!leave_one_out) {
+    if (!job.leave_one_out_dir.empty() && !leave_one_out && !sequence)
+      throw UsageError("--out-dir goes with --leave-one-out or --sequence");
+    if (sequence) {
+      job.sequence = io::read_views(new_path);
+      job.sequence_dir = job.leave_one_out_dir;
+    } else if (!leave_one_out) {
       if (job.output.empty()) throw UsageError("where to write the image: -o FILE");
       if (like.empty() && new_path.empty()) throw UsageError("the new view: --like NAME or --new FILE");
       if (!like.empty()) job.target = io::pick_view(job.real, scene.views_path, like, "--like");
@@ -95,7 +104,7 @@ int main(int argc, char** argv) {
       r.light = light::LightModel::read(light_path);
       if (!ab.empty())
         for (auto& c : r.light.channels) c.a = ab[0], c.b = ab[1];
-      const io::View& lit = job.target ? *job.target : job.real.front();
+      const io::View& lit = job.target ? *job.target : sequence ? job.sequence.front() : job.real.front();
       r.toward_sun = scene.toward_sun_for(lit, job.frame);
       r.sky_view = sky_view;
       r.up = scene.up_or_default(job.frame);

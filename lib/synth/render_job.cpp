@@ -1,6 +1,7 @@
 #include "synth/render_job.hpp"
 
 #include <algorithm>
+#include <chrono>
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
@@ -63,7 +64,8 @@ sensor::RpcFitOptions rpc_fit_options(const mesh::TriangleMesh& mesh, const geo:
 nlohmann::json render_target(const raycast::Scene& scene, const RenderJob& job, const io::View& view,
                              const sensor::Sensor& target, const std::vector<Eigen::Vector3d>& points,
                              std::vector<Source>& sources, const std::vector<std::string>& left_out, StageLog& stages) {
-  const bool leave_one_out = !job.target;
+  const bool leave_one_out = !job.target && job.sequence.empty();
+  const bool single = job.target.has_value();
   std::vector<std::string> unused = left_out;
   const std::vector<Source*> mutable_used = sources_for(sources, points, leave_one_out ? view.name : "", unused);
   const SourceSet used(mutable_used.begin(), mutable_used.end());
@@ -71,7 +73,7 @@ nlohmann::json render_target(const raycast::Scene& scene, const RenderJob& job, 
   stages.start("normalisation and default values");
   // Normalised for this render: renders run one after another over the same sources.
   const auto transforms = normalise(mutable_used, scene.mesh(), parse_normalisation(job.normalisation));
-  if (!job.transforms_path.empty() && !leave_one_out) write_transforms(job.transforms_path, transforms);
+  if (!job.transforms_path.empty() && single) write_transforms(job.transforms_path, transforms);
   if (!transforms.empty() && transforms[0].contains("converged") && !transforms[0]["converged"].get<bool>())
     log("warning: the normalisation did not converge in " + transforms[0]["rounds"].dump() +
         " rounds; the transforms are the last round's");
@@ -92,7 +94,7 @@ nlohmann::json render_target(const raycast::Scene& scene, const RenderJob& job, 
     result.displacement = std::move(points.displacement);
   }
   std::optional<PairTruth> pair;
-  if (job.pair && !leave_one_out) {
+  if (job.pair && single) {
     stages.start("pair truth");
     pair = pair_truth(scene, target, *sensor::make_sensor(*job.pair, job.frame), result.depth);
     result.pair_pixel = std::move(pair->position_in_b);
@@ -108,19 +110,21 @@ nlohmann::json render_target(const raycast::Scene& scene, const RenderJob& job, 
     rpc_fit = sensor::fit_rpc(target, *job.frame, rpc_fit_options(scene.mesh(), *job.frame));
     out_options.rpc = rpc_fit->rpc;
   }
-  const std::string path = leave_one_out ? io::ViewFiles(job.leave_one_out_dir, view.name).render() : job.output;
+  const std::string path = leave_one_out ? io::ViewFiles(job.leave_one_out_dir, view.name).render()
+                           : single      ? job.output
+                                         : io::ViewFiles(job.sequence_dir, view.name).render();
   const auto written = write_outputs(path, result, job.render.layers, out_options);
   nlohmann::json report = render_report(result, target, view, used, unused, job.render.relight.has_value(), written);
   if (rpc_fit) report["rpc_fit"] = rpc_fit->json();
   if (pair)
     report["pair"] = {{"with", job.pair->name}, {"visible", pair->visible}, {"hidden", pair->hidden},
                       {"outside", pair->outside}};
-  const std::string compare_name = leave_one_out ? view.name : job.compare_with;
+  const std::string compare_name = leave_one_out ? view.name : single ? job.compare_with : "";
   if (!compare_name.empty()) {
     stages.start("compare");
     report["compare"] = compare_with_view(result, real_view(job, compare_name), used, target, scene.mesh(), job.outputs.srgb);
   }
-  if (job.stats && !leave_one_out) report["stats"] = stages.json();
+  if (job.stats && single) report["stats"] = stages.json();
   return report;
 }
 
@@ -129,9 +133,13 @@ nlohmann::json render_target(const raycast::Scene& scene, const RenderJob& job, 
 nlohmann::json run_render_job(const raycast::Scene& scene, RenderJob job, const std::function<void(const nlohmann::json&)>& on_report) {
   StageLog stages;
   stages.start("footprint test");
-  const bool leave_one_out = !job.target;
+  const auto clock = std::chrono::steady_clock::now();
+  const bool sequence = !job.sequence.empty();
+  const bool leave_one_out = !job.target && !sequence;
   const std::vector<io::View> candidates = candidates_of(job);
-  const std::vector<io::View> targets = leave_one_out ? candidates : std::vector<io::View>{*job.target};
+  const std::vector<io::View> targets = leave_one_out ? candidates
+                                        : sequence    ? job.sequence
+                                                      : std::vector<io::View>{*job.target};
   std::vector<Eigen::Vector3d> points;  // of all targets: which sources to load
   std::vector<std::vector<Eigen::Vector3d>> target_points;  // per target: which sources each render uses
   std::vector<std::unique_ptr<sensor::Sensor>> target_sensors;
@@ -151,7 +159,8 @@ nlohmann::json run_render_job(const raycast::Scene& scene, RenderJob job, const 
   if (sources.empty()) fail(job.real_views_path, "", "no real image can see what the new view sees");
   nlohmann::json summary = {{"leave_one_out", nlohmann::json::array()}};
   std::vector<double> nccs, baselines;
-  Progress progress(leave_one_out ? "leave-one-out renders" : "render", targets.size(), "views");
+  Progress progress(leave_one_out ? "leave-one-out renders" : sequence ? "sequence" : "render", targets.size(), "views");
+  const double setup_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - clock).count();
   for (std::size_t t = 0; t < targets.size(); ++t) {
     const nlohmann::json report =
         render_target(scene, job, targets[t], *target_sensors[t], target_points[t], sources, left_out, stages);
@@ -164,6 +173,11 @@ nlohmann::json run_render_job(const raycast::Scene& scene, RenderJob job, const 
     }
     on_report(report);
     progress.advance();
+  }
+  if (sequence) {
+    const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - clock).count();
+    return {{"sequence", {{"frames", targets.size()}, {"seconds", total}, {"setup_seconds", setup_s},
+                          {"frames_per_second", double(targets.size()) / (total - setup_s)}}}};
   }
   if (!leave_one_out) return nullptr;
   summary["median_ncc"] = median(nccs);

@@ -22,6 +22,8 @@ struct RenderJob {
   std::optional<io::View> pair;       // the other view of a pair: correspondence truth toward it (pair_truth.hpp)
   std::string output;                 // the image (one target)
   std::string leave_one_out_dir;      // leave one out: DIR/NAME.png per real view
+  std::vector<io::View> sequence;     // or every one of these views, sources loaded once: DIR/NAME.png each
+  std::string sequence_dir;
   std::vector<std::string> exclude, only;
   std::optional<geo::Frame> frame;
   std::string compare_with;           // a real view's name (one target)
@@ -39,7 +41,8 @@ struct RenderJob {
 };
 
 // Renders every target and hands each report to `on_report` as it is done; returns the leave-one-out summary
-// (median NCC against the baseline), null for a single target.
+// (median NCC against the baseline) or the sequence's (frames, seconds, frames per second), null for a single
+// target.
 nlohmann::json run_render_job(const raycast::Scene& scene, RenderJob job, const std::function<void(const nlohmann::json&)>& on_report);
 
 }  // namespace umbra::synth

@@ -207,4 +207,14 @@ jq -c '.camera.lines = -4' "$src/samples/sensors/pushbroom.jsonl" | head -1 > "$
 set -e
 [ $rc -eq 1 ] && grep -q "bad-sensor.jsonl:1: camera.lines: expected a positive integer" "$out/err.txt" && [ ! -e "$out/bad-sensor.png" ] \
   || fail "a negative line count: exit $rc, $(cat "$out/err.txt")"
+# A planned sequence renders in one process, each frame as a single render of it would.
+"$bin/tools/umbra-plan" path --key 30 -30 25 0 0 0 --key 30 30 20 0 0 2 --frames 4 --width 320 --height 240 --focal 300 \
+  -o "$out/path.jsonl"
+"$bin/tools/umbra-render" --views "$out/views.jsonl" --mesh "$out/mesh.ply" --new "$out/path.jsonl" --sequence \
+  --out-dir "$out/movie" > "$out/movie.jsonl"
+[ "$(ls "$out"/movie/plan-*.png | wc -l)" -eq 4 ] || fail "a 4-frame sequence"
+tail -1 "$out/movie.jsonl" | jq -e '.sequence.frames == 4' > /dev/null || fail "sequence summary: $(tail -1 "$out/movie.jsonl")"
+"$bin/tools/umbra-render" --views "$out/views.jsonl" --mesh "$out/mesh.ply" --new "$out/path.jsonl" --new-view plan-0002 \
+  -o "$out/frame2.png" > /dev/null
+oiiotool --diff "$out/frame2.png" "$out/movie/plan-0002.png" > /dev/null || fail "a sequence frame differs from its single render"
 echo "tool tests passed"
