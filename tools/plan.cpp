@@ -5,6 +5,7 @@
 #include "common/tool_app.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/json_reader.hpp"
 #include "plan/acquisition.hpp"
 
 using namespace umbra;
@@ -54,6 +55,8 @@ int main(int argc, char** argv) {
   app.example("umbra-plan look-at --eye 12 -20 14 --target 0 0 2 --width 640 --height 480 --focal 600 -o demo-out/plan-one.jsonl");
   app.example("umbra-plan stereo --target 0 0 0 --distance 40 --base-to-height 0.25 --rectified --width 640 --height 480 \\\n"
               "      --focal 700 -o demo-out/plan-pair.jsonl");
+  app.example("umbra-plan along-track --sensor samples/sensors/line-scanner.json --platform samples/sensors/flight-over-sample.json \\\n"
+              "      --pitch-deg 15 --lines 800 -o demo-out/plan-along.jsonl");
   app.example("umbra-plan path --key 30 -30 25 0 0 0 --key 30 30 20 0 0 2 --key -30 30 25 0 0 0 --frames 60 \\\n"
               "      --views demo-out/views.jsonl --like view1.png -o demo-out/plan-path.jsonl");
   cli::SceneOptions scene;
@@ -85,13 +88,30 @@ int main(int argc, char** argv) {
   stereo->add_option("--base-to-height", ratio, "base-to-height ratio")->check(CLI::PositiveNumber);
   stereo->add_option("--base-direction", base, "direction of the base (made horizontal)")->expected(3);
   stereo->add_flag("--rectified", rectified, "parallel optical axes looking down (disparity = column difference)");
+  std::string sensor_path, platform_path;
+  double pitch_deg = 10;
+  int lines = 1000;
+  auto* along = app.add_subcommand("along-track", "a pushbroom stereo pair: one pass looking forward, then backward");
+  along->add_option("--sensor", sensor_path, "sensor file (pushbroom)")->required();
+  along->add_option("--platform", platform_path, "platform file (its pointing pitch is replaced)")->required();
+  along->add_option("--pitch-deg", pitch_deg, "forward and backward look angle")->check(CLI::Range(0.01, 60.0));
+  along->add_option("--lines", lines, "lines of each image")->check(CLI::Range(1, 1 << 20));
+  along->add_option("--target", target, "the point both images centre on")->expected(3);
   auto* path = app.add_subcommand("path", "a camera path through key frames (smooth positions, slerped rotations)");
   path->add_option("--key", keys, "a key frame: eye x y z, target x y z (repeatable, at least 2)")->expected(6)
       ->allow_extra_args(false)->take_all()->required();
   path->add_option("--frames", frames, "number of frames")->check(CLI::Range(2, 1000000));
   return app.run(argc, argv, [&] {
-    const camera::Camera camera = camera_of(cam, scene);
     std::vector<io::View> views;
+    if (*along) {
+      views = plan::along_track_pair(name, sensor_path, read_json_file(platform_path), platform_path, lines, pitch_deg,
+                                     vec(target));
+      TextOutput out(output);
+      io::write_views(out.stream(), views);
+      out.commit();
+      return;
+    }
+    const camera::Camera camera = camera_of(cam, scene);
     if (*one) {
       views.push_back(plan::virtual_view(name, camera, plan::look_at(vec(eye), vec(target), vec(up))));
     } else if (*stereo) {

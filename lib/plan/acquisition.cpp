@@ -83,4 +83,23 @@ std::vector<io::View> camera_path(const std::string& name, const camera::Camera&
   return out;
 }
 
+std::vector<io::View> along_track_pair(const std::string& name, const std::string& sensor_path,
+                                       const nlohmann::json& platform, const std::string& platform_where, int lines,
+                                       double pitch_deg, const Eigen::Vector3d& target) {
+  if (!platform.is_object()) throw Error(platform_where + ": expected a platform object");
+  if (platform.contains("pointing") && platform["pointing"].contains("pitch_deg"))
+    throw Error(platform_where + ": pointing.pitch_deg is set; the pair sets the pitch itself");
+  std::vector<io::View> out;
+  for (const double sign : {1.0, -1.0}) {
+    nlohmann::json p = platform;
+    p["pointing"]["pitch_deg"] = sign * pitch_deg;
+    const nlohmann::json camera = {{"model", "SENSOR"}, {"sensor", sensor_path}, {"platform", p}, {"lines", lines},
+                                   {"centre_on", {target.x(), target.y(), target.z()}}};
+    out.push_back(io::view_from_json({{"name", name + (sign > 0 ? "-forward" : "-backward")}, {"image", ""},
+                                      {"camera", camera}},
+                                     platform_where));
+  }
+  return out;
+}
+
 }  // namespace umbra::plan

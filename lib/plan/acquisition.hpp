@@ -3,6 +3,7 @@
 // stereo pairs by base-to-height ratio, and camera paths through key frames for sequences. Everything is in the
 // scene's frame with its up; cameras follow COLMAP's convention (x right, y down, z forward).
 #include <Eigen/Core>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -38,5 +39,13 @@ struct KeyFrame {
 };
 std::vector<io::View> camera_path(const std::string& name, const camera::Camera& camera, const std::vector<KeyFrame>& keys,
                                   const Eigen::Vector3d& up, int frames);
+
+// An along-track pushbroom stereo pair: the same sensor on the same platform, pitched forward then backward by
+// `pitch_deg`, each image centred on `target` (views NAME-forward, NAME-backward; camera model SENSOR with the
+// sensor file's path and the platform inline). Throws umbra::Error naming the platform file when it has a
+// pointing rate or pitch of its own (the pair would not be what was asked).
+std::vector<io::View> along_track_pair(const std::string& name, const std::string& sensor_path,
+                                       const nlohmann::json& platform, const std::string& platform_where, int lines,
+                                       double pitch_deg, const Eigen::Vector3d& target);
 
 }  // namespace umbra::plan

@@ -1,5 +1,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 
 #include "core/error.hpp"
 #include "plan/acquisition.hpp"
@@ -96,4 +98,29 @@ TEST_CASE("converged pair and camera path: both see the target centred; the path
   for (std::size_t i = 1; i < path.size(); ++i)
     largest_step = std::max(largest_step, path[i].cam_from_world.rotation.angularDistance(path[i - 1].cam_from_world.rotation));
   CHECK(largest_step < 0.1);  // smooth: no frame turns by more than 6 degrees
+}
+
+TEST_CASE("an along-track pushbroom pair: both centred on the target, looking 2 x pitch apart", "[plan][sensor]") {
+  const auto dir = std::filesystem::temp_directory_path() / "umbra-along-track";
+  std::filesystem::create_directories(dir);
+  const std::string sensor_path = (dir / "line.json").string();
+  std::ofstream(sensor_path) << R"({"type": "pushbroom", "focal_length_mm": 20, "line_period_ms": 4,
+                                    "arrays": [{"detectors": 800, "pitch_um": 20}]})";
+  const auto platform = nlohmann::json::parse(R"({"type": "flight_line", "start": [0, 0, 40], "heading_deg": 0, "speed_m_s": 10})");
+  const auto views = plan::along_track_pair("st", sensor_path, platform, "flight.json", 800, 15, {1, 2, 0});
+  REQUIRE(views.size() == 2);
+  CHECK(views[0].name == "st-forward");
+  std::vector<Vector3d> looks;
+  for (const auto& v : views) {
+    const auto s = sensor::make_sensor(v, std::nullopt);
+    const auto p = s->project({1, 2, 0});
+    REQUIRE(p);
+    CHECK(p->y() == Approx(400).margin(1e-6));
+    looks.push_back(s->ray(*p)->direction);
+  }
+  CHECK(std::acos(looks[0].dot(looks[1])) * 180 / M_PI == Approx(30).margin(0.05));
+  auto pitched = platform;
+  pitched["pointing"]["pitch_deg"] = 3;
+  CHECK_THROWS_WITH(plan::along_track_pair("st", sensor_path, pitched, "flight.json", 800, 15, {0, 0, 0}),
+                    Catch::Contains("flight.json: pointing.pitch_deg is set"));
 }
