@@ -1,5 +1,5 @@
 # One thin main per executable; the work is in lib/. common/ is the command-line side they share.
-add_library(umbra_toolkit STATIC common/tool_app.cpp common/scene_options.cpp common/selection_options.cpp)
+add_library(umbra_toolkit STATIC common/tool_app.cpp common/scene_options.cpp common/selection_options.cpp common/camera_options.cpp)
 target_include_directories(umbra_toolkit PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(umbra_toolkit PUBLIC umbra_raycast umbra_sun umbra_io umbra_synth CLI11::CLI11)
 

@@ -1,6 +1,7 @@
 // umbra-plan: virtual views for acquisitions nobody has made: a camera placed by where it is and what it looks at,
 // a stereo pair by base-to-height ratio, a camera path through key frames (plan/acquisition.hpp). Writes a views
 // file that umbra-render and umbra-itembuf take with --new.
+#include "common/camera_options.hpp"
 #include "common/scene_options.hpp"
 #include "common/tool_app.hpp"
 #include "core/atomic_file.hpp"
@@ -11,36 +12,6 @@
 using namespace umbra;
 
 namespace {
-
-struct CameraOptions {
-  std::string like;
-  std::string model = "SIMPLE_PINHOLE";
-  int width = 1000, height = 1000;
-  std::vector<double> params;
-  double focal = 1000;
-};
-
-camera::Camera camera_of(const CameraOptions& o, const cli::SceneOptions& scene) {
-  if (!o.like.empty()) {
-    for (const auto& v : scene.read_views())
-      if (v.name == o.like) {
-        if (!v.camera) fail(scene.views_path, v.name, "--like needs a central camera (not an RPC or sensor view)");
-        return *v.camera;
-      }
-    fail(scene.views_path, "", "no view named '" + o.like + "' (--like)");
-  }
-  const camera::ModelInfo* info = camera::find_model(o.model);
-  if (!info) throw UsageError("--model: unknown camera model '" + o.model + "'");
-  std::vector<double> params = o.params;
-  if (params.empty()) {
-    if (info->model != camera::Model::SimplePinhole && info->model != camera::Model::Pinhole)
-      throw UsageError("--model " + o.model + " needs --params (" + info->params_info + ")");
-    params = info->model == camera::Model::SimplePinhole
-                 ? std::vector<double>{o.focal, o.width / 2.0, o.height / 2.0}
-                 : std::vector<double>{o.focal, o.focal, o.width / 2.0, o.height / 2.0};
-  }
-  return camera::Camera(info->model, o.width, o.height, params);
-}
 
 Eigen::Vector3d vec(const std::vector<double>& v) { return {v[0], v[1], v[2]}; }
 
@@ -60,16 +31,11 @@ int main(int argc, char** argv) {
   app.example("umbra-plan path --key 30 -30 25 0 0 0 --key 30 30 20 0 0 2 --key -30 30 25 0 0 0 --frames 60 \\\n"
               "      --views demo-out/views.jsonl --like view1.png -o demo-out/plan-path.jsonl");
   cli::SceneOptions scene;
-  CameraOptions cam;
+  cli::CameraOptions cam;
   std::string output = "-", name = "plan";
   std::vector<double> up{0, 0, 1};
   scene.add_views(app, false, "views file of the real views (for --like)");
-  app.add_option("--like", cam.like, "take the intrinsics of this real view");
-  app.add_option("--model", cam.model, "COLMAP camera model")->excludes("--like");
-  app.add_option("--width", cam.width, "image width")->check(CLI::Range(1, 1 << 16));
-  app.add_option("--height", cam.height, "image height")->check(CLI::Range(1, 1 << 16));
-  app.add_option("--focal", cam.focal, "focal length in pixels (SIMPLE_PINHOLE, PINHOLE)")->check(CLI::PositiveNumber);
-  app.add_option("--params", cam.params, "the model's parameters, in COLMAP's order");
+  cam.add(app);
   app.add_option("--up", up, "the scene's up")->expected(3);
   app.add_option("--name", name, "name of the view (pairs: NAME-left, NAME-right; paths: NAME-0000 ...)");
   app.add_option("-o,--output", output, "views file ('-': stdout)");
@@ -111,7 +77,7 @@ int main(int argc, char** argv) {
       out.commit();
       return;
     }
-    const camera::Camera camera = camera_of(cam, scene);
+    const camera::Camera camera = cam.camera(scene);
     if (*one) {
       views.push_back(plan::virtual_view(name, camera, plan::look_at(vec(eye), vec(target), vec(up))));
     } else if (*stereo) {
