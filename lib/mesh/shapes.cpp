@@ -45,6 +45,34 @@ void check_shape(const PyramidShape& s) {
 
 }  // namespace
 
+TriangleMesh box_on_ground(double ground_half, double box_half, double height, int n) {
+  if (!(ground_half > box_half && box_half > 0 && height > 0) || n < 1 || n > 10000)
+    throw Error("box on ground: the ground must be larger than the box, the sizes positive, the cells 1..10000");
+  TriangleMesh m;
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i <= n; ++i)
+      m.vertices.emplace_back(-ground_half + 2 * ground_half * i / n, -ground_half + 2 * ground_half * j / n, 0);
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const auto a = std::uint32_t(j * (n + 1) + i), b = a + 1, c = a + std::uint32_t(n) + 2, d = a + std::uint32_t(n) + 1;
+      m.faces.push_back({a, b, c});
+      m.faces.push_back({a, c, d});
+    }
+  m.object_ids.assign(m.faces.size(), 0);
+  const auto base = std::uint32_t(m.vertices.size());
+  for (int i = 0; i < 8; ++i)
+    m.vertices.emplace_back(i & 1 ? box_half : -box_half, i & 2 ? box_half : -box_half, i & 4 ? height : 0);
+  const std::uint32_t faces[10][3] = {{4, 5, 7}, {4, 7, 6}, {0, 1, 5}, {0, 5, 4}, {2, 6, 7},
+                                      {2, 7, 3}, {0, 4, 6}, {0, 6, 2}, {1, 3, 7}, {1, 7, 5}};
+  for (const auto& f : faces) {
+    m.faces.push_back({base + f[0], base + f[1], base + f[2]});
+    m.object_ids.push_back(1);
+  }
+  for (std::size_t i = 0; i < m.faces.size(); ++i) m.source_faces.push_back(std::uint32_t(i));
+  m.object_names = {"ground", "box"};
+  return m;
+}
+
 Pyramid make_pyramid(const PyramidShape& shape) {
   check_shape(shape);
   const double half = shape.side / 2;

@@ -1,5 +1,6 @@
 #include <catch2/catch.hpp>
 
+#include "mesh/shapes.hpp"
 #include "ortho/ortho.hpp"
 
 using namespace umbra;
@@ -8,20 +9,7 @@ using Eigen::Vector3d;
 namespace {
 
 // A 100 m ground square with a 20 x 20 x 30 m tower in its middle, in the ENU frame of a Giza-like origin.
-mesh::TriangleMesh ground_and_tower() {
-  mesh::TriangleMesh m;
-  m.vertices = {{-50, -50, 0}, {50, -50, 0}, {50, 50, 0}, {-50, 50, 0}};
-  m.faces = {{0, 1, 2}, {0, 2, 3}};
-  const auto base = std::uint32_t(m.vertices.size());
-  for (int i = 0; i < 8; ++i) m.vertices.emplace_back(i & 1 ? 10 : -10, i & 2 ? 10 : -10, i & 4 ? 30 : 0.0);
-  const std::uint32_t faces[10][3] = {{4, 5, 7}, {4, 7, 6}, {0, 1, 5}, {0, 5, 4}, {2, 6, 7},
-                                      {2, 7, 3}, {0, 4, 6}, {0, 6, 2}, {1, 3, 7}, {1, 7, 5}};
-  for (const auto& f : faces) m.faces.push_back({base + f[0], base + f[1], base + f[2]});
-  m.object_ids.assign(m.faces.size(), 0);
-  m.source_faces.resize(m.faces.size());
-  for (std::size_t i = 0; i < m.faces.size(); ++i) m.source_faces[i] = std::uint32_t(i);
-  return m;
-}
+mesh::TriangleMesh ground_and_tower() { return mesh::box_on_ground(50, 10, 30); }
 
 }  // namespace
 

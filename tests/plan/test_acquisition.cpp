@@ -4,6 +4,7 @@
 #include <fstream>
 
 #include "core/error.hpp"
+#include "mesh/shapes.hpp"
 #include "plan/acquisition.hpp"
 #include "raycast/item_buffer.hpp"
 #include "sensor/view_sensor.hpp"
@@ -15,20 +16,7 @@ using Eigen::Vector3d;
 namespace {
 
 // A 200 m ground square at z = 0 with a 6 m box (4 m high) on it at the origin.
-mesh::TriangleMesh plane_and_box() {
-  mesh::TriangleMesh m;
-  m.vertices = {{-100, -100, 0}, {100, -100, 0}, {100, 100, 0}, {-100, 100, 0}};
-  m.faces = {{0, 1, 2}, {0, 2, 3}};
-  const std::uint32_t base = 4;
-  for (int i = 0; i < 8; ++i) m.vertices.emplace_back(i & 1 ? 3 : -3, i & 2 ? 3 : -3, i & 4 ? 4 : 0);
-  const std::uint32_t faces[10][3] = {{4, 5, 7}, {4, 7, 6}, {0, 1, 5}, {0, 5, 4}, {2, 6, 7},
-                                      {2, 7, 3}, {0, 4, 6}, {0, 6, 2}, {1, 3, 7}, {1, 7, 5}};
-  for (const auto& f : faces) m.faces.push_back({base + f[0], base + f[1], base + f[2]});
-  m.object_ids.assign(m.faces.size(), 0);
-  m.source_faces.resize(m.faces.size());
-  for (std::size_t i = 0; i < m.faces.size(); ++i) m.source_faces[i] = std::uint32_t(i);
-  return m;
-}
+mesh::TriangleMesh plane_and_box() { return mesh::box_on_ground(100, 3, 4); }
 
 }  // namespace
 

@@ -4,6 +4,7 @@
 
 #include "core/error.hpp"
 #include "core/statistics.hpp"
+#include "mesh/shapes.hpp"
 #include "synth/render.hpp"
 #include "io/image.hpp"
 
@@ -15,26 +16,7 @@ namespace {
 // Ground (2·ground m square at z = 0, n x n cells) and a 2·half x 2·half x height box on it at the origin
 // (object 1).
 mesh::TriangleMesh box_on_ground(int n = 1, double ground = 20, double half = 2, double height = 3) {
-  mesh::TriangleMesh m;
-  for (int j = 0; j <= n; ++j)
-    for (int i = 0; i <= n; ++i) m.vertices.emplace_back(-ground + 2 * ground * i / n, -ground + 2 * ground * j / n, 0);
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i) {
-      const std::uint32_t a = j * (n + 1) + i, b = a + 1, c = a + n + 2, d = a + n + 1;
-      m.faces.push_back({a, b, c});
-      m.faces.push_back({a, c, d});
-    }
-  const std::size_t ground_faces = m.faces.size();
-  const auto base = std::uint32_t(m.vertices.size());
-  for (int i = 0; i < 8; ++i) m.vertices.emplace_back(i & 1 ? half : -half, i & 2 ? half : -half, i & 4 ? height : 0);
-  const std::uint32_t faces[10][3] = {{4, 5, 7}, {4, 7, 6}, {0, 1, 5}, {0, 5, 4}, {2, 6, 7},
-                                      {2, 7, 3}, {0, 4, 6}, {0, 6, 2}, {1, 3, 7}, {1, 7, 5}};
-  for (const auto& f : faces) m.faces.push_back({base + f[0], base + f[1], base + f[2]});
-  m.object_ids.assign(m.faces.size(), 1);
-  for (std::size_t k = 0; k < ground_faces; ++k) m.object_ids[k] = 0;
-  m.source_faces.resize(m.faces.size());
-  for (std::size_t i = 0; i < m.faces.size(); ++i) m.source_faces[i] = std::uint32_t(i);
-  return m;
+  return mesh::box_on_ground(ground, half, height, n);
 }
 
 // The known texture: smooth over metres, so that bilinear interpolation of point samples is far below 1%.
