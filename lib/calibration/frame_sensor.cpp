@@ -2,25 +2,13 @@
 
 #include <cmath>
 
+#include "camera/focal_plane.hpp"
 #include "core/error.hpp"
 #include "sensor/view_sensor.hpp"
 
 namespace umbra::calibration {
 
 using nlohmann::json;
-
-namespace {
-
-// The default mounting's body_from_sensor (camera/focal_plane.cpp): sensor x = -body y, y = body x, z = body z.
-Eigen::Matrix3d body_from_sensor() {
-  Eigen::Matrix3d r;
-  r.col(0) = Eigen::Vector3d(0, -1, 0);
-  r.col(1) = Eigen::Vector3d(1, 0, 0);
-  r.col(2) = Eigen::Vector3d(0, 0, 1);
-  return r;
-}
-
-}  // namespace
 
 json FrameSensorFit::report() const {
   return {{"nodes", {nodes_x, nodes_y}}, {"max_error_px", max_error_px}, {"rms_error_px", rms_error_px},
@@ -71,7 +59,8 @@ FrameSensorFit frame_sensor_from_camera(const camera::Camera& cam, const Rigid3&
                                     {"dx_um", dx}, {"dy_um", dy}}}}}};
   // A platform that stands still where the camera is, turned as it is.
   const Rigid3 world_from_cam = cam_from_world.inverse();
-  const Eigen::Quaterniond attitude(world_from_cam.rotation.toRotationMatrix() * body_from_sensor().transpose());
+  const Eigen::Quaterniond body_from_sensor = camera::FocalPlane::from_json(fit.sensor, "frame sensor").body_from_sensor();
+  const Eigen::Quaterniond attitude = (world_from_cam.rotation * body_from_sensor.conjugate()).normalized();
   const auto& c = world_from_cam.translation;
   const json sample_a = {{"t", -1.0}, {"position", {c.x(), c.y(), c.z()}},
                          {"attitude", {attitude.w(), attitude.x(), attitude.y(), attitude.z()}}};

@@ -3,8 +3,6 @@
 #include <ceres/ceres.h>
 
 #include <chrono>
-#include <cstdlib>
-#include <iostream>
 #include <cmath>
 #include <memory>
 #include <thread>
@@ -184,12 +182,6 @@ std::optional<std::array<double, kParameters>> initial_values(const sensor::Sens
   return p;
 }
 
-void log_attempt(const Geometry& g, double yaw_deg, const std::string& what) {
-  if (std::getenv("UMBRA_FIT_DEBUG"))
-    std::cerr << "pushbroom fit: " << (g.ascending ? "ascending" : "descending") << ", yaw " << yaw_deg << ": " << what
-              << '\n';
-}
-
 struct Attempt {
   std::array<double, kParameters> p;
   Geometry geometry;
@@ -200,10 +192,7 @@ struct Attempt {
 std::optional<Attempt> attempt(const sensor::Sensor& target, Geometry g, double yaw_deg,
                                const std::vector<Correspondence>& points, const PushbroomFitOptions& o) {
   const auto start = initial_values(target, g, yaw_deg, 0.5 * (o.min_height_m + o.max_height_m));
-  if (!start) {
-    log_attempt(g, yaw_deg, "no starting values");
-    return std::nullopt;
-  }
+  if (!start) return std::nullopt;
   Attempt a{*start, g};
   std::vector<double> residuals(2 * points.size());
   {
@@ -230,7 +219,6 @@ std::optional<Attempt> attempt(const sensor::Sensor& target, Geometry g, double 
   const auto s = build(a.p.data(), a.geometry, a.p[kStartS]);
   if (!s || !ray_residuals(*s, a.geometry, points, residuals.data())) return std::nullopt;
   a.rms = rms(residuals);
-  log_attempt(g, yaw_deg, "rms " + std::to_string(a.initial_rms) + " -> " + std::to_string(a.rms) + " px");
   return a;
 }
 
@@ -241,7 +229,7 @@ json PushbroomFit::report() const {
           {"start_time_s", start_time_s}, {"initial_rms_px", initial_rms_px}, {"rms_px", rms_px},
           {"check_rms_px", check_rms_px}, {"check_max_px", check_max_px}, {"check_points", check_points},
           {"iterations", iterations}, {"converged", converged}, {"termination", termination},
-          {"seconds", seconds}, {"sensor", sensor}, {"platform", platform}};
+          {"seconds", seconds}, {"attempts", attempts}, {"sensor", sensor}, {"platform", platform}};
 }
 
 io::View PushbroomFit::view(const std::string& name, const std::string& image) const {
@@ -258,14 +246,20 @@ PushbroomFit fit_pushbroom(const sensor::Sensor& target, const geo::Frame& frame
   if (points.size() < 20) throw Error("pushbroom fit: the target has too few rays over the height range");
   Geometry g{&frame, *geo::rigid_between(geo::Frame::ecef(), frame), o, {}, false, target.width(), target.height()};
   std::optional<Attempt> best;
+  json attempts = json::array();
   for (const bool ascending : {false, true})
     for (const double yaw : {0.0, 180.0}) {
       g.ascending = ascending;
       auto a = attempt(target, g, yaw, points, o);
+      json tried = {{"direction", ascending ? "ascending" : "descending"}, {"mirrored", yaw != 0}};
+      if (a) tried["initial_rms_px"] = a->initial_rms, tried["rms_px"] = a->rms;
+      else tried["result"] = "no starting values (the rows run against this pass)";
+      attempts.push_back(tried);
       if (a && (!best || a->rms < best->rms)) best = std::move(a);
     }
   if (!best) throw Error("pushbroom fit: no pass direction images the target's rows in order");
   PushbroomFit fit;
+  fit.attempts = attempts;
   fit.sensor = sensor_json(best->p.data(), best->geometry);
   fit.platform = platform_json(best->p.data(), best->geometry);
   fit.width = target.width();

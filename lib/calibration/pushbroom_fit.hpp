@@ -38,6 +38,7 @@ struct PushbroomFit {
   bool converged = false;
   std::string termination;
   double seconds = 0;
+  nlohmann::json attempts;  // per pass direction and column order tried: the residuals before and after
   nlohmann::json report() const;
   // A views line for the fitted sensor: inline sensor and platform, the target's size and start time.
   io::View view(const std::string& name, const std::string& image) const;

@@ -105,28 +105,22 @@ void CircularOrbit::plane_from_node_time() {
                    std::acos(std::clamp(over.dot(p0_), -1.0, 1.0));
 }
 
-Eigen::Vector3d CircularOrbit::inertial_position(double t) const {
+CircularOrbit::State CircularOrbit::state(double t) const {
+  const Eigen::AngleAxisd earth(-earth_rate_ * t, Eigen::Vector3d::UnitZ());  // ECEF(t) from ECEF(0)
   const double u = mean_motion_ * t;
-  return radius_ * (std::cos(u) * p0_ + std::sin(u) * q0_);
+  const Eigen::Vector3d position = earth * (radius_ * (std::cos(u) * p0_ + std::sin(u) * q0_));
+  const Eigen::Vector3d inertial = earth * (radius_ * mean_motion_ * (-std::sin(u) * p0_ + std::cos(u) * q0_));
+  return {position, inertial, inertial - Eigen::Vector3d(0, 0, earth_rate_).cross(position)};
 }
 
 std::optional<PlatformPose> CircularOrbit::pose(double t) const {
   if (!std::isfinite(t)) return std::nullopt;
-  const Eigen::AngleAxisd earth(-earth_rate_ * t, Eigen::Vector3d::UnitZ());  // ECEF(t) from ECEF(0)
-  const Eigen::Vector3d position = earth * inertial_position(t);
-  const double u = mean_motion_ * t;
-  const Eigen::Vector3d inertial_velocity = earth * (radius_ * mean_motion_ * (-std::sin(u) * p0_ + std::cos(u) * q0_));
-  const Eigen::Vector3d forward = spec_.yaw_steering ? ground_velocity(t) : inertial_velocity;
-  return PlatformPose{position, world_from_track(forward, -position) * spec_.pointing.track_from_body(t)};
+  const State s = state(t);
+  const Eigen::Vector3d& forward = spec_.yaw_steering ? s.ground_velocity : s.inertial_velocity;
+  return PlatformPose{s.position, world_from_track(forward, -s.position) * spec_.pointing.track_from_body(t)};
 }
 
-Eigen::Vector3d CircularOrbit::ground_velocity(double t) const {
-  const Eigen::AngleAxisd earth(-earth_rate_ * t, Eigen::Vector3d::UnitZ());
-  const double u = mean_motion_ * t;
-  const Eigen::Vector3d v_inertial = earth * (radius_ * mean_motion_ * (-std::sin(u) * p0_ + std::cos(u) * q0_));
-  const Eigen::Vector3d position = earth * inertial_position(t);
-  return v_inertial - Eigen::Vector3d(0, 0, earth_rate_).cross(position);
-}
+Eigen::Vector3d CircularOrbit::ground_velocity(double t) const { return state(t).ground_velocity; }
 
 SampledTrajectory::SampledTrajectory(std::vector<TrajectorySample> samples, Coordinates coordinates, int order,
                                      const std::string& where)

@@ -90,7 +90,10 @@ class CircularOrbit final : public Trajectory {
   Eigen::Vector3d ground_velocity(double t) const;
 
  private:
-  Eigen::Vector3d inertial_position(double t) const;  // in the ECEF axes of t = 0
+  struct State {
+    Eigen::Vector3d position, inertial_velocity, ground_velocity;  // in ECEF at t
+  };
+  State state(double t) const;
   OrbitSpec spec_;
   void plane_from_node_time();
   double radius_, mean_motion_, earth_rate_, cross_track_m_ = 0;

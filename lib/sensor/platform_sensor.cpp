@@ -62,8 +62,6 @@ std::optional<WorldRay> PlatformSensor::ray(const Eigen::Vector2d& pixel) const 
   return WorldRay{pose->translation, pose->rotation * focal_plane_.direction(focal_plane_.ideal(*point))};
 }
 
-double PlatformSensor::pitch_mm(int array) const { return focal_plane_.pitch_mm(array); }
-
 PlatformSensor::Residual PlatformSensor::residual(const Eigen::Vector3d& x_world, int array,
                                                   const Eigen::Vector2d& pixel) const {
   const auto pose = scene_from_sensor(time_of_row(pixel.y()));
@@ -102,7 +100,7 @@ std::vector<double> PlatformSensor::along_track_roots(const Eigen::Vector3d& x_w
 // residual grows.
 ProjectionReport PlatformSensor::solve(const Eigen::Vector3d& x_world, int array, Eigen::Vector2d pixel) const {
   ProjectionReport report;
-  const double to_px = 1 / pitch_mm(array);
+  const double to_px = 1 / focal_plane_.pitch_mm(array);
   auto r = residual(x_world, array, pixel);
   if (!r.valid) return report;
   for (int iteration = 1; iteration <= kMaxNewtonIterations; ++iteration) {

@@ -53,7 +53,6 @@ class PlatformSensor final : public Sensor {
   Residual residual(const Eigen::Vector3d& x_world, int array, const Eigen::Vector2d& pixel) const;
   ProjectionReport solve(const Eigen::Vector3d& x_world, int array, Eigen::Vector2d start) const;
   std::vector<double> along_track_roots(const Eigen::Vector3d& x_world, int array) const;
-  double pitch_mm(int array) const;
 
   camera::FocalPlane focal_plane_;
   std::shared_ptr<const platform::Trajectory> trajectory_;

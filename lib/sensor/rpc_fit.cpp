@@ -35,10 +35,6 @@ std::vector<Correspondence> sample(const Sensor& sensor, const geo::Frame& frame
   return out;
 }
 
-struct Normalised {
-  double l, p, h;
-};
-
 void set_normalisation(camera::RpcCoefficients& rpc, const std::vector<Correspondence>& points) {
   double lo[5] = {INFINITY, INFINITY, INFINITY, INFINITY, INFINITY}, hi[5] = {-INFINITY, -INFINITY, -INFINITY, -INFINITY, -INFINITY};
   for (const auto& c : points) {
