@@ -36,6 +36,7 @@ add_subdirectory(lib)
 add_subdirectory(tools)
 add_subdirectory(samples)
 add_subdirectory(benchmarks)
+add_subdirectory(algorithms)
 
 # Our own switch: BUILD_TESTING gets forced OFF in the cache by one of the packages' config files.
 option(UMBRA_TESTS "Build the tests" ON)

@@ -54,5 +54,11 @@ umbra_library(light
   SOURCES light/light.cpp
   DEPS umbra_shadow)
 umbra_library(synth
-  SOURCES synth/sources.cpp synth/selection.cpp synth/render.cpp synth/compare.cpp synth/outputs.cpp synth/render_job.cpp synth/ground_truth_points.cpp synth/pair_truth.cpp
+  SOURCES synth/sources.cpp synth/selection.cpp synth/render.cpp synth/compare.cpp synth/outputs.cpp synth/render_job.cpp synth/ground_truth_points.cpp synth/pair_truth.cpp synth/sensor_noise.cpp
   DEPS umbra_light umbra_shadow umbra_raycast umbra_geo)
+umbra_library(triangulate
+  SOURCES triangulate/disparity_points.cpp
+  DEPS umbra_sensor TBB::tbb)
+umbra_library(eval
+  SOURCES eval/disparity_score.cpp eval/dsm_score.cpp eval/shadow_score.cpp eval/error_map.cpp
+  DEPS umbra_core umbra_shadow)

@@ -6,3 +6,8 @@ SHELL := bash
 .DELETE_ON_ERROR:
 MAKEFLAGS += --warn-undefined-variables --no-builtin-rules
 .SUFFIXES:
+
+# $(call timed,FILE,COMMAND): runs COMMAND and writes its wall-clock seconds to FILE (JSON), for reports that
+# give timings per stage.
+timed = t0=$$(date +%s.%N); $(2); t1=$$(date +%s.%N); \
+  printf '{"seconds": %s}\n' "$$(awk -v a=$$t0 -v b=$$t1 'BEGIN { printf "%.3f", b - a }')" > $(1)

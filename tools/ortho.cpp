@@ -19,7 +19,9 @@ int main(int argc, char** argv) {
   app.example("umbra-ortho --mesh demo-out/pyramid.ply --frame demo-out/pyramid-frame.json --cell 2 --dsm demo-out/pyramid-dsm.tif");
   app.example("umbra-ortho --mesh demo-out/giza-pyramid-registered.ply --frame demo-out/pyramid-frame.json --cell 1 \\\n"
               "      --views demo-out/giza-registered.jsonl --view img1.tif --ortho demo-out/giza-ortho1.tif");
-  std::string mesh_path, frame_path, crs_name = "utm", dsm_path, ortho_path, views_path, view_name;
+  app.example("umbra-ortho --mesh demo-out/pyramid.ply --frame demo-out/pyramid-frame.json --cell 1 --dsm demo-out/giza-model-dsm.tif \\\n"
+              "      --objects demo-out/giza-model-objects.tif");
+  std::string mesh_path, frame_path, crs_name = "utm", dsm_path, objects_path, ortho_path, views_path, view_name;
   double cell = 1, nodata = -9999;
   int zone = 0;
   std::string hemisphere;
@@ -31,13 +33,15 @@ int main(int argc, char** argv) {
   app.add_option("--cell", cell, "cell size: metres (utm) or degrees (geographic)")->check(CLI::PositiveNumber);
   app.add_option("--nodata", nodata, "value of cells without data");
   app.add_option("--dsm", dsm_path, "DSM GeoTIFF to write");
+  app.add_option("--objects", objects_path, "GeoTIFF of the object seen from above per cell (object id + 1; umbra-eval-dsm)");
   auto* ortho_opt = app.add_option("--ortho", ortho_path, "orthoimage GeoTIFF to write (needs --views and --view)");
   auto* views_opt = app.add_option("--views", views_path, "views file with the source view")->needs(ortho_opt);
   auto* view_opt = app.add_option("--view", view_name, "name of the source view")->needs(ortho_opt);
   ortho_opt->needs(views_opt)->needs(view_opt);
   return app.run(argc, argv, [&] {
     using namespace umbra;
-    if (dsm_path.empty() && ortho_path.empty()) throw UsageError("nothing to write: give --dsm and/or --ortho");
+    if (dsm_path.empty() && ortho_path.empty() && objects_path.empty())
+      throw UsageError("nothing to write: give --dsm, --objects and/or --ortho");
     const geo::Frame frame = geo::Frame::read(frame_path);
     if (!frame.georeferenced() || !frame.cartesian())
       fail(frame_path, "type", "products need a georeferenced Cartesian frame (enu or ecef); convert with umbra-georef");
@@ -67,6 +71,12 @@ int main(int argc, char** argv) {
     const auto products = ortho::render_products(scene, mesh, frame, grid, source);
     if (!dsm_path.empty()) geo::write_geotiff(dsm_path, products.dsm, grid, nodata);
     if (!ortho_path.empty()) geo::write_geotiff(ortho_path, products.ortho, grid, nodata);
+    if (!objects_path.empty()) {
+      Image<float> objects(grid.width, grid.height, 1, NAN);
+      for (std::size_t i = 0; i < objects.pixels.size(); ++i)
+        if (const auto face = products.ids.pixels[i]) objects.pixels[i] = float(mesh.object_ids[face - 1] + 1);
+      geo::write_geotiff(objects_path, objects, grid, nodata);
+    }
     std::cout << nlohmann::json{{"crs", crs.name()}, {"epsg", crs.epsg()}, {"width", grid.width}, {"height", grid.height},
                                 {"x0", grid.x0}, {"y0", grid.y0}, {"cell", grid.cell}, {"seconds", products.seconds},
                                 {"cells_seen_by_source", products.cells_seen}, {"cells_hidden_from_source", products.cells_hidden}}

@@ -26,6 +26,8 @@ int main(int argc, char** argv) {
   app.example("umbra-plan look-at --eye 12 -20 14 --target 0 0 2 --width 640 --height 480 --focal 600 -o demo-out/plan-one.jsonl");
   app.example("umbra-plan stereo --target 0 0 0 --distance 40 --base-to-height 0.25 --rectified --width 640 --height 480 \\\n"
               "      --focal 700 -o demo-out/plan-pair.jsonl");
+  app.example("umbra-plan stereo --target 0 0 0 --distance 3000 --base-to-height 0.3 --rectified --centred --width 800 \\\n"
+              "      --height 800 --focal 3000 --name giza -o demo-out/giza-pair.jsonl");
   app.example("umbra-plan along-track --sensor samples/sensors/line-scanner.json --platform samples/sensors/flight-over-sample.json \\\n"
               "      --pitch-deg 15 --lines 800 -o demo-out/plan-along.jsonl");
   app.example("umbra-plan path --key 30 -30 25 0 0 0 --key 30 30 20 0 0 2 --key -30 30 25 0 0 0 --frames 60 \\\n"
@@ -43,7 +45,7 @@ int main(int argc, char** argv) {
   app.fallthrough();  // the camera and output options may follow the subcommand
   std::vector<double> eye, target{0, 0, 0}, base{1, 0, 0}, keys;
   double distance = 100, ratio = 0.3;
-  bool rectified = false;
+  bool rectified = false, centred = false;
   int frames = 60;
   auto* one = app.add_subcommand("look-at", "one camera at --eye looking at --target");
   one->add_option("--eye", eye, "camera centre")->expected(3)->required();
@@ -54,6 +56,8 @@ int main(int argc, char** argv) {
   stereo->add_option("--base-to-height", ratio, "base-to-height ratio")->check(CLI::PositiveNumber);
   stereo->add_option("--base-direction", base, "direction of the base (made horizontal)")->expected(3);
   stereo->add_flag("--rectified", rectified, "parallel optical axes looking down (disparity = column difference)");
+  stereo->add_flag("--centred", centred, "rectified: principal points shifted so the target is at both images' centre")
+      ->needs("--rectified");
   std::string sensor_path, platform_path;
   double pitch_deg = 10;
   int lines = 1000;
@@ -88,6 +92,7 @@ int main(int argc, char** argv) {
       p.distance = distance;
       p.base_to_height = ratio;
       p.converged = !rectified;
+      p.centred = centred;
       views = plan::stereo_pair(name, camera, p);
     } else {
       if (keys.size() < 12 || keys.size() % 6 != 0) throw UsageError("--key: at least two key frames of 6 numbers each");

@@ -23,6 +23,13 @@ int main(int argc, char** argv) {
               "      -o demo-out/relit-east.png --output-encoding srgb --truth all --previews");
   app.example("umbra-render --views demo-out/views.jsonl --mesh demo-out/mesh.ply --new demo-out/plan-pair.jsonl \\\n"
               "      --new-view plan-left --pair plan-right -o demo-out/pair-left.png --previews");
+  app.example("umbra-render --views demo-out/views.jsonl --mesh demo-out/mesh.ply --new demo-out/plan-pair.jsonl \\\n"
+              "      --new-view plan-right -o demo-out/pair-right.png");
+  app.example("umbra-render --views demo-out/giza-registered.jsonl --mesh demo-out/pyramid.ply --frame demo-out/pyramid-frame.json \\\n"
+              "      --new demo-out/giza-pair.jsonl --only img1.tif --new-view giza-left --pair giza-right -o demo-out/giza-pair-left.tif");
+  app.example("umbra-render --views demo-out/giza-registered.jsonl --mesh demo-out/pyramid.ply --frame demo-out/pyramid-frame.json \\\n"
+              "      --new demo-out/giza-pair.jsonl --only img1.tif --new-view giza-right -o demo-out/giza-pair-right.tif \\\n"
+              "      --noise-sigma 5 --noise-gain 0.1");
   app.example("umbra-render --views demo-out/views.jsonl --mesh demo-out/mesh.ply --new demo-out/plan-path.jsonl --sequence \\\n"
               "      --out-dir demo-out/movie");
   cli::SceneOptions scene;
@@ -38,6 +45,13 @@ int main(int argc, char** argv) {
   std::string pair_name;
   auto* pair = app.add_option("--pair", pair_name, "another view of --new: where each pixel's point falls in it, visibility, disparity")
       ->needs(new_opt);
+  std::string pair_axis = "x";
+  app.add_option("--pair-axis", pair_axis, "the pair's disparity: x (column difference) or y (row: an along-track pushbroom pair)")
+      ->check(CLI::IsMember({"x", "y"}))->needs(pair);
+  app.add_option("--noise-sigma", job.noise.read_sigma, "sensor noise: read noise sigma (image units)")->check(CLI::NonNegativeNumber);
+  app.add_option("--noise-gain", job.noise.shot_gain, "sensor noise: shot noise, variance = gain x value (1/electrons per unit)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--noise-seed", job.noise.seed, "sensor noise: seed (each view's noise is its own)");
   auto* like_opt = app.add_option("--like", like, "the new view is the camera of this real view")->excludes(new_opt);
   app.add_option("--exclude", job.exclude, "real views not used as sources (repeatable)");
   app.add_option("--only", job.only, "use only these real views as sources (repeatable)");
@@ -92,6 +106,7 @@ int main(int argc, char** argv) {
         const auto all = io::read_views(new_path);
         job.target = io::pick_view(all, new_path, new_view, "--new-view");
         if (!pair_name.empty()) job.pair = io::pick_view(all, new_path, pair_name, "--pair");
+        job.pair_rows = pair_axis == "y";
       }
     }
     job.outputs.srgb = encoding == "srgb";

@@ -6,6 +6,7 @@
 #include <tiffio.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <memory>
 
 #include "core/atomic_file.hpp"
@@ -184,6 +185,69 @@ std::optional<camera::RpcCoefficients> read_tiff_rpc(const std::string& path) {
   for (const double s : {rpc.line_scale, rpc.samp_scale, rpc.lat_scale, rpc.lon_scale, rpc.height_scale})
     if (!(std::abs(s) > 0)) fail(path, "RPCCoefficientTag", "a scale is zero");
   return rpc;
+}
+
+namespace {
+
+Crs crs_of(const std::string& path, GTIF* gtif) {
+  unsigned short model = 0, code = 0;
+  if (GTIFKeyGet(gtif, GTModelTypeGeoKey, &model, 0, 1) != 1) fail(path, "GTModelTypeGeoKey", "missing: not a GeoTIFF");
+  if (model == ModelTypeGeographic) {
+    if (GTIFKeyGet(gtif, GeographicTypeGeoKey, &code, 0, 1) == 1 && code != GCS_WGS_84)
+      fail(path, "GeographicTypeGeoKey", "expected WGS 84 (4326), found " + std::to_string(code));
+    return Crs::geographic();
+  }
+  if (model != ModelTypeProjected) fail(path, "GTModelTypeGeoKey", "expected projected or geographic");
+  if (GTIFKeyGet(gtif, ProjectedCSTypeGeoKey, &code, 0, 1) != 1) fail(path, "ProjectedCSTypeGeoKey", "missing");
+  if (code > 32600 && code <= 32660) return Crs::utm(code - 32600, true);
+  if (code > 32700 && code <= 32760) return Crs::utm(code - 32700, false);
+  fail(path, "ProjectedCSTypeGeoKey", "expected WGS 84 / UTM (EPSG 326zz or 327zz), found " + std::to_string(code));
+}
+
+}  // namespace
+
+GeoRasterInfo read_geotiff_info(const std::string& path) {
+  const auto tif = open(path);
+  GeoRasterInfo info;
+  std::uint32_t width = 0, height = 0;
+  TIFFGetField(tif.get(), TIFFTAG_IMAGEWIDTH, &width);
+  TIFFGetField(tif.get(), TIFFTAG_IMAGELENGTH, &height);
+  info.grid.width = int(width);
+  info.grid.height = int(height);
+  std::uint16_t matrix_count = 0;
+  double* matrix = nullptr;
+  if (TIFFGetField(tif.get(), TIFFTAG_GEOTRANSMATRIX, &matrix_count, &matrix))
+    fail(path, "ModelTransformation", "a transformed raster; umbra reads north-up grids (tie point and pixel scale)");
+  double* ties = nullptr;
+  double* scale = nullptr;
+  std::uint16_t tie_count = 0, scale_count = 0;
+  if (!TIFFGetField(tif.get(), TIFFTAG_GEOTIEPOINTS, &tie_count, &ties) || tie_count < 6)
+    fail(path, "ModelTiepoint", "missing: where does the raster lie?");
+  if (!TIFFGetField(tif.get(), TIFFTAG_GEOPIXELSCALE, &scale_count, &scale) || scale_count < 2)
+    fail(path, "ModelPixelScale", "missing");
+  if (!(scale[0] > 0) || std::abs(scale[0] - scale[1]) > 1e-9 * scale[0])
+    fail(path, "ModelPixelScale", "expected square cells, found " + std::to_string(scale[0]) + " x " + std::to_string(scale[1]));
+  info.grid.cell = scale[0];
+  info.grid.x0 = ties[3] - ties[0] * scale[0];
+  info.grid.y0 = ties[4] + ties[1] * scale[1];
+  GTIF* gtif = GTIFNew(tif.get());
+  if (!gtif) fail(path, "", "libgeotiff cannot read its keys");
+  try {
+    info.grid.crs = crs_of(path, gtif);
+    unsigned short raster = RasterPixelIsArea;
+    GTIFKeyGet(gtif, GTRasterTypeGeoKey, &raster, 0, 1);
+    if (raster == RasterPixelIsPoint) {  // tie point on the first cell's centre
+      info.grid.x0 -= 0.5 * info.grid.cell;
+      info.grid.y0 += 0.5 * info.grid.cell;
+    }
+  } catch (...) {
+    GTIFFree(gtif);
+    throw;
+  }
+  GTIFFree(gtif);
+  char* nodata = nullptr;
+  if (TIFFGetField(tif.get(), kGdalNoData, &nodata) && nodata) info.nodata = std::strtod(nodata, nullptr);
+  return info;
 }
 
 }  // namespace umbra::geo

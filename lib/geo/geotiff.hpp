@@ -24,6 +24,15 @@ std::optional<camera::RpcCoefficients> read_tiff_rpc(const std::string& tiff_pat
 // nodata written as GDAL's GDAL_NODATA tag. Atomic: nothing is left behind on failure.
 void write_geotiff(const std::string& path, const Image<float>& image, const MapGrid& grid, double nodata);
 
+// Where a north-up GeoTIFF lies: its grid (UTM WGS84 by EPSG 326zz/327zz, or geographic WGS84) and its
+// GDAL_NODATA value. Throws umbra::Error naming the file and the tag when it is not such a raster (rotated,
+// another CRS, no tie point or pixel scale).
+struct GeoRasterInfo {
+  MapGrid grid;
+  std::optional<double> nodata;
+};
+GeoRasterInfo read_geotiff_info(const std::string& path);
+
 // A float32 image in sensor geometry that keeps its RPC (RPCCoefficientTag, GDAL's layout), so GIS tools can
 // orthorectify it; `rpc` must already refer to this image's pixels (no crop offset left).
 void write_rpc_tiff(const std::string& path, const Image<float>& image, const camera::RpcCoefficients& rpc,

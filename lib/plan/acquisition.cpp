@@ -1,6 +1,8 @@
 #include "plan/acquisition.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <cstdio>
 
 #include "core/error.hpp"
@@ -31,6 +33,26 @@ io::View virtual_view(const std::string& name, const camera::Camera& camera, con
   return v;
 }
 
+namespace {
+
+// The camera with its principal point moved so that `point_in_cam` images at the centre column.
+camera::Camera centred_on(const camera::Camera& camera, const Eigen::Vector3d& point_in_cam) {
+  std::vector<std::string> names;  // COLMAP's order: "f, cx, cy, k" ...
+  std::istringstream order(camera.info().params_info);
+  for (std::string name; std::getline(order, name, ',');) names.push_back(name.substr(name.find_first_not_of(' ')));
+  const auto cx = std::find(names.begin(), names.end(), "cx");
+  if (cx == names.end())
+    throw Error(std::string("plan: a centred pair needs a camera model with a principal point (cx); ") + camera.info().name +
+                " has none");
+  const auto pixel = camera.project(point_in_cam);
+  if (!pixel) throw Error("plan: the target is not in front of the camera");
+  std::vector<double> params = camera.params();
+  params[std::size_t(cx - names.begin())] += 0.5 * camera.width() - pixel->x();
+  return camera::Camera(camera.model(), camera.width(), camera.height(), params);
+}
+
+}  // namespace
+
 std::vector<io::View> stereo_pair(const std::string& name, const camera::Camera& camera, const StereoPair& p) {
   if (!(p.distance > 0) || !(p.base_to_height > 0)) throw Error("plan: the distance and base-to-height ratio must be positive");
   const Eigen::Vector3d up = p.up.normalized();
@@ -45,7 +67,8 @@ std::vector<io::View> stereo_pair(const std::string& name, const camera::Camera&
     // Parallel axes: both look straight down (toward -up), image right along the base: rows are epipolar lines.
     // (looking along -up, an image up of up × base puts the image's right along the base).
     const Rigid3 pose = p.converged ? look_at(eye, p.target, up) : look_at(eye, eye - up, up.cross(base));
-    out.push_back(virtual_view(name + (side < 0 ? "-left" : "-right"), camera, pose));
+    const bool shift = p.centred && !p.converged;
+    out.push_back(virtual_view(name + (side < 0 ? "-left" : "-right"), shift ? centred_on(camera, pose * p.target) : camera, pose));
   }
   return out;
 }

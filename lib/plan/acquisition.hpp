@@ -28,6 +28,9 @@ struct StereoPair {
   Eigen::Vector3d target{0, 0, 0}, up{0, 0, 1}, base_direction{1, 0, 0};
   double distance = 100, base_to_height = 0.3;
   bool converged = true;  // false: parallel axes, the pair rectified (the disparity is a column difference)
+  // Rectified pairs: shift each camera's principal point along the base so that the target images at the image
+  // centre in both (a wide base still overlaps; the disparity is 0 at the target's depth). Needs a model with cx.
+  bool centred = false;
 };
 std::vector<io::View> stereo_pair(const std::string& name, const camera::Camera& camera, const StereoPair& pair);
 

@@ -179,7 +179,7 @@ ProjectionReport PlatformSensor::project_report(const Eigen::Vector3d& x_world) 
   return best;
 }
 
-ProjectionReport PlatformSensor::project_near(const Eigen::Vector3d& x_world, const Eigen::Vector2d& guess) const {
+ProjectionReport PlatformSensor::project_report_near(const Eigen::Vector3d& x_world, const Eigen::Vector2d& guess) const {
   const Eigen::Vector2d inside(std::clamp(guess.x(), 0.0, std::nextafter(double(width()), 0.0)),
                                std::clamp(guess.y(), 0.0, std::nextafter(double(lines_), 0.0)));
   if (const auto point = focal_plane_.detector_point(inside)) {
@@ -192,6 +192,13 @@ ProjectionReport PlatformSensor::project_near(const Eigen::Vector3d& x_world, co
 
 std::optional<Eigen::Vector2d> PlatformSensor::project(const Eigen::Vector3d& x_world) const {
   const auto r = project_report(x_world);
+  if (r.status != ProjectionReport::Status::Imaged) return std::nullopt;
+  return r.pixel;
+}
+
+std::optional<Eigen::Vector2d> PlatformSensor::project_near(const Eigen::Vector3d& x_world,
+                                                           const Eigen::Vector2d& guess) const {
+  const auto r = project_report_near(x_world, guess);
   if (r.status != ProjectionReport::Status::Imaged) return std::nullopt;
   return r.pixel;
 }

@@ -38,7 +38,8 @@ class PlatformSensor final : public Sensor {
   ProjectionReport project_report(const Eigen::Vector3d& x_world) const;
   // The same from a guess of the pixel (a neighbour's, or the perturbed image's): Newton from there, the full
   // search only when that does not land on the guess's detector array inside the image.
-  ProjectionReport project_near(const Eigen::Vector3d& x_world, const Eigen::Vector2d& guess) const;
+  ProjectionReport project_report_near(const Eigen::Vector3d& x_world, const Eigen::Vector2d& guess) const;
+  std::optional<Eigen::Vector2d> project_near(const Eigen::Vector3d& x_world, const Eigen::Vector2d& guess) const override;
   double time_of_row(double row) const { return start_time_s_ + focal_plane_.time_of_row(row); }
   double start_time_s() const { return start_time_s_; }
   const camera::FocalPlane& focal_plane() const { return focal_plane_; }

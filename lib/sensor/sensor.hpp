@@ -35,6 +35,11 @@ class Sensor {
   virtual std::optional<WorldRay> ray(const Eigen::Vector2d& pixel) const = 0;
   // The pixel a scene point images to, or nothing (behind, beyond a fold, outside an RPC's validity box).
   virtual std::optional<Eigen::Vector2d> project(const Eigen::Vector3d& x_world) const = 0;
+  // The same, given a pixel near the answer (a neighbour's): sensors whose projection searches start from it.
+  virtual std::optional<Eigen::Vector2d> project_near(const Eigen::Vector3d& x_world, const Eigen::Vector2d& guess) const {
+    (void)guess;
+    return project(x_world);
+  }
   // Depth along the optical axis for a hit at `range` along `ray`; nothing for sensors without an axis.
   virtual std::optional<double> axial_depth(const WorldRay& ray, double range) const = 0;
   // The sight line to a point that images at `pixel` (= project(x_world)); by default from ray(pixel).

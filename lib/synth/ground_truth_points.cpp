@@ -5,7 +5,6 @@
 
 #include <cmath>
 
-#include "sensor/platform_sensor.hpp"
 
 namespace umbra::synth {
 
@@ -20,7 +19,6 @@ GroundTruthPoints ground_truth_points(const sensor::Sensor& actual, const sensor
     out.ideal_pixel = Image<double>(w, h, 2, NAN);
     out.displacement = Image<float>(w, h, 2, NAN);
   }
-  const auto* platform_ideal = dynamic_cast<const sensor::PlatformSensor*>(ideal);
   tbb::parallel_for(tbb::blocked_range<int>(0, h), [&](const tbb::blocked_range<int>& rows) {
     for (int y = rows.begin(); y != rows.end(); ++y)
       for (int x = 0; x < w; ++x) {
@@ -38,13 +36,7 @@ GroundTruthPoints ground_truth_points(const sensor::Sensor& actual, const sensor
           out.geodetic.at(x, y, 2) = g.h_m;
         }
         if (!ideal) continue;
-        std::optional<Eigen::Vector2d> p;
-        if (platform_ideal) {
-          const auto r = platform_ideal->project_near(point, pixel);  // errors move pixels by little
-          if (r.status == sensor::ProjectionReport::Status::Imaged) p = r.pixel;
-        } else {
-          p = ideal->project(point);
-        }
+        const auto p = ideal->project_near(point, pixel);  // errors move pixels by little
         if (!p) continue;
         for (int c = 0; c < 2; ++c) {
           out.ideal_pixel.at(x, y, c) = (*p)[c];

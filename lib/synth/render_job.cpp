@@ -96,10 +96,15 @@ nlohmann::json render_target(const raycast::Scene& scene, const RenderJob& job, 
   std::optional<PairTruth> pair;
   if (job.pair && single) {
     stages.start("pair truth");
-    pair = pair_truth(scene, target, *sensor::make_sensor(*job.pair, job.frame), result.depth);
+    pair = pair_truth(scene, target, *sensor::make_sensor(*job.pair, job.frame), result.depth,
+                      job.pair_rows ? DisparityAxis::Rows : DisparityAxis::Columns);
     result.pair_pixel = std::move(pair->position_in_b);
     result.disparity = std::move(pair->disparity);
     result.pair_visibility = std::move(pair->visibility);
+  }
+  if (job.noise.active()) {
+    stages.start("sensor noise");
+    add_sensor_noise(result.image, job.noise, view.name);
   }
   stages.start("write");
   OutputOptions out_options = job.outputs;

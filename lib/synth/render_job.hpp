@@ -10,6 +10,7 @@
 
 #include "geo/frame.hpp"
 #include "io/views.hpp"
+#include "synth/sensor_noise.hpp"
 #include "synth/outputs.hpp"
 #include "synth/render.hpp"
 
@@ -20,6 +21,8 @@ struct RenderJob {
   std::string real_views_path;        // for messages
   std::optional<io::View> target;     // the new view; none: leave one out
   std::optional<io::View> pair;       // the other view of a pair: correspondence truth toward it (pair_truth.hpp)
+  bool pair_rows = false;
+  SensorNoise noise;                  // added to each image after its truth is taken             // its disparity is a row difference (a pair rectified along columns)
   std::string output;                 // the image (one target)
   std::string leave_one_out_dir;      // leave one out: DIR/NAME.png per real view
   std::vector<io::View> sequence;     // or every one of these views, sources loaded once: DIR/NAME.png each

@@ -73,6 +73,22 @@ TEST_CASE("GeoTIFF output: gdalinfo reads the CRS, geotransform, corners and nod
   CHECK(info["cornerCoordinates"]["lowerRight"][1].get<double>() == Approx(3318284.5));
   CHECK(info["bands"][0]["noDataValue"].get<double>() == -9999);
   CHECK(info["bands"][0]["type"] == "Float32");
+  const auto back = geo::read_geotiff_info(utm);  // what umbra-eval-dsm and umbra-triangulate --like read
+  CHECK(back.grid.crs.epsg() == 32636);
+  CHECK(back.grid.x0 == 319637.5);
+  CHECK(back.grid.y0 == 3318299.5);
+  CHECK(back.grid.cell == 0.5);
+  CHECK(back.grid.width == 40);
+  CHECK(back.grid.height == 30);
+  CHECK(back.nodata == -9999);
+  // GDAL's own UTM south output, pixel-is-point: the grid is still the cells' corners.
+  const std::string south = (dir / "south.tif").string();
+  REQUIRE(std::system(("gdal_translate -q -a_srs EPSG:32736 -a_ullr 500000 7000000 500020 6999985 -mo AREA_OR_POINT=Point " +
+                       utm + " " + south).c_str()) == 0);
+  const auto s = geo::read_geotiff_info(south);
+  CHECK(s.grid.crs.epsg() == 32736);
+  CHECK(s.grid.x0 == Approx(500000));
+  CHECK(s.grid.y0 == Approx(7000000));
 
   grid.crs = geo::Crs::geographic();
   grid.x0 = 31.13;
@@ -86,6 +102,7 @@ TEST_CASE("GeoTIFF output: gdalinfo reads the CRS, geotransform, corners and nod
   CHECK(ginfo["geoTransform"][0].get<double>() == Approx(31.13));
   CHECK(ginfo["geoTransform"][5].get<double>() == Approx(-1e-5));
   CHECK(ginfo["bands"][0]["noDataValue"].get<double>() == -1);
+  CHECK(geo::read_geotiff_info(geographic).grid.crs.epsg() == 4326);
 }
 
 TEST_CASE("RPC TIFF output keeps the RPC for GIS tools and for umbra", "[geo]") {
@@ -151,6 +168,7 @@ TEST_CASE("GeoTIFF: a TIFF without georeferencing is a clear error", "[geo]") {
   }
   CHECK_THROWS_WITH(umbra::geo::sensor_crop_offset(plain), Catch::Contains("plain.tif") && Catch::Contains("ModelTransformation"));
   CHECK_FALSE(umbra::geo::read_tiff_rpc(plain));
+  CHECK_THROWS_WITH(umbra::geo::read_geotiff_info(plain), Catch::Contains("plain.tif") && Catch::Contains("ModelTiepoint"));
   CHECK_THROWS_WITH(umbra::geo::sensor_crop_offset((dir / "none.tif").string()), Catch::Contains("none.tif"));
 }
 

@@ -64,6 +64,29 @@ TEST_CASE("a rectified pair over a plane and a box: disparities f·B/Z exactly, 
   CHECK(truth.outside > 10000);  // a band of A (80 px of disparity wide) beyond the edge of B's image
 }
 
+TEST_CASE("a centred rectified pair: the target at both images' centre, disparity f·B/Z - f·B/D", "[plan][synth]") {
+  const auto mesh = plane_and_box();
+  const raycast::Scene scene(mesh);
+  const camera::Camera cam(camera::Model::SimplePinhole, 400, 300, {400, 200, 150});
+  plan::StereoPair pair;
+  pair.distance = 50;
+  pair.base_to_height = 0.6;  // B = 30 m: without the shift the two images would share only 10 % of their width
+  pair.converged = false;
+  pair.centred = true;
+  const auto views = plan::stereo_pair("s", cam, pair);
+  for (const auto& v : views) CHECK(v.camera->project(v.cam_from_world * pair.target)->x() == Approx(200).margin(1e-9));
+  const auto a = sensor::make_sensor(views[0], std::nullopt), b = sensor::make_sensor(views[1], std::nullopt);
+  const auto buffer = raycast::render_item_buffer(scene, *a);
+  const auto truth = synth::pair_truth(scene, *a, *b, buffer.depth);
+  double worst = 0;
+  for (int y = 0; y < 300; ++y)
+    for (int x = 0; x < 400; ++x)
+      if (truth.visibility.at(x, y) == synth::kPairVisible && buffer.ids.at(x, y) - 1 < 2)
+        worst = std::max(worst, double(std::abs(truth.disparity.at(x, y))));  // the ground is at the target's depth
+  CHECK(worst < 1e-3);
+  CHECK(truth.visible > 100000);
+}
+
 TEST_CASE("converged pair and camera path: both see the target centred; the path passes through its key frames",
           "[plan]") {
   const camera::Camera cam(camera::Model::Pinhole, 640, 480, {500, 500, 320, 240});

@@ -12,13 +12,14 @@ root=$scratch/root
 ln -s "$src/samples" "$root/samples"
 have_data=0
 if [ -d "$data" ]; then have_data=1; ln -s "$(cd "$data/.." && pwd)" "$scratch/shared"; fi
-export PATH="$bin/tools:$bin/samples:$bin/benchmarks:$PATH"
+export PATH="$bin/tools:$bin/samples:$bin/benchmarks:$bin/algorithms:$PATH"
 make -s -C "$src" -f pipelines/sample.mk BIN="$bin" OUT="$root/demo-out" > "$scratch/demo.log" 2>&1 || { cat "$scratch/demo.log"; fail "the demo"; }
 
-# The commands of a text: lines starting with "umbra-" (after indentation), joined over trailing backslashes.
+# The commands of a text: lines starting with "umbra-" or an algorithm under test's name (after indentation),
+# joined over trailing backslashes.
 commands_of() {
   awk '{ line = $0; sub(/^[ \t]+/, "", line)
-         if (cont != "") { cont = cont " " line } else if (line ~ /^umbra-/) { cont = line } else next
+         if (cont != "") { cont = cont " " line } else if (line ~ /^(umbra-|sgbm-disparity |shadow-threshold )/) { cont = line } else next
          if (cont ~ /\\$/) { sub(/[ \t]*\\$/, "", cont); next }
          print cont; cont = "" }'
 }
@@ -37,7 +38,8 @@ run_example() {
 }
 
 tools="umbra-make-sample umbra-import-colmap umbra-import-mesh umbra-align umbra-estimate-up umbra-sun umbra-fit-light
-       umbra-albedo umbra-plan umbra-render umbra-make-pyramid umbra-georef umbra-import-rpc umbra-register umbra-fit-sensor umbra-ortho
+       umbra-albedo umbra-plan umbra-make-pyramid umbra-georef umbra-import-rpc umbra-register umbra-fit-sensor umbra-ortho
+       umbra-render sgbm-disparity umbra-triangulate umbra-eval-disparity umbra-eval-dsm shadow-threshold umbra-eval-shadow
        umbra-itembuf umbra-shadowbuf umbra-bench"
 for tool in $tools; do
   help=$("$tool" --help) || fail "$tool --help exits non-zero"

@@ -60,4 +60,32 @@ for x, y in [(100, 100), (400, 400), (700, 650)]:
     miss = math.hypot(float(out[0]) - (x + 0.5), float(out[1]) - (y + 0.5))
     assert miss < 0.001, (x, y, miss)  # pixels
 PY
+
+# The evaluation loop (pipelines/giza-stereo.mk) at 300 x 300 pixels of 2.5 m: OpenCV's SGBM on a rectified frame
+# pair and on along-track pushbroom pairs without and with jitter, scored against the model; then the study.
+S=$out/stereo
+make -s -C "$source_dir" -f pipelines/giza-stereo.mk BIN="$bin" GIZA="$out" OUT="$S" SIZE=300 GSD=2.5 CELL=2.5 -j2 \
+  all study >> "$out.log" 2>&1 || { tail -40 "$out.log"; fail "stereo pipeline"; }
+jq -e '.["disparity-score"].visible.mean_error_px < 0.2 and .["disparity-score"].visible.density > 0.8
+       and .["dsm-score"].all.mae_m < 1 and .["dsm-score"].all.completeness["2m"] > 0.8' "$S/frame/summary.json" > /dev/null \
+  || fail "SGBM on the frame pair: $(jq -c '[.["disparity-score"].visible, .["dsm-score"].all]' "$S/frame/summary.json")"
+jq -e '.["disparity-score"].visible.mean_error_px < 0.3 and .["dsm-score"].all.mae_m < 1.5' "$S/along/summary.json" > /dev/null \
+  || fail "SGBM on the along-track pair: $(jq -c '[.["disparity-score"].visible, .["dsm-score"].all]' "$S/along/summary.json")"
+[ "$(jq -r '.timings | keys | join(" ")' "$S/frame/summary.json")" = "algorithm render-left render-right triangulate" ] \
+  || fail "timings per stage: $(jq -c .timings "$S/frame/summary.json")"
+# The study: 20 points, and the errors grow with the noise.
+[ "$(tail -n +2 "$S/study.tsv" | wc -l)" -eq 20 ] || fail "study table: $(cat "$S/study.tsv")"
+awk -F'\t' '$1 == "noise" { if (NR > 1 && $6 + 0 < last) bad = 1; last = $6 } END { exit bad }' "$S/study.tsv" \
+  || fail "the DSM error should grow with the noise: $(grep noise "$S/study.tsv")"
+[ -s "$S/study.png" ] || fail "no study plot"
+# The algorithm is a make variable; one that fails, or writes nothing, stops the pair with a clear error and
+# leaves no output behind.
+for bad in false true; do
+  rm -rf "$S/bad"
+  if make -s -C "$source_dir" -f pipelines/giza-stereo.mk BIN="$bin" GIZA="$out" OUT="$S/bad" SIZE=100 GSD=7.5 CELL=7.5 \
+       ALGORITHM="$bad" "$S/bad/frame/summary.json" > "$out.bad.log" 2>&1; then fail "ALGORITHM=$bad should fail the pipeline"; fi
+  grep -q "stereo.mk: the algorithm \(failed\|wrote nothing\)" "$out.bad.log" || fail "ALGORITHM=$bad: $(cat "$out.bad.log")"
+  [ ! -e "$S/bad/frame/algorithm-output.tif" ] && [ ! -e "$S/bad/frame/summary.json" ] || fail "ALGORITHM=$bad left an output"
+  [ -s "$S/bad/frame/left.tif" ] || fail "ALGORITHM=$bad: the finished renders should be kept"
+done
 echo "giza pipeline passed"

@@ -117,7 +117,7 @@ for layer in depth normal face object cos_incidence shadow_mask albedo source so
 done
 "$bin/tools/umbra-render" --views "$out/views.jsonl" --mesh "$out/mesh.ply" --like view2.png --only view2.png \
   --albedo-dir "$out/albedo" --light "$out/light.json" --toward-sun 0.6 0.5 0.6 -o "$out/relit/east.tif" \
-  --truth shading -k 4 --adaptive > "$out/east.json"
+  --truth shading,object -k 4 --adaptive > "$out/east.json"
 jq -e '.samples_per_pixel > 1 and .samples_per_pixel < 6 and .pixels.refined > 100' "$out/east.json" > /dev/null \
   || fail "adaptive supersampling: $(jq -c '[.samples_per_pixel, .pixels]' "$out/east.json")"
 # Output formats: 16-bit PNG and float EXR of the same render agree.
@@ -217,4 +217,38 @@ tail -1 "$out/movie.jsonl" | jq -e '.sequence.frames == 4' > /dev/null || fail "
 "$bin/tools/umbra-render" --views "$out/views.jsonl" --mesh "$out/mesh.ply" --new "$out/path.jsonl" --new-view plan-0002 \
   -o "$out/frame2.png" > /dev/null
 oiiotool --diff "$out/frame2.png" "$out/movie/plan-0002.png" > /dev/null || fail "a sequence frame differs from its single render"
+
+# The evaluation loop on the sample: a rectified pair with its truth, OpenCV's SGBM (the algorithm under test)
+# scored on it, a threshold shadow detector scored on the eastern-sun render.
+"$bin/tools/umbra-plan" stereo --target 0 0 0 --distance 30 --base-to-height 0.2 --rectified --width 640 --height 480 \
+  --focal 600 -o "$out/pair.jsonl"
+"$bin/tools/umbra-render" --views "$out/views.jsonl" --mesh "$out/mesh.ply" --new "$out/pair.jsonl" --new-view plan-left \
+  --pair plan-right -o "$out/pair-left.png" -q > /dev/null
+"$bin/tools/umbra-render" --views "$out/views.jsonl" --mesh "$out/mesh.ply" --new "$out/pair.jsonl" --new-view plan-right \
+  -o "$out/pair-right.png" -q > /dev/null
+"$bin/algorithms/sgbm-disparity" "$out/pair-left.png" "$out/pair-right.png" -o "$out/sgbm.tif" --min-disparity 110 \
+  --max-disparity 160 | jq -e '.matched > 150000' > /dev/null || fail "SGBM matched too little"
+"$bin/tools/umbra-eval-disparity" --estimate "$out/sgbm.tif" --truth "$out/pair-left.disparity.tif" \
+  --visibility "$out/pair-left.pair-visibility.png" --preview "$out/sgbm-error.png" -o "$out/sgbm-score.json"
+jq -e '.visible.density > 0.75 and .visible.mean_error_px < 1.5 and .visible.bad["2"] < 0.08 and .occluded.pixels > 1000
+       and .visible.pixels + .occluded.pixels == .all.pixels' "$out/sgbm-score.json" > /dev/null \
+  || fail "SGBM on the sample's pair: $(jq -c .visible "$out/sgbm-score.json")"
+[ -s "$out/sgbm-error.png" ] || fail "no disparity error preview"
+"$bin/algorithms/shadow-threshold" "$out/relit/east.tif" -o "$out/east-shadow.png" > /dev/null
+"$bin/tools/umbra-eval-shadow" --detected "$out/east-shadow.png" --truth "$out/relit/east.shadow.png" \
+  --objects "$out/relit/east.object.tif" --map "$out/east-shadow-score.png" > "$out/shadow-score.json"
+jq -e '.recall_cast > 0.95 and .iou > 0.25 and (.objects | length) >= 3' "$out/shadow-score.json" > /dev/null \
+  || fail "threshold shadow detector: $(jq -c '{iou, precision, recall}' "$out/shadow-score.json")"
+# Bad input to the scorers: the file named, exit 1, nothing written.
+set +e
+"$bin/tools/umbra-eval-disparity" --estimate "$out/pair-right.png" --truth "$out/sgbm.tif" --visibility "$out/pair-left.pair-visibility.png" \
+  --preview "$out/bad-preview.png" 2> "$out/err.txt" > /dev/null; rc=$?
+[ $rc -eq 1 ] && grep -q "pair-right.png.*channel" "$out/err.txt" && [ ! -e "$out/bad-preview.png" ] \
+  || fail "a colour image as a disparity map: exit $rc, $(cat "$out/err.txt")"
+"$bin/tools/umbra-eval-dsm" --reference "$out/sgbm.tif" --estimate "$out/sgbm.tif" 2> "$out/err.txt" > /dev/null; rc=$?
+[ $rc -eq 1 ] && grep -q "sgbm.tif:ModelTiepoint: missing" "$out/err.txt" || fail "a DSM without georeferencing: exit $rc, $(cat "$out/err.txt")"
+oiiotool --create 20x10 1 -d uint8 -o "$out/small-mask.png"
+"$bin/tools/umbra-eval-shadow" --detected "$out/small-mask.png" --truth "$out/relit/east.shadow.png" 2> "$out/err.txt" > /dev/null; rc=$?
+[ $rc -eq 1 ] && grep -q "small-mask.png: 20 x 10, the truth is" "$out/err.txt" || fail "a mask of the wrong size: exit $rc, $(cat "$out/err.txt")"
+set -e
 echo "tool tests passed"
