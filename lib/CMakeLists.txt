@@ -30,7 +30,7 @@ umbra_library(sensor
   SOURCES sensor/sensor.cpp sensor/view_sensor.cpp sensor/platform_sensor.cpp sensor/rpc_fit.cpp sensor/ray_height.cpp
   DEPS umbra_camera umbra_geo umbra_io umbra_platform)
 umbra_library(plan
-  SOURCES plan/acquisition.cpp
+  SOURCES plan/acquisition.cpp plan/flight_lines.cpp
   DEPS umbra_io)
 umbra_library(calibration
   SOURCES calibration/pushbroom_fit.cpp calibration/frame_sensor.cpp
@@ -62,3 +62,9 @@ umbra_library(triangulate
 umbra_library(eval
   SOURCES eval/disparity_score.cpp eval/dsm_score.cpp eval/shadow_score.cpp eval/error_map.cpp
   DEPS umbra_core umbra_shadow)
+umbra_library(dataset
+  SOURCES dataset/settings.cpp dataset/layout.cpp
+  DEPS umbra_io)
+umbra_library(report
+  SOURCES report/run_report.cpp report/thumbnails.cpp
+  DEPS umbra_io umbra_geo)

@@ -7,7 +7,7 @@ OUT ?= demo-out
 SCENE := $(OUT)/scene
 
 .PHONY: all
-all: $(OUT)/itembuf.jsonl $(OUT)/shadows.jsonl $(OUT)/albedo.jsonl $(OUT)/relit/relit.json
+all: $(OUT)/itembuf.jsonl $(OUT)/shadows.jsonl $(OUT)/albedo.jsonl $(OUT)/relit/relit.json $(OUT)/stereo/report.html
 
 $(SCENE)/sparse/points3D.txt $(SCENE)/mesh.obj $(SCENE)/sun.json &:
 	$(BIN)/samples/umbra-make-sample $(SCENE)
@@ -53,3 +53,12 @@ $(OUT)/relit/relit.json: $(OUT)/light.json $(OUT)/new.jsonl $(OUT)/mesh.ply
 	$(MAKE) -f pipelines/relight.mk BIN=$(BIN) VIEWS=$(OUT)/views.jsonl MESH=$(OUT)/mesh.ply LIGHT=$(OUT)/light.json \
 	  SUN_FILE=$(SUN_FILE) NEW_SUN="$(NEW_SUN)" NEW=$(OUT)/new.jsonl OUT=$(OUT)/relit
 	@echo "demo: relit new view in $(OUT)/relit/relit.png, ground truth beside it (previews: $(OUT)/relit/*.preview.png)"
+
+# The evaluation loop on the sample (pipelines/stereo.mk): a rectified pair 30 m above the scene (the sample placed
+# on the ellipsoid by samples/frames/sample-enu.json), OpenCV's SGBM on it, its disparity and DSM scored against
+# the model, and the page to look at (stereo/report.html).
+$(OUT)/stereo/summary.json $(OUT)/stereo/report.html &: $(OUT)/views.jsonl $(OUT)/mesh.ply
+	$(MAKE) -f pipelines/stereo.mk BIN=$(BIN) VIEWS=$(OUT)/views.jsonl MESH=$(OUT)/mesh.ply FRAME=samples/frames/sample-enu.json \
+	  OUT=$(OUT)/stereo CELL=0.1 DMIN=-8 DMAX=56 \
+	  PLAN='stereo --target 0 0 0 --distance 30 --base-to-height 0.2 --rectified --centred --width 640 --height 480 --focal 600'
+	@echo "demo: the evaluation loop's page in $(OUT)/stereo/report.html"

@@ -14,7 +14,8 @@ VIEWS ?=
 MESH ?=
 FRAME ?=
 # The real view both images take their texture from: one source, so that the pair's only parallax is the model's
-# (two photos would each paint their own unmodelled relief on the model, and a matcher would find it).
+# (two photos would each paint their own unmodelled relief on the model, and a matcher would find it). Empty: all
+# (right for a model that is exact, as the sample's is).
 SOURCE ?=
 # umbra-plan's subcommand and options; LEFT and RIGHT are the views it names.
 NAME ?= pair
@@ -40,7 +41,7 @@ ALGORITHM ?= $(BIN)/algorithms/sgbm-disparity $(LEFT_IMAGE) $(RIGHT_IMAGE) -o $(
 ALGORITHM_WRITES ?= disparity
 
 LEFT_TRUTH := object,mask
-RENDER := $(BIN)/tools/umbra-render --views $(VIEWS) --mesh $(MESH) --frame $(FRAME) --new $(PAIR) --only $(SOURCE) $(RENDER_OPTIONS)
+RENDER := $(BIN)/tools/umbra-render --views $(VIEWS) --mesh $(MESH) --frame $(FRAME) --new $(PAIR) $(if $(SOURCE),--only $(SOURCE)) $(RENDER_OPTIONS)
 
 ifeq ($(ALGORITHM_WRITES),disparity)
 SCORES := $(OUT)/disparity-score.json $(OUT)/dsm-score.json
@@ -51,11 +52,11 @@ $(error ALGORITHM_WRITES is '$(ALGORITHM_WRITES)': expected disparity or dsm)
 endif
 
 .PHONY: all
-all: $(OUT)/summary.json
+all: $(OUT)/summary.json $(OUT)/report.html
 
 $(PAIR):
-	@test -n "$(VIEWS)" -a -n "$(MESH)" -a -n "$(FRAME)" -a -n "$(SOURCE)" || \
-	  { echo "stereo.mk: set VIEWS, MESH, FRAME and SOURCE (the real views, the model, its frame, the texture's view)" >&2; exit 1; }
+	@test -n "$(VIEWS)" -a -n "$(MESH)" -a -n "$(FRAME)" || \
+	  { echo "stereo.mk: set VIEWS, MESH and FRAME (the real views, the model, its georeferenced frame)" >&2; exit 1; }
 	mkdir -p $(OUT)/timings
 	$(BIN)/tools/umbra-plan $(PLAN) --name $(NAME) -o $@
 
@@ -103,3 +104,7 @@ $(OUT)/summary.json: $(SCORES)
 	  | jq -s --arg algorithm '$(ALGORITHM)' 'reduce .[] as $$x ({algorithm: $$algorithm}; . * $$x)' > $@.tmp
 	mv $@.tmp $@
 	@jq -c '{disparity_px: .["disparity-score"].visible.mean_error_px, dsm_mae_m: .["dsm-score"].all.mae_m, dsm_rmse_m: .["dsm-score"].all.rmse_m}' $@
+
+# The page to look at: inputs, renders, truth, the algorithm's output, error maps, metrics and timings.
+$(OUT)/report.html: $(OUT)/summary.json
+	$(BIN)/tools/umbra-report --run $(OUT) --views $(VIEWS) $(if $(SOURCE),--view $(SOURCE)) --title 'Evaluation run: $(notdir $(OUT))' > $(OUT)/report.json

@@ -52,7 +52,12 @@ umbra_test(test_trajectory SOURCES platform/test_trajectory.cpp DEPS umbra_platf
 umbra_test(test_platform_sensor SOURCES sensor/test_platform_sensor.cpp DEPS umbra_sensor umbra_test_main)
 umbra_test(test_pushbroom_fit SOURCES calibration/test_pushbroom_fit.cpp DEPS umbra_calibration umbra_test_main)
 umbra_test(test_pushbroom_render SOURCES synth/test_pushbroom_render.cpp DEPS umbra_synth umbra_test_main)
+umbra_test(test_flight_lines SOURCES plan/test_flight_lines.cpp DEPS umbra_plan umbra_test_main)
 umbra_test(test_acquisition SOURCES plan/test_acquisition.cpp DEPS umbra_plan umbra_synth umbra_test_main)
 umbra_test(test_disparity_points SOURCES triangulate/test_disparity_points.cpp DEPS umbra_triangulate umbra_ortho umbra_plan umbra_synth umbra_test_main)
 umbra_test(test_scores SOURCES eval/test_scores.cpp DEPS umbra_eval umbra_test_main)
 umbra_test(test_sensor_noise SOURCES synth/test_sensor_noise.cpp DEPS umbra_synth umbra_test_main)
+add_test(NAME dataset_under_slurm
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_slurm.sh ${CMAKE_BINARY_DIR} ${CMAKE_BINARY_DIR}/test-scratch/slurm
+                 ${CMAKE_SOURCE_DIR})
+set_tests_properties(dataset_under_slurm PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:")

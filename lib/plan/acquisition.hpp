@@ -21,9 +21,8 @@ io::View virtual_view(const std::string& name, const camera::Camera& camera, con
 
 // A stereo pair looking at `target` from `distance`, its base `base_to_height` × distance, split evenly about the
 // point above the target along `up`, the base horizontal and along `base_direction` (projected on the
-// horizontal). `convergence_deg` = 0: parallel optical axes (a rectified pair, epipolar lines along the rows,
-// both cameras turned alike toward the target); otherwise each camera looks at the target. Names NAME-left and
-// NAME-right.
+// horizontal). Converged: each camera looks at the target; otherwise parallel optical axes looking down (a
+// rectified pair, epipolar lines along the rows). Names NAME-left and NAME-right.
 struct StereoPair {
   Eigen::Vector3d target{0, 0, 0}, up{0, 0, 1}, base_direction{1, 0, 0};
   double distance = 100, base_to_height = 0.3;

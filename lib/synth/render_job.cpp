@@ -182,7 +182,8 @@ nlohmann::json run_render_job(const raycast::Scene& scene, RenderJob job, const 
   if (sequence) {
     const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - clock).count();
     return {{"sequence", {{"frames", targets.size()}, {"seconds", total}, {"setup_seconds", setup_s},
-                          {"frames_per_second", double(targets.size()) / (total - setup_s)}}}};
+                          {"frames_per_second", double(targets.size()) / (total - setup_s)},
+                          {"frames_per_second_overall", double(targets.size()) / total}}}};
   }
   if (!leave_one_out) return nullptr;
   summary["median_ncc"] = median(nccs);

@@ -37,7 +37,7 @@ TEST_CASE("disparity score: end-point errors and bad-pixel rates per region, mis
   CHECK_THROWS_AS(eval::score_disparity(Image<float>(9, 10, 1, 0), truth, visibility), Error);
 }
 
-TEST_CASE("DSM score: the registration finds the shift and offset put in; then MAE, RMSE, NMAD, completeness, "
+TEST_CASE("DSM score: the registration finds the shift and offset put in, then MAE, RMSE, NMAD, completeness, "
           "per object", "[eval]") {
   // A sloping reference (a shift is visible) with a 10 m block (object 2) on ground (object 1).
   const int n = 60;
@@ -81,7 +81,7 @@ TEST_CASE("DSM score: the registration finds the shift and offset put in; then M
   CHECK_THROWS_AS(eval::score_dsm(reference, Image<float>(n, 5, 1, 0), objects, o), Error);
 }
 
-TEST_CASE("shadow score: IoU, precision, recall per object; cast and attached apart", "[eval]") {
+TEST_CASE("shadow score: IoU, precision, recall per object, cast and attached apart", "[eval]") {
   Image<std::uint8_t> truth(4, 2, 1, shadow::kLit), detected(4, 2, 1, 0);
   Image<std::uint32_t> objects(4, 2, 1, 1);
   truth.at(0, 0) = shadow::kCast;

@@ -44,7 +44,7 @@ TEST_CASE("frame files: JSON round trip and clear errors", "[geo]") {
 }
 
 
-TEST_CASE("conversions between ENU, UTM and ECEF frames; rigid motions where they exist", "[geo]") {
+TEST_CASE("conversions between ENU, UTM and ECEF frames, rigid motions where they exist", "[geo]") {
   const auto enu = geo::Frame::enu({29.97917, 31.13417, 75});
   const auto other = geo::Frame::enu({29.98, 31.14, 20});
   const auto utm = geo::Frame::utm(36, true);

@@ -143,7 +143,7 @@ TEST_CASE("RPC TIFF output keeps the RPC for GIS tools and for umbra", "[geo]") 
 #include "geo/geotiff.hpp"
 #include "test_data.hpp"
 
-TEST_CASE("GeoTIFF: the Giza crops' offsets in their products; no RPC tag in them", "[geo][data]") {
+TEST_CASE("GeoTIFF: the Giza crops' offsets in their products, no RPC tag in them", "[geo][data]") {
   REQUIRE_DATA("giza/img1.tif");
   const Eigen::Vector2d one = umbra::geo::sensor_crop_offset(data_path("giza/img1.tif"));
   const Eigen::Vector2d two = umbra::geo::sensor_crop_offset(data_path("giza/img2.tif"));

@@ -41,7 +41,7 @@ Scene synthetic(double a, double b, double u, double v, double cos_theta) {
 
 }  // namespace
 
-TEST_CASE("light fit: a, b from one albedo; u, v from albedos well apart", "[light]") {
+TEST_CASE("light fit: a, b from one albedo, u, v from albedos well apart", "[light]") {
   const double cos1 = 0.64;
   light::FitOptions options;
   // One albedo (sand): a from the ratio, b from the normalisation, u = 0.

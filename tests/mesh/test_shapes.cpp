@@ -50,7 +50,7 @@ TEST_CASE("pointed pyramid: face slopes and areas from its side and height", "[m
   }
 }
 
-TEST_CASE("frustum: the slope sets the platform; azimuth turns the faces clockwise", "[mesh][shapes]") {
+TEST_CASE("frustum: the slope sets the platform, azimuth turns the faces clockwise", "[mesh][shapes]") {
   const double side = 230.3, height = 138.5, slope_deg = 51.84, azimuth = 10;
   const auto p = mesh::make_pyramid({side, height, slope_deg, azimuth, 0, 8});
   const double expected_top = side - 2 * height / std::tan(slope_deg * M_PI / 180);

@@ -87,7 +87,7 @@ TEST_CASE("a centred rectified pair: the target at both images' centre, disparit
   CHECK(truth.visible > 100000);
 }
 
-TEST_CASE("converged pair and camera path: both see the target centred; the path passes through its key frames",
+TEST_CASE("converged pair and camera path: both see the target centred, the path passes through its key frames",
           "[plan]") {
   const camera::Camera cam(camera::Model::Pinhole, 640, 480, {500, 500, 320, 240});
   plan::StereoPair pair;

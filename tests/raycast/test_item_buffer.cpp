@@ -62,7 +62,7 @@ TEST_CASE("unit cube seen along its axis: analytic depth and the front face's id
   CHECK(ranged.depth.at(10, 20) == Approx(4.0 / dir.z()).epsilon(1e-4));
 }
 
-TEST_CASE("tilted plane: every pixel's depth is analytic; pixel centres at +0.5", "[raycast]") {
+TEST_CASE("tilted plane: every pixel's depth is analytic, pixel centres at +0.5", "[raycast]") {
   // Plane through (0, 0, 5) with normal n; a big quad of it.
   const Vector3d n = Vector3d(0.3, -0.2, -1).normalized();
   const Vector3d p0(0, 0, 5);

@@ -249,7 +249,7 @@ TEST_CASE("a views line with a SENSOR camera: ideal and perturbed sensors of one
   CHECK((*perturbed - *centre).norm() < 2);
 }
 
-TEST_CASE("a fitted RPC reproduces a satellite pushbroom to a small fraction of a pixel; jitter it cannot follow",
+TEST_CASE("a fitted RPC reproduces a satellite pushbroom to a small fraction of a pixel, jitter it cannot follow",
           "[sensor][rpc]") {
   const auto frame = geo::Frame::enu({29.97917, 31.13417, 60});
   const auto fp = camera::FocalPlane::from_json(
@@ -292,7 +292,7 @@ TEST_CASE("a fitted RPC reproduces a satellite pushbroom to a small fraction of 
   CHECK(shaky_fit.check_max_px > 0.5);
 }
 
-TEST_CASE("bands as separate lines: a line 0.1 mm ahead sees the ground 20 rows earlier; lateral colour scales columns",
+TEST_CASE("bands as separate lines: a line 0.1 mm ahead sees the ground 20 rows earlier, lateral colour scales columns",
           "[sensor]") {
   const auto fp = camera::FocalPlane::from_json(
       json::parse(R"({"type": "pushbroom", "focal_length_mm": 100, "line_period_ms": 1,

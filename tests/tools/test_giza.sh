@@ -73,6 +73,16 @@ jq -e '.["disparity-score"].visible.mean_error_px < 0.3 and .["dsm-score"].all.m
   || fail "SGBM on the along-track pair: $(jq -c '[.["disparity-score"].visible, .["dsm-score"].all]' "$S/along/summary.json")"
 [ "$(jq -r '.timings | keys | join(" ")' "$S/frame/summary.json")" = "algorithm render-left render-right triangulate" ] \
   || fail "timings per stage: $(jq -c .timings "$S/frame/summary.json")"
+# The run's page loads in a browser with every image, and the screenshot is kept to look at.
+jq -e '.missing == 0 and .images >= 10' "$S/frame/report.json" > /dev/null || fail "report: $(cat "$S/frame/report.json")"
+rc=0; "$source_dir/tests/tools/check_page.sh" "$S/frame/report.html" "$S/frame/report-screenshot.png" || rc=$?
+[ $rc -eq 0 ] || [ $rc -eq 77 ] || fail "the report page in Chromium"
+if [ $rc -eq 0 ]; then  # and the check sees a missing image
+  cp -r "$S/frame" "$S/frame-broken"; rm "$S/frame-broken/report/3.png"
+  "$source_dir/tests/tools/check_page.sh" "$S/frame-broken/report.html" "$S/frame-broken/shot.png" > "$out.page.log" 2>&1 \
+    && fail "a page with a missing image passed"
+  grep -q "image not found: report/3.png" "$out.page.log" || fail "the missing image is not named: $(cat "$out.page.log")"
+fi
 # The study: 20 points, and the errors grow with the noise.
 [ "$(tail -n +2 "$S/study.tsv" | wc -l)" -eq 20 ] || fail "study table: $(cat "$S/study.tsv")"
 awk -F'\t' '$1 == "noise" { if (NR > 1 && $6 + 0 < last) bad = 1; last = $6 } END { exit bad }' "$S/study.tsv" \

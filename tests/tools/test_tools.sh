@@ -217,6 +217,12 @@ tail -1 "$out/movie.jsonl" | jq -e '.sequence.frames == 4' > /dev/null || fail "
 "$bin/tools/umbra-render" --views "$out/views.jsonl" --mesh "$out/mesh.ply" --new "$out/path.jsonl" --new-view plan-0002 \
   -o "$out/frame2.png" > /dev/null
 oiiotool --diff "$out/frame2.png" "$out/movie/plan-0002.png" > /dev/null || fail "a sequence frame differs from its single render"
+# The same path as a video (pipelines/movie.mk: umbra-plan path, one --sequence render, Debian's ffmpeg).
+make -s -C "$src" -f pipelines/movie.mk BIN="$bin" VIEWS="$out/views.jsonl" MESH="$out/mesh.ply" OUT="$out/movie-mk" \
+  KEYS='--key 30 -30 25 0 0 0 --key 30 30 20 0 0 2 --key -30 30 25 0 0 0' FRAMES=12 WIDTH=320 HEIGHT=240 FOCAL=300 \
+  > "$out/movie.log" 2>&1 || { cat "$out/movie.log"; fail "movie pipeline"; }
+[ "$(ffprobe -v error -count_frames -select_streams v:0 -show_entries stream=nb_read_frames,width -of csv=p=0 "$out/movie-mk/movie.mp4")" \
+  = "320,12" ] || fail "the movie should have 12 frames of 320 px: $(ffprobe -v error -show_streams "$out/movie-mk/movie.mp4" | head -5)"
 
 # The evaluation loop on the sample: a rectified pair with its truth, OpenCV's SGBM (the algorithm under test)
 # scored on it, a threshold shadow detector scored on the eastern-sun render.
@@ -250,5 +256,44 @@ set +e
 oiiotool --create 20x10 1 -d uint8 -o "$out/small-mask.png"
 "$bin/tools/umbra-eval-shadow" --detected "$out/small-mask.png" --truth "$out/relit/east.shadow.png" 2> "$out/err.txt" > /dev/null; rc=$?
 [ $rc -eq 1 ] && grep -q "small-mask.png: 20 x 10, the truth is" "$out/err.txt" || fail "a mask of the wrong size: exit $rc, $(cat "$out/err.txt")"
+set -e
+
+# A dataset (pipelines/dataset.mk): 2 views x 2 suns x 2 sensor settings from a settings file; a changed sun
+# re-renders only its images; bad settings and a failing render leave clear errors and no partial output.
+D=$out/dataset
+jq --arg o "$out" '.scene = {views: "\($o)/views.jsonl", mesh: "\($o)/mesh.ply", albedo_dir: "\($o)/albedo", light: "\($o)/light.json", sources: ["view2.png"]}
+                   | .new_views = "\($o)/dataset-views.jsonl"' "$src/samples/datasets/sample.json" > "$out/dataset.json"
+cp "$src/samples/datasets/sample-views.jsonl" "$out/dataset-views.jsonl"
+make -s -C "$src" -f pipelines/dataset.mk BIN="$bin" SETTINGS="$out/dataset.json" OUT="$D" -j2 > "$out/dataset.log" 2>&1 \
+  || { cat "$out/dataset.log"; fail "dataset"; }
+[ "$(wc -l < "$D/index.jsonl")" -eq 8 ] && [ "$(ls "$D"/renders/*/*/*/image.png | wc -l)" -eq 8 ] || fail "8 images in the dataset"
+[ -s "$D/renders/survey-L01-0001/low-west/noisy/image.depth.tif" ] || fail "truth beside each image"
+oiiotool --diff "$D/renders/survey-L01-0001/east/clean/image.png" "$D/renders/survey-L01-0001/east/noisy/image.png" > /dev/null \
+  && fail "the noisy setting made the same image"
+touch "$out/dataset.json"
+[ "$(make -n -C "$src" -f pipelines/dataset.mk BIN="$bin" SETTINGS="$out/dataset.json" OUT="$D" | grep -c 'umbra-render ')" -eq 0 ] \
+  || fail "an unchanged settings file re-renders"
+jq '.suns[1].elevation_deg = 25' "$out/dataset.json" > "$out/dataset2.json" && mv "$out/dataset2.json" "$out/dataset.json"
+redo=$(make -n -C "$src" -f pipelines/dataset.mk BIN="$bin" SETTINGS="$out/dataset.json" OUT="$D" | grep -o 'renders/[^ ]*\.partial/image' | sort -u)
+[ "$(wc -l <<< "$redo")" -eq 4 ] && ! grep -q east <<< "$redo" || fail "a changed sun should re-render its 4 images only: $redo"
+jq 'del(.scene.mesh)' "$out/dataset.json" > "$out/bad-dataset.json"
+set +e
+"$bin/tools/umbra-dataset" --settings "$out/bad-dataset.json" --out-dir "$out/bad-dataset" 2> "$out/err.txt"; rc=$?
+[ $rc -eq 1 ] && grep -q "bad-dataset.json.*mesh" "$out/err.txt" && [ ! -e "$out/bad-dataset/dataset.mk" ] \
+  || fail "settings without a mesh: exit $rc, $(cat "$out/err.txt")"
+jq '.sensors[0].supersampling = "two"' "$out/dataset.json" > "$out/bad-dataset.json"
+"$bin/tools/umbra-dataset" --settings "$out/bad-dataset.json" --out-dir "$out/bad-dataset" 2> "$out/err.txt"; rc=$?
+[ $rc -eq 1 ] && grep -q "sensors\[0\].*supersampling" "$out/err.txt" || fail "a wrong field type: exit $rc, $(cat "$out/err.txt")"
+jq 'del(.scene.light)' "$out/dataset.json" > "$out/bad-dataset.json"
+"$bin/tools/umbra-dataset" --settings "$out/bad-dataset.json" --out-dir "$out/bad-dataset" 2> "$out/err.txt"; rc=$?
+[ $rc -eq 1 ] && grep -q "scene.light" "$out/err.txt" || fail "relighting without a light file: exit $rc, $(cat "$out/err.txt")"
+# A render that fails (the mesh is not a mesh): make stops, the finished images stay, nothing partial is left.
+echo "not a mesh" > "$out/broken.ply"
+jq --arg m "$out/broken.ply" '.suns[1].elevation_deg = 30 | .scene.mesh = $m' "$out/dataset.json" > "$out/dataset3.json"
+make -s -C "$src" -f pipelines/dataset.mk BIN="$bin" SETTINGS="$out/dataset3.json" OUT="$D" -k > "$out/dataset.log" 2>&1; rc=$?
+[ $rc -ne 0 ] && grep -q "umbra-render: error: .*broken.ply" "$out/dataset.log" \
+  || fail "a failing render should stop the dataset: $(tail -3 "$out/dataset.log")"
+[ "$(find "$D/renders" -name '*.partial' | wc -l)" -eq 0 ] || fail "partial renders left: $(find "$D/renders" -name '*.partial')"
+[ -s "$D/renders/survey-L01-0001/east/clean/image.png" ] || fail "the finished images should be kept"
 set -e
 echo "tool tests passed"

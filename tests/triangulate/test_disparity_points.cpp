@@ -53,7 +53,7 @@ std::vector<io::View> along_track_pair(const nlohmann::json& errors) {
 
 }  // namespace
 
-TEST_CASE("the truth's disparity triangulates onto the model; its DSM is the model's DSM", "[triangulate]") {
+TEST_CASE("the truth's disparity triangulates onto the model, its DSM is the model's DSM", "[triangulate]") {
   const auto mesh = plane_and_box();
   const raycast::Scene scene(mesh);
   const auto views = rectified_pair();
@@ -86,7 +86,7 @@ TEST_CASE("the truth's disparity triangulates onto the model; its DSM is the mod
   CHECK(double(close) / double(compared) > 0.98);  // all but the cells on the box's edges
 }
 
-TEST_CASE("an along-track pushbroom pair: rows are its epipolar lines; jitter the algorithm is not told of moves "
+TEST_CASE("an along-track pushbroom pair: rows are its epipolar lines, jitter the algorithm is not told of moves "
           "the points, and is undone when it is", "[triangulate][sensor]") {
   const auto mesh = plane_and_box();
   const raycast::Scene scene(mesh);
