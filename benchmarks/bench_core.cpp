@@ -56,7 +56,7 @@ mesh::TriangleMesh built_scene() {
 }
 
 io::View built_view() {
-  io::View v{"built", "", camera::Camera(camera::Model::OpenCV, 1280, 960, {1100, 1100, 640, 480, -0.2, 0.05, 0.001, -0.001}), {}, {}, {0, 0}, {}};
+  io::View v{"built", "", camera::Camera(camera::Model::OpenCV, 1280, 960, {1100, 1100, 640, 480, -0.2, 0.05, 0.001, -0.001}), {}, {}, {0, 0}, {}, std::nullopt};
   const Eigen::Vector3d eye(-25, -25, 15), target(0, 0, 0);
   const Eigen::Vector3d z = (target - eye).normalized(), x = z.cross(Eigen::Vector3d::UnitZ()).normalized(), y = z.cross(x);
   Eigen::Matrix3d r;

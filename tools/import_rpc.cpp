@@ -49,7 +49,7 @@ int main(int argc, char** argv) {
       const auto [width, height] = io::image_size(image);
       const Eigen::Vector2d offset = full_product ? Eigen::Vector2d(0, 0) : geo::sensor_crop_offset(image);
       io::View view{std::filesystem::path(image).filename().string(), image, std::nullopt, Rigid3{},
-                    camera::RpcCamera(*rpc, width, height, offset, true), {0, 0}, std::nullopt};
+                    camera::RpcCamera(*rpc, width, height, offset, true), {0, 0}, std::nullopt, std::nullopt};
       if (!times.empty()) view.utc_time = times[i];
       views.push_back(view);
     }

@@ -193,7 +193,7 @@ std::optional<Attempt> attempt(const sensor::Sensor& target, Geometry g, double 
                                const std::vector<Correspondence>& points, const PushbroomFitOptions& o) {
   const auto start = initial_values(target, g, yaw_deg, 0.5 * (o.min_height_m + o.max_height_m));
   if (!start) return std::nullopt;
-  Attempt a{*start, g};
+  Attempt a{*start, g, INFINITY, INFINITY, {}};
   std::vector<double> residuals(2 * points.size());
   {
     const auto s = build(a.p.data(), a.geometry, a.p[kStartS]);

@@ -58,7 +58,7 @@ TEST_CASE("no errors, straight flight: the linear pushbroom model exactly (Gupta
   // Body x = north (+y), z = down; the sensor's x = -body y = west, its y = north, z = down. A point is imaged when
   // it is in the line's plane (y equal to the platform's): t = (y + 200) / 50; its column is f·(-x)/(h - z)/pitch.
   double worst = 0;
-  for (const Eigen::Vector3d x : {Eigen::Vector3d(3, -195, 0), Eigen::Vector3d(-41.2, -188.8, 12.5),
+  for (const Eigen::Vector3d& x : {Eigen::Vector3d(3, -195, 0), Eigen::Vector3d(-41.2, -188.8, 12.5),
                                   Eigen::Vector3d(47.7, -203.9, -30), Eigen::Vector3d(0.001, -200, 500)}) {
     const double t = (x.y() + 200) / 50;
     const Eigen::Vector2d expected(-100 * x.x() / (1000 - x.z()) / 0.01 + 500, (t + 0.4) / 0.001);
@@ -335,7 +335,7 @@ TEST_CASE("GDAL's RPC transformer on a simulated satellite image agrees with the
   const auto dir = scratch_dir("pushbroom_gdal_rpc");
   const std::string path = (dir / "simulated.tif").string();
   geo::write_rpc_tiff(path, Image<float>(s.width(), s.height(), 1, 0.f), fit.rpc, -9999);
-  for (const Eigen::Vector2d pixel : {Eigen::Vector2d(20.5, 30.5), Eigen::Vector2d(300.5, 250.5), Eigen::Vector2d(577.2, 480.9)})
+  for (const Eigen::Vector2d& pixel : {Eigen::Vector2d(20.5, 30.5), Eigen::Vector2d(300.5, 250.5), Eigen::Vector2d(577.2, 480.9)})
     for (const double h : {60.0, 200.0}) {
       const auto ray = s.ray(pixel);
       const auto x = sensor::point_at_height(*ray, frame, h);
