@@ -30,8 +30,8 @@ umbra_library(sensor
   SOURCES sensor/sensor.cpp sensor/view_sensor.cpp sensor/platform_sensor.cpp sensor/rpc_fit.cpp sensor/ray_height.cpp
   DEPS umbra_camera umbra_geo umbra_io umbra_platform)
 umbra_library(plan
-  SOURCES plan/acquisition.cpp plan/flight_lines.cpp
-  DEPS umbra_io)
+  SOURCES plan/acquisition.cpp plan/flight_lines.cpp plan/orbit_passes.cpp
+  DEPS umbra_io umbra_sensor)
 umbra_library(calibration
   SOURCES calibration/pushbroom_fit.cpp calibration/frame_sensor.cpp
   DEPS umbra_sensor Ceres::ceres)

@@ -60,7 +60,10 @@ $(OUT)/itembuf-$(MESH)-adjusted-ncc.jsonl: $(OUT)/views-adjusted-$(MESH).jsonl $
 # 60 frames at 1000 x 1000 along the photographers' arc, rising over the middle, looking at the facade, rendered
 # in one process from the 11 photos through the adjusted cameras (pipelines/movie.mk); up is the walls' (-z).
 MOVIE_KEYS ?= --key -3.08 7.52 1.37 0 0 -0.5 --key 1.23 8.96 0.6 0 0 -0.5 --key 4.95 3.74 1.35 0 0 -0.5
+MOVIE_FRAMES ?= 60
+MOVIE_SIZE ?= 1000
 .PHONY: movie
 movie: $(OUT)/views-adjusted-$(MESH).jsonl $(OUT)/mesh-$(MESH).ply
 	$(MAKE) -f pipelines/movie.mk BIN=$(BIN) VIEWS=$(OUT)/views-adjusted-$(MESH).jsonl MESH=$(OUT)/mesh-$(MESH).ply \
-	  KEYS='$(MOVIE_KEYS)' UP='0 0 -1' FRAMES=60 WIDTH=1000 HEIGHT=1000 FOCAL=900 OUT=$(OUT)/movie
+	  KEYS='$(MOVIE_KEYS)' UP='0 0 -1' FRAMES=$(MOVIE_FRAMES) WIDTH=$(MOVIE_SIZE) HEIGHT=$(MOVIE_SIZE) \
+	  FOCAL=$$(( $(MOVIE_SIZE) * 9 / 10 )) OUT=$(OUT)/movie

@@ -53,6 +53,7 @@ umbra_test(test_platform_sensor SOURCES sensor/test_platform_sensor.cpp DEPS umb
 umbra_test(test_pushbroom_fit SOURCES calibration/test_pushbroom_fit.cpp DEPS umbra_calibration umbra_test_main)
 umbra_test(test_pushbroom_render SOURCES synth/test_pushbroom_render.cpp DEPS umbra_synth umbra_test_main)
 umbra_test(test_flight_lines SOURCES plan/test_flight_lines.cpp DEPS umbra_plan umbra_test_main)
+umbra_test(test_orbit_passes SOURCES plan/test_orbit_passes.cpp DEPS umbra_plan umbra_test_main)
 umbra_test(test_acquisition SOURCES plan/test_acquisition.cpp DEPS umbra_plan umbra_synth umbra_test_main)
 umbra_test(test_disparity_points SOURCES triangulate/test_disparity_points.cpp DEPS umbra_triangulate umbra_ortho umbra_plan umbra_synth umbra_test_main)
 umbra_test(test_scores SOURCES eval/test_scores.cpp DEPS umbra_eval umbra_test_main)

@@ -11,6 +11,7 @@
 #include "core/progress.hpp"
 #include "plan/acquisition.hpp"
 #include "plan/flight_lines.hpp"
+#include "plan/orbit_passes.hpp"
 
 using namespace umbra;
 
@@ -19,7 +20,7 @@ namespace {
 Eigen::Vector3d vec(const std::vector<double>& v) { return {v[0], v[1], v[2]}; }
 
 struct PlanOptions {
-  std::vector<double> eye, target{0, 0, 0}, base{1, 0, 0}, keys, area, up{0, 0, 1};
+  std::vector<double> eye, target{0, 0, 0}, base{1, 0, 0}, keys, area, up{0, 0, 1}, rolls{-20, 0, 20};
   double distance = 100, ratio = 0.3, pitch_deg = 10;
   bool rectified = false, centred = false;
   int frames = 60, lines = 1000;
@@ -71,7 +72,7 @@ int main(int argc, char** argv) {
   cli::ToolApp app("umbra-plan",
                    "Writes virtual views (a views file) for acquisitions: a camera at --eye looking at --target, a stereo pair\n"
                    "by base-to-height ratio (converged on the target, or parallel and rectified), an along-track pushbroom\n"
-                   "pair, an aerial survey block of flight lines with forward and side overlap, or a camera path through key\n"
+                   "pair, satellite passes over the target at several roll angles, an aerial survey block of flight lines with forward and side overlap, or a camera path through key\n"
                    "frames for a sequence. Cameras are SIMPLE_PINHOLE from --width --height --focal, another COLMAP model\n"
                    "with --model --params, or the intrinsics of a real view (--like with --views).");
   app.example("umbra-plan look-at --eye 12 -20 14 --target 0 0 2 --width 640 --height 480 --focal 600 -o demo-out/plan-one.jsonl");
@@ -81,6 +82,8 @@ int main(int argc, char** argv) {
               "      --height 800 --focal 3000 --name giza -o demo-out/giza-pair.jsonl");
   app.example("umbra-plan along-track --sensor samples/sensors/line-scanner.json --platform samples/sensors/flight-over-sample.json \\\n"
               "      --pitch-deg 15 --lines 800 -o demo-out/plan-along.jsonl");
+  app.example("umbra-plan orbit-passes --sensor samples/sensors/pleiades-like.json --platform samples/sensors/orbit-pass-giza.json \\\n"
+              "      --frame demo-out/pyramid-frame.json --roll-deg -15 0 15 --lines 1600 --name giza -o demo-out/giza-passes.jsonl");
   app.example("umbra-plan survey --mesh demo-out/mesh.ply --flying-height 30 --forward-overlap 0.6 --side-overlap 0.3 \\\n"
               "      --width 640 --height 480 --focal 600 --name block -o demo-out/plan-survey.jsonl");
   app.example("umbra-plan path --key 30 -30 25 0 0 0 --key 30 30 20 0 0 2 --key -30 30 25 0 0 0 --frames 60 \\\n"
@@ -113,6 +116,13 @@ int main(int argc, char** argv) {
   along->add_option("--pitch-deg", o.pitch_deg, "forward and backward look angle")->check(CLI::Range(0.01, 60.0));
   along->add_option("--lines", o.lines, "lines of each image")->check(CLI::Range(1, 1 << 20));
   along->add_option("--target", o.target, "the point both images centre on")->expected(3);
+  auto* passes = app.add_subcommand("orbit-passes", "pushbroom passes of an orbit over --target, each looking sideways by a roll");
+  passes->add_option("--sensor", o.sensor_path, "sensor file (pushbroom)")->required();
+  passes->add_option("--platform", o.platform_path, "orbit platform file (its over and roll are set per pass)")->required();
+  scene.add_frame(*passes, "the scene's frame file (ENU)")->required();
+  passes->add_option("--roll-deg", o.rolls, "the passes' across-track look angles")->expected(1, 64);
+  passes->add_option("--lines", o.lines, "lines of each image")->check(CLI::Range(1, 1 << 20));
+  passes->add_option("--target", o.target, "the point every pass centres on")->expected(3);
   auto* block = app.add_subcommand("survey", "nadir frame images along parallel flight lines over --area (or the --mesh's bounds)");
   scene.add_mesh(*block, false, "the model: its bounds are the area, its lowest point the ground");
   block->add_option("--area", o.area, "ground rectangle x0 y0 x1 y1 (scene frame, z up)")->expected(4);
@@ -130,6 +140,9 @@ int main(int argc, char** argv) {
     if (*along) {
       views = plan::along_track_pair(name, o.sensor_path, read_json_file(o.platform_path), o.platform_path, o.lines,
                                      o.pitch_deg, vec(o.target));
+    } else if (*passes) {
+      views = plan::orbit_passes(name, o.sensor_path, read_json_file(o.platform_path), o.platform_path, o.lines, o.rolls,
+                                 vec(o.target), *scene.read_frame());
     } else {
       const camera::Camera camera = cam.camera(scene);
       if (*one) views.push_back(plan::virtual_view(name, camera, plan::look_at(vec(o.eye), vec(o.target), vec(o.up))));

@@ -60,10 +60,19 @@ sensor::RpcFitOptions rpc_fit_options(const mesh::TriangleMesh& mesh, const geo:
   return o;
 }
 
+// The normalisation and default values of the last set of sources a render used: they depend on that set alone,
+// and a sequence's frames mostly use the same one.
+struct PreparedSources {
+  SourceSet set;
+  nlohmann::json transforms;
+  FaceDefaults defaults;
+};
+
 // One render of `view` from the sources that reach it, written and reported.
 nlohmann::json render_target(const raycast::Scene& scene, const RenderJob& job, const io::View& view,
                              const sensor::Sensor& target, const std::vector<Eigen::Vector3d>& points,
-                             std::vector<Source>& sources, const std::vector<std::string>& left_out, StageLog& stages) {
+                             std::vector<Source>& sources, const std::vector<std::string>& left_out, StageLog& stages,
+                             std::optional<PreparedSources>& prepared) {
   const bool leave_one_out = !job.target && job.sequence.empty();
   const bool single = job.target.has_value();
   std::vector<std::string> unused = left_out;
@@ -71,13 +80,17 @@ nlohmann::json render_target(const raycast::Scene& scene, const RenderJob& job, 
   const SourceSet used(mutable_used.begin(), mutable_used.end());
   if (used.empty()) fail(job.real_views_path, view.name, "no other real image can see what this view sees");
   stages.start("normalisation and default values");
-  // Normalised for this render: renders run one after another over the same sources.
-  const auto transforms = normalise(mutable_used, scene.mesh(), parse_normalisation(job.normalisation));
+  if (!prepared || prepared->set != used) {
+    // Normalised for this set: renders run one after another over the same sources, setting their transforms.
+    auto transforms = normalise(mutable_used, scene.mesh(), parse_normalisation(job.normalisation));
+    if (!transforms.empty() && transforms[0].contains("converged") && !transforms[0]["converged"].get<bool>())
+      log("warning: the normalisation did not converge in " + transforms[0]["rounds"].dump() +
+          " rounds; the transforms are the last round's");
+    prepared = PreparedSources{used, std::move(transforms), face_defaults(used, scene.mesh().num_faces())};
+  }
+  const auto& transforms = prepared->transforms;
+  const auto& defaults = prepared->defaults;
   if (!job.transforms_path.empty() && single) write_transforms(job.transforms_path, transforms);
-  if (!transforms.empty() && transforms[0].contains("converged") && !transforms[0]["converged"].get<bool>())
-    log("warning: the normalisation did not converge in " + transforms[0]["rounds"].dump() +
-        " rounds; the transforms are the last round's");
-  const auto defaults = face_defaults(used, scene.mesh().num_faces());
   stages.start("render");
   RenderOptions options = job.render;
   const bool points_wanted = options.layers.ground || options.layers.displacement;
@@ -166,9 +179,10 @@ nlohmann::json run_render_job(const raycast::Scene& scene, RenderJob job, const 
   std::vector<double> nccs, baselines;
   Progress progress(leave_one_out ? "leave-one-out renders" : sequence ? "sequence" : "render", targets.size(), "views");
   const double setup_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - clock).count();
+  std::optional<PreparedSources> prepared;
   for (std::size_t t = 0; t < targets.size(); ++t) {
     const nlohmann::json report =
-        render_target(scene, job, targets[t], *target_sensors[t], target_points[t], sources, left_out, stages);
+        render_target(scene, job, targets[t], *target_sensors[t], target_points[t], sources, left_out, stages, prepared);
     if (report.contains("compare")) {
       nccs.push_back(report["compare"]["render"]["ncc"]);
       if (report["compare"]["baseline"].is_object()) baselines.push_back(report["compare"]["baseline"]["ncc"]);

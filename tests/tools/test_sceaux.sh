@@ -40,3 +40,11 @@ jq -e -n --slurpfile m "$out/sun-measured.json" --slurpfile t "$out/sun-time.jso
   '($m[0].elevation_above_ground_deg - $t[0].elevation_deg | fabs) < 2' > /dev/null \
   || fail "Sceaux sun: measured $(jq -c '.elevation_above_ground_deg' "$out/sun-measured.json"), from the time $(jq -c '.elevation_deg' "$out/sun-time.json")"
 echo "Sceaux sun elevation: measured $(jq -c '[.elevation_above_ground_deg, .uncertainty_deg]' "$out/sun-measured.json"), from the EXIF time $(jq -c '.elevation_deg' "$out/sun-time.json")"
+# A movie of the castle along the photographers' arc (make -f pipelines/sceaux.mk movie; the full one is 60 frames
+# at 1000 x 1000): 6 small frames through the adjusted cameras, encoded by ffmpeg.
+make -s -C "$source_dir" -f pipelines/sceaux.mk BIN="$bin" DATA="$data/sceaux" OUT="$out" MESH=refine MOVIE_FRAMES=6 \
+  MOVIE_SIZE=200 movie > "$out/movie.log" 2>&1 || { tail -20 "$out/movie.log"; fail "Sceaux movie"; }
+[ "$(ffprobe -v error -count_frames -select_streams v:0 -show_entries stream=nb_read_frames -of csv=p=0 "$out/movie/movie.mp4")" = 6 ] \
+  || fail "the Sceaux movie should have 6 frames"
+oiiotool --stats "$out/movie/frames/frame-0003.png" | grep -q "Avg: 0\.[1-9]" || fail "the middle frame of the movie should see the castle"
+echo "Sceaux movie: $(tail -1 "$out/movie/sequence.jsonl" | jq -c .sequence)"
