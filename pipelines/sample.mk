@@ -7,7 +7,7 @@ OUT ?= demo-out
 SCENE := $(OUT)/scene
 
 .PHONY: all
-all: $(OUT)/itembuf.jsonl $(OUT)/shadows.jsonl $(OUT)/albedo.jsonl $(OUT)/relit/relit.json $(OUT)/stereo/report.html
+all: $(OUT)/itembuf.jsonl $(OUT)/shadows.jsonl $(OUT)/albedo.jsonl $(OUT)/relit/relit.json $(OUT)/stereo/report.html $(OUT)/relit/shadow-score.json
 
 $(SCENE)/sparse/points3D.txt $(SCENE)/mesh.obj $(SCENE)/sun.json &:
 	$(BIN)/samples/umbra-make-sample $(SCENE)
@@ -62,3 +62,11 @@ $(OUT)/stereo/summary.json $(OUT)/stereo/report.html &: $(OUT)/views.jsonl $(OUT
 	  OUT=$(OUT)/stereo CELL=0.1 DMIN=-8 DMAX=56 \
 	  PLAN='stereo --target 0 0 0 --distance 30 --base-to-height 0.2 --rectified --centred --width 640 --height 480 --focal 600'
 	@echo "demo: the evaluation loop's page in $(OUT)/stereo/report.html"
+
+# A shadow detector under test (algorithms/shadow-threshold: Otsu's threshold) on the relit view, scored against
+# its shadow truth per object (relit/shadow-score.png: grey lit, blue found, red false alarm, yellow missed).
+$(OUT)/relit/shadow-score.json: $(OUT)/relit/relit.json
+	$(BIN)/algorithms/shadow-threshold $(OUT)/relit/relit.png -o $(OUT)/relit/relit-shadow-detected.png > /dev/null
+	$(BIN)/tools/umbra-eval-shadow --detected $(OUT)/relit/relit-shadow-detected.png --truth $(OUT)/relit/relit.shadow.png \
+	  --objects $(OUT)/relit/relit.object.tif --map $(OUT)/relit/shadow-score.png -o $@
+	@echo "demo: shadow detector $$(jq -c '{iou, precision, recall}' $@)"

@@ -2,6 +2,9 @@
 // a stereo pair by base-to-height ratio, an along-track pushbroom pair, an aerial survey block, a camera path
 // through key frames (plan/acquisition.hpp, plan/flight_lines.hpp). Writes a views file that umbra-render and
 // umbra-itembuf take with --new.
+#include <algorithm>
+#include <cmath>
+
 #include "common/camera_options.hpp"
 #include "common/scene_options.hpp"
 #include "common/tool_app.hpp"
@@ -21,7 +24,7 @@ Eigen::Vector3d vec(const std::vector<double>& v) { return {v[0], v[1], v[2]}; }
 
 struct PlanOptions {
   std::vector<double> eye, target{0, 0, 0}, base{1, 0, 0}, keys, area, up{0, 0, 1}, rolls{-20, 0, 20};
-  double distance = 100, ratio = 0.3, pitch_deg = 10;
+  double distance = 100, ratio = 0.3, pitch_deg = 10, convergence_deg = 0;
   bool rectified = false, centred = false;
   int frames = 60, lines = 1000;
   std::string sensor_path, platform_path;
@@ -60,7 +63,7 @@ std::vector<io::View> stereo_views(const std::string& name, const camera::Camera
   p.up = vec(o.up);
   p.base_direction = vec(o.base);
   p.distance = o.distance;
-  p.base_to_height = o.ratio;
+  p.base_to_height = o.convergence_deg > 0 ? 2 * std::tan(0.5 * o.convergence_deg * M_PI / 180) : o.ratio;
   p.converged = !o.rectified;
   p.centred = o.centred;
   return plan::stereo_pair(name, camera, p);
@@ -105,7 +108,9 @@ int main(int argc, char** argv) {
   auto* stereo = app.add_subcommand("stereo", "a pair above --target at --distance, base = ratio x distance");
   stereo->add_option("--target", o.target, "the point both look at")->expected(3);
   stereo->add_option("--distance", o.distance, "from the base's middle to the target, along up")->check(CLI::PositiveNumber);
-  stereo->add_option("--base-to-height", o.ratio, "base-to-height ratio")->check(CLI::PositiveNumber);
+  auto* ratio = stereo->add_option("--base-to-height", o.ratio, "base-to-height ratio")->check(CLI::PositiveNumber);
+  stereo->add_option("--convergence-deg", o.convergence_deg, "or the angle between the two lines of sight at the target")
+      ->check(CLI::Range(0.01, 170.0))->excludes(ratio);
   stereo->add_option("--base-direction", o.base, "direction of the base (made horizontal)")->expected(3);
   stereo->add_flag("--rectified", o.rectified, "parallel optical axes looking down (disparity = column difference)");
   stereo->add_flag("--centred", o.centred, "rectified: principal points shifted so the target is at both images' centre")
@@ -124,7 +129,7 @@ int main(int argc, char** argv) {
   passes->add_option("--lines", o.lines, "lines of each image")->check(CLI::Range(1, 1 << 20));
   passes->add_option("--target", o.target, "the point every pass centres on")->expected(3);
   auto* block = app.add_subcommand("survey", "nadir frame images along parallel flight lines over --area (or the --mesh's bounds)");
-  scene.add_mesh(*block, false, "the model: its bounds are the area, its lowest point the ground");
+  scene.add_mesh(app, false, "the model: the default target is its bounds' centre; a survey's area its bounds");
   block->add_option("--area", o.area, "ground rectangle x0 y0 x1 y1 (scene frame, z up)")->expected(4);
   block->add_option("--ground", o.block.ground_z, "the ground's z with --area (overlaps hold there)");
   block->add_option("--flying-height", o.block.height, "above the ground")->check(CLI::PositiveNumber)->required();
@@ -136,6 +141,13 @@ int main(int argc, char** argv) {
       ->allow_extra_args(false)->take_all()->required();
   path->add_option("--frames", o.frames, "number of frames")->check(CLI::Range(2, 1000000));
   return app.run(argc, argv, [&] {
+    const bool target_given = std::any_of(app.get_subcommands().begin(), app.get_subcommands().end(),
+                                          [](const CLI::App* sub) { return sub->count("--target") > 0; });
+    if (!target_given && !scene.mesh_path.empty()) {
+      const auto [lo, hi] = mesh::read_mesh(scene.mesh_path).bounds();
+      const Eigen::Vector3d centre = 0.5 * (lo + hi);
+      o.target = {centre.x(), centre.y(), centre.z()};
+    }
     std::vector<io::View> views;
     if (*along) {
       views = plan::along_track_pair(name, o.sensor_path, read_json_file(o.platform_path), o.platform_path, o.lines,
