@@ -81,6 +81,8 @@ int main(int argc, char** argv) {
   app.example("umbra-plan look-at --eye 12 -20 14 --target 0 0 2 --width 640 --height 480 --focal 600 -o demo-out/plan-one.jsonl");
   app.example("umbra-plan stereo --target 0 0 0 --distance 40 --base-to-height 0.25 --rectified --width 640 --height 480 \\\n"
               "      --focal 700 -o demo-out/plan-pair.jsonl");
+  app.example("umbra-plan stereo --mesh demo-out/mesh.ply --distance 40 --convergence-deg 20 --width 640 --height 480 \\\n"
+              "      --focal 700 --name converged -o demo-out/plan-converged.jsonl");
   app.example("umbra-plan stereo --target 0 0 0 --distance 3000 --base-to-height 0.3 --rectified --centred --width 800 \\\n"
               "      --height 800 --focal 3000 --name giza -o demo-out/giza-pair.jsonl");
   app.example("umbra-plan along-track --sensor samples/sensors/line-scanner.json --platform samples/sensors/flight-over-sample.json \\\n"
@@ -141,8 +143,12 @@ int main(int argc, char** argv) {
       ->allow_extra_args(false)->take_all()->required();
   path->add_option("--frames", o.frames, "number of frames")->check(CLI::Range(2, 1000000));
   return app.run(argc, argv, [&] {
-    const bool target_given = std::any_of(app.get_subcommands().begin(), app.get_subcommands().end(),
-                                          [](const CLI::App* sub) { return sub->count("--target") > 0; });
+    const auto chosen = app.get_subcommands();
+    const bool target_given = std::any_of(chosen.begin(), chosen.end(),
+                                          [](const CLI::App* sub) {
+                                            const auto* t = sub->get_option_no_throw("--target");
+                                            return t && t->count() > 0;
+                                          });
     if (!target_given && !scene.mesh_path.empty()) {
       const auto [lo, hi] = mesh::read_mesh(scene.mesh_path).bounds();
       const Eigen::Vector3d centre = 0.5 * (lo + hi);
