@@ -7,8 +7,9 @@ set -euo pipefail
 page=$1; shot=$2
 command -v chromium > /dev/null || { echo "SKIPPED: chromium is not installed (apt-get install chromium)"; exit 77; }
 log=$(mktemp); trap 'rm -f "$log"' EXIT
-# --no-sandbox: CI runs as root in a container, where Chromium's sandbox cannot start.
-timeout 120 chromium --headless=new --no-sandbox --disable-gpu --hide-scrollbars --no-first-run --enable-logging=stderr \
+# --no-sandbox: CI runs as root in a container, where Chromium's sandbox cannot start; --disable-dev-shm-usage:
+# a container's small /dev/shm.
+timeout 120 chromium --headless=new --no-sandbox --disable-gpu --disable-dev-shm-usage --hide-scrollbars --no-first-run --enable-logging=stderr \
   --v=0 --window-size=1400,3200 --virtual-time-budget=10000 --screenshot="$shot" "file://$(realpath "$page")" \
   > /dev/null 2> "$log" || { cat "$log" >&2; echo "FAILED: chromium could not open $page" >&2; exit 1; }
 console=$(grep 'CONSOLE' "$log" || true)
