@@ -46,5 +46,6 @@ make -s -C "$source_dir" -f pipelines/sceaux.mk BIN="$bin" DATA="$data/sceaux" O
   MOVIE_SIZE=200 movie > "$out/movie.log" 2>&1 || { tail -20 "$out/movie.log"; fail "Sceaux movie"; }
 [ "$(ffprobe -v error -count_frames -select_streams v:0 -show_entries stream=nb_read_frames -of csv=p=0 "$out/movie/movie.mp4")" = 6 ] \
   || fail "the Sceaux movie should have 6 frames"
-oiiotool --stats "$out/movie/frames/frame-0003.png" | grep -q "Avg: 0\.[1-9]" || fail "the middle frame of the movie should see the castle"
+oiiotool --stats "$out/movie/frames/frame-0003.png" | awk '/Stats Avg/ { exit !($3 > 20) }' \
+  || fail "the middle frame of the movie should see the castle: $(oiiotool --stats "$out/movie/frames/frame-0003.png" | grep Avg)"
 echo "Sceaux movie: $(tail -1 "$out/movie/sequence.jsonl" | jq -c .sequence)"
