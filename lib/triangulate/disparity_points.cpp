@@ -1,9 +1,12 @@
 #include "triangulate/disparity_points.hpp"
 
 #include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 #include <tbb/parallel_reduce.h>
+#include <tbb/parallel_sort.h>
 
 #include <cmath>
+#include <limits>
 #include <algorithm>
 #include <utility>
 
@@ -96,17 +99,21 @@ Triangulation triangulate_disparity(const Image<float>& disparity, const sensor:
 }
 
 PointDsm rasterise_points(const std::vector<Eigen::Vector3d>& points, const geo::Frame& frame, const geo::MapGrid& grid) {
-  // (cell, height) sorted by cell: the median of each run, without a vector per cell.
-  std::vector<std::pair<std::size_t, float>> cell_heights;
-  cell_heights.reserve(points.size());
-  for (const auto& p : points) {
-    const geo::Geodetic g = frame.geodetic_from_local(p);
+  // (cell, height) sorted by cell: the median of each run, without a vector per cell. The map conversions (ENU to
+  // geodetic to the grid's CRS) are most of the time: in parallel, each point its own slot.
+  constexpr std::size_t kOutside = std::numeric_limits<std::size_t>::max();
+  std::vector<std::pair<std::size_t, float>> cell_heights(points.size(), {kOutside, 0.f});
+  tbb::parallel_for(std::size_t(0), points.size(), [&](std::size_t k) {
+    const geo::Geodetic g = frame.geodetic_from_local(points[k]);
     const Eigen::Vector2d xy = grid.crs.from_geodetic(g);
     const double i = std::floor((xy.x() - grid.x0) / grid.cell), j = std::floor((grid.y0 - xy.y()) / grid.cell);
-    if (i < 0 || j < 0 || i >= grid.width || j >= grid.height) continue;
-    cell_heights.emplace_back(std::size_t(j) * std::size_t(grid.width) + std::size_t(i), float(g.h_m));
-  }
-  std::sort(cell_heights.begin(), cell_heights.end());
+    if (i < 0 || j < 0 || i >= grid.width || j >= grid.height) return;
+    cell_heights[k] = {std::size_t(j) * std::size_t(grid.width) + std::size_t(i), float(g.h_m)};
+  });
+  cell_heights.erase(std::remove_if(cell_heights.begin(), cell_heights.end(),
+                                    [](const auto& c) { return c.first == kOutside; }),
+                     cell_heights.end());
+  tbb::parallel_sort(cell_heights.begin(), cell_heights.end());
   PointDsm out;
   out.in_grid = cell_heights.size();
   out.dsm = Image<float>(grid.width, grid.height, 1, NAN);
