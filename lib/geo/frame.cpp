@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "core/atomic_file.hpp"
+#include "core/json_reader.hpp"
 #include "geo/crs.hpp"
 #include "core/error.hpp"
 
@@ -106,15 +107,7 @@ Frame Frame::from_json(const json& j, const std::string& where) {
 }
 
 Frame Frame::read(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) fail(path, "", "cannot open frame file");
-  json j;
-  try {
-    in >> j;
-  } catch (const json::exception& e) {
-    fail(path, "", std::string("not valid JSON: ") + e.what());
-  }
-  return from_json(j, path);
+  return from_json(read_json_file(path), path);  // the whole file: valid JSON followed by anything is refused
 }
 
 json Frame::to_json() const {

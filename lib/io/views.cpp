@@ -31,10 +31,15 @@ std::vector<double> numbers(const json& j, const std::string& what, const std::s
   return out;
 }
 
+// Image sizes and line counts: read as 64-bit and bounded, so that 2^32 + 640 is refused instead of wrapping to 640.
+constexpr long long kLargestSize = 1LL << 20;
+
 int positive_int(const json& j, const std::string& what, const std::string& where) {
-  if (!j.is_number_integer() || j.get<long long>() <= 0)
-    throw Error(located(where, "", what + ": expected a positive integer, got " + j.dump()));
-  return j.get<int>();
+  if (!j.is_number_integer() || (j.is_number_unsigned() && j.get<unsigned long long>() > (1ULL << 62)) ||
+      j.get<long long>() <= 0 || j.get<long long>() > kLargestSize)
+    throw Error(located(where, "", what + ": expected a positive integer up to " + std::to_string(kLargestSize) + ", got " +
+                                       j.dump()));
+  return int(j.get<long long>());
 }
 
 }  // namespace
@@ -204,7 +209,7 @@ View view_from_json(const json& j, const std::string& where) {
     return view;
   }
   if (camera_json.is_object() && camera_json.contains("model") && camera_json["model"] == "RPC") {
-    View view{name.get<std::string>(), image, std::nullopt, Rigid3{}, std::nullopt, {0, 0}, std::nullopt};
+    View view{name.get<std::string>(), image, std::nullopt, Rigid3{}, std::nullopt, {0, 0}, std::nullopt, std::nullopt};
     warn_unknown_keys(camera_json, {"model", "width", "height", "crop_offset", "pixel_centre", "image_shift", "rpc"}, where,
                       "camera.");
     view.rpc = rpc_from_json(camera_json, where, view.rpc_image_shift);
@@ -220,7 +225,7 @@ View view_from_json(const json& j, const std::string& where) {
     throw Error(located(where, "", "cam_from_world: expected a unit quaternion and a finite translation"));
   cam_from_world.rotation.normalize();
   warn_unknown_keys(camera_json, {"model", "width", "height", "params"}, where, "camera.");
-  View view{name.get<std::string>(), image, camera_from_json(camera_json, where), cam_from_world, std::nullopt, {0, 0}, std::nullopt};
+  View view{name.get<std::string>(), image, camera_from_json(camera_json, where), cam_from_world, std::nullopt, {0, 0}, std::nullopt, std::nullopt};
   view.utc_time = utc_time_of(j, where);
   return view;
 }
@@ -276,7 +281,7 @@ std::vector<View> views_from_colmap(const ColmapModel& model, const std::string&
   for (const auto& [id, image] : model.images) {
     const std::string path = image_dir.empty() ? image.name : image_dir + "/" + image.name;
     views.push_back({image.name, path, model.cameras.at(image.camera_id).camera, image.cam_from_world, std::nullopt, {0, 0},
-                     std::nullopt});
+                     std::nullopt, std::nullopt});
   }
   std::sort(views.begin(), views.end(), [](const View& a, const View& b) { return a.name < b.name; });
   return views;

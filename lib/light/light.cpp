@@ -10,6 +10,7 @@
 #include <tuple>
 
 #include "core/error.hpp"
+#include "core/json_reader.hpp"
 
 namespace umbra::light {
 
@@ -82,15 +83,7 @@ LightModel LightModel::from_json(const nlohmann::json& j, const std::string& whe
 }
 
 LightModel LightModel::read(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) fail(path, "", "cannot open the light file");
-  nlohmann::json j;
-  try {
-    in >> j;
-  } catch (const nlohmann::json::exception& e) {
-    fail(path, "", std::string("not valid JSON: ") + e.what());
-  }
-  return from_json(j, path);
+  return from_json(read_json_file(path), path);  // the whole file: valid JSON followed by anything is refused
 }
 
 std::vector<SamplePair> sample_pairs(const Image<float>& image, const mesh::TriangleMesh& mesh,

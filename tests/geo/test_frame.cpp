@@ -1,4 +1,6 @@
 #include <catch2/catch.hpp>
+#include <filesystem>
+#include <fstream>
 
 #include "core/error.hpp"
 #include "geo/frame.hpp"
@@ -41,6 +43,12 @@ TEST_CASE("frame files: JSON round trip and clear errors", "[geo]") {
   CHECK(geo::Frame::from_json(utm.to_json(), "f.json").utm_zone() == 36);
   CHECK(geo::Frame::from_json({{"type", "ecef"}}, "f.json").kind() == geo::Frame::Kind::Ecef);
   CHECK_THROWS_WITH(local.ecef_from_local({0, 0, 0}), Catch::Contains("not georeferenced"));
+  // Valid JSON followed by anything else is not a frame file.
+  const auto dir = std::filesystem::temp_directory_path() / "umbra-frame-files";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "trailing.json") << R"({"type": "ecef"} {"type": "utm"})";
+  CHECK_THROWS_WITH(geo::Frame::read((dir / "trailing.json").string()),
+                    Catch::Contains("trailing.json") && Catch::Contains("not valid JSON"));
 }
 
 

@@ -136,7 +136,7 @@ TEST_CASE("views file: round trip and errors with line numbers", "[io]") {
   const auto dir = scratch_dir("views");
   const io::View view{"v.png", "images/v.png", camera::Camera(camera::Model::OpenCVFisheye, 100, 80, {50, 51, 50, 40, 0.1, 0.01, 0.001, 0.0001}),
                       {Eigen::Quaterniond(0.5, 0.5, -0.5, 0.5), {1e6, 2e6, 3.5}}, std::nullopt, {0, 0},
-                      std::string("2013-02-08T08:36:09.1Z")};
+                      std::string("2013-02-08T08:36:09.1Z"), std::nullopt};
   {
     std::ofstream out(dir / "views.jsonl");
     io::write_views(out, {view, view});
@@ -152,4 +152,10 @@ TEST_CASE("views file: round trip and errors with line numbers", "[io]") {
                     Catch::Contains("bad.jsonl:2") && Catch::Contains("camera.params") && Catch::Contains("OPENCV needs 8 values (fx, fy, cx, cy, k1, k2, p1, p2), got 7"));
   std::ofstream(dir / "bad2.jsonl") << "{not json\n";
   CHECK_THROWS_WITH(io::read_views((dir / "bad2.jsonl").string()), Catch::Contains("bad2.jsonl:1") && Catch::Contains("JSON"));
+  // A size past 2^32 is refused, not wrapped (2^32 + 640 would read as 640).
+  auto wrapped = io::view_to_json(view);
+  wrapped["camera"]["width"] = (1ULL << 32) + 640;
+  std::ofstream(dir / "wrap.jsonl") << wrapped.dump() << "\n";
+  CHECK_THROWS_WITH(io::read_views((dir / "wrap.jsonl").string()),
+                    Catch::Contains("wrap.jsonl:1") && Catch::Contains("camera.width: expected a positive integer up to 1048576"));
 }
