@@ -10,38 +10,15 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
-#include <algorithm>
 #include <cmath>
-#include <vector>
-
-#include "read_grey.hpp"
 #include <cstdio>
 #include <iostream>
 #include <stdexcept>
 #include <string>
 
-namespace {
+#include "read_grey.hpp"
 
-// SGBM matches 8-bit images. 16-bit and float images (satellite DNs, linear renders) are stretched to 0..255, both
-// by the same map (the 0.1% and 99.9% points of the two together), so that matching costs compare like with like.
-void to_8bit(cv::Mat& left, cv::Mat& right) {
-  if (left.depth() == CV_8U && right.depth() == CV_8U) return;
-  cv::Mat l, r;
-  left.convertTo(l, CV_32F);
-  right.convertTo(r, CV_32F);
-  std::vector<float> values;
-  for (const cv::Mat* m : {&l, &r})
-    for (int y = 0; y < m->rows; y += 4)
-      for (int x = 0; x < m->cols; x += 4)
-        if (const float v = m->at<float>(y, x); std::isfinite(v) && v != 0) values.push_back(v);  // 0: no data
-  if (values.empty()) throw std::runtime_error("the images hold no data (all zero or not finite)");
-  std::sort(values.begin(), values.end());
-  const float low = values[values.size() / 1000], high = values[values.size() - 1 - values.size() / 1000];
-  const double scale = high > low ? 255.0 / (high - low) : 1.0;
-  for (cv::Mat* m : {&l, &r}) cv::patchNaNs(*m, low);
-  l.convertTo(left, CV_8U, scale, -low * scale);  // saturating
-  r.convertTo(right, CV_8U, scale, -low * scale);
-}
+namespace {
 
 struct Options {
   std::string left, right, output;
@@ -122,7 +99,7 @@ int main(int argc, char** argv) {
     if (left.size() != right.size())
       throw std::runtime_error(o.right + ": " + std::to_string(right.cols) + " x " + std::to_string(right.rows) +
                                ", the left image is " + std::to_string(left.cols) + " x " + std::to_string(left.rows));
-    to_8bit(left, right);
+    stretch_jointly({&left, &right}, 4, 0);  // SGBM matches 8-bit images; one map, so costs compare like with like
     if (o.axis == "y") {
       left = left.t();
       right = right.t();

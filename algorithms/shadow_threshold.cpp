@@ -18,25 +18,15 @@
 
 namespace {
 
-// 8-bit grey: float and 16-bit images stretched between their 0.1% and 99.9% points; zero stays "no data".
+// 8-bit grey, zero kept for "no data"; `valid`: where the image has data.
 cv::Mat grey8(const std::string& path, cv::Mat* valid) {
-  const cv::Mat image = read_grey(path);
-  cv::Mat f;
+  cv::Mat image = read_grey(path), f;
   image.convertTo(f, CV_32F);
   cv::patchNaNs(f, 0);
   *valid = f > 0;
-  if (image.depth() == CV_8U) return image;
-  std::vector<float> values;
-  for (int y = 0; y < f.rows; y += 2)
-    for (int x = 0; x < f.cols; x += 2)
-      if (f.at<float>(y, x) > 0) values.push_back(f.at<float>(y, x));
-  if (values.empty()) throw std::runtime_error(path + ": the image holds no data");
-  std::sort(values.begin(), values.end());
-  const float low = values[values.size() / 1000], high = values[values.size() - 1 - values.size() / 1000];
-  const double scale = high > low ? 254.0 / (high - low) : 1.0;
-  cv::Mat out;
-  f.convertTo(out, CV_8U, scale, 1 - low * scale);
-  return out;
+  if (cv::countNonZero(*valid) == 0) throw std::runtime_error(path + ": the image holds no data");
+  stretch_jointly({&image}, 2, 1);
+  return image;
 }
 
 }  // namespace

@@ -107,4 +107,4 @@ $(OUT)/study.png: $(OUT)/study.tsv pipelines/study.gnuplot
 	mv $@.tmp.png $@
 
 study: $(OUT)/study.tsv $(OUT)/study.png
-	column -t $(OUT)/study.tsv
+	@awk -F'\t' '{ printf "%-15s %-6s", $$1, $$2; for (i = 3; i <= NF; ++i) printf(NR == 1 ? " %s" : " %12.5g", $$i); print "" }' $(OUT)/study.tsv

@@ -1,24 +1,12 @@
 // umbra-eval-shadow: a shadow detector's mask scored against a render's shadow truth (eval/shadow_score.hpp).
 #include "common/tool_app.hpp"
 #include "core/error.hpp"
+#include "eval/error_map.hpp"
 #include "eval/shadow_score.hpp"
 #include "io/image.hpp"
 #include "mesh/mesh.hpp"
 
 using namespace umbra;
-
-namespace {
-
-// Confusion classes as colours: lit found lit grey, shadow found dark blue, false alarm red, miss yellow.
-Image<std::uint8_t> confusion_colours(const Image<std::uint8_t>& map) {
-  static const std::uint8_t colours[5][3] = {{0, 0, 0}, {170, 170, 170}, {30, 60, 160}, {230, 40, 40}, {250, 210, 0}};
-  Image<std::uint8_t> out(map.width, map.height, 3, 0);
-  for (std::size_t i = 0; i < map.pixels.size(); ++i)
-    for (int k = 0; k < 3; ++k) out.pixels[3 * i + std::size_t(k)] = colours[map.pixels[i] % 5][k];
-  return out;
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   cli::ToolApp app("umbra-eval-shadow",
@@ -45,7 +33,7 @@ int main(int argc, char** argv) {
     const Image<std::uint32_t> objects = objects_path.empty() ? Image<std::uint32_t>() : io::read_image_u32(objects_path);
     const std::vector<std::string> names = mesh_path.empty() ? std::vector<std::string>() : mesh::read_mesh(mesh_path).object_names;
     const auto score = eval::score_shadow(detected, truth, objects);
-    if (!map_path.empty()) io::write_image(map_path, confusion_colours(score.map));
+    if (!map_path.empty()) io::write_image(map_path, eval::confusion_colours(score.map));
     nlohmann::json report = score.to_json(names);
     report["detected"] = detected_path;
     if (report_path.empty()) cli::print_line(report);

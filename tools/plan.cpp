@@ -4,6 +4,8 @@
 // umbra-itembuf take with --new.
 #include <algorithm>
 #include <cmath>
+#include <optional>
+#include <utility>
 
 #include "common/camera_options.hpp"
 #include "common/scene_options.hpp"
@@ -31,11 +33,13 @@ struct PlanOptions {
   plan::SurveyBlock block;
 };
 
-std::vector<io::View> survey(const std::string& name, const camera::Camera& camera, const cli::SceneOptions& scene,
+using Bounds = std::pair<Eigen::Vector3d, Eigen::Vector3d>;
+
+std::vector<io::View> survey(const std::string& name, const camera::Camera& camera, const std::optional<Bounds>& scene_bounds,
                              PlanOptions o) {
   if (o.area.empty()) {
-    if (scene.mesh_path.empty()) throw UsageError("survey: the area to cover: --area X0 Y0 X1 Y1, or --mesh (its bounds)");
-    const auto [lo, hi] = mesh::read_mesh(scene.mesh_path).bounds();
+    if (!scene_bounds) throw UsageError("survey: the area to cover: --area X0 Y0 X1 Y1, or --mesh (its bounds)");
+    const auto& [lo, hi] = *scene_bounds;
     o.area = {lo.x(), lo.y(), hi.x(), hi.y()};
     o.block.ground_z = lo.z();
   }
@@ -143,15 +147,16 @@ int main(int argc, char** argv) {
       ->allow_extra_args(false)->take_all()->required();
   path->add_option("--frames", o.frames, "number of frames")->check(CLI::Range(2, 1000000));
   return app.run(argc, argv, [&] {
+    std::optional<Bounds> scene_bounds;  // read once: the default target, and a survey's area
+    if (!scene.mesh_path.empty()) scene_bounds = mesh::read_mesh(scene.mesh_path).bounds();
     const auto chosen = app.get_subcommands();
     const bool target_given = std::any_of(chosen.begin(), chosen.end(),
                                           [](const CLI::App* sub) {
                                             const auto* t = sub->get_option_no_throw("--target");
                                             return t && t->count() > 0;
                                           });
-    if (!target_given && !scene.mesh_path.empty()) {
-      const auto [lo, hi] = mesh::read_mesh(scene.mesh_path).bounds();
-      const Eigen::Vector3d centre = 0.5 * (lo + hi);
+    if (!target_given && scene_bounds) {
+      const Eigen::Vector3d centre = 0.5 * (scene_bounds->first + scene_bounds->second);
       o.target = {centre.x(), centre.y(), centre.z()};
     }
     std::vector<io::View> views;
@@ -165,7 +170,7 @@ int main(int argc, char** argv) {
       const camera::Camera camera = cam.camera(scene);
       if (*one) views.push_back(plan::virtual_view(name, camera, plan::look_at(vec(o.eye), vec(o.target), vec(o.up))));
       else if (*stereo) views = stereo_views(name, camera, o);
-      else if (*block) views = survey(name, camera, scene, o);
+      else if (*block) views = survey(name, camera, scene_bounds, o);
       else views = path_views(name, camera, o);
     }
     TextOutput out(output);

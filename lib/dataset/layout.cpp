@@ -67,9 +67,9 @@ std::vector<std::string> scene_files(const Settings& s) {
   if (!s.frame.empty()) files.push_back(s.frame);
   if (!s.light.empty()) files.push_back(s.light);
   if (!s.albedo_dir.empty())
-    for (const auto& v : io::read_views(s.views))
-      if (s.sources.empty() || std::find(s.sources.begin(), s.sources.end(), v.name) != s.sources.end())
-        files.push_back(io::ViewFiles(s.albedo_dir, v.name).albedo_filtered());
+    for (const auto& name : s.real_views)
+      if (s.sources.empty() || std::find(s.sources.begin(), s.sources.end(), name) != s.sources.end())
+        files.push_back(io::ViewFiles(s.albedo_dir, name).albedo_filtered());
   for (const auto& f : files) make_safe(f, "scene file");
   return files;
 }

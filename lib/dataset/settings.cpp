@@ -99,13 +99,13 @@ Settings read_settings(const std::string& path) {
   s.frame = scene_path(scene, "frame", false);
   s.albedo_dir = scene_path(scene, "albedo_dir", false);
   s.light = scene_path(scene, "light", false);
+  for (const auto& v : io::read_views(s.views)) s.real_views.push_back(v.name);
   if (scene.has("sources")) {
-    const auto real = io::read_views(s.views);
     const auto& names = scene.array("sources");
     for (const auto& n : names) {
       if (!n.is_string()) scene.fail("sources", "expected the names of real views (strings)");
       const std::string name = n.get<std::string>();
-      if (std::none_of(real.begin(), real.end(), [&](const io::View& v) { return v.name == name; }))
+      if (std::find(s.real_views.begin(), s.real_views.end(), name) == s.real_views.end())
         scene.fail("sources", "no view named \"" + name + "\" in " + s.views);
       s.sources.push_back(name);
     }

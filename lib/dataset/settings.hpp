@@ -28,6 +28,7 @@ struct SensorSetting {
 struct Settings {
   std::string path;  // of the settings file, for messages
   std::string views, mesh, frame, albedo_dir, light;  // the scene (paths as given)
+  std::vector<std::string> real_views;                // the names in `views`
   std::vector<std::string> sources;                   // the real views used (--only); empty: all
   std::string new_views_path;
   std::vector<io::View> new_views;

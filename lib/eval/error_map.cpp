@@ -41,4 +41,12 @@ Image<std::uint8_t> error_colours(const Image<float>& error, const std::function
   return out;
 }
 
+Image<std::uint8_t> confusion_colours(const Image<std::uint8_t>& map) {
+  static const Rgb colours[5] = {{0, 0, 0}, {170, 170, 170}, {30, 60, 160}, {230, 40, 40}, {250, 210, 0}};
+  Image<std::uint8_t> out(map.width, map.height, 3, 0);
+  for (std::size_t i = 0; i < map.pixels.size(); ++i)
+    for (int k = 0; k < 3; ++k) out.pixels[3 * i + std::size_t(k)] = colours[map.pixels[i] % 5][std::size_t(k)];
+  return out;
+}
+
 }  // namespace umbra::eval

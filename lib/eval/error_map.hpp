@@ -12,4 +12,8 @@ namespace umbra::eval {
 Image<std::uint8_t> error_colours(const Image<float>& error, const std::function<bool(int, int)>& expected,
                                   double full_scale, bool signed_error);
 
+// A shadow score's map (ShadowScore::map) as colours: grey lit found lit, dark blue shadow found, red false
+// alarm, yellow missed, black no model.
+Image<std::uint8_t> confusion_colours(const Image<std::uint8_t>& map);
+
 }  // namespace umbra::eval

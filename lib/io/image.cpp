@@ -52,18 +52,21 @@ Image<std::uint32_t> read_image_u32(const std::string& path) {
 Image<std::uint8_t> read_image_u8(const std::string& path) { return read_as<std::uint8_t>(path, OIIO::TypeDesc::UINT8); }
 
 
-Image<std::uint8_t> read_image_preview(const std::string& path) {
+Image<std::uint8_t> read_image_preview(const std::string& path, std::optional<double> nodata) {
   {
     auto in = OIIO::ImageInput::open(path);
     if (!in) fail(path, "", "cannot read image: " + OIIO::geterror());
     if (in->spec().format == OIIO::TypeDesc::UINT8) return read_image_u8(path);
   }
-  const Image<float> image = read_image_float(path);
+  Image<float> image = read_image_float(path);
+  if (nodata)
+    for (float& v : image.pixels)
+      if (v == float(*nodata)) v = NAN;
   // Satellite radiances and 16-bit photos: stretch the 0.5-99.5 percentile range of the values to 0..255.
   std::vector<float> values;
   for (const float v : image.pixels)
     if (std::isfinite(v)) values.push_back(v);
-  if (values.empty()) fail(path, "", "the image has no finite value");
+  if (values.empty()) return Image<std::uint8_t>(image.width, image.height, image.channels, 0);  // nothing to show
   auto percentile = [&](double q) {
     const auto at = values.begin() + std::ptrdiff_t(q * double(values.size() - 1));
     std::nth_element(values.begin(), at, values.end());

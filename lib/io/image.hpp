@@ -1,6 +1,7 @@
 #pragma once
 // Images and buffers through OpenImageIO. Outputs go through a temporary name (core/atomic_file).
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -15,8 +16,9 @@ Image<std::uint32_t> read_image_u32(const std::string& path);
 // Reads and converts to 8-bit, 1 to 4 channels as stored.
 Image<std::uint8_t> read_image_u8(const std::string& path);
 // Width and height without reading the pixels.
-// For looking at: 8-bit images as they are, others (float, 16-bit) stretched over their 0.5-99.5 percentiles.
-Image<std::uint8_t> read_image_preview(const std::string& path);
+// For looking at: 8-bit images as they are, others (float, 16-bit) stretched over their 0.5-99.5 percentiles;
+// pixels equal to `nodata` (a raster's) are left out of the stretch and black, as NaN is (all black: no value).
+Image<std::uint8_t> read_image_preview(const std::string& path, std::optional<double> nodata = std::nullopt);
 std::pair<int, int> image_size(const std::string& path);
 // Whether the file stores 8-bit values (photos: sRGB-encoded, not proportional to light).
 bool is_8bit(const std::string& path);

@@ -167,12 +167,14 @@ RunReport write_run_report(const RunReportOptions& o) {
                                                         {"disparity truth", "left.disparity.preview.png"},
                                                         {"objects seen", "left.object.preview.png"}});
   const bool disparity = summary.contains("disparity-score");
-  h << gallery.row("The algorithm's output", disparity ? std::vector<Figure>{{"disparity", "algorithm-output.tif"},
-                                                                          {"its DSM", "dsm.tif"}, {"the model's DSM", "model-dsm.tif"}}
-                                                       : std::vector<Figure>{{"its DSM", "dsm.tif"}, {"the model's DSM", "model-dsm.tif"}});
-  h << gallery.row("Errors against the model", disparity ? std::vector<Figure>{{"disparity error (black 0, yellow 4 px, magenta missing)", "disparity-error.png"},
-                                                                            {"DSM error (blue low, red high, magenta missing)", "dsm-error.png"}}
-                                                         : std::vector<Figure>{{"DSM error (blue low, red high, magenta missing)", "dsm-error.png"}});
+  std::vector<Figure> output{{"its DSM", "dsm.tif"}, {"the model's DSM", "model-dsm.tif"}};
+  std::vector<Figure> errors{{"DSM error (blue low, red high, magenta missing)", "dsm-error.png"}};
+  if (disparity) {
+    output.insert(output.begin(), Figure{"disparity", "algorithm-output.tif"});
+    errors.insert(errors.begin(), Figure{"disparity error (black 0, yellow 4 px, magenta missing)", "disparity-error.png"});
+  }
+  h << gallery.row("The algorithm's output", output);
+  h << gallery.row("Errors against the model", errors);
   h << "<h2>Metrics</h2>\n";
   if (disparity) h << "<h3>Disparity</h3>\n" << disparity_table(summary["disparity-score"]);
   if (summary.contains("dsm-score")) h << "<h3>DSM</h3>\n" << dsm_table(summary["dsm-score"]);

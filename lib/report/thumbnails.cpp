@@ -1,6 +1,5 @@
 #include "report/thumbnails.hpp"
 
-#include <algorithm>
 #include <cmath>
 
 #include "core/error.hpp"
@@ -18,29 +17,6 @@ std::optional<double> nodata_of(const std::string& path) {
   } catch (const Error&) {
     return std::nullopt;  // not a GeoTIFF: no nodata to mask
   }
-}
-
-Image<std::uint8_t> stretched(const std::string& path) {
-  if (io::is_8bit(path)) return io::read_image_u8(path);
-  Image<float> image = io::read_image_float(path);
-  if (const auto nodata = nodata_of(path))
-    for (float& v : image.pixels)
-      if (v == float(*nodata)) v = NAN;
-  std::vector<float> values;
-  for (const float v : image.pixels)
-    if (std::isfinite(v)) values.push_back(v);
-  Image<std::uint8_t> out(image.width, image.height, std::min(image.channels, 3), 0);
-  if (values.empty()) return out;
-  std::sort(values.begin(), values.end());
-  const float lo = values[std::size_t(0.005 * double(values.size() - 1))];
-  const float hi = std::max(values[std::size_t(0.995 * double(values.size() - 1))], lo + 1e-6f);
-  for (int y = 0; y < image.height; ++y)
-    for (int x = 0; x < image.width; ++x)
-      for (int c = 0; c < out.channels; ++c) {
-        const float v = image.at(x, y, c);
-        out.at(x, y, c) = std::isfinite(v) ? std::uint8_t(std::lround(255 * std::clamp((v - lo) / (hi - lo), 0.f, 1.f))) : 0;
-      }
-  return out;
 }
 
 Image<std::uint8_t> shrunk(const Image<std::uint8_t>& in, int longest_side) {
@@ -62,7 +38,7 @@ Image<std::uint8_t> shrunk(const Image<std::uint8_t>& in, int longest_side) {
 }  // namespace
 
 void write_thumbnail(const std::string& source, const std::string& thumbnail, int longest_side) {
-  io::write_image(thumbnail, shrunk(stretched(source), longest_side));
+  io::write_image(thumbnail, shrunk(io::read_image_preview(source, nodata_of(source)), longest_side));
 }
 
 }  // namespace umbra::report
