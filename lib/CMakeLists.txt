@@ -8,7 +8,7 @@ function(umbra_library name)
 endfunction()
 
 umbra_library(core
-  SOURCES core/error.cpp core/atomic_file.cpp core/progress.cpp core/json_reader.cpp
+  SOURCES core/error.cpp core/atomic_file.cpp core/output_names.cpp core/progress.cpp core/json_reader.cpp
   DEPS Eigen3::Eigen nlohmann_json::nlohmann_json TBB::tbb)
 umbra_library(geo
   SOURCES geo/frame.cpp geo/crs.cpp geo/geotiff.cpp geo/up_estimate.cpp

@@ -62,3 +62,6 @@ add_test(NAME dataset_under_slurm
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_slurm.sh ${CMAKE_BINARY_DIR} ${CMAKE_BINARY_DIR}/test-scratch/slurm
                  ${CMAKE_SOURCE_DIR})
 set_tests_properties(dataset_under_slurm PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:")
+umbra_test(test_hostile_data SOURCES extreme/test_hostile_data.cpp DEPS umbra_io umbra_geo umbra_raycast umbra_sun umbra_test_main)
+add_test(NAME hostile_inputs
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/extreme/test_hostile_inputs.sh ${CMAKE_BINARY_DIR} ${CMAKE_BINARY_DIR}/test-scratch/hostile)

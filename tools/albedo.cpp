@@ -57,6 +57,7 @@ int main(int argc, char** argv) {
   app.add_flag("--sky-view", sky_view, "scale the ambient light by the sky a tilted face sees, (1 + n·up) / 2");
   app.add_option("--ground", ground, "object id of the ground for --check");
   app.add_option("--object", object, "object id whose shaded and sunlit faces --check compares");
+  app.outputs({"--out-dir"});
   return app.run(argc, argv, [&] {
     const auto frame = scene.read_frame();
     const light::LightModel model = light::LightModel::read(light_path);
@@ -74,16 +75,18 @@ int main(int argc, char** argv) {
     const auto result = light::pseudo_albedo(image, shadow, model, sky_view);
     std::filesystem::create_directories(out_dir);
     const io::ViewFiles files(out_dir, view->name);
+    files.create_folder();
     std::vector<double> values(image.pixels.begin(), image.pixels.end());
     std::sort(values.begin(), values.end());
     // Photos keep their 0..1 range; radiances are stretched over their 0.5-99.5 percentiles.
     const double lo = linearize ? 0.0 : values[values.size() / 200];
     const double hi = linearize ? 1.0 : values[values.size() - 1 - values.size() / 200];
     io::write_image(files.albedo(), result.albedo);
-    io::write_image(files.albedo_filtered(), result.filtered);
     io::write_image(files.out_of_range(), result.out_of_range);
     io::write_image(files.original_preview(), preview(image, lo, hi, linearize));
     io::write_image(files.albedo_preview(), preview(result.filtered, lo, hi, linearize));
+    // The filtered albedo last: umbra-render and the pipelines take it as the sign that the set is whole.
+    io::write_image(files.albedo_filtered(), result.filtered);
     std::size_t rejected = 0;
     for (const auto m : result.out_of_range.pixels) rejected += m != 0;
     nlohmann::json line = {{"name", view->name}, {"sky_view", sky_view}, {"linearized_srgb", linearize}, {"normal_range", {result.low, result.high}},

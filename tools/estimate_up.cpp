@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
   std::string frame_up = "ground";
   app.add_option("--frame-up", frame_up, "which estimate the frame file takes: ground, walls or cameras")
       ->check(CLI::IsMember({"ground", "walls", "cameras"}));
+  app.outputs({"--frame-out"});
   return app.run(argc, argv, [&] {
     std::vector<Rigid3> poses;
     for (const auto& v : scene.read_views())

@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
   app.add_option("--preview", preview_path, "the error map to look at (PNG)");
   app.add_option("--full-scale", full_scale, "preview: error shown at full colour (px)")->check(CLI::PositiveNumber);
   app.add_option("-o,--output", report_path, "report file (JSON; default stdout)");
+  app.outputs({"--error-map", "--preview", "-o"});
   return app.run(argc, argv, [&] {
     const Image<float> estimate = io::read_image_float(estimate_path);
     const Image<float> truth = io::read_image_float(truth_path);

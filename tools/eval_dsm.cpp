@@ -62,6 +62,7 @@ int main(int argc, char** argv) {
   app.add_option("--preview", preview_path, "the error map to look at (PNG)");
   app.add_option("--full-scale", full_scale, "preview: error shown at full colour (m)")->check(CLI::PositiveNumber);
   app.add_option("-o,--output", report_path, "report file (JSON; default stdout)");
+  app.outputs({"--error-map", "--preview", "-o"});
   return app.run(argc, argv, [&] {
     options.vertical_shift = !no_vertical;
     const auto reference_info = geo::read_geotiff_info(reference_path);

@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   app.add_option("--mesh", mesh_path, "the model, to name its objects");
   app.add_option("--map", map_path, "the confusion map (PNG)");
   app.add_option("-o,--output", report_path, "report file (JSON; default stdout)");
+  app.outputs({"--map", "-o"});
   return app.run(argc, argv, [&] {
     const Image<std::uint8_t> detected = io::read_image_u8(detected_path);
     const Image<std::uint8_t> truth = io::read_image_u8(truth_path);

@@ -46,6 +46,7 @@ int main(int argc, char** argv) {
   app.add_option("--band", options.band, "sunlit pixels within this many pixels of the shade pair with it")->check(CLI::Range(2, 500));
   app.add_option("--gap", options.boundary_gap, "pixels left out either side of shadow edges")->check(CLI::Range(0, 32));
   app.add_option("-o,--output", output, "light file ('-' for stdout)");
+  app.outputs({"-o"});
   return app.run(argc, argv, [&] {
     if (sunlit.size() != shady.size()) throw UsageError("give one --shady region for each --sunlit region");
     const auto frame = scene.read_frame();

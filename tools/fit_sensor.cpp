@@ -44,6 +44,7 @@ int main(int argc, char** argv) {
   app.add_option("--name", name, "name of the fitted view (default: the view's name with -sensor)");
   app.add_option("-o,--output", output, "views file of the fitted sensor")->required();
   app.add_option("--report", report_path, "the fit's report (JSON); default stdout");
+  app.outputs({"-o", "--report"});
   return app.run(argc, argv, [&] {
     const io::View view = scene.read_view();
     const std::string fitted_name = name.empty() ? view.name + "-sensor" : name;

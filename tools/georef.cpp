@@ -33,6 +33,7 @@ int main(int argc, char** argv) {
   auto* views_opt = app.add_option("--views", views_path, "views file to convert")->excludes(mesh_opt);
   app.get_option("--to-enu-centre")->excludes(views_opt);
   app.add_option("-o,--output", output, "converted mesh (PLY) or views ('-' for stdout)")->required();
+  app.outputs({"--frame-out", "-o"});
   return app.run(argc, argv, [&] {
     using namespace umbra;
     if (mesh_path.empty() == views_path.empty()) throw UsageError("give --mesh or --views");
@@ -53,7 +54,7 @@ int main(int argc, char** argv) {
       for (auto& v : mesh.vertices) v = geo::convert(from, target, v);
       mesh::write_ply(output, mesh);
       if (!frame_out.empty()) target.write(frame_out);
-      log("converted " + std::to_string(mesh.vertices.size()) + " vertices");
+      summary("converted " + std::to_string(mesh.vertices.size()) + " vertices");
       return;
     }
     const geo::Frame target = geo::Frame::read(to_path);
@@ -79,6 +80,6 @@ int main(int argc, char** argv) {
     io::write_views(out.stream(), views);
     out.commit();
     if (!frame_out.empty()) target.write(frame_out);
-    log("converted " + std::to_string(views.size()) + " views");
+    summary("converted " + std::to_string(views.size()) + " views");
   });
 }

@@ -52,7 +52,8 @@ int main(int argc, char** argv) {
   std::string model_dir, image_dir, output = "-", format = "auto", check_output;
   bool check = false, per_point = false, allow_missing = false;
   app.add_option("MODEL_DIR", model_dir, "COLMAP model folder (cameras, images, points3D)")->required();
-  app.add_option("--images", image_dir, "folder of the photos; each view's image path is IMAGES/NAME");
+  app.add_option("--images", image_dir, "folder of the photos; each view's image path is IMAGES/NAME (a name that would leave\n"
+                                      "the folder, absolute or with '..', is refused)");
   app.add_option("-o,--output", output, "views file to write ('-' for stdout)");
   app.add_option("--format", format, "model form: auto, bin or txt")->check(CLI::IsMember({"auto", "bin", "txt"}));
   auto* check_flag = app.add_flag("--check", check, "reproject every point with umbra's cameras and print the errors as JSON");
@@ -60,6 +61,8 @@ int main(int argc, char** argv) {
   app.add_flag("--per-point", per_point, "include every point's error in the check")->needs(check_flag);
   app.add_flag("--allow-missing-images", allow_missing, "do not fail when an image file is absent from --images");
 
+  app.outputs({"-o", "--check-output"});
+  app.input_folder("MODEL_DIR");
   return app.run(argc, argv, [&] {
     using umbra::io::ColmapFormat;
     const umbra::io::ColmapModel model =
@@ -67,9 +70,12 @@ int main(int argc, char** argv) {
                          : umbra::io::read_colmap_model(model_dir, format == "bin" ? ColmapFormat::Binary : ColmapFormat::Text);
     const auto views = umbra::io::views_from_colmap(model, image_dir);
     if (!image_dir.empty() && !allow_missing)
-      for (const auto& v : views)
-        if (!std::filesystem::exists(v.image))
+      for (const auto& v : views) {
+        if (!std::filesystem::is_regular_file(v.image))
           umbra::fail(v.image, "", "image '" + v.name + "' of the model is missing from " + image_dir);
+        if (std::filesystem::file_size(v.image) == 0)
+          umbra::fail(v.image, "", "image '" + v.name + "' of the model is an empty file");
+      }
     nlohmann::json report;
     if (check || !check_output.empty()) report = check_report(model, per_point);
 
@@ -85,6 +91,6 @@ int main(int argc, char** argv) {
         check_out.commit();
       }
     }
-    umbra::log("wrote " + std::to_string(views.size()) + " views");
+    umbra::summary("wrote " + std::to_string(views.size()) + " views");
   });
 }

@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
   app.add_option("--utc", times, "acquisition time per image (ISO 8601), written to the views");
   app.add_flag("--full-product", full_product, "the images are whole products: no crop offset");
   app.add_option("-o,--output", output, "views file ('-' for stdout)");
+  app.outputs({"-o"});
   return app.run(argc, argv, [&] {
     using namespace umbra;
     if (!geoms.empty() && geoms.size() != images.size()) throw UsageError("--geom: give one per image or none");
@@ -56,6 +57,6 @@ int main(int argc, char** argv) {
     TextOutput out(output);
     io::write_views(out.stream(), views);
     out.commit();
-    log("wrote " + std::to_string(views.size()) + " RPC views");
+    summary("wrote " + std::to_string(views.size()) + " RPC views");
   });
 }

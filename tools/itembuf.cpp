@@ -62,6 +62,7 @@ int main(int argc, char** argv) {
   app.add_option("--overlay", overlay_path, "PNG of the photo with the model's boundaries (needs --view)")->needs(view_option);
   app.add_flag("--overlays", overlays, "write OUT_DIR/NAME.overlay.png for every view (the --boundaries kinds)");
   app.add_flag("--no-packets", no_packets, "trace one ray at a time (benchmark baseline)");
+  app.outputs({"--out-dir", "--overlay"});
   return app.run(argc, argv, [&] {
     if (!overlay_path.empty() && scene.view_names.size() != 1) throw UsageError("--overlay needs exactly one --view");
     const auto views = scene.read_views();
@@ -76,11 +77,20 @@ int main(int argc, char** argv) {
     score_options.up = scene.given_up();
     if (box.size() == 4) score_options.box = std::array<int, 4>{box[0], box[1], box[2], box[3]};
     const auto scored = registration::boundaries_of_kind(boundary, score_options.kinds, score_options.up);
+    const bool wants_overlay = overlays || !overlay_path.empty();
+    OutputNames names;  // every file of the run claimed before the first is written
+    for (const auto& view : views) {
+      const io::ViewFiles files(out_dir, view.name);
+      files.claim(names, files.ids());
+      files.claim(names, files.depth());
+      if (wants_overlay) files.claim(names, overlay_path.empty() ? files.overlay() : overlay_path);
+    }
     std::filesystem::create_directories(out_dir);
     Progress progress("item buffers", views.size(), "views");
     for (const auto& view : views) {
       const raycast::ItemBuffer buffer = raycast::render_item_buffer(*loaded->scene, *sensor::make_sensor(view, frame), buffer_options);
       const io::ViewFiles files(out_dir, view.name);
+      files.create_folder();
       std::size_t visible = 0;
       for (auto id : buffer.ids.pixels) visible += id != 0;
       nlohmann::json line = {{"name", view.name}, {"ids", files.ids()}, {"depth", files.depth()},
@@ -89,7 +99,6 @@ int main(int argc, char** argv) {
                              {"pixels_refined", buffer.pixels_refined}, {"rays", buffer.rays}, {"seconds", buffer.seconds},
                              {"visible_fraction", double(visible) / double(buffer.ids.pixels.size())},
                              {"pixels_without_ray", buffer.pixels_without_ray}};
-      const bool wants_overlay = overlays || !overlay_path.empty();
       if ((do_register || wants_overlay) && view.image.empty())
         fail(scene.views_path, view.name, "the view has no image to compare with");
       if (do_register) {
@@ -106,7 +115,6 @@ int main(int argc, char** argv) {
                                                     registration::scored_boundary_map(buffer, mesh, scored)));
         line["overlay"] = path;
       }
-      io::write_image(files.ids(), buffer.ids);
       if (view.rpc) {
         // Simulated through an RPC camera: the depth keeps the RPC (for this image's pixels), so GIS tools can
         // orthorectify it.
@@ -114,6 +122,7 @@ int main(int argc, char** argv) {
       } else {
         io::write_image(files.depth(), buffer.depth);
       }
+      io::write_image(files.ids(), buffer.ids);  // the item buffer last: it stands for the view's set being whole
       cli::print_line(line);
       progress.advance();
     }

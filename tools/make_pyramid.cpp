@@ -32,12 +32,13 @@ int main(int argc, char** argv) {
   app.add_option("--ground-cells", ground_cells, "ground squares per side")->check(CLI::Range(1, 1000));
   app.add_option("-o,--output", output, "mesh (binary PLY)")->required();
   app.add_option("--frame-out", frame_out, "frame file of the mesh's coordinates")->required();
+  app.outputs({"-o", "--frame-out"});
   return app.run(argc, argv, [&] {
     if (ground > 0 && ground < side * 1.01) throw UsageError("--ground must be larger than --side");
     const auto pyramid = mesh::make_pyramid({side, height, slope_deg, azimuth_deg, ground, ground_cells});
     mesh::write_ply(output, pyramid.mesh);
     geo::Frame::enu({lat, lon, base_height}).write(frame_out);
-    log("pyramid: " + std::to_string(pyramid.mesh.num_faces()) + " faces, top platform " +
+    summary("pyramid: " + std::to_string(pyramid.mesh.num_faces()) + " faces, top platform " +
         std::to_string(pyramid.top_side) + " m");
   });
 }

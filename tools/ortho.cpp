@@ -38,6 +38,7 @@ int main(int argc, char** argv) {
   auto* views_opt = app.add_option("--views", views_path, "views file with the source view")->needs(ortho_opt);
   auto* view_opt = app.add_option("--view", view_name, "name of the source view")->needs(ortho_opt);
   ortho_opt->needs(views_opt)->needs(view_opt);
+  app.outputs({"--dsm", "--objects", "--ortho"});
   return app.run(argc, argv, [&] {
     using namespace umbra;
     if (dsm_path.empty() && ortho_path.empty() && objects_path.empty())

@@ -47,7 +47,7 @@ std::vector<io::View> survey(const std::string& name, const camera::Camera& came
   o.block.min = {o.area[0], o.area[1]};
   o.block.max = {o.area[2], o.area[3]};
   const auto s = plan::survey_block(name, camera, o.block);
-  log("survey: " + std::to_string(s.lines) + " lines of " + std::to_string(s.exposures_per_line) + " exposures; footprint " +
+  summary("survey: " + std::to_string(s.lines) + " lines of " + std::to_string(s.exposures_per_line) + " exposures; footprint " +
       std::to_string(s.footprint_across) + " x " + std::to_string(s.footprint_along) + ", base " + std::to_string(s.base) +
       ", lines " + std::to_string(s.line_spacing) + " apart");
   return s.views;
@@ -146,6 +146,7 @@ int main(int argc, char** argv) {
   path->add_option("--key", o.keys, "a key frame: eye x y z, target x y z (repeatable, at least 2)")->expected(6)
       ->allow_extra_args(false)->take_all()->required();
   path->add_option("--frames", o.frames, "number of frames")->check(CLI::Range(2, 1000000));
+  app.outputs({"-o"});
   return app.run(argc, argv, [&] {
     std::optional<Bounds> scene_bounds;  // read once: the default target, and a survey's area
     if (!scene.mesh_path.empty()) scene_bounds = mesh::read_mesh(scene.mesh_path).bounds();

@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
   app.add_option("-o,--output", output, "views with each RPC view's image shift set ('-' for stdout)");
   app.add_option("--mesh-out", mesh_out, "the model moved by the common translation");
   app.add_option("--report", report_path, "registration report (JSON; default stderr)");
+  app.outputs({"-o", "--mesh-out", "--report"});
   return app.run(argc, argv, [&] {
     const auto views = scene.read_views();
     std::vector<Image<float>> photos;

@@ -89,6 +89,7 @@ int main(int argc, char** argv) {
   app.add_option("--compare", job.compare_with, "compare with this real view's image where other images see the scene")->excludes(loo);
   app.add_flag("--stats", job.stats, "time and memory per stage in the JSON report");
   app.add_option("--background", job.render.background, "value where no model is seen");
+  app.outputs({"-o", "--out-dir", "--transforms"});
   return app.run(argc, argv, [&] {
     job.real_views_path = scene.views_path;
     job.real = io::read_views(scene.views_path);

@@ -37,13 +37,19 @@ int main(int argc, char** argv) {
   scene.add_sun(app);
   app.add_option("--offset", relative_offset, "shadow-ray offset relative to the scene's extent")->check(CLI::Range(1e-9, 1e-2));
   app.add_option("--compare", compare_object, "object id whose cast shadow is compared with the image's dark region");
+  app.outputs({"--out-dir"});
   return app.run(argc, argv, [&] {
     using namespace umbra;
     const auto frame = scene.read_frame();
     const auto loaded = scene.read_mesh();
     const mesh::TriangleMesh& mesh = loaded->mesh;
-    std::filesystem::create_directories(out_dir);
     const auto views = scene.read_views();
+    OutputNames names;  // every file of the run claimed before the first is written
+    for (const auto& view : views) {
+      const io::ViewFiles files(out_dir, view.name);
+      for (const auto& path : {files.shadow(), files.cast(), files.attached()}) files.claim(names, path);
+    }
+    std::filesystem::create_directories(out_dir);
     Progress progress("shadow buffers", views.size(), "views");
     for (const auto& view : views) {
       const Eigen::Vector3d sun_direction = scene.toward_sun_for(view, frame);
@@ -56,6 +62,7 @@ int main(int argc, char** argv) {
       options.relative_offset = relative_offset;
       const auto buffer = shadow::render_shadow_buffer(*loaded->scene, *sensor, sun_direction, options);
       const io::ViewFiles files(out_dir, view.name);
+      files.create_folder();
       Image<std::uint8_t> cast(buffer.mask.width, buffer.mask.height, 1, 0), attached = cast;
       std::size_t counts[4] = {0, 0, 0, 0};
       for (std::size_t i = 0; i < buffer.mask.pixels.size(); ++i) {
@@ -79,9 +86,9 @@ int main(int argc, char** argv) {
                            {"dark_px", a.dark}, {"both_px", a.both}, {"iou", a.iou},
                            {"window", {a.window[0], a.window[1], a.window[2], a.window[3]}}};
       }
-      io::write_image(files.shadow(), buffer.delta_cos);
       io::write_image(files.cast(), cast);
       io::write_image(files.attached(), attached);
+      io::write_image(files.shadow(), buffer.delta_cos);  // the buffer last: it stands for the view's set being whole
       cli::print_line(line);
       progress.advance();
     }

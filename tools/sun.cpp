@@ -107,7 +107,12 @@ int main(int argc, char** argv) {
     if (!scene.views_path.empty()) {
       for (const auto& view : scene.read_views()) {
         if (!view.utc_time) fail(scene.views_path, view.name, "the view has no utc_time");
-        const auto t = sun::parse_time(*view.utc_time);
+        sun::UtcTime t{};
+        try {
+          t = sun::parse_time(*view.utc_time);
+        } catch (const Error& e) {
+          fail(scene.views_path, view.name, std::string("utc_time: ") + e.what());
+        }
         nlohmann::json j = sun::sun_report(sun::sun_position(t, place, options), place, frame);
         j["name"] = view.name;
         j["utc"] = t.text();

@@ -38,6 +38,7 @@ int main(int argc, char** argv) {
   app.add_option("--like", like_path, "GeoTIFF whose grid the DSM takes (the model's DSM)")->required();
   app.add_option("--nodata", nodata, "value of cells without a point");
   app.add_option("-o,--output", output, "the DSM (float32 GeoTIFF)")->required();
+  app.outputs({"-o"});
   return app.run(argc, argv, [&] {
     options.along_rows = axis == "y";
     const auto frame = scene.read_frame();

@@ -35,6 +35,32 @@ constexpr double kExtrapolationLimit = 2.0;
 
 }  // namespace
 
+void check_rpc(const RpcCoefficients& rpc, const std::string& where) {
+  auto within = [&](const char* field, double v, double most, bool nonzero) {
+    if (!std::isfinite(v)) fail(where, field, "RPC value not finite");
+    if (nonzero && v == 0) fail(where, field, "an RPC scale must not be zero");
+    if (std::abs(v) > most) fail(where, field, "RPC value " + shown(v) + " is beyond " + shown(most));
+  };
+  within("lat_off", rpc.lat_off, 90, false);
+  within("lat_scale", rpc.lat_scale, 90, true);
+  within("lon_off", rpc.lon_off, 360, false);
+  within("lon_scale", rpc.lon_scale, 180, true);
+  within("height_off", rpc.height_off, 1e5, false);
+  within("height_scale", rpc.height_scale, 1e5, true);
+  within("line_off", rpc.line_off, 1e7, false);
+  within("line_scale", rpc.line_scale, 1e7, true);
+  within("samp_off", rpc.samp_off, 1e7, false);
+  within("samp_scale", rpc.samp_scale, 1e7, true);
+  for (const auto& [field, c] : {std::pair<const char*, const std::array<double, 20>*>{"line_num", &rpc.line_num},
+                                 {"line_den", &rpc.line_den}, {"samp_num", &rpc.samp_num}, {"samp_den", &rpc.samp_den}})
+    for (const double v : *c)
+      if (!std::isfinite(v)) fail(where, field, "RPC coefficient not finite");
+  for (const auto& [field, c] : {std::pair<const char*, const std::array<double, 20>*>{"line_den", &rpc.line_den},
+                                 {"samp_den", &rpc.samp_den}})
+    if ((*c)[0] == 0)
+      fail(where, field, "the denominator's constant term is 0: it vanishes at the centre of the image's ground box");
+}
+
 RpcCoefficients read_ossim_geom(const std::string& path) {
   std::ifstream in(path);
   if (!in) fail(path, "", "cannot open the RPC file");
@@ -97,6 +123,7 @@ RpcCoefficients read_ossim_geom(const std::string& path) {
   for (const auto& [key, v] : {std::pair<const char*, double>{"line_scale", rpc.line_scale}, {"samp_scale", rpc.samp_scale},
                                {"lat_scale", rpc.lat_scale}, {"long_scale", rpc.lon_scale}, {"height_scale", rpc.height_scale}})
     if (!(std::abs(v) > 0)) fail(path, key, "a scale must not be zero");
+  check_rpc(rpc, path);
   return rpc;
 }
 

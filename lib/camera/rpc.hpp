@@ -20,6 +20,12 @@ struct RpcCoefficients {
 // 1 L P H LP LH PH L² P² H² PLH L³ LP² LH² L²P P³ PH² L²H P²H H³.
 std::array<double, 20> rpc_terms(double l, double p, double h);
 
+// Refuses an RPC no camera can have, naming `where` and the field: a non-finite value, a zero scale, offsets and
+// scales beyond the Earth (|lat_off| <= 90, |lon_off| <= 360, |lat_scale| <= 90, |lon_scale| <= 180, heights
+// within 100 km), pixel offsets and scales beyond 10^7, or a denominator that vanishes at the centre of its box
+// (its constant term 0: all zero, or a division by zero where the image is).
+void check_rpc(const RpcCoefficients& rpc, const std::string& where);
+
 // Reads an OSSIM keyword list (ossimRpcModel, polynomial_format B). Throws umbra::Error naming the file and the
 // keyword for a missing, repeated, extra or non-numeric coefficient, a zero scale, or another polynomial format.
 RpcCoefficients read_ossim_geom(const std::string& path);

@@ -2,6 +2,10 @@
 
 #include <unistd.h>
 
+#include <array>
+#include <atomic>
+#include <csignal>
+#include <cstring>
 #include <iostream>
 #include <memory>
 
@@ -9,9 +13,55 @@
 
 namespace umbra {
 
+namespace {
+
+// The temporaries being written, where a signal handler can find them: fixed slots, no allocation, so that the
+// handler only reads atomics and calls unlink (both async-signal-safe).
+constexpr std::size_t kSlots = 128, kPathBytes = 4096;
+enum SlotState : int { kFree = 0, kFilling = 1, kLive = 2 };
+std::array<std::atomic<int>, kSlots> slot_state{};
+char slot_path[kSlots][kPathBytes];
+
+int claim_slot(const std::string& path) {
+  if (path.size() >= kPathBytes) return -1;
+  for (std::size_t i = 0; i < kSlots; ++i) {
+    int expected = kFree;
+    if (slot_state[i].compare_exchange_strong(expected, kFilling)) {
+      std::memcpy(slot_path[i], path.c_str(), path.size() + 1);
+      slot_state[i].store(kLive);
+      return int(i);
+    }
+  }
+  return -1;  // more files at once than slots: that one is not removed on a signal, but still on an error
+}
+
+void release_slot(int slot) {
+  if (slot >= 0) slot_state[std::size_t(slot)].store(kFree);
+}
+
+extern "C" void remove_temporaries_and_reraise(int signal_number) {
+  for (std::size_t i = 0; i < kSlots; ++i)
+    if (slot_state[i].load() == kLive) ::unlink(slot_path[i]);
+  std::signal(signal_number, SIG_DFL);
+  std::raise(signal_number);
+}
+
+}  // namespace
+
+void remove_temporaries_on_signals() {
+  for (const int s : {SIGTERM, SIGINT, SIGHUP, SIGQUIT}) {
+    struct sigaction action {};
+    action.sa_handler = remove_temporaries_and_reraise;
+    sigemptyset(&action.sa_mask);
+    action.sa_flags = SA_RESETHAND;
+    sigaction(s, &action, nullptr);
+  }
+}
+
 AtomicFile::AtomicFile(std::filesystem::path target) : target_(std::move(target)) {
   temp_ = target_;
   temp_ += ".tmp" + std::to_string(::getpid());
+  slot_ = claim_slot(temp_.string());
 }
 
 AtomicFile::~AtomicFile() {
@@ -19,6 +69,7 @@ AtomicFile::~AtomicFile() {
     std::error_code ignored;
     std::filesystem::remove(temp_, ignored);
   }
+  release_slot(slot_);
 }
 
 void AtomicFile::commit() {
@@ -26,6 +77,8 @@ void AtomicFile::commit() {
   std::filesystem::rename(temp_, target_, ec);
   if (ec) fail(target_.string(), "", "cannot move finished output into place: " + ec.message());
   committed_ = true;
+  release_slot(slot_);
+  slot_ = -1;
 }
 
 TextOutput::TextOutput(const std::string& path) : to_stdout_(path.empty() || path == "-") {

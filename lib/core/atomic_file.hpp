@@ -24,7 +24,13 @@ class AtomicFile {
   std::filesystem::path target_;
   std::filesystem::path temp_;
   bool committed_ = false;
+  int slot_ = -1;  // where a signal handler finds the temporary
 };
+
+// From then on SIGTERM, SIGINT, SIGHUP and SIGQUIT remove the temporaries being written before the process ends
+// as the signal says (a killed run leaves neither a half file nor a stray NAME.tmpPID). SIGKILL cannot be caught:
+// it leaves the temporary, never a half target.
+void remove_temporaries_on_signals();
 
 // Text output to a file (atomically) or to stdout when the path is empty or "-".
 class TextOutput {

@@ -1,5 +1,7 @@
 #include "core/error.hpp"
 
+#include <cstdio>
+
 namespace umbra {
 
 std::string located(const std::string& file, const std::string& record, const std::string& message) {
@@ -11,6 +13,12 @@ std::string located(const std::string& file, const std::string& record, const st
 
 void fail(const std::string& file, const std::string& record, const std::string& message) {
   throw Error(located(file, record, message));
+}
+
+std::string shown(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.10g", value);
+  return text;
 }
 
 }  // namespace umbra

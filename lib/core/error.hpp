@@ -20,6 +20,9 @@ class UsageError : public std::runtime_error {
 // "file:record: field: message", leaving out the parts that are empty.
 std::string located(const std::string& file, const std::string& record, const std::string& message);
 
+// A value for a message, in the shortest form that shows it (1e+300, 0.005, 640), not std::to_string's digits.
+std::string shown(double value);
+
 [[noreturn]] void fail(const std::string& file, const std::string& record, const std::string& message);
 
 }  // namespace umbra

@@ -30,6 +30,9 @@ void set_quiet(bool quiet) { g_quiet = quiet; }
 bool quiet() { return g_quiet; }
 
 void log(const std::string& message) { std::cerr << g_program_name << ": " << message << '\n'; }
+void summary(const std::string& message) {
+  if (!g_quiet) log(message);
+}
 
 Progress::Progress(std::string what, std::size_t total, std::string unit)
     : what_(std::move(what)), unit_(std::move(unit)), total_(total), begin_(std::chrono::steady_clock::now()),

@@ -20,6 +20,8 @@ bool quiet();
 
 // A line on stderr prefixed with the program's name.
 void log(const std::string& message);
+// A summary line ("wrote 4 views"): like log, but --quiet leaves it out.
+void summary(const std::string& message);
 
 class Progress {
  public:

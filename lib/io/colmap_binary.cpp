@@ -151,6 +151,8 @@ void read_points(const std::filesystem::path& path, ColmapModel& model) {
       t.point2d_idx = r.read<std::uint32_t>();
     }
     if (!point.xyz.allFinite()) fail(r.path(), r.record(), "position is not finite");
+    if (!(point.error >= 0 || point.error == kNoColmapError))
+      fail(r.path(), r.record(), "error: expected a reprojection error >= 0 pixels (or -1, none), got " + shown(point.error));
     const auto id = point.id;
     if (!model.points3d.emplace(id, std::move(point)).second) fail(r.path(), r.record(), "duplicate point3D id");
   }

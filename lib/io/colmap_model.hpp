@@ -38,11 +38,14 @@ struct ColmapTrackElement {
   std::uint32_t point2d_idx = 0;
 };
 
+// COLMAP's ERROR of a point whose error it never computed.
+inline constexpr double kNoColmapError = -1;
+
 struct ColmapPoint3D {
   std::uint64_t id = 0;
   Eigen::Vector3d xyz;
   std::array<std::uint8_t, 3> rgb{0, 0, 0};
-  double error = -1;  // COLMAP's stored mean reprojection error over the track, in pixels
+  double error = -1;  // COLMAP's stored mean reprojection error over the track, in pixels; -1: none computed
   std::vector<ColmapTrackElement> track;
 };
 

@@ -149,6 +149,8 @@ ColmapModel read_colmap_text(const std::filesystem::path& dir) {
       point.rgb[c] = std::uint8_t(v);
     }
     point.error = f.number<double>(7, "ERROR");
+    if (!(point.error >= 0 || point.error == kNoColmapError))
+      f.error("ERROR: expected a reprojection error >= 0 pixels (or -1, none), got " + shown(point.error));
     if ((f.size() - 8) % 2 != 0) f.error("TRACK: expected (IMAGE_ID, POINT2D_IDX) pairs");
     for (std::size_t i = 8; i < f.size(); i += 2)
       point.track.push_back({f.number<std::uint32_t>(i, "TRACK IMAGE_ID"), f.number<std::uint32_t>(i + 1, "TRACK POINT2D_IDX")});

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <ctime>
 
 #include <OpenImageIO/imageio.h>
 
@@ -11,6 +13,21 @@
 namespace umbra::io {
 
 namespace {
+
+// Empty (no DateTime tag) unless SOURCE_DATE_EPOCH asks for one (the reproducible-builds convention).
+std::string reproducible_timestamp() {
+  const char* epoch = std::getenv("SOURCE_DATE_EPOCH");
+  if (!epoch || !*epoch) return "";
+  char* end = nullptr;
+  const long long seconds = std::strtoll(epoch, &end, 10);
+  if (*end != '\0' || seconds < 0) throw Error("SOURCE_DATE_EPOCH: expected whole seconds since 1970, got '" + std::string(epoch) + "'");
+  const std::time_t t = std::time_t(seconds);
+  std::tm utc{};
+  gmtime_r(&t, &utc);
+  char text[32];
+  std::strftime(text, sizeof text, "%Y:%m:%d %H:%M:%S", &utc);
+  return text;
+}
 
 template <typename T>
 Image<T> read_as(const std::string& path, OIIO::TypeDesc type) {
@@ -32,6 +49,8 @@ void write_as(const std::string& path, const Image<T>& image, OIIO::TypeDesc typ
   if (!out) fail(path, "", "no image writer for this file name: " + OIIO::geterror());
   OIIO::ImageSpec spec(image.width, image.height, image.channels, stored);
   if (stored == OIIO::TypeDesc::UINT32 || stored == OIIO::TypeDesc::FLOAT) spec.attribute("compression", "zip");
+  // OIIO stamps TIFFs with the current time unless told otherwise; the same command must give the same bytes.
+  spec.attribute("DateTime", reproducible_timestamp());
   if (!out->open(file.temp_path().string(), spec)) fail(path, "", "cannot open for writing: " + out->geterror());
   if (!out->write_image(type, image.pixels.data())) fail(path, "", "write failed: " + out->geterror());
   if (!out->close()) fail(path, "", "close failed: " + out->geterror());

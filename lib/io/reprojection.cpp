@@ -8,6 +8,7 @@ ReprojectionReport reproject_model(const ColmapModel& model) {
   ReprojectionReport report;
   std::map<std::uint32_t, double> image_sums;
   double sum_points = 0, sum_observations = 0;
+  std::size_t compared = 0;  // points with a COLMAP error to compare with
   for (const auto& [id, point] : model.points3d) {
     double sum = 0;
     std::size_t counted = 0;
@@ -31,11 +32,13 @@ ReprojectionReport reproject_model(const ColmapModel& model) {
     const double mean = sum / double(counted);
     report.per_point.push_back({id, mean, point.error});
     sum_points += mean;
+    if (point.error == kNoColmapError) continue;  // COLMAP computed none: nothing to compare with
     const double diff = std::abs(mean - point.error);
-    if (diff > report.max_difference_px || report.per_point.size() == 1) {
+    if (diff > report.max_difference_px || compared == 0) {
       report.max_difference_px = diff;
       report.max_difference_point = id;
     }
+    ++compared;
   }
   report.points = report.per_point.size();
   if (report.points) report.mean_over_points_px = sum_points / double(report.points);

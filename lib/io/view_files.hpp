@@ -1,16 +1,30 @@
 #pragma once
 // The one owner of the file names umbra's tools write per view into a folder (as MVE's View owns its files):
-// DIR/STEM.KIND.EXT, STEM the view's name without its extension. Writers and readers (umbra-render reading
-// umbra-itembuf's buffers or umbra-albedo's albedo) both ask here.
+// DIR/STEM.KIND.EXT, STEM the view's name without its extension, in the view's own subfolders (a COLMAP rig's
+// cam1/0001.jpg and cam2/0001.jpg stay apart: DIR/cam1/0001.ids.tif). Writers and readers (umbra-render reading
+// umbra-itembuf's buffers or umbra-albedo's albedo) both ask here. View names are clean relative paths
+// (io::check_view_name), so these never leave DIR.
 #include <filesystem>
 #include <string>
+
+#include "core/output_names.hpp"
 
 namespace umbra::io {
 
 class ViewFiles {
  public:
   ViewFiles(const std::string& dir, const std::string& view_name)
-      : base_((std::filesystem::path(dir) / std::filesystem::path(view_name).stem()).string()) {}
+      : owner_("view '" + view_name + "'"),
+        base_((std::filesystem::path(dir) / std::filesystem::path(view_name).parent_path() /
+               std::filesystem::path(view_name).stem()).string()) {}
+
+  // Claims `path` (one of the names below) for this view in `names`, so that no other output takes it.
+  const std::string& claim(OutputNames& names, const std::string& path) const {
+    names.claim(path, owner_);
+    return path;
+  }
+  // The view's subfolder of DIR, made before its files are written.
+  void create_folder() const { std::filesystem::create_directories(std::filesystem::path(base_).parent_path()); }
 
   // umbra-itembuf
   std::string ids() const { return base_ + ".ids.tif"; }
@@ -30,6 +44,7 @@ class ViewFiles {
   std::string render() const { return base_ + ".png"; }
 
  private:
+  std::string owner_;
   std::string base_;
 };
 

@@ -1,6 +1,7 @@
 #include "io/views.hpp"
 
 #include <fstream>
+#include <map>
 #include <iostream>
 
 #include "core/error.hpp"
@@ -119,6 +120,7 @@ camera::RpcCamera rpc_from_json(const json& j, const std::string& where, Eigen::
   polynomial("samp_den", c.samp_den);
   for (const double scale : {c.line_scale, c.samp_scale, c.lat_scale, c.lon_scale, c.height_scale})
     if (!(std::abs(scale) > 0)) throw Error(located(where, "", "camera.rpc: a scale is zero"));
+  camera::check_rpc(c, where + " camera.rpc");
   return camera::RpcCamera(c, width, height, {offset[0], offset[1]}, centre == "integer");
 }
 
@@ -192,10 +194,38 @@ std::optional<std::string> utc_time_of(const json& j, const std::string& where) 
 
 }  // namespace
 
+void check_view_name(const std::string& name, const std::string& where) {
+  auto refuse = [&](const std::string& why) {
+    throw Error(located(where, "", "name \"" + name + "\": " + why + " (a view's name also names its output files)"));
+  };
+  if (name.empty()) refuse("empty");
+  if (name.size() > 1024) refuse("longer than 1024 characters");
+  for (const unsigned char c : name)
+    if (c < 0x20 || c == 0x7f) refuse("holds a control character");
+  if (name.front() == '/') refuse("an absolute path; expected a path relative to the image folder");
+  std::size_t start = 0;
+  while (start <= name.size()) {
+    const std::size_t end = std::min(name.find('/', start), name.size());
+    const std::string part = name.substr(start, end - start);
+    if (part.empty() || part == "." || part == "..")
+      refuse("a path with an empty, '.' or '..' part; expected one that stays inside its folder");
+    start = end + 1;
+  }
+}
+
+void check_camera_distance(const Rigid3& cam_from_world, const std::string& where) {
+  const Eigen::Vector3d centre = -(cam_from_world.rotation.conjugate() * cam_from_world.translation);
+  if (!(centre.norm() <= kMaxCameraDistance))
+    throw Error(located(where, "", "cam_from_world: the camera centre is " + shown(centre.norm()) +
+                                       " m from the origin; expected at most " + shown(kMaxCameraDistance) +
+                                       " m (beyond, single-precision rays cannot reach the scene)"));
+}
+
 View view_from_json(const json& j, const std::string& where) {
   const json& name = field(j, "name", where);
   warn_unknown_keys(j, {"name", "image", "camera", "cam_from_world", "utc_time"}, where);
   if (!name.is_string()) throw Error(located(where, "", "name: expected a string"));
+  check_view_name(name.get<std::string>(), where);
   std::string image;
   if (j.contains("image")) {
     if (!j["image"].is_string()) throw Error(located(where, "", "image: expected a path string"));
@@ -224,6 +254,7 @@ View view_from_json(const json& j, const std::string& where) {
   if (!std::isfinite(norm) || std::abs(norm - 1) > 1e-6 || !cam_from_world.translation.allFinite())
     throw Error(located(where, "", "cam_from_world: expected a unit quaternion and a finite translation"));
   cam_from_world.rotation.normalize();
+  check_camera_distance(cam_from_world, where);
   warn_unknown_keys(camera_json, {"model", "width", "height", "params"}, where, "camera.");
   View view{name.get<std::string>(), image, camera_from_json(camera_json, where), cam_from_world, std::nullopt, {0, 0}, std::nullopt, std::nullopt};
   view.utc_time = utc_time_of(j, where);
@@ -240,6 +271,7 @@ std::vector<View> read_views(const std::string& path) {
     in = &file;
   }
   std::vector<View> views;
+  std::map<std::string, std::size_t> first_line;  // of each name
   std::string line;
   for (std::size_t line_no = 1; std::getline(*in, line); ++line_no) {
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
@@ -251,6 +283,9 @@ std::vector<View> read_views(const std::string& path) {
       throw Error(located(where, "", std::string("not valid JSON: ") + e.what()));
     }
     views.push_back(view_from_json(j, where));
+    if (const auto first = first_line.emplace(views.back().name, line_no); !first.second)
+      throw Error(located(where, "", "name \"" + views.back().name + "\": already the name of the view on line " +
+                                         std::to_string(first.first->second)));
   }
   if (views.empty()) fail(label, "", "no views in the file");
   return views;
@@ -279,6 +314,9 @@ void write_views(std::ostream& out, const std::vector<View>& views) {
 std::vector<View> views_from_colmap(const ColmapModel& model, const std::string& image_dir) {
   std::vector<View> views;
   for (const auto& [id, image] : model.images) {
+    const std::string where = model.source + ": image " + std::to_string(id);
+    check_view_name(image.name, where);  // also keeps IMAGE_DIR/NAME inside IMAGE_DIR
+    check_camera_distance(image.cam_from_world, where);
     const std::string path = image_dir.empty() ? image.name : image_dir + "/" + image.name;
     views.push_back({image.name, path, model.cameras.at(image.camera_id).camera, image.cam_from_world, std::nullopt, {0, 0},
                      std::nullopt, std::nullopt});

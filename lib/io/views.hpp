@@ -51,6 +51,16 @@ struct View {
   int height() const { return camera ? camera->height() : rpc ? rpc->height() : platform_camera->height(); }
 };
 
+// Farther from the scene's origin than this, a camera's rays lose the scene in single precision (and Embree
+// refuses origins beyond ~1.8e18): 1e8 m is past the geostationary orbit from the Earth's centre.
+inline constexpr double kMaxCameraDistance = 1e8;
+
+// A view's name is a clean relative path (no empty, '.' or '..' part, not absolute, no control character): it
+// names the view's output files and, under a COLMAP image folder, its photo. Throws umbra::Error naming `where`.
+void check_view_name(const std::string& name, const std::string& where);
+// Throws umbra::Error naming `where` when the camera centre is farther than kMaxCameraDistance from the origin.
+void check_camera_distance(const Rigid3& cam_from_world, const std::string& where);
+
 nlohmann::json view_to_json(const View& view);
 // `where` names the file and line for messages.
 View view_from_json(const nlohmann::json& j, const std::string& where);

@@ -29,7 +29,7 @@ class MeshBuilder {
 void check_shape(const PyramidShape& s) {
   auto positive = [](double v, const char* name) {
     if (!(v > 0) || !std::isfinite(v))
-      throw Error(std::string("pyramid: ") + name + " must be positive and finite, got " + std::to_string(v));
+      throw Error(std::string("pyramid: ") + name + " must be positive and finite, got " + shown(v));
   };
   positive(s.side, "side");
   positive(s.height, "height");

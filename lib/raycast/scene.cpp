@@ -105,6 +105,15 @@ void fill_ray(RTCRayHit& rh, const Eigen::Vector3f& o, const Eigen::Vector3d& d,
   rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
 }
 
+// Embree asserts (and aborts the process) on a ray with an origin beyond ~1.8e18 or a non-finite direction;
+// such a ray cannot meet a scene held in floats anyway, so it misses. The readers refuse such cameras with
+// a message (io::kMaxCameraDistance); this keeps any other path from aborting.
+bool traceable(const Eigen::Vector3f& local_origin, const Eigen::Vector3d& direction) {
+  constexpr float kLargest = 1e18f;
+  return local_origin.allFinite() && local_origin.cwiseAbs().maxCoeff() < kLargest && direction.allFinite() &&
+         direction.squaredNorm() > 0;
+}
+
 }  // namespace
 
 std::optional<Hit> Scene::intersect(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double t_near,
@@ -112,7 +121,9 @@ std::optional<Hit> Scene::intersect(const Eigen::Vector3d& origin, const Eigen::
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   RTCRayHit rh;
-  fill_ray(rh, origin_.to_local(origin), direction, t_near, t_far);
+  const Eigen::Vector3f local = origin_.to_local(origin);
+  if (!traceable(local, direction)) return std::nullopt;
+  fill_ray(rh, local, direction, t_near, t_far);
   rtcIntersect1(impl_->scene, &context, &rh);
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
   return Hit{rh.hit.primID, double(rh.ray.tfar), mesh_.face_normal(rh.hit.primID)};
@@ -126,14 +137,18 @@ void Scene::intersect16(const std::array<Eigen::Vector3d, 16>& origins, const st
   alignas(64) RTCRayHit16 packet;
   alignas(64) int lanes[16];
   for (int i = 0; i < 16; ++i) {
-    lanes[i] = valid[i] ? -1 : 0;
-    const Eigen::Vector3f o = origin_.to_local(origins[i]);
+    const Eigen::Vector3f local = origin_.to_local(origins[i]);
+    const bool traced = valid[i] && traceable(local, directions[i]);
+    lanes[i] = traced ? -1 : 0;
+    // Embree's coherent path checks every lane, traced or not: an untraced lane holds a harmless ray.
+    const Eigen::Vector3f o = traced ? local : Eigen::Vector3f(Eigen::Vector3f::Zero());
+    const Eigen::Vector3f d = traced ? Eigen::Vector3f(directions[i].cast<float>()) : Eigen::Vector3f(Eigen::Vector3f::UnitZ());
     packet.ray.org_x[i] = o.x();
     packet.ray.org_y[i] = o.y();
     packet.ray.org_z[i] = o.z();
-    packet.ray.dir_x[i] = float(directions[i].x());
-    packet.ray.dir_y[i] = float(directions[i].y());
-    packet.ray.dir_z[i] = float(directions[i].z());
+    packet.ray.dir_x[i] = d.x();
+    packet.ray.dir_y[i] = d.y();
+    packet.ray.dir_z[i] = d.z();
     packet.ray.tnear[i] = 0;
     packet.ray.tfar[i] = std::numeric_limits<float>::infinity();
     packet.ray.mask[i] = 0xFFFFFFFFu;
@@ -143,7 +158,7 @@ void Scene::intersect16(const std::array<Eigen::Vector3d, 16>& origins, const st
   }
   rtcIntersect16(lanes, impl_->scene, &context, &packet);
   for (int i = 0; i < 16; ++i) {
-    if (!valid[i] || packet.hit.geomID[i] == RTC_INVALID_GEOMETRY_ID) {
+    if (lanes[i] == 0 || packet.hit.geomID[i] == RTC_INVALID_GEOMETRY_ID) {
       hits[i].reset();
       continue;
     }

@@ -103,7 +103,7 @@ ModelToMeshResult align_model_to_mesh(io::ColmapModel model, const raycast::Scen
   for (auto& [id, point] : model.points3d) point.xyz = motion * point.xyz;
   ModelToMeshResult result;
   result.report = report_json(alignment, names);
-  log("median point-to-mesh distance " + std::to_string(alignment.median_before) + " -> " +
+  summary("median point-to-mesh distance " + std::to_string(alignment.median_before) + " -> " +
       std::to_string(alignment.median_after));
   if (options.adjust) {
     const auto adjusted = adjust_to_mesh(scene, model, options.bundle);
@@ -112,7 +112,7 @@ ModelToMeshResult align_model_to_mesh(io::ColmapModel model, const raycast::Scen
     if (!adjusted.converged)
       log("warning: the mesh bundle adjustment did not converge in " + std::to_string(options.bundle.max_rounds) +
           " rounds (see the report's rounds)");
-    log("mesh bundle: reprojection " + std::to_string(adjusted.reprojection_before_px) + " -> " +
+    summary("mesh bundle: reprojection " + std::to_string(adjusted.reprojection_before_px) + " -> " +
         std::to_string(adjusted.reprojection_after_px) + " px, median point-to-mesh distance " +
         std::to_string(adjusted.surface_median_before) + " -> " + std::to_string(adjusted.surface_median_after));
   }

@@ -6,7 +6,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <regex>
+#include <cctype>
+#include <cstring>
+#include <optional>
 
 #include "core/error.hpp"
 
@@ -29,43 +31,140 @@ std::string UtcTime::text() const {
   return buffer;
 }
 
+namespace {
+
+// A scanner over a time string, without std::regex (whose recursion overflows the stack on long input).
+class TimeScanner {
+ public:
+  explicit TimeScanner(const std::string& text) : text_(text) {}
+  void skip_spaces() {
+    while (i_ < text_.size() && (text_[i_] == ' ' || text_[i_] == '\t')) ++i_;
+  }
+  bool at_end() const { return i_ == text_.size(); }
+  bool take(char c) {
+    if (i_ < text_.size() && text_[i_] == c) return ++i_, true;
+    return false;
+  }
+  bool take_any(const char* chars) {
+    if (i_ < text_.size() && std::strchr(chars, text_[i_])) return ++i_, true;
+    return false;
+  }
+  char peek() const { return i_ < text_.size() ? text_[i_] : '\0'; }
+  // Exactly n digits, or nothing.
+  std::optional<int> digits(int n) {
+    int v = 0;
+    for (int k = 0; k < n; ++k) {
+      if (i_ + std::size_t(k) >= text_.size() || !std::isdigit(static_cast<unsigned char>(text_[i_ + std::size_t(k)])))
+        return std::nullopt;
+      v = v * 10 + (text_[i_ + std::size_t(k)] - '0');
+    }
+    i_ += std::size_t(n);
+    return v;
+  }
+  // A fraction's digits after the '.', as a value in [0, 1).
+  std::optional<double> fraction() {
+    double v = 0, scale = 0.1;
+    const std::size_t start = i_;
+    for (; i_ < text_.size() && std::isdigit(static_cast<unsigned char>(text_[i_])); ++i_, scale /= 10) v += (text_[i_] - '0') * scale;
+    if (i_ == start) return std::nullopt;
+    return v;
+  }
+
+ private:
+  const std::string& text_;
+  std::size_t i_ = 0;
+};
+
+// Whether UTC day y-m-d ends with a leap second (ERFA's table of TAI - UTC steps by a second across midnight).
+bool ends_with_leap_second(int year, int month, int day) {
+  double d1 = 0, d2 = 0, today = 0, tomorrow = 0;
+  if (eraCal2jd(year, month, day, &d1, &d2) != 0) return false;
+  int ny, nm, nd;
+  double fd;
+  if (eraJd2cal(d1, d2 + 1, &ny, &nm, &nd, &fd) != 0) return false;
+  if (eraDat(year, month, day, 0.5, &today) < 0 || eraDat(ny, nm, nd, 0.5, &tomorrow) < 0) return false;
+  return tomorrow - today > 0.5;
+}
+
+}  // namespace
+
 UtcTime parse_time(const std::string& text) {
   // Date and time with '-' or ':' in the date (EXIF), 'T' or ' ' between, fractional seconds, zone Z or ±hh[:mm].
-  static const std::regex pattern(
-      R"(^\s*(\d{4})[-:](\d{2})[-:](\d{2})[T ](\d{2}):(\d{2}):(\d{2}(?:\.\d+)?)\s*(Z|[+-]\d{2}(?::?\d{2})?)?\s*$)");
-  std::smatch m;
-  if (!std::regex_match(text, m, pattern))
-    throw Error("time '" + text + "': expected ISO 8601 such as 2003-10-17T12:30:30-07:00 or ...Z");
-  if (!m[7].matched) throw Error("time '" + text + "': give the time zone (Z for UTC, or +hh:mm)");
-  int year = std::stoi(m[1]), month = std::stoi(m[2]), day = std::stoi(m[3]), hour = std::stoi(m[4]),
-      minute = std::stoi(m[5]);
-  double second = std::stod(m[6]);
-  if (month < 1 || month > 12 || day < 1 || day > 31 || hour > 23 || minute > 59 || second >= 61)
-    throw Error("time '" + text + "': a field is out of range");
+  const std::string shown = text.size() > 64 ? text.substr(0, 64) + "..." : text;
+  auto refuse = [&](const std::string& why) -> UtcTime { throw Error("time '" + shown + "': " + why); };
+  if (text.size() > 64) refuse("longer than 64 characters; expected ISO 8601 such as 2003-10-17T12:30:30-07:00");
+  TimeScanner in(text);
+  in.skip_spaces();
+  const auto year = in.digits(4);
+  const bool date_sep1 = in.take_any("-:");
+  const auto month = in.digits(2);
+  const bool date_sep2 = in.take_any("-:");
+  const auto day = in.digits(2);
+  const bool time_sep = in.take_any("T ");
+  const auto hour = in.digits(2);
+  const bool c1 = in.take(':');
+  const auto minute = in.digits(2);
+  const bool c2 = in.take(':');
+  const auto whole_second = in.digits(2);
+  std::optional<double> fraction = 0.0;
+  if (in.take('.')) fraction = in.fraction();
+  if (!year || !date_sep1 || !month || !date_sep2 || !day || !time_sep || !hour || !c1 || !minute || !c2 ||
+      !whole_second || !fraction)
+    refuse("expected ISO 8601 such as 2003-10-17T12:30:30-07:00 or ...Z");
+  in.skip_spaces();
   int zone_minutes = 0;
-  const std::string zone = m[7];
-  if (zone != "Z") {
-    const int sign = zone[0] == '-' ? -1 : 1;
-    const std::string digits = std::regex_replace(zone.substr(1), std::regex(":"), "");
-    const int hh = std::stoi(digits.substr(0, 2)), mm = digits.size() >= 4 ? std::stoi(digits.substr(2, 2)) : 0;
-    if (hh > 14 || mm > 59) throw Error("time '" + text + "': time zone out of range");
-    zone_minutes = sign * (hh * 60 + mm);
+  const bool utc = in.take('Z');
+  if (!utc && (in.peek() == '+' || in.peek() == '-')) {
+    const int sign = in.peek() == '-' ? -1 : 1;
+    in.take_any("+-");
+    const auto hh = in.digits(2);
+    if (!hh) refuse("expected a time zone such as +02:00");
+    in.take(':');
+    const auto mm = in.digits(2);
+    if (*hh > 14 || mm.value_or(0) > 59) refuse("time zone out of range");
+    zone_minutes = sign * (*hh * 60 + mm.value_or(0));
+  } else if (!utc) {
+    refuse(in.at_end() ? "give the time zone (Z for UTC, or +hh:mm)" : "expected ISO 8601 such as 2003-10-17T12:30:30-07:00 or ...Z");
   }
+  in.skip_spaces();
+  if (!in.at_end()) refuse("unexpected characters after the time zone");
+  const double second = *whole_second + *fraction;
+  if (*month < 1 || *month > 12 || *day < 1 || *day > 31 || *hour > 23 || *minute > 59 || second >= 61)
+    refuse("a field is out of range");
+  // A leap second (ss = 60) is read as the second before it, then put back once its UTC day is known.
+  const bool leap = second >= 60;
   // Apply the zone on the time of day in seconds, then roll the date by whole days through a Julian day number
   // (exact: no fraction of a day goes through floating point).
-  double seconds = hour * 3600.0 + minute * 60.0 + second - zone_minutes * 60.0;
+  double seconds = *hour * 3600.0 + *minute * 60.0 + (leap ? second - 1 : second) - zone_minutes * 60.0;
   const int day_shift = int(std::floor(seconds / 86400.0));
   seconds -= day_shift * 86400.0;
   double d1 = 0, d2 = 0;
-  if (eraCal2jd(year, month, day, &d1, &d2) != 0) throw Error("time '" + text + "': not a calendar date");
+  if (eraCal2jd(*year, *month, *day, &d1, &d2) != 0) refuse("not a calendar date");
   int iy, im, id;
   double fd;
-  if (eraJd2cal(d1, d2 + day_shift, &iy, &im, &id, &fd) != 0) throw Error("time '" + text + "': out of range");
+  if (eraJd2cal(d1, d2 + day_shift, &iy, &im, &id, &fd) != 0) refuse("out of range");
   UtcTime t{iy, im, id, int(seconds / 3600), 0, 0};
   seconds -= t.hour * 3600.0;
   t.minute = int(seconds / 60);
   t.second = seconds - t.minute * 60.0;
+  if (leap) {
+    if (t.hour != 23 || t.minute != 59 || !ends_with_leap_second(t.year, t.month, t.day))
+      refuse("second 60 exists only at 23:59:60 UTC on a day that ends with a leap second (" +
+             std::string(t.hour == 23 && t.minute == 59 ? "this day has none" : "this is not 23:59 UTC") + ")");
+    t.second += 1;
+  }
   return t;
+}
+
+void check_sun_options(const SunOptions& options) {
+  if (!(options.pressure_mbar >= 0 && options.pressure_mbar <= 1200))
+    throw Error("sun: pressure " + shown(options.pressure_mbar) + " mbar: expected 0 to 1200");
+  if (!(options.temperature_c >= -100 && options.temperature_c <= 100))
+    throw Error("sun: temperature " + shown(options.temperature_c) + " C: expected -100 to 100");
+  if (!(std::abs(options.dut1_s) <= 0.9)) throw Error("sun: dut1 (UT1 - UTC) must lie within +-0.9 s");
+  if (options.delta_t_s && !(std::abs(*options.delta_t_s) <= 86400))
+    throw Error("sun: delta-t " + shown(*options.delta_t_s) +
+                " s: expected within a day (TT - UT1 is about 69 s in the 2020s)");
 }
 
 GeocentricSun geocentric_sun(const UtcTime& time, double seconds_after, const SunOptions& options) {
@@ -73,6 +172,7 @@ GeocentricSun geocentric_sun(const UtcTime& time, double seconds_after, const Su
   if (eraDtf2d("UTC", time.year, time.month, time.day, time.hour, time.minute, time.second, &utc1, &utc2) < 0)
     throw Error("sun: time " + time.text() + " is not a valid UTC time");
   if (!std::isfinite(seconds_after) || std::abs(seconds_after) > 1e9) throw Error("sun: time offset out of range");
+  check_sun_options(options);
   utc2 += seconds_after / 86400.0;
   double ut11 = 0, ut12 = 0, tt1 = 0, tt2 = 0;
   if (eraUtcut1(utc1, utc2, options.dut1_s, &ut11, &ut12) < 0) throw Error("sun: UT1 conversion failed");
@@ -106,6 +206,8 @@ GeocentricSun geocentric_sun(const UtcTime& time, double seconds_after, const Su
 SunPosition sun_position(const UtcTime& time, const geo::Geodetic& where, const SunOptions& options) {
   if (!(std::abs(where.lat_deg) <= 90) || !(std::abs(where.lon_deg) <= 360) || !std::isfinite(where.h_m))
     throw Error("sun: the place is not a valid geodetic position");
+  if (!(where.h_m >= -1e4 && where.h_m <= 1e5))
+    throw Error("sun: height " + shown(where.h_m) + " m: expected -10 km to 100 km above the ellipsoid (the scene's place)");
   const GeocentricSun sun = geocentric_sun(time, 0, options);
   const double distance = sun.distance_au;
   const double terrestrial[3] = {sun.toward_ecef.x(), sun.toward_ecef.y(), sun.toward_ecef.z()};
@@ -144,7 +246,13 @@ Eigen::Vector3d toward_sun_of_view(const std::string& view_name, const std::opti
   if (!utc_time) throw Error("view '" + view_name + "': no utc_time to place the sun (give the sun's direction)");
   if (!frame || frame->kind() != geo::Frame::Kind::Enu)
     throw Error("view '" + view_name + "': the sun from a time needs an enu frame file (a local frame has no north)");
-  const auto position = sun_position(parse_time(*utc_time), frame->origin(), options);
+  UtcTime time{};
+  try {
+    time = parse_time(*utc_time);
+  } catch (const Error& e) {
+    throw Error("view '" + view_name + "': utc_time: " + e.what());
+  }
+  const auto position = sun_position(time, frame->origin(), options);
   if (!position.above_horizon)
     throw Error("view '" + view_name + "': the sun is below the horizon at " + *utc_time + ": no direct light");
   return position.toward_sun_enu;

@@ -29,6 +29,9 @@ struct SunOptions {
   std::optional<double> delta_t_s;  // TT - UT1; default: from ERFA's leap seconds (TT - UTC) and dut1
   double dut1_s = 0;                // UT1 - UTC
 };
+// Throws umbra::Error for values no observation has: pressure beyond 0..1200 mbar, temperature beyond
+// -100..100 C, |dut1| > 0.9 s, |delta-t| > 1 day.
+void check_sun_options(const SunOptions& options);
 
 struct SunPosition {
   double azimuth_deg;             // topocentric, from north, clockwise (east = 90)

@@ -81,6 +81,132 @@ Image<float> vector_lengths(const Image<float>& vectors) {
 
 }  // namespace
 
+namespace {
+
+// Every file a render may write beside its image: layer name -> suffix of the image's name without extension.
+const std::vector<std::pair<std::string, std::string>>& layer_suffixes() {
+  static const std::vector<std::pair<std::string, std::string>> table = {
+      {"depth", ".depth.tif"}, {"normal", ".normal.tif"}, {"face", ".face.tif"}, {"object", ".object.tif"},
+      {"cos_incidence", ".cos.tif"}, {"shadow_mask", ".shadow.png"}, {"albedo", ".albedo.tif"},
+      {"source", ".source.tif"}, {"source_pixel", ".source-pixel.tif"}, {"mask", ".mask.png"},
+      {"ground", ".ground.tif"}, {"lonlath", ".lonlath.tif"}, {"ideal_pixel", ".ideal-pixel.tif"},
+      {"displacement", ".displacement.tif"}, {"pair_pixel", ".pair-pixel.tif"}, {"disparity", ".disparity.tif"},
+      {"pair_visibility", ".pair-visibility.png"}, {"samples", ".samples.tif"}};
+  return table;
+}
+
+const std::vector<std::string>& preview_names() {
+  static const std::vector<std::string> names = {"depth", "normal", "face", "object", "shadow", "albedo",
+                                                 "source", "mask", "displacement", "disparity", "samples"};
+  return names;
+}
+
+std::string base_of(const std::string& path) {
+  return (std::filesystem::path(path).parent_path() / std::filesystem::path(path).stem()).string();
+}
+
+std::string preview_path(const std::string& base, const std::string& name) { return base + "." + name + ".preview.png"; }
+
+class LayerWriter {
+ public:
+  LayerWriter(const std::string& path, const OutputOptions& options, nlohmann::json& out)
+      : base_(base_of(path)), options_(options), out_(out) {}
+
+  std::string layer(const std::string& name) {
+    for (const auto& [layer_name, suffix] : layer_suffixes())
+      if (layer_name == name) return out_["layers"][name] = base_ + suffix;
+    throw Error("render outputs: no layer named " + name);
+  }
+  void preview(const std::string& name, const Image<std::uint8_t>& image) {
+    if (!options_.previews) return;
+    const std::string p = preview_path(base_, name);
+    io::write_image(p, image);
+    out_["previews"][name] = p;
+  }
+
+ private:
+  std::string base_;
+  const OutputOptions& options_;
+  nlohmann::json& out_;
+};
+
+void write_geometry_layers(LayerWriter& w, const RenderResult& r, const Layers& L, const OutputOptions& o) {
+  if (L.depth) {
+    const std::string p = w.layer("depth");
+    if (o.rpc) geo::write_rpc_tiff(p, r.depth, *o.rpc, NAN);
+    else io::write_image(p, r.depth);
+    w.preview("depth", stretched(r.depth));
+  }
+  if (L.normal) {
+    io::write_image(w.layer("normal"), r.normal);
+    Image<std::uint8_t> n(r.normal.width, r.normal.height, 3, 0);
+    for (std::size_t i = 0; i < r.normal.pixels.size(); ++i)
+      if (std::isfinite(r.normal.pixels[i])) n.pixels[i] = std::uint8_t(std::lround(127.5 * (r.normal.pixels[i] + 1)));
+    w.preview("normal", n);
+  }
+  if (L.face) {
+    io::write_image(w.layer("face"), r.face);
+    w.preview("face", coloured(r.face));
+  }
+  if (L.object) {
+    io::write_image(w.layer("object"), r.object);
+    w.preview("object", coloured(r.object));
+  }
+  if (!r.ground.pixels.empty()) io::write_image(w.layer("ground"), r.ground);
+  if (!r.geodetic.pixels.empty()) io::write_image(w.layer("lonlath"), r.geodetic);
+  if (!r.ideal_pixel.pixels.empty()) io::write_image(w.layer("ideal_pixel"), r.ideal_pixel);
+  if (!r.displacement.pixels.empty()) {
+    io::write_image(w.layer("displacement"), r.displacement);
+    w.preview("displacement", stretched(vector_lengths(r.displacement)));
+  }
+  if (!r.pair_pixel.pixels.empty()) {
+    io::write_image(w.layer("pair_pixel"), r.pair_pixel);
+    io::write_image(w.layer("disparity"), r.disparity);
+    io::write_image(w.layer("pair_visibility"), r.pair_visibility);
+    w.preview("disparity", stretched(r.disparity));
+  }
+}
+
+void write_light_layers(LayerWriter& w, const RenderResult& r, const Layers& L) {
+  if (L.shading) {
+    io::write_image(w.layer("cos_incidence"), r.cos_incidence);
+    io::write_image(w.layer("shadow_mask"), r.shadow_mask);
+    Image<std::uint8_t> s(r.shadow_mask.width, r.shadow_mask.height, 1, 0);
+    const std::uint8_t grey[4] = {255, 110, 40, 0};  // lit, attached, cast, no model
+    for (std::size_t i = 0; i < s.pixels.size(); ++i) s.pixels[i] = grey[r.shadow_mask.pixels[i] & 3];
+    w.preview("shadow", s);
+  }
+  if (L.albedo) {
+    io::write_image(w.layer("albedo"), r.albedo);
+    w.preview("albedo", stretched(r.albedo));
+  }
+  if (L.source) {
+    io::write_image(w.layer("source"), r.source);
+    io::write_image(w.layer("source_pixel"), r.source_pixel);
+    w.preview("source", coloured(r.source));
+  }
+  if (L.mask) {
+    io::write_image(w.layer("mask"), r.mask);
+    w.preview("mask", mask_colours(r.mask));
+  }
+  if (L.samples) {
+    io::write_image(w.layer("samples"), r.samples);
+    Image<float> f(r.samples.width, r.samples.height, 1);
+    for (std::size_t i = 0; i < f.pixels.size(); ++i) f.pixels[i] = float(r.samples.pixels[i]);
+    w.preview("samples", stretched(f));
+  }
+}
+
+}  // namespace
+
+std::vector<std::string> output_files(const std::string& path) {
+  std::vector<std::string> files = {path};
+  const std::string base = base_of(path);
+  for (const auto& [name, suffix] : layer_suffixes()) files.push_back(base + suffix);
+  for (const auto& name : preview_names()) files.push_back(preview_path(base, name));
+  return files;
+}
+
 nlohmann::json write_outputs(const std::string& path, const RenderResult& r, const Layers& L, const OutputOptions& o) {
   const std::string ext = lower_extension(path);
   if (ext != ".png" && ext != ".tif" && ext != ".tiff" && ext != ".exr")
@@ -91,85 +217,16 @@ nlohmann::json write_outputs(const std::string& path, const RenderResult& r, con
   if (!std::filesystem::path(path).parent_path().empty())
     std::filesystem::create_directories(std::filesystem::path(path).parent_path());
   nlohmann::json out = {{"image", path}, {"layers", nlohmann::json::object()}, {"previews", nlohmann::json::object()}};
+  LayerWriter writer(path, o, out);
+  write_geometry_layers(writer, r, L, o);
+  write_light_layers(writer, r, L);
+  // The image last: a run killed before the end leaves no image, so make (whose target it is) renders again.
   Image<float> image = r.image;
   if (o.srgb && bits != 32) io::linear_to_srgb(image);
   if (o.rpc && bits == 32 && ext != ".exr")
     geo::write_rpc_tiff(path, image, *o.rpc, NAN);
   else
     io::write_image(path, image, bits);
-  const std::string base = (std::filesystem::path(path).parent_path() / std::filesystem::path(path).stem()).string();
-  auto layer = [&](const std::string& name, const std::string& suffix) {
-    const std::string p = base + suffix;
-    out["layers"][name] = p;
-    return p;
-  };
-  auto preview = [&](const std::string& name, const Image<std::uint8_t>& img) {
-    if (!o.previews) return;
-    const std::string p = base + "." + name + ".preview.png";
-    io::write_image(p, img);
-    out["previews"][name] = p;
-  };
-  if (L.depth) {
-    const std::string p = layer("depth", ".depth.tif");
-    if (o.rpc) geo::write_rpc_tiff(p, r.depth, *o.rpc, NAN);
-    else io::write_image(p, r.depth);
-    preview("depth", stretched(r.depth));
-  }
-  if (L.normal) {
-    io::write_image(layer("normal", ".normal.tif"), r.normal);
-    Image<std::uint8_t> n(r.normal.width, r.normal.height, 3, 0);
-    for (std::size_t i = 0; i < r.normal.pixels.size(); ++i)
-      if (std::isfinite(r.normal.pixels[i])) n.pixels[i] = std::uint8_t(std::lround(127.5 * (r.normal.pixels[i] + 1)));
-    preview("normal", n);
-  }
-  if (L.face) {
-    io::write_image(layer("face", ".face.tif"), r.face);
-    preview("face", coloured(r.face));
-  }
-  if (L.object) {
-    io::write_image(layer("object", ".object.tif"), r.object);
-    preview("object", coloured(r.object));
-  }
-  if (L.shading) {
-    io::write_image(layer("cos_incidence", ".cos.tif"), r.cos_incidence);
-    io::write_image(layer("shadow_mask", ".shadow.png"), r.shadow_mask);
-    Image<std::uint8_t> s(r.shadow_mask.width, r.shadow_mask.height, 1, 0);
-    const std::uint8_t grey[4] = {255, 110, 40, 0};  // lit, attached, cast, no model
-    for (std::size_t i = 0; i < s.pixels.size(); ++i) s.pixels[i] = grey[r.shadow_mask.pixels[i] & 3];
-    preview("shadow", s);
-  }
-  if (L.albedo) {
-    io::write_image(layer("albedo", ".albedo.tif"), r.albedo);
-    preview("albedo", stretched(r.albedo));
-  }
-  if (L.source) {
-    io::write_image(layer("source", ".source.tif"), r.source);
-    io::write_image(layer("source_pixel", ".source-pixel.tif"), r.source_pixel);
-    preview("source", coloured(r.source));
-  }
-  if (L.mask) {
-    io::write_image(layer("mask", ".mask.png"), r.mask);
-    preview("mask", mask_colours(r.mask));
-  }
-  if (!r.ground.pixels.empty()) io::write_image(layer("ground", ".ground.tif"), r.ground);
-  if (!r.geodetic.pixels.empty()) io::write_image(layer("lonlath", ".lonlath.tif"), r.geodetic);
-  if (!r.ideal_pixel.pixels.empty()) io::write_image(layer("ideal_pixel", ".ideal-pixel.tif"), r.ideal_pixel);
-  if (!r.displacement.pixels.empty()) {
-    io::write_image(layer("displacement", ".displacement.tif"), r.displacement);
-    preview("displacement", stretched(vector_lengths(r.displacement)));
-  }
-  if (!r.pair_pixel.pixels.empty()) {
-    io::write_image(layer("pair_pixel", ".pair-pixel.tif"), r.pair_pixel);
-    io::write_image(layer("disparity", ".disparity.tif"), r.disparity);
-    io::write_image(layer("pair_visibility", ".pair-visibility.png"), r.pair_visibility);
-    preview("disparity", stretched(r.disparity));
-  }
-  if (L.samples) {
-    io::write_image(layer("samples", ".samples.tif"), r.samples);
-    Image<float> f(r.samples.width, r.samples.height, 1);
-    for (std::size_t i = 0; i < f.pixels.size(); ++i) f.pixels[i] = float(r.samples.pixels[i]);
-    preview("samples", stretched(f));
-  }
   return out;
 }
 

@@ -25,9 +25,12 @@ struct OutputOptions {
 // .object.tif, .cos.tif, .shadow.png, .albedo.tif, .source.tif, .source-pixel.tif, .mask.png, .samples.tif, and
 // (float64) .ground.tif, .lonlath.tif, .ideal-pixel.tif with (float) .displacement.tif; with a pair,
 // .pair-pixel.tif (float64), .disparity.tif and .pair-visibility.png (synth/pair_truth.hpp).
-// Returns {"image": path, "layers": {name: path}, "previews": {...}}.
+// Returns {"image": path, "layers": {name: path}, "previews": {...}}. The image is written last, after its layers.
 nlohmann::json write_outputs(const std::string& path, const RenderResult& result, const Layers& layers,
                              const OutputOptions& options);
+// Every file a render to `path` may write (the image, each layer, each preview), for checking before a run
+// that no two renders of it share a name.
+std::vector<std::string> output_files(const std::string& path);
 
 // What a render did, as the tool reports it: size, sources used and left out, rays, shadow rays, samples per
 // pixel, pixel counts per mask bit, time, and the files written.

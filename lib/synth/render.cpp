@@ -351,7 +351,10 @@ RenderResult render_view(const raycast::Scene& scene, const sensor::Sensor& targ
   std::mutex merge;
   BandCounts total;
 
-  tbb::parallel_for(tbb::blocked_range<int>(0, h), [&](const tbb::blocked_range<int>& rows) {
+  // Bands of a fixed height: an adaptive band casts its own first row of corners, so the ray counts must not
+  // depend on how the scheduler happened to split the rows.
+  constexpr int kBandRows = 8;
+  tbb::parallel_for(tbb::blocked_range<int>(0, h, kBandRows), [&](const tbb::blocked_range<int>& rows) {
     BandCounts counts;
     PixelSampler sampler(eval, options, w, truth.needs_centre(), counts);
     sampler.begin_band(rows.begin());
@@ -373,7 +376,7 @@ RenderResult render_view(const raycast::Scene& scene, const sensor::Sensor& targ
     total.rays += counts.rays, total.shadow_rays += counts.shadow_rays;
     total.defaults += counts.defaults, total.neighbourhood += counts.neighbourhood;
     total.tangential += counts.tangential, total.none += counts.none, total.refined += counts.refined;
-  });
+  }, tbb::simple_partitioner());
   out.rays = total.rays;
   out.shadow_rays = total.shadow_rays;
   out.pixels_default = total.defaults, out.pixels_neighbourhood_failed = total.neighbourhood;

@@ -5,6 +5,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/output_names.hpp"
 #include "core/progress.hpp"
 #include "core/stage_log.hpp"
 #include "core/statistics.hpp"
@@ -58,6 +59,20 @@ sensor::RpcFitOptions rpc_fit_options(const mesh::TriangleMesh& mesh, const geo:
     o.max_height_m = std::max(o.max_height_m, h + 1);
   }
   return o;
+}
+
+// Where the render of `view` goes: the one output, or the view's file in the leave-one-out or sequence folder.
+std::string output_path_of(const RenderJob& job, const io::View& view) {
+  if (job.target) return job.output;
+  return io::ViewFiles(job.sequence.empty() ? job.leave_one_out_dir : job.sequence_dir, view.name).render();
+}
+
+// Every file the job may write, claimed before the first render: two views must not share one.
+void claim_outputs(const RenderJob& job, const std::vector<io::View>& targets) {
+  OutputNames names;
+  for (const auto& view : targets)
+    for (const auto& path : output_files(output_path_of(job, view))) names.claim(path, "view '" + view.name + "'");
+  if (!job.transforms_path.empty() && job.target) names.claim(job.transforms_path, "--transforms");
 }
 
 // The normalisation and default values of the last set of sources a render used: they depend on that set alone,
@@ -128,10 +143,7 @@ nlohmann::json render_target(const raycast::Scene& scene, const RenderJob& job, 
     rpc_fit = sensor::fit_rpc(target, *job.frame, rpc_fit_options(scene.mesh(), *job.frame));
     out_options.rpc = rpc_fit->rpc;
   }
-  const std::string path = leave_one_out ? io::ViewFiles(job.leave_one_out_dir, view.name).render()
-                           : single      ? job.output
-                                         : io::ViewFiles(job.sequence_dir, view.name).render();
-  const auto written = write_outputs(path, result, job.render.layers, out_options);
+  const auto written = write_outputs(output_path_of(job, view), result, job.render.layers, out_options);
   nlohmann::json report = render_report(result, target, view, used, unused, job.render.relight.has_value(), written);
   if (rpc_fit) report["rpc_fit"] = rpc_fit->json();
   if (pair)
@@ -158,6 +170,7 @@ nlohmann::json run_render_job(const raycast::Scene& scene, RenderJob job, const 
   const std::vector<io::View> targets = leave_one_out ? candidates
                                         : sequence    ? job.sequence
                                                       : std::vector<io::View>{*job.target};
+  claim_outputs(job, targets);
   std::vector<Eigen::Vector3d> points;  // of all targets: which sources to load
   std::vector<std::vector<Eigen::Vector3d>> target_points;  // per target: which sources each render uses
   std::vector<std::unique_ptr<sensor::Sensor>> target_sensors;

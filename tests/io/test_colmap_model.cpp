@@ -139,11 +139,14 @@ TEST_CASE("views file: round trip and errors with line numbers", "[io]") {
                       std::string("2013-02-08T08:36:09.1Z"), std::nullopt};
   {
     std::ofstream out(dir / "views.jsonl");
-    io::write_views(out, {view, view});
+    io::View second = view;
+    second.name = "sub/w.png";
+    io::write_views(out, {second, view});
   }
   const auto back = io::read_views((dir / "views.jsonl").string());
   REQUIRE(back.size() == 2);
   CHECK(io::view_to_json(back[1]) == io::view_to_json(view));
+  CHECK(back[0].name == "sub/w.png");
 
   std::ofstream(dir / "bad.jsonl") << io::view_to_json(view).dump() << "\n"
                                    << R"({"name":"x","camera":{"model":"OPENCV","width":10,"height":10,"params":[1,2,3,4,5,6,7]},"cam_from_world":{"rotation":[1,0,0,0],"translation":[0,0,0]}})"

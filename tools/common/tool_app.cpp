@@ -1,6 +1,12 @@
 #include "common/tool_app.hpp"
 
+#include <algorithm>
+#include <filesystem>
 #include <iostream>
+#include <map>
+#include <memory>
+
+#include <tbb/global_control.h>
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
@@ -11,6 +17,8 @@ namespace umbra::cli {
 ToolApp::ToolApp(const std::string& name, const std::string& description) : CLI::App(description, name) {
   option_defaults()->always_capture_default();
   add_flag_callback("-q,--quiet", [] { set_quiet(true); }, "no progress or summary lines on stderr (warnings and errors still)");
+  add_option("--threads", threads_, "worker threads (0: all cores); outputs are the same for any number")
+      ->check(CLI::Range(0, 4096));
   get_formatter()->column_width(34);
 }
 
@@ -20,6 +28,67 @@ ToolApp& ToolApp::example(const std::string& command) {
   for (const auto& e : examples_) text += "\n  " + e;
   footer(text);
   return *this;
+}
+
+CLI::Option* ToolApp::output(CLI::Option* option) {
+  outputs_.push_back(option);
+  return option;
+}
+
+void ToolApp::outputs(std::initializer_list<const char*> names) {
+  for (const char* name : names) output(get_option(name));
+}
+
+void ToolApp::input_folder(const char* name) { input_folders_.push_back(get_option(name)); }
+
+namespace {
+
+std::string option_label(const CLI::Option* option) {
+  const std::string name = option->get_name(false, true);
+  return name.empty() ? option->get_name() : name;
+}
+
+// One spelling per file: absolute, symbolic links of the existing part resolved, "." and ".." folded.
+std::string same_file_key(const std::string& path) {
+  std::error_code ec;
+  const auto absolute = std::filesystem::absolute(path, ec);
+  if (ec) return path;
+  const auto canonical = std::filesystem::weakly_canonical(absolute, ec);
+  return (ec ? absolute : canonical).lexically_normal().string();
+}
+
+}  // namespace
+
+void ToolApp::check_outputs() const {
+  std::map<std::string, const CLI::Option*> written;  // file -> the output option naming it
+  for (const CLI::Option* o : outputs_)
+    for (const std::string& value : o->results()) {
+      if (value.empty() || value == "-") continue;
+      const auto [it, inserted] = written.emplace(same_file_key(value), o);
+      if (!inserted)
+        throw UsageError(option_label(it->second) + " and " + option_label(o) + " both write " + value);
+    }
+  for (const CLI::Option* o : get_options()) {
+    if (std::find(outputs_.begin(), outputs_.end(), o) != outputs_.end()) continue;
+    for (const std::string& value : o->results()) {
+      std::error_code ec;
+      if (value.empty() || !std::filesystem::exists(value, ec)) continue;
+      const auto it = written.find(same_file_key(value));
+      if (it != written.end())
+        throw UsageError(value + " is given to " + option_label(o) + " and would be overwritten by " +
+                         option_label(it->second) + ": umbra never writes over its inputs");
+    }
+  }
+  for (const CLI::Option* o : input_folders_)
+    for (const std::string& folder : o->results()) {
+      std::error_code ec;
+      for (const auto& entry : std::filesystem::directory_iterator(folder, ec)) {
+        const auto it = written.find(same_file_key(entry.path().string()));
+        if (it != written.end())
+          throw UsageError(entry.path().string() + " belongs to " + option_label(o) + " and would be overwritten by " +
+                           option_label(it->second) + ": umbra never writes over its inputs");
+      }
+    }
 }
 
 int ToolApp::run(int argc, char** argv, const std::function<void()>& body) {
@@ -34,7 +103,12 @@ int ToolApp::run(int argc, char** argv, const std::function<void()>& body) {
     std::cerr << get_name() << ": " << e.what() << "\n(run " << get_name() << " --help for usage)\n";
     return 2;
   }
+  remove_temporaries_on_signals();
+  std::unique_ptr<tbb::global_control> thread_limit;
+  if (threads_ > 0)
+    thread_limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, std::size_t(threads_));
   try {
+    check_outputs();
     body();
     return 0;
   } catch (const UsageError& e) {

@@ -1,6 +1,6 @@
 #pragma once
 // What every umbra executable shares (the GDAL apps' _bin side): CLI11 parsing in which every command-line
-// mistake exits 2, defaults shown in --help, examples under --help that a test runs, --quiet, and a catch-all
+// mistake exits 2, defaults shown in --help, --threads, temporaries removed on SIGTERM/SIGINT, examples under --help that a test runs, --quiet, and a catch-all
 // that turns an error into "umbra-x: error: ..." and exit 1. The work itself is one library call.
 #include <CLI/CLI.hpp>
 #include <functional>
@@ -18,11 +18,25 @@ class ToolApp : public CLI::App {
   // (tests/tools/test_examples.sh runs every one).
   ToolApp& example(const std::string& command);
 
+  // Marks `option` as naming a file (or folder) the tool writes. Before the work starts, run() refuses two
+  // outputs that name one file, and an output that is a file given to another option (what the user gave is
+  // never overwritten). Returns `option`, for chaining.
+  CLI::Option* output(CLI::Option* option);
+  // The same for options given by name ("-o", "--report").
+  void outputs(std::initializer_list<const char*> names);
+  // Marks `option` as naming a folder whose files the tool reads (a COLMAP model): no output may be one of them.
+  void input_folder(const char* name);
+
   // Parses, runs `body`, and returns the exit code: 0 done, 1 bad data or failed work, 2 wrong command line.
   int run(int argc, char** argv, const std::function<void()>& body);
 
  private:
+  void check_outputs() const;
+
   std::vector<std::string> examples_;
+  std::vector<const CLI::Option*> outputs_;
+  std::vector<const CLI::Option*> input_folders_;
+  int threads_ = 0;
 };
 
 // A tool's JSON report: to the file `path` (atomically), or to stderr when `path` is empty (stdout carries data).

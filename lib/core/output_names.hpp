@@ -1,0 +1,19 @@
+#pragma once
+// Every file a run will write, claimed before the first is written: two outputs can never share a name (views
+// called x.png and x.jpg, or a render named like another view's layer), and the run stops before it has
+// written anything rather than overwrite its own output with exit 0.
+#include <map>
+#include <string>
+
+namespace umbra {
+
+class OutputNames {
+ public:
+  // `owner` says who would write the file, for the message (e.g. "view 'x.png'").
+  void claim(const std::string& path, const std::string& owner);
+
+ private:
+  std::map<std::string, std::string> owner_of_;  // absolute, lexically normal path -> owner
+};
+
+}  // namespace umbra

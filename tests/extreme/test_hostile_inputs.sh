@@ -1,0 +1,163 @@
+#!/usr/bin/env bash
+# The hostile-input suite, run through the executables as a user would: every input here is wrong, absurd or
+# built to collide, and each must end in exit 1 with a message naming the file and the field, nothing written;
+# outputs of one run never share a name, no input is read from outside the folders given, a killed run leaves
+# no temporary and no image without its truth, and the same command gives the same bytes.
+set -euo pipefail
+bin=$(realpath "$1"); out=$2
+rm -rf "$out"; mkdir -p "$out"
+cd "$out"
+fail() { echo "FAILED: $*" >&2; exit 1; }
+tools=$bin/tools
+
+# expect_exit CODE LABEL PATTERN COMMAND...: exit CODE (not a crash, not 0) and PATTERN in the message.
+expect_exit() {
+  local code=$1 label=$2 pattern=$3; shift 3
+  local rc=0
+  "$@" > stdout.txt 2> err.txt || rc=$?
+  [ $rc -eq "$code" ] || fail "$label: exit $rc, expected $code: $(head -c 400 err.txt)"
+  grep -q -- "$pattern" err.txt || fail "$label: the message lacks '$pattern': $(head -c 400 err.txt)"
+}
+expect_error() { expect_exit 1 "$@"; }        # bad data: exit 1
+expect_usage_error() { expect_exit 2 "$@"; }  # a command line refused before any work: exit 2
+# no_files DIR: DIR is absent or empty.
+no_files() { [ ! -e "$1" ] || [ -z "$(ls -A "$1")" ] || fail "partial output left in $1: $(ls "$1" | head)"; }
+
+"$bin/samples/umbra-make-sample" scene > /dev/null 2>&1
+"$tools/umbra-import-colmap" scene/sparse --images scene/images -o views.jsonl -q
+"$tools/umbra-import-mesh" scene/mesh.obj -o mesh.ply -q > /dev/null 2>&1
+line1=$(head -1 views.jsonl)
+with_names() {  # the first view under each of the given names, one line each
+  for n in "$@"; do jq -c --arg n "$n" '.name = $n' <<< "$line1"; done
+}
+
+# --- names that collide or escape -------------------------------------------------------------------
+with_names x.png x.jpg > same-stem.jsonl
+expect_error "x.png and x.jpg" "written twice" "$tools/umbra-itembuf" --views same-stem.jsonl --mesh mesh.ply --out-dir collide
+no_files collide
+with_names v.png v.mask.jpg > layer-clash.jsonl  # v.mask.jpg renders v.mask.png, v.png's mask layer
+expect_error "a render named like another's layer" "written twice" "$tools/umbra-render" --views views.jsonl --mesh mesh.ply \
+  --new layer-clash.jsonl --sequence --out-dir clash --truth mask
+no_files clash
+with_names a/dir.png b/dir.png > subfolders.jsonl  # a rig's cameras: the same file name in two folders
+"$tools/umbra-itembuf" --views subfolders.jsonl --mesh mesh.ply --out-dir rig -q > /dev/null
+[ -s rig/a/dir.ids.tif ] && [ -s rig/b/dir.ids.tif ] || fail "views a/dir.png and b/dir.png: $(find rig -type f)"
+with_names "" > empty.jsonl
+expect_error "an empty name" 'empty.jsonl:1.*name "": empty' "$tools/umbra-itembuf" --views empty.jsonl --mesh mesh.ply --out-dir empty
+with_names same.png same.png > twice.jsonl
+expect_error "a name used twice" "twice.jsonl:2.*already the name of the view on line 1" \
+  "$tools/umbra-itembuf" --views twice.jsonl --mesh mesh.ply --out-dir twice
+for bad in ../up.png /abs.png a//b.png ./here.png; do
+  with_names "$bad" > escape.jsonl
+  expect_error "view name '$bad'" "escape.jsonl:1.*name \"$bad\"" "$tools/umbra-itembuf" --views escape.jsonl --mesh mesh.ply --out-dir escape
+  no_files escape
+done
+for bad in ../../etc/passwd /etc/passwd; do
+  rm -rf model; cp -r scene/sparse model
+  sed -i "s| view1.png\$| $bad|" model/images.txt
+  expect_error "COLMAP image '$bad'" "images.txt\|image 1" "$tools/umbra-import-colmap" model --images scene/images -o escaped.jsonl
+  grep -q "stays inside\|absolute" err.txt || fail "COLMAP image '$bad': $(cat err.txt)"
+  [ ! -e escaped.jsonl ] || fail "COLMAP image '$bad': views written"
+done
+rm -rf images-empty && cp -r scene/images images-empty && : > images-empty/view2.png
+expect_error "a zero-byte photo" "view2.png.*empty file" "$tools/umbra-import-colmap" scene/sparse --images images-empty -o e.jsonl
+
+# --- an output that is an input, or two outputs with one name: refused before any work, inputs untouched ---
+before=$(md5sum mesh.ply scene/sparse/*)
+ln -sf mesh.ply link.ply
+expect_usage_error "-o is the input mesh" "never writes over its inputs" "$tools/umbra-import-mesh" mesh.ply -o mesh.ply
+expect_usage_error "-o is the input mesh through ./" "never writes over its inputs" "$tools/umbra-import-mesh" mesh.ply -o ./mesh.ply
+expect_usage_error "-o is the input mesh through a link" "never writes over its inputs" "$tools/umbra-import-mesh" link.ply -o mesh.ply
+expect_usage_error "-o is a file of the COLMAP model" "belongs to MODEL_DIR" "$tools/umbra-import-colmap" scene/sparse -o scene/sparse/images.txt
+expect_usage_error "--model-out is the model" "never writes over its inputs" "$tools/umbra-align" scene/sparse --mesh mesh.ply \
+  -o aligned.jsonl --model-out scene/sparse
+expect_usage_error "-o and --report name one file" "both write" "$tools/umbra-import-mesh" scene/mesh.obj -o same.ply --report ./same.ply
+[ "$before" = "$(md5sum mesh.ply scene/sparse/*)" ] || fail "an input changed"
+[ ! -e same.ply ] && [ ! -e aligned.jsonl ] || fail "output written despite the refusal"
+
+# --- values that wrap or make no sense ---------------------------------------------------------------
+jq -c '.camera.width = 4294967936' <<< "$line1" > wrap.jsonl  # 2^32 + 640
+expect_error "width 2^32 + 640" "wrap.jsonl:1.*camera.width" "$tools/umbra-itembuf" --views wrap.jsonl --mesh mesh.ply --out-dir wrap
+rpc_view() {  # a 1000 x 1000 image of a 0.01-degree square: column = longitude, row = -latitude
+  jq -nc '{name: "rpc.tif", utc_time: "2020-01-01T12:00:00Z", camera: {model: "RPC", width: 1000, height: 1000, crop_offset: [0, 0], pixel_centre: "integer",
+    rpc: {line_off: 500, line_scale: 500, samp_off: 500, samp_scale: 500, lat_off: 30, lat_scale: 0.005,
+          lon_off: 31, lon_scale: 0.005, height_off: 0, height_scale: 100,
+          line_num: ([0, 0, -1] + [range(17) | 0]), line_den: ([1] + [range(19) | 0]),
+          samp_num: ([0, 1] + [range(18) | 0]), samp_den: ([1] + [range(19) | 0])}}}'
+}
+rpc_view > rpc-good.jsonl
+"$tools/umbra-sun" --views rpc-good.jsonl --lat 30 --lon 31 > /dev/null 2> err.txt || fail "a sound RPC refused: $(cat err.txt)"
+rpc_view | jq -c '.camera.rpc.line_den = [range(20) | 0]' > rpc-zero.jsonl
+expect_error "RPC line_den all zero" "rpc-zero.jsonl:1 camera.rpc.*line_den" "$tools/umbra-itembuf" --views rpc-zero.jsonl --mesh mesh.ply --out-dir rpc
+rpc_view | jq -c '.camera.rpc.lat_scale = 1e300' > rpc-huge.jsonl
+expect_error "RPC lat_scale 1e300" "rpc-huge.jsonl:1 camera.rpc.*lat_scale" "$tools/umbra-itembuf" --views rpc-huge.jsonl --mesh mesh.ply --out-dir rpc
+printf '{"type": "local", "up": [0, 0, 1]} and then garbage\n' > garbage-frame.json
+expect_error "a frame file with garbage after its JSON" "garbage-frame.json" "$tools/umbra-sun" --time 2020-01-01T12:00:00Z --frame garbage-frame.json
+for err in -5 nan; do
+  rm -rf model; cp -r scene/sparse model
+  awk -v e="$err" '!/^#/ && NF > 8 && !done { $8 = e; done = 1 } { print }' scene/sparse/points3D.txt > model/points3D.txt
+  expect_error "a point error of $err" "points3D.txt.*ERROR" "$tools/umbra-import-colmap" model --check -o p.jsonl
+  [ ! -e p.jsonl ] || fail "point error $err: views written"
+done
+sun() { "$tools/umbra-sun" --lat 29.98 --lon 31.13 "$@"; }
+expect_error "12:00:60 (no leap second at noon)" "second 60" sun --time 2016-06-30T12:00:60Z
+expect_error "23:59:60 on a day without a leap second" "this day has none" sun --time 2016-06-30T23:59:60Z
+for leap in 2016-12-31T23:59:60Z 2015-06-30T23:59:60.5Z 2017-01-01T00:59:60+01:00; do
+  sun --time "$leap" > leap.json 2> err.txt || fail "the real leap second $leap refused: $(cat err.txt)"
+done
+expect_error "a time with 100,000 fraction digits" "longer than 64" sun --time "2020-01-01T12:00:00.$(printf '1%.0s' $(seq 100000))Z"
+expect_error "a time with 100,000 spaces" "longer than 64" sun --time "2020-01-01T12:00:00Z$(printf ' %.0s' $(seq 100000))"
+jq -c '.utc_time = "2020-01-01T12:00:60Z"' <<< "$line1" > bad-time.jsonl
+expect_error "a views file's bad utc_time" "bad-time.jsonl:view1.png: utc_time: .*second 60" sun --views bad-time.jsonl
+expect_error "--height 1e12" "height" sun --time 2020-01-01T12:00:00Z --height 1e12
+expect_error "--delta-t 1e300" "delta-t" sun --time 2020-01-01T12:00:00Z --delta-t 1e300
+
+# --- a camera too far for the ray caster (Embree aborted the process on it) ------------------------------
+jq -c '.cam_from_world.translation = [0, 0, 1e19]' <<< "$line1" > far.jsonl
+expect_error "a camera 1e19 m away (views file)" "far.jsonl:1.*cam_from_world" "$tools/umbra-itembuf" --views far.jsonl --mesh mesh.ply --out-dir far
+no_files far
+expect_error "a camera 1e19 m away (render)" "far.jsonl:1.*cam_from_world" "$tools/umbra-render" --views views.jsonl --mesh mesh.ply --new far.jsonl -o far.png
+rm -rf model; cp -r scene/sparse model
+awk '!/^#/ && NF == 10 && !done { $8 = "1e19"; done = 1 } { print }' scene/sparse/images.txt > model/images.txt
+expect_error "a camera 1e19 m away (images.txt)" "image 1.*cam_from_world" "$tools/umbra-import-colmap" model -o far-views.jsonl
+[ ! -e far-views.jsonl ] || fail "far COLMAP camera: views written"
+
+# --- a killed run: no temporary left, never an image without its truth ------------------------------------
+jq -c '.name = "big" | .image = "" | .camera.width = 2400 | .camera.height = 1800 | .camera.params[2] = 1200 | .camera.params[3] = 900' \
+  <<< "$line1" > big.jsonl
+for signal in TERM INT; do
+  rm -rf killed; mkdir killed
+  "$tools/umbra-render" --views views.jsonl --mesh mesh.ply --new big.jsonl -o killed/big.png --truth all --previews -q \
+    > /dev/null 2>&1 &
+  pid=$!
+  # Wait for the truth to begin (its first layer), then stop the run in the middle of writing its set.
+  for _ in $(seq 3000); do [ -e killed/big.depth.tif ] && break; sleep 0.01; done
+  [ -e killed/big.depth.tif ] || { kill $pid; fail "the render never wrote its first layer"; }
+  kill -$signal $pid
+  rc=0; wait $pid || rc=$?
+  [ $rc -gt 128 ] || fail "SIG$signal: the render ended with $rc (finished before the signal?)"
+  [ -z "$(find killed -name '*.tmp*')" ] || fail "SIG$signal left temporaries: $(find killed -name '*.tmp*')"
+  [ ! -e killed/big.png ] || fail "SIG$signal: the image exists without all its truth"
+done
+
+# --- the same command, the same bytes (any thread count) ---------------------------------------------------
+jq -c '.name = "new" | .image = "" | .cam_from_world.translation[0] -= 3' <<< "$line1" > new.jsonl
+for threads in 1 2; do
+  "$tools/umbra-render" --views views.jsonl --mesh mesh.ply --new new.jsonl -o same-$threads/new.png --truth all --previews \
+    --adaptive -k 4 --threads $threads -q > render-$threads.json
+  "$tools/umbra-itembuf" --views views.jsonl --mesh mesh.ply --out-dir same-$threads/buffers --adaptive -k 4 --threads $threads -q \
+    > itembuf-$threads.jsonl
+done
+n=0
+for f in $(cd same-1 && find . -type f | sort); do
+  cmp -s "same-1/$f" "same-2/$f" || fail "$f differs between runs (1 and 2 threads)"
+  n=$((n + 1))
+done
+[ $n -ge 25 ] || fail "only $n files compared"
+untimed() { jq -S 'walk(if type == "object" then with_entries(select(.key | test("seconds") | not)) else . end)' "$1" | sed 's/same-[12]/same-N/g'; }
+[ "$(untimed render-1.json)" = "$(untimed render-2.json)" ] || fail "render reports differ beyond their timings"
+[ "$(untimed itembuf-1.jsonl)" = "$(untimed itembuf-2.jsonl)" ] || fail "item buffer reports differ beyond their timings"
+! iinfo -v same-1/new.depth.tif | grep -q DateTime || fail "a TIFF carries the time it was written"
+SOURCE_DATE_EPOCH=0 "$tools/umbra-itembuf" --views views.jsonl --mesh mesh.ply --view view1.png --out-dir stamped -q > /dev/null
+iinfo -v stamped/view1.ids.tif | grep -q 'DateTime: "1970:01:01 00:00:00"' || fail "SOURCE_DATE_EPOCH is not the TIFF's DateTime"
+echo "hostile inputs: all cases refused or handled ($n files byte-identical across thread counts)"
