@@ -8,6 +8,13 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
 endif()
 add_compile_options(-Wall -Wextra -Wpedantic)
+# The fuzz build (make fuzz): clang with libFuzzer's coverage, AddressSanitizer and UBSan in every library, so
+# that the harnesses in tests/fuzz see the parsers' branches and any memory error ends the run.
+option(UMBRA_FUZZ "Build the libFuzzer harnesses (needs clang)" OFF)
+if(UMBRA_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 # Rebuilds on a 2-core machine are mostly recompiles of unchanged files: let ccache serve them where it is installed.
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)

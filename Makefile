@@ -9,7 +9,7 @@ BUILD ?= build
 JOBS ?= $(shell nproc)
 DEMO ?= demo-out
 
-.PHONY: all deps build test demo bench docs clean
+.PHONY: all deps build test demo bench docs fuzz clean
 all: build
 
 # Installs the Debian packages that are missing (as root), or prints the one command that does.
@@ -35,5 +35,13 @@ bench: build
 docs: build
 	./scripts/tool-docs.sh $(BUILD)
 
+# libFuzzer over every parser (tests/fuzz), FUZZ_SECONDS each, in a clang build with ASan and UBSan (build-fuzz).
+FUZZ_SECONDS ?= 60
+FUZZ_BUILD ?= build-fuzz
+fuzz: deps
+	CXX=clang++-14 cmake -S . -B $(FUZZ_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DUMBRA_FUZZ=ON
+	cmake --build $(FUZZ_BUILD) -j $(JOBS) --target fuzz_mesh fuzz_colmap fuzz_json_files fuzz_rpc fuzz_time
+	./scripts/fuzz.sh $(FUZZ_BUILD) $(FUZZ_SECONDS)
+
 clean:
-	rm -rf $(BUILD) $(DEMO)
+	rm -rf $(BUILD) $(DEMO) $(FUZZ_BUILD)

@@ -8,7 +8,7 @@ function(umbra_library name)
 endfunction()
 
 umbra_library(core
-  SOURCES core/error.cpp core/atomic_file.cpp core/output_names.cpp core/progress.cpp core/json_reader.cpp
+  SOURCES core/error.cpp core/atomic_file.cpp core/output_names.cpp core/memory_budget.cpp core/progress.cpp core/json_reader.cpp
   DEPS Eigen3::Eigen nlohmann_json::nlohmann_json TBB::tbb)
 umbra_library(geo
   SOURCES geo/frame.cpp geo/crs.cpp geo/geotiff.cpp geo/up_estimate.cpp
@@ -21,7 +21,7 @@ umbra_library(io
   SOURCES io/colmap_model.cpp io/colmap_binary.cpp io/colmap_text.cpp io/reprojection.cpp io/views.cpp io/image.cpp
   DEPS umbra_camera OpenImageIO::OpenImageIO)
 umbra_library(mesh
-  SOURCES mesh/mesh.cpp mesh/mesh_import.cpp mesh/mesh_repair.cpp mesh/mesh_export.cpp mesh/mesh_support.cpp mesh/shapes.cpp
+  SOURCES mesh/mesh.cpp mesh/mesh_file_check.cpp mesh/mesh_import.cpp mesh/mesh_repair.cpp mesh/mesh_export.cpp mesh/mesh_support.cpp mesh/shapes.cpp
   DEPS umbra_core OpenMeshCore CGAL::CGAL TBB::tbb)
 umbra_library(platform
   SOURCES platform/trajectory.cpp platform/platform_errors.cpp platform/platform_file.cpp

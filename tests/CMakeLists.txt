@@ -65,3 +65,24 @@ set_tests_properties(dataset_under_slurm PROPERTIES SKIP_REGULAR_EXPRESSION "SKI
 umbra_test(test_hostile_data SOURCES extreme/test_hostile_data.cpp DEPS umbra_io umbra_geo umbra_raycast umbra_sun umbra_test_main)
 add_test(NAME hostile_inputs
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/extreme/test_hostile_inputs.sh ${CMAKE_BINARY_DIR} ${CMAKE_BINARY_DIR}/test-scratch/hostile)
+
+# The fuzz harnesses (tests/fuzz): under libFuzzer in the fuzz build (make fuzz); in every other build each one
+# replays its corpus and the inputs that once broke it (regressions), as a test.
+set(UMBRA_FUZZ_HARNESSES mesh colmap json_files rpc time)
+set(fuzz_deps_mesh umbra_mesh)
+set(fuzz_deps_colmap umbra_io)
+set(fuzz_deps_json_files umbra_io umbra_geo umbra_light)
+set(fuzz_deps_rpc umbra_camera umbra_geo)
+set(fuzz_deps_time umbra_sun)
+foreach(h ${UMBRA_FUZZ_HARNESSES})
+  if(UMBRA_FUZZ)
+    add_executable(fuzz_${h} fuzz/fuzz_${h}.cpp)
+    target_link_options(fuzz_${h} PRIVATE -fsanitize=fuzzer)
+  else()
+    add_executable(fuzz_${h} fuzz/fuzz_${h}.cpp fuzz/replay_main.cpp)
+    add_test(NAME fuzz_replay_${h}
+             COMMAND fuzz_${h} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${h} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions/${h})
+  endif()
+  target_link_libraries(fuzz_${h} PRIVATE ${fuzz_deps_${h}})
+  target_include_directories(fuzz_${h} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/fuzz)
+endforeach()

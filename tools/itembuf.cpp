@@ -55,7 +55,7 @@ int main(int argc, char** argv) {
                  "where in the image an offset comes from (a zoom error flips sign across the principal point)")
       ->expected(4)->needs(reg);
   scene.add_up(app, "the scene's up (x y z) for creases-under / creases-other (umbra-estimate-up)");
-  app.add_option("--crease-deg", boundary.crease_deg, "angle between faces that draws a boundary");
+  app.add_option("--crease-deg", boundary.crease_deg, "angle between faces that draws a boundary")->check(CLI::Range(0.0, 180.0));
   app.add_flag("--mesh-ends", boundary.mesh_ends,
                "also count outlines where the mesh itself ends (its open border): where a reconstruction stopped,\n"
                "not an edge of the scene, so left out by default");

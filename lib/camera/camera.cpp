@@ -132,6 +132,25 @@ Lens make_lens(Model model, const double* p) {
   return lens;
 }
 
+// Values no lens has: a focal length over 1000 image sides (a field of view under 0.06 degree), a principal point
+// more than 10 image sides outside the image, a distortion coefficient beyond 1000 (normalised units).
+void check_plausible(const ModelInfo& info, int width, int height, const std::vector<double>& params, const Lens& lens) {
+  const double side = std::max(width, height);
+  auto refuse = [&](const std::string& what) { throw Error(std::string(info.name) + ": " + what); };
+  if (lens.fx > 1000 * side || lens.fy > 1000 * side)
+    refuse("a focal length of " + shown(std::max(lens.fx, lens.fy)) + " px is over 1000 times the image's side");
+  if (std::abs(lens.cx - width / 2.0) > 10.5 * width || std::abs(lens.cy - height / 2.0) > 10.5 * height)
+    refuse("the principal point (" + shown(lens.cx) + ", " + shown(lens.cy) + ") is more than 10 image sides away");
+  std::istringstream names(info.params_info);
+  std::string name;
+  for (std::size_t i = 0; i < params.size() && std::getline(names, name, ','); ++i) {
+    name.erase(0, name.find_first_not_of(' '));
+    const bool lens_term = name == "f" || name == "fx" || name == "fy" || name == "cx" || name == "cy" || name == "omega";
+    if (!lens_term && std::abs(params[i]) > 1000)
+      refuse("distortion coefficient " + name + " = " + shown(params[i]) + " is beyond 1000");
+  }
+}
+
 }  // namespace
 
 const std::vector<ModelInfo>& all_models() { return kModels; }
@@ -169,6 +188,7 @@ Camera::Camera(Model model, int width, int height, std::vector<double> params)
     throw Error(std::string(info_->name) + ": focal lengths must be positive");
   if (lens.fov_omega && !(*lens.fov_omega >= 0 && *lens.fov_omega < M_PI))
     throw Error(std::string(info_->name) + ": omega must be in [0, pi), got " + std::to_string(*lens.fov_omega));
+  check_plausible(*info_, width_, height_, params_, lens);
   fx_ = lens.fx;
   fy_ = lens.fy;
   cx_ = lens.cx;

@@ -15,7 +15,7 @@ json read_json_file(const std::string& path) {
   if (!in) fail(path, "", "cannot open the file");
   try {
     return json::parse(in);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse errors, and numbers beyond double (out_of_range.406)
     fail(path, "", std::string("not valid JSON: ") + e.what());
   }
 }

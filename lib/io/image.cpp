@@ -9,6 +9,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/memory_budget.hpp"
 
 namespace umbra::io {
 
@@ -34,6 +35,9 @@ Image<T> read_as(const std::string& path, OIIO::TypeDesc type) {
   auto in = OIIO::ImageInput::open(path);
   if (!in) fail(path, "", "cannot read image: " + OIIO::geterror());
   const OIIO::ImageSpec& spec = in->spec();
+  if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0) fail(path, "", "the image has no pixels");
+  check_memory(double(spec.width) * spec.height * spec.nchannels * sizeof(T),
+               path + ": " + std::to_string(spec.width) + " x " + std::to_string(spec.height) + " pixels");
   Image<T> image(spec.width, spec.height, spec.nchannels);
   if (!in->read_image(0, 0, 0, spec.nchannels, type, image.pixels.data()))
     fail(path, "", "cannot read image pixels: " + in->geterror());

@@ -279,7 +279,7 @@ std::vector<View> read_views(const std::string& path) {
     json j;
     try {
       j = json::parse(line);
-    } catch (const json::parse_error& e) {
+    } catch (const json::exception& e) {  // parse errors, and numbers beyond double (out_of_range.406)
       throw Error(located(where, "", std::string("not valid JSON: ") + e.what()));
     }
     views.push_back(view_from_json(j, where));

@@ -68,6 +68,8 @@ LightModel LightModel::from_json(const nlohmann::json& j, const std::string& whe
     return o[name].get<double>();
   };
   m.cos_theta1 = number(j, "cos_theta1");
+  if (!(m.cos_theta1 > 0 && m.cos_theta1 <= 1))
+    throw Error(located(where, "", "cos_theta1: expected the cosine of a sun above the ground, in (0, 1]"));
   if (!j.contains("channels") || !j["channels"].is_array() || j["channels"].empty())
     throw Error(located(where, "", "channels: expected a non-empty array"));
   for (const auto& c : j["channels"]) {
@@ -77,6 +79,8 @@ LightModel LightModel::from_json(const nlohmann::json& j, const std::string& whe
     l.u = number(c, "u");
     l.v = number(c, "v");
     if (!(l.v > 0)) throw Error(located(where, "", "v: the shady model's slope must be positive"));
+    if (!(l.a >= 0 && l.b >= 0 && l.a + l.b > 0))
+      throw Error(located(where, "", "a, b: expected a >= 0, b >= 0 and a + b > 0 (the sunlit light a + b cos(theta))"));
     m.channels.push_back(l);
   }
   return m;

@@ -10,6 +10,7 @@
 
 #include "core/error.hpp"
 #include "mesh/mesh.hpp"
+#include "mesh/mesh_file_check.hpp"
 
 namespace umbra::mesh {
 
@@ -104,6 +105,7 @@ TriangleMesh read_mesh(const std::string& path, ImportReport* report) {
     fail(path, "", "unsupported mesh format '" + ext + "' (expected .ply, .obj, .off or .stl)");
   // Positions through CGAL's polygon-soup readers, which keep doubles and every face in file order (OpenMesh 9's
   // readers round positions to float, a metre at ECEF magnitudes, and refuse faces that break its connectivity).
+  check_mesh_file(path, ext);
   std::vector<CGAL::Epick::Point_3> points;
   std::vector<std::vector<std::size_t>> polygons;
   if (!CGAL::IO::read_polygon_soup(path, points, polygons))

@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "core/error.hpp"
+#include "core/memory_budget.hpp"
 
 namespace umbra::raycast {
 
@@ -69,6 +70,7 @@ ItemBuffer render_item_buffer(const Scene& scene, const sensor::Sensor& sensor, 
   const int width = sensor.width(), height = sensor.height();
   if (options.depth == DepthKind::Z && !sensor.axial_depth({Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ()}, 1))
     throw Error("item buffer: z depth needs a central camera; use range depth for this sensor");
+  check_memory(double(width) * height * 8, "a " + std::to_string(width) + " x " + std::to_string(height) + " item buffer");
   ItemBuffer out;
   out.ids = Image<std::uint32_t>(width, height, 1, 0);
   out.depth = Image<float>(width, height, 1, std::numeric_limits<float>::quiet_NaN());

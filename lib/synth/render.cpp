@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/memory_budget.hpp"
 #include "shadow/shadow_buffer.hpp"
 
 namespace umbra::synth {
@@ -345,6 +346,8 @@ RenderResult render_view(const raycast::Scene& scene, const sensor::Sensor& targ
   check_options(defaults, options);
   const Evaluator eval(scene, target, sources, defaults, options);
   const int w = target.width(), h = target.height(), channels = eval.channels();
+  // The image and every truth layer at once: at most ~200 bytes a pixel beside the channels.
+  check_memory(double(w) * h * (8.0 * channels + 200), "a " + std::to_string(w) + " x " + std::to_string(h) + " render");
   RenderResult out;
   out.image = Image<float>(w, h, channels, options.background);
   TruthRecorder truth(out, options.layers, scene.mesh().object_ids, w, h, channels);

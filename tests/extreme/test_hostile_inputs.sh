@@ -112,6 +112,61 @@ expect_error "a views file's bad utc_time" "bad-time.jsonl:view1.png: utc_time: 
 expect_error "--height 1e12" "height" sun --time 2020-01-01T12:00:00Z --height 1e12
 expect_error "--delta-t 1e300" "delta-t" sun --time 2020-01-01T12:00:00Z --delta-t 1e300
 
+# --- mesh files that crashed or hung the readers, or claim more than they hold ---------------------------
+printf 'ply\nformat ascii 1.0\nproperty float x\nend_header\n' > property-first.ply  # crashed CGAL's reader
+expect_error "a PLY property before any element" "property-first.ply:header line 3: a property before any element" \
+  "$tools/umbra-import-mesh" property-first.ply -o m.ply
+printf 'ply\nformat ascii x\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n' \
+  > bad-format.ply
+expect_error "a PLY format line 'format ascii x'" "bad-format.ply:header line 2" "$tools/umbra-import-mesh" bad-format.ply -o m.ply
+sed 's/element vertex 3/element vertex 999999999999/' bad-format.ply | sed 's/format ascii x/format ascii 1.0/' > huge-count.ply
+expect_error "a PLY claiming 10^12 vertices" "huge-count.ply:header: declares more elements than the file holds" \
+  "$tools/umbra-import-mesh" huge-count.ply -o m.ply
+printf 'OFF\n100000000 1 0\n0 0 0\n' > huge.off
+expect_error "an OFF claiming 10^8 vertices" "huge.off:line 2" "$tools/umbra-import-mesh" huge.off -o m.ply
+{ head -c 80 /dev/zero; printf '\xff\xff\xff\x0f'; head -c 100 /dev/zero; } > huge.stl
+expect_error "a binary STL claiming 268 M triangles" "huge.stl:header: declares 268435455 triangles" "$tools/umbra-import-mesh" huge.stl -o m.ply
+[ ! -e m.ply ] || fail "a mesh written from a refused file"
+
+# --- images that claim more than memory, or end early -------------------------------------------------------
+python3 - scene/images/view1.png huge.png <<'PY'
+import struct, sys, zlib
+d = open(sys.argv[1], 'rb').read()
+ihdr = struct.pack('>II', 100000, 100000) + d[24:29]  # 100000 x 100000 pixels, the rest of the header kept
+open(sys.argv[2], 'wb').write(d[:16] + ihdr + struct.pack('>I', zlib.crc32(b'IHDR' + ihdr)) + d[33:])
+PY
+head -c 3000 scene/images/view1.png > truncated.png
+for image in huge truncated; do
+  jq -c --arg f "$image.png" '.image = $f' <<< "$line1" > "$image-image.jsonl"
+done
+expect_error "a PNG claiming 100000 x 100000" "huge.png: 100000 x 100000 pixels would need .* GiB, more than the memory budget" \
+  "$tools/umbra-itembuf" --views huge-image.jsonl --mesh mesh.ply --out-dir img --register
+expect_error "a truncated PNG" "truncated.png: cannot read image pixels" "$tools/umbra-itembuf" --views truncated-image.jsonl --mesh mesh.ply --out-dir img --register
+no_files img
+jq -c '.camera.width = 100000 | .camera.height = 100000 | .image = ""' <<< "$line1" > huge-view.jsonl
+expect_error "a 100000 x 100000 render under --memory-gb 1" "render would need" "$tools/umbra-render" --views views.jsonl --mesh mesh.ply \
+  --new huge-view.jsonl -o huge-render.png --memory-gb 1
+
+# --- values no camera, light or option has -----------------------------------------------------------------
+for change in '.camera.params[4] = 1e300' '.camera.params[2] = 1e308' '.camera.params[0] = 1e308' '.camera.params[1] = -5'; do
+  jq -c "$change" <<< "$line1" > absurd.jsonl
+  expect_error "a camera with $change" "absurd.jsonl:1" "$tools/umbra-itembuf" --views absurd.jsonl --mesh mesh.ply --out-dir absurd
+done
+sed 's/"translation":\[[^]]*\]/"translation":[0,0,1e400]/' <<< "$line1" > overflow.jsonl
+expect_error "a number beyond double in JSON" "overflow.jsonl:1: not valid JSON.*number overflow" \
+  "$tools/umbra-itembuf" --views overflow.jsonl --mesh mesh.ply --out-dir overflow
+for light in '{"cos_theta1": 0, "channels": [{"a": 0.3, "b": 0.8, "u": 0, "v": 1}]}' \
+             '{"cos_theta1": 0.8, "channels": [{"a": 0, "b": 0, "u": 0, "v": 1}]}'; do
+  printf '%s\n' "$light" > absurd-light.json
+  expect_error "the light $light" "absurd-light.json" "$tools/umbra-albedo" --views views.jsonl --view view1.png --mesh mesh.ply \
+    --toward-sun 0 0 1 --light absurd-light.json --out-dir absurd-albedo
+  no_files absurd-albedo
+done
+expect_usage_error "--crease-deg nan" "crease-deg" "$tools/umbra-itembuf" --views views.jsonl --mesh mesh.ply --out-dir c --crease-deg nan
+expect_usage_error "--toward-sun inf" "expected a finite number" "$tools/umbra-shadowbuf" --views views.jsonl --mesh mesh.ply \
+  --out-dir c --toward-sun 0 inf 1
+no_files c
+
 # --- a camera too far for the ray caster (Embree aborted the process on it) ------------------------------
 jq -c '.cam_from_world.translation = [0, 0, 1e19]' <<< "$line1" > far.jsonl
 expect_error "a camera 1e19 m away (views file)" "far.jsonl:1.*cam_from_world" "$tools/umbra-itembuf" --views far.jsonl --mesh mesh.ply --out-dir far

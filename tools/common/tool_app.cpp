@@ -1,6 +1,8 @@
 #include "common/tool_app.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <map>
@@ -10,6 +12,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/memory_budget.hpp"
 #include "core/progress.hpp"
 
 namespace umbra::cli {
@@ -17,6 +20,9 @@ namespace umbra::cli {
 ToolApp::ToolApp(const std::string& name, const std::string& description) : CLI::App(description, name) {
   option_defaults()->always_capture_default();
   add_flag_callback("-q,--quiet", [] { set_quiet(true); }, "no progress or summary lines on stderr (warnings and errors still)");
+  add_option_function<double>("--memory-gb", [](double gib) { set_memory_budget_gib(gib); },
+                              "the most memory one allocation may ask for, GiB (default 16)")
+      ->check(CLI::PositiveNumber);
   add_option("--threads", threads_, "worker threads (0: all cores); outputs are the same for any number")
       ->check(CLI::Range(0, 4096));
   get_formatter()->column_width(34);
@@ -55,6 +61,17 @@ std::string same_file_key(const std::string& path) {
   if (ec) return path;
   const auto canonical = std::filesystem::weakly_canonical(absolute, ec);
   return (ec ? absolute : canonical).lexically_normal().string();
+}
+
+// A number on the command line that is not finite (nan, inf, 1e400) is a mistake for every option umbra has.
+void refuse_non_finite_numbers(const CLI::App& app) {
+  for (const CLI::Option* o : app.get_options())
+    for (const std::string& value : o->results()) {
+      char* end = nullptr;
+      const double v = std::strtod(value.c_str(), &end);
+      if (end != value.c_str() && *end == '\0' && !std::isfinite(v))
+        throw UsageError(option_label(o) + " " + value + ": expected a finite number");
+    }
 }
 
 }  // namespace
@@ -108,12 +125,16 @@ int ToolApp::run(int argc, char** argv, const std::function<void()>& body) {
   if (threads_ > 0)
     thread_limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, std::size_t(threads_));
   try {
+    refuse_non_finite_numbers(*this);
     check_outputs();
     body();
     return 0;
   } catch (const UsageError& e) {
     std::cerr << get_name() << ": " << e.what() << "\n(run " << get_name() << " --help for usage)\n";
     return 2;
+  } catch (const std::bad_alloc&) {
+    std::cerr << get_name() << ": error: out of memory (a size in the input may be absurd; --memory-gb bounds what is asked for)\n";
+    return 1;
   } catch (const std::exception& e) {
     std::cerr << get_name() << ": error: " << e.what() << '\n';
     return 1;

@@ -1,0 +1,136 @@
+#include "mesh/mesh_file_check.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <vector>
+
+#include "core/error.hpp"
+
+namespace umbra::mesh {
+
+namespace {
+
+constexpr std::size_t kMaxHeaderLines = 10000;
+
+// Bytes of a PLY scalar type; 0 for an unknown type name.
+std::size_t ply_type_bytes(const std::string& type) {
+  static const std::map<std::string, std::size_t> sizes = {
+      {"char", 1},   {"uchar", 1},   {"short", 2}, {"ushort", 2}, {"int", 4},     {"uint", 4},    {"float", 4},
+      {"double", 8}, {"int8", 1},    {"uint8", 1}, {"int16", 2},  {"uint16", 2},  {"int32", 4},   {"uint32", 4},
+      {"float32", 4}, {"float64", 8}};
+  const auto it = sizes.find(type);
+  return it == sizes.end() ? 0 : it->second;
+}
+
+struct PlyElement {
+  std::string name;
+  unsigned long long count = 0;
+  std::size_t least_bytes = 0;  // binary: the bytes of one element with its lists empty
+  std::size_t properties = 0;
+};
+
+void check_ply(const std::string& path, std::uintmax_t file_size) {
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  auto where = [&](std::size_t n) { return "header line " + std::to_string(n); };
+  if (!std::getline(in, line) || (line != "ply" && line != "ply\r")) fail(path, where(1), "expected 'ply'");
+  if (!std::getline(in, line)) fail(path, where(2), "the header ends early");
+  std::istringstream format_line(line);
+  std::string keyword, format, version;
+  format_line >> keyword >> format >> version;
+  if (keyword != "format" || (format != "ascii" && format != "binary_little_endian" && format != "binary_big_endian") ||
+      version != "1.0")
+    fail(path, where(2), "expected 'format ascii|binary_little_endian|binary_big_endian 1.0', found '" + line + "'");
+  std::vector<PlyElement> elements;
+  bool ended = false;
+  for (std::size_t n = 3; n <= kMaxHeaderLines && std::getline(in, line); ++n) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    std::istringstream ss(line);
+    std::string word;
+    ss >> word;
+    if (word == "end_header") {
+      ended = true;
+      break;
+    }
+    if (word == "comment" || word == "obj_info" || word.empty()) continue;
+    if (word == "element") {
+      PlyElement e;
+      std::string count_text, rest;
+      if (!(ss >> e.name >> count_text) || (ss >> rest) || count_text.find_first_not_of("0123456789") != std::string::npos ||
+          count_text.size() > 18)
+        fail(path, where(n), "expected 'element NAME COUNT', found '" + line + "'");
+      e.count = std::stoull(count_text);
+      elements.push_back(e);
+      continue;
+    }
+    if (word != "property") fail(path, where(n), "unknown keyword '" + word + "'");
+    if (elements.empty()) fail(path, where(n), "a property before any element");
+    std::string type, name, rest;
+    if (!(ss >> type)) fail(path, where(n), "a property without a type");
+    if (type == "list") {
+      std::string count_type, item_type;
+      if (!(ss >> count_type >> item_type >> name) || (ss >> rest) || !ply_type_bytes(count_type) || !ply_type_bytes(item_type))
+        fail(path, where(n), "expected 'property list COUNT_TYPE ITEM_TYPE NAME', found '" + line + "'");
+      elements.back().least_bytes += ply_type_bytes(count_type);
+    } else {
+      if (!ply_type_bytes(type) || !(ss >> name) || (ss >> rest))
+        fail(path, where(n), "expected 'property TYPE NAME' with a PLY type, found '" + line + "'");
+      elements.back().least_bytes += ply_type_bytes(type);
+    }
+    ++elements.back().properties;
+  }
+  if (!ended) fail(path, "header", "no end_header within " + std::to_string(kMaxHeaderLines) + " lines");
+  const std::uintmax_t body = file_size - std::uintmax_t(in.tellg());
+  // Each element takes at least its bytes in binary, and at least two characters a property in ASCII.
+  long double least = 0;
+  for (const auto& e : elements)
+    least += (long double)e.count * (long double)(format == "ascii" ? 2 * e.properties : e.least_bytes);
+  if (least > (long double)body)
+    fail(path, "header", "declares more elements than the file holds (" + std::to_string(body) + " bytes after the header)");
+}
+
+void check_off(const std::string& path, std::uintmax_t file_size) {
+  std::ifstream in(path);
+  std::string line;
+  for (std::size_t n = 1; n <= kMaxHeaderLines && std::getline(in, line); ++n) {
+    if (line.empty() || line[0] == '#' || line.rfind("OFF", 0) == 0) continue;
+    std::istringstream ss(line);
+    long double vertices = 0, faces = 0;
+    if (!(ss >> vertices >> faces) || vertices < 0 || faces < 0)
+      fail(path, "line " + std::to_string(n), "expected the counts 'VERTICES FACES EDGES'");
+    // A vertex takes at least 6 characters ("0 0 0\n"), a face at least 8 ("3 0 1 2\n").
+    if (vertices * 6 + faces * 8 > (long double)file_size)
+      fail(path, "line " + std::to_string(n), "declares more vertices and faces than the file holds");
+    return;
+  }
+}
+
+void check_stl(const std::string& path, std::uintmax_t file_size) {
+  std::ifstream in(path, std::ios::binary);
+  char start[6] = {};
+  in.read(start, 5);
+  if (std::string(start, 5) == "solid") return;  // ASCII: no count to trust (a binary file may also start so)
+  if (file_size < 84) fail(path, "", "a binary STL needs an 84-byte header, the file has " + std::to_string(file_size));
+  std::uint32_t triangles = 0;
+  in.seekg(80);
+  in.read(reinterpret_cast<char*>(&triangles), 4);
+  if (84 + 50ull * triangles > file_size)
+    fail(path, "header", "declares " + std::to_string(triangles) + " triangles; the file holds " +
+                             std::to_string((file_size - 84) / 50));
+}
+
+}  // namespace
+
+void check_mesh_file(const std::string& path, const std::string& extension) {
+  std::error_code ec;
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (ec) fail(path, "", "cannot read the mesh file: " + ec.message());
+  if (size == 0) fail(path, "", "the mesh file is empty");
+  if (extension == ".ply") check_ply(path, size);
+  if (extension == ".off") check_off(path, size);
+  if (extension == ".stl") check_stl(path, size);
+}
+
+}  // namespace umbra::mesh

@@ -1,0 +1,13 @@
+#pragma once
+// A mesh file's header checked before any reader sees it. CGAL's and OpenMesh's readers trust the header: a
+// PLY property before any element crashes them, and a count of 10^12 vertices in a small file becomes a huge
+// allocation. Here every PLY header line is validated, and the PLY, OFF and binary STL counts are bounded by
+// what the file's size can hold.
+#include <string>
+
+namespace umbra::mesh {
+
+// Throws umbra::Error naming the file and the header line. `extension` is ".ply", ".off", ".stl" or ".obj".
+void check_mesh_file(const std::string& path, const std::string& extension);
+
+}  // namespace umbra::mesh
