@@ -12,7 +12,10 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 # that the harnesses in tests/fuzz see the parsers' branches and any memory error ends the run.
 option(UMBRA_FUZZ "Build the libFuzzer harnesses (needs clang)" OFF)
 if(UMBRA_FUZZ)
-  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -g)
+  # Every undefined behaviour stops the run, except float-cast-overflow, which is recoverable so that
+  # tests/fuzz/ubsan-suppressions.txt can name the one in CGAL's OFF scanner (scripts/fuzz.sh).
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+                      -fsanitize-recover=float-cast-overflow -g)
   add_link_options(-fsanitize=address,undefined)
 endif()
 # Rebuilds on a 2-core machine are mostly recompiles of unchanged files: let ccache serve them where it is installed.

@@ -35,13 +35,15 @@ bench: build
 docs: build
 	./scripts/tool-docs.sh $(BUILD)
 
-# libFuzzer over every parser (tests/fuzz), FUZZ_SECONDS each, in a clang build with ASan and UBSan (build-fuzz).
+# libFuzzer over every parser (tests/fuzz), FUZZ_SECONDS each, in a clang build with ASan and UBSan (build-fuzz);
+# FUZZ_MODE=fixed runs a fixed number of inputs from a fixed seed instead (CI).
 FUZZ_SECONDS ?= 60
+FUZZ_MODE ?= timed
 FUZZ_BUILD ?= build-fuzz
 fuzz: deps
 	CXX=clang++-14 cmake -S . -B $(FUZZ_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DUMBRA_FUZZ=ON
 	cmake --build $(FUZZ_BUILD) -j $(JOBS) --target fuzz_mesh fuzz_colmap fuzz_json_files fuzz_rpc fuzz_time
-	./scripts/fuzz.sh $(FUZZ_BUILD) $(FUZZ_SECONDS)
+	./scripts/fuzz.sh $(FUZZ_BUILD) $(FUZZ_SECONDS) $(FUZZ_MODE)
 
 clean:
 	rm -rf $(BUILD) $(DEMO) $(FUZZ_BUILD)

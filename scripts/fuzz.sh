@@ -3,25 +3,32 @@
 # reports executions and findings. A finding (crash, leak, sanitizer report, hang, an exception other than
 # umbra::Error) is kept in BUILD/fuzz-findings/HARNESS/ and makes the run fail: copy it into
 # tests/fuzz/regressions/HARNESS/ once fixed, so every `make test` replays it.
-#   scripts/fuzz.sh BUILD_DIR SECONDS
+# With a third argument "fixed", each harness instead runs a fixed number of inputs from seed 1 (about 20 s each
+# here): the same build then finds the same things on any machine, so CI cannot fail by chance.
+#   scripts/fuzz.sh BUILD_DIR SECONDS [fixed]
 set -euo pipefail
-build=$(realpath "$1"); seconds=$2
+build=$(realpath "$1"); seconds=$2; mode=${3:-timed}
+declare -A fixed_runs=([mesh]=5000 [colmap]=40000 [json_files]=50000 [rpc]=50000 [time]=500000)
 here=$(cd "$(dirname "$0")/.." && pwd)
+# Any undefined behaviour stops a run, but for the dependencies' cases named (and explained) in the suppressions.
+export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1:suppressions=$here/tests/fuzz/ubsan-suppressions.txt
 status=0
 for harness in mesh colmap json_files rpc time; do
   work=$build/fuzz-corpus/$harness findings=$build/fuzz-findings/$harness
   mkdir -p "$work" "$findings"
   cp -n "$here"/tests/fuzz/corpus/$harness/* "$here"/tests/fuzz/regressions/$harness/* "$work"/ 2> /dev/null || true
   log=$build/fuzz-$harness.log
+  limit=(-max_total_time="$seconds")
+  [ "$mode" = fixed ] && limit=(-runs="${fixed_runs[$harness]}" -seed=1)
   rc=0
-  (cd "$findings" && "$build/tests/fuzz_$harness" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=4096 \
+  (cd "$findings" && "$build/tests/fuzz_$harness" "${limit[@]}" -timeout=10 -rss_limit_mb=4096 \
      -max_len=65536 -print_final_stats=1 "$work") > "$log" 2>&1 || rc=$?
-  runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo "?")
+  runs=$(grep -a -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo "?")
   found=$(find "$findings" -type f | wc -l)
-  echo "fuzz $harness: $runs executions in ${seconds} s, corpus $(ls "$work" | wc -l), findings $found (exit $rc)"
+  echo "fuzz $harness: $runs executions ($mode), corpus $(ls "$work" | wc -l), findings $found (exit $rc)"
   if [ "$rc" -ne 0 ] || [ "$found" -ne 0 ]; then
     status=1
-    grep -m 5 -E 'ERROR|SUMMARY|deadly|uncaught|what\(\)' "$log" >&2 || true
+    grep -a -m 5 -E 'ERROR|SUMMARY|deadly|uncaught|what\(\)' "$log" >&2 || true
   fi
 done
 exit $status

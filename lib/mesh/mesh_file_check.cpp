@@ -26,6 +26,7 @@ std::size_t ply_type_bytes(const std::string& type) {
 
 struct PlyElement {
   std::string name;
+  std::map<std::string, std::string> scalar_types;  // property name -> type
   unsigned long long count = 0;
   std::size_t least_bytes = 0;  // binary: the bytes of one element with its lists empty
   std::size_t properties = 0;
@@ -78,10 +79,21 @@ void check_ply(const std::string& path, std::uintmax_t file_size) {
       if (!ply_type_bytes(type) || !(ss >> name) || (ss >> rest))
         fail(path, where(n), "expected 'property TYPE NAME' with a PLY type, found '" + line + "'");
       elements.back().least_bytes += ply_type_bytes(type);
+      elements.back().scalar_types[name] = type;
     }
     ++elements.back().properties;
   }
   if (!ended) fail(path, "header", "no end_header within " + std::to_string(kMaxHeaderLines) + " lines");
+  // CGAL's reader takes a vertex coordinate for a float or a double without looking (another type crashed it).
+  for (const auto& e : elements)
+    if (e.name == "vertex")
+      for (const char* axis : {"x", "y", "z"}) {
+        const auto it = e.scalar_types.find(axis);
+        if (it == e.scalar_types.end()) fail(path, "header", std::string("element vertex has no property ") + axis);
+        const std::string& t = it->second;
+        if (t != "float" && t != "double" && t != "float32" && t != "float64")
+          fail(path, "header", std::string("vertex property ") + axis + " is " + t + "; expected float or double");
+      }
   const std::uintmax_t body = file_size - std::uintmax_t(in.tellg());
   // Each element takes at least its bytes in binary, and at least two characters a property in ASCII.
   long double least = 0;

@@ -340,14 +340,19 @@ class TruthRecorder {
 
 }  // namespace
 
+void check_render_memory(int width, int height, int channels) {
+  // The image and every truth layer at once: at most ~200 bytes a pixel beside the channels.
+  check_memory(double(width) * height * (8.0 * channels + 200),
+               "a " + std::to_string(width) + " x " + std::to_string(height) + " render");
+}
+
 RenderResult render_view(const raycast::Scene& scene, const sensor::Sensor& target, const SourceSet& sources,
                          const FaceDefaults& defaults, const RenderOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   check_options(defaults, options);
   const Evaluator eval(scene, target, sources, defaults, options);
   const int w = target.width(), h = target.height(), channels = eval.channels();
-  // The image and every truth layer at once: at most ~200 bytes a pixel beside the channels.
-  check_memory(double(w) * h * (8.0 * channels + 200), "a " + std::to_string(w) + " x " + std::to_string(h) + " render");
+  check_render_memory(w, h, channels);
   RenderResult out;
   out.image = Image<float>(w, h, channels, options.background);
   TruthRecorder truth(out, options.layers, scene.mesh().object_ids, w, h, channels);

@@ -74,6 +74,10 @@ struct RenderResult {
   double seconds = 0;
 };
 
+// Throws umbra::Error when a width x height render of `channels` with all its truth would exceed the memory
+// budget (core/memory_budget): checked before any work on a view.
+void check_render_memory(int width, int height, int channels);
+
 // The sources must have been normalised (normalise()) and `defaults` made from them.
 RenderResult render_view(const raycast::Scene& scene, const sensor::Sensor& target, const SourceSet& sources,
                          const FaceDefaults& defaults, const RenderOptions& options);

@@ -174,6 +174,7 @@ nlohmann::json run_render_job(const raycast::Scene& scene, RenderJob job, const 
   std::vector<Eigen::Vector3d> points;  // of all targets: which sources to load
   std::vector<std::vector<Eigen::Vector3d>> target_points;  // per target: which sources each render uses
   std::vector<std::unique_ptr<sensor::Sensor>> target_sensors;
+  for (const io::View& t : targets) check_render_memory(t.width(), t.height(), 3);  // before the footprints
   for (const io::View& t : targets) {
     if (job.render.layers.displacement && !t.platform_camera)
       fail(t.name, "", "the displacement layer needs a sensor view (camera model SENSOR): other cameras have no "

@@ -178,7 +178,7 @@ expect_error "a camera 1e19 m away (images.txt)" "image 1.*cam_from_world" "$too
 [ ! -e far-views.jsonl ] || fail "far COLMAP camera: views written"
 
 # --- a killed run: no temporary left, never an image without its truth ------------------------------------
-jq -c '.name = "big" | .image = "" | .camera.width = 2400 | .camera.height = 1800 | .camera.params[2] = 1200 | .camera.params[3] = 900' \
+jq -c '.name = "big" | .image = "" | .camera.width = 1600 | .camera.height = 1200 | .camera.params[2] = 800 | .camera.params[3] = 600' \
   <<< "$line1" > big.jsonl
 for signal in TERM INT; do
   rm -rf killed; mkdir killed
