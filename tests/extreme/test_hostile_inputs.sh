@@ -195,6 +195,21 @@ for signal in TERM INT; do
   [ ! -e killed/big.png ] || fail "SIG$signal: the image exists without all its truth"
 done
 
+# SIGKILL cannot be caught: it may leave a temporary, never the image without its truth.
+rm -rf killed; mkdir killed
+"$tools/umbra-render" --views views.jsonl --mesh mesh.ply --new big.jsonl -o killed/big.png --truth all --previews -q \
+  > /dev/null 2>&1 &
+pid=$!
+for _ in $(seq 3000); do [ -e killed/big.depth.tif ] && break; sleep 0.01; done
+kill -KILL $pid; wait $pid || true
+[ ! -e killed/big.png ] || fail "SIGKILL: the image exists without all its truth"
+
+# --- an output path that is a folder: a clear error, no temporary left --------------------------------------
+mkdir -p a-folder
+expect_error "-o naming a folder" "a-folder: cannot move finished output into place" "$tools/umbra-import-mesh" scene/mesh.obj -o a-folder
+expect_error "a views file named like a folder" "a-folder: cannot move" "$tools/umbra-import-colmap" scene/sparse -o a-folder
+[ -z "$(ls -A a-folder)" ] && [ -z "$(find . -maxdepth 1 -name 'a-folder.tmp*')" ] || fail "a temporary left beside a-folder"
+
 # --- the same command, the same bytes (any thread count) ---------------------------------------------------
 jq -c '.name = "new" | .image = "" | .cam_from_world.translation[0] -= 3' <<< "$line1" > new.jsonl
 for threads in 1 2; do
