@@ -108,8 +108,13 @@ TriangleMesh read_mesh(const std::string& path, ImportReport* report) {
   check_mesh_file(path, ext);
   std::vector<CGAL::Epick::Point_3> points;
   std::vector<std::vector<std::size_t>> polygons;
-  if (!CGAL::IO::read_polygon_soup(path, points, polygons))
-    fail(path, "", "could not read this mesh (malformed or truncated file)");
+  bool read = false;
+  try {
+    read = CGAL::IO::read_polygon_soup(path, points, polygons);
+  } catch (const std::exception& e) {  // CGAL's OFF scanner resizes by counts it read (std::length_error)
+    fail(path, "", std::string("could not read this mesh: ") + e.what());
+  }
+  if (!read) fail(path, "", "could not read this mesh (malformed or truncated file)");
   if (polygons.empty()) fail(path, "", "the mesh has no faces");
 
   const FileFaces file = scan_faces(path, ext);
