@@ -120,9 +120,6 @@ RpcCoefficients read_ossim_geom(const std::string& path) {
   rpc.lon_scale = number_of("long_scale");
   rpc.height_off = number_of("height_off");
   rpc.height_scale = number_of("height_scale");
-  for (const auto& [key, v] : {std::pair<const char*, double>{"line_scale", rpc.line_scale}, {"samp_scale", rpc.samp_scale},
-                               {"lat_scale", rpc.lat_scale}, {"long_scale", rpc.lon_scale}, {"height_scale", rpc.height_scale}})
-    if (!(std::abs(v) > 0)) fail(path, key, "a scale must not be zero");
   check_rpc(rpc, path);
   return rpc;
 }

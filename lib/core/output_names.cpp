@@ -6,13 +6,19 @@
 
 namespace umbra {
 
+std::string same_file(const std::string& path) {
+  std::error_code ec;
+  const auto absolute = std::filesystem::absolute(path, ec);
+  if (ec) return path;
+  const auto canonical = std::filesystem::weakly_canonical(absolute, ec);
+  return (ec ? absolute : canonical).lexically_normal().string();
+}
+
 void OutputNames::claim(const std::string& path, const std::string& owner) {
-  const std::string key = std::filesystem::absolute(path).lexically_normal().string();
-  const auto [it, inserted] = owner_of_.emplace(key, owner);
-  if (!inserted && it->second != owner)
+  const auto [it, inserted] = owner_of_.emplace(same_file(path), owner);
+  if (!inserted)
     fail(path, "", "would be written twice in one run, by " + it->second + " and by " + owner +
                        " (outputs are named after the view without its extension): give them distinct names");
-  if (!inserted) fail(path, "", "would be written twice in one run by " + owner);
 }
 
 }  // namespace umbra

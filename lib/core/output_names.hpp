@@ -7,13 +7,16 @@
 
 namespace umbra {
 
+// One spelling per file: absolute, symbolic links of the existing part resolved, "." and ".." folded.
+std::string same_file(const std::string& path);
+
 class OutputNames {
  public:
   // `owner` says who would write the file, for the message (e.g. "view 'x.png'").
   void claim(const std::string& path, const std::string& owner);
 
  private:
-  std::map<std::string, std::string> owner_of_;  // absolute, lexically normal path -> owner
+  std::map<std::string, std::string> owner_of_;  // same_file(path) -> owner
 };
 
 }  // namespace umbra

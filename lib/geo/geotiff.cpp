@@ -182,8 +182,6 @@ std::optional<camera::RpcCoefficients> read_tiff_rpc(const std::string& path) {
     rpc.samp_num[std::size_t(i)] = v[52 + i];
     rpc.samp_den[std::size_t(i)] = v[72 + i];
   }
-  for (const double s : {rpc.line_scale, rpc.samp_scale, rpc.lat_scale, rpc.lon_scale, rpc.height_scale})
-    if (!(std::abs(s) > 0)) fail(path, "RPCCoefficientTag", "a scale is zero");
   camera::check_rpc(rpc, path + " (RPCCoefficientTag)");
   return rpc;
 }

@@ -19,10 +19,7 @@ class ViewFiles {
                std::filesystem::path(view_name).stem()).string()) {}
 
   // Claims `path` (one of the names below) for this view in `names`, so that no other output takes it.
-  const std::string& claim(OutputNames& names, const std::string& path) const {
-    names.claim(path, owner_);
-    return path;
-  }
+  void claim(OutputNames& names, const std::string& path) const { names.claim(path, owner_); }
   // The view's subfolder of DIR, made before its files are written.
   void create_folder() const { std::filesystem::create_directories(std::filesystem::path(base_).parent_path()); }
 

@@ -118,8 +118,6 @@ camera::RpcCamera rpc_from_json(const json& j, const std::string& where, Eigen::
   polynomial("line_den", c.line_den);
   polynomial("samp_num", c.samp_num);
   polynomial("samp_den", c.samp_den);
-  for (const double scale : {c.line_scale, c.samp_scale, c.lat_scale, c.lon_scale, c.height_scale})
-    if (!(std::abs(scale) > 0)) throw Error(located(where, "", "camera.rpc: a scale is zero"));
   camera::check_rpc(c, where + " camera.rpc");
   return camera::RpcCamera(c, width, height, {offset[0], offset[1]}, centre == "integer");
 }

@@ -90,8 +90,8 @@ bool ends_with_leap_second(int year, int month, int day) {
 
 UtcTime parse_time(const std::string& text) {
   // Date and time with '-' or ':' in the date (EXIF), 'T' or ' ' between, fractional seconds, zone Z or ±hh[:mm].
-  const std::string shown = text.size() > 64 ? text.substr(0, 64) + "..." : text;
-  auto refuse = [&](const std::string& why) -> UtcTime { throw Error("time '" + shown + "': " + why); };
+  const std::string quoted = text.size() > 64 ? text.substr(0, 64) + "..." : text;
+  auto refuse = [&](const std::string& why) -> UtcTime { throw Error("time '" + quoted + "': " + why); };
   if (text.size() > 64) refuse("longer than 64 characters; expected ISO 8601 such as 2003-10-17T12:30:30-07:00");
   TimeScanner in(text);
   in.skip_spaces();

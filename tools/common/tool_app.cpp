@@ -13,6 +13,7 @@
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/memory_budget.hpp"
+#include "core/output_names.hpp"
 #include "core/progress.hpp"
 
 namespace umbra::cli {
@@ -36,13 +37,8 @@ ToolApp& ToolApp::example(const std::string& command) {
   return *this;
 }
 
-CLI::Option* ToolApp::output(CLI::Option* option) {
-  outputs_.push_back(option);
-  return option;
-}
-
 void ToolApp::outputs(std::initializer_list<const char*> names) {
-  for (const char* name : names) output(get_option(name));
+  for (const char* name : names) outputs_.push_back(get_option(name));
 }
 
 void ToolApp::input_folder(const char* name) { input_folders_.push_back(get_option(name)); }
@@ -52,15 +48,6 @@ namespace {
 std::string option_label(const CLI::Option* option) {
   const std::string name = option->get_name(false, true);
   return name.empty() ? option->get_name() : name;
-}
-
-// One spelling per file: absolute, symbolic links of the existing part resolved, "." and ".." folded.
-std::string same_file_key(const std::string& path) {
-  std::error_code ec;
-  const auto absolute = std::filesystem::absolute(path, ec);
-  if (ec) return path;
-  const auto canonical = std::filesystem::weakly_canonical(absolute, ec);
-  return (ec ? absolute : canonical).lexically_normal().string();
 }
 
 // A number on the command line that is not finite (nan, inf, 1e400) is a mistake for every option umbra has.
@@ -81,7 +68,7 @@ void ToolApp::check_outputs() const {
   for (const CLI::Option* o : outputs_)
     for (const std::string& value : o->results()) {
       if (value.empty() || value == "-") continue;
-      const auto [it, inserted] = written.emplace(same_file_key(value), o);
+      const auto [it, inserted] = written.emplace(same_file(value), o);
       if (!inserted)
         throw UsageError(option_label(it->second) + " and " + option_label(o) + " both write " + value);
     }
@@ -90,7 +77,7 @@ void ToolApp::check_outputs() const {
     for (const std::string& value : o->results()) {
       std::error_code ec;
       if (value.empty() || !std::filesystem::exists(value, ec)) continue;
-      const auto it = written.find(same_file_key(value));
+      const auto it = written.find(same_file(value));
       if (it != written.end())
         throw UsageError(value + " is given to " + option_label(o) + " and would be overwritten by " +
                          option_label(it->second) + ": umbra never writes over its inputs");
@@ -100,7 +87,7 @@ void ToolApp::check_outputs() const {
     for (const std::string& folder : o->results()) {
       std::error_code ec;
       for (const auto& entry : std::filesystem::directory_iterator(folder, ec)) {
-        const auto it = written.find(same_file_key(entry.path().string()));
+        const auto it = written.find(same_file(entry.path().string()));
         if (it != written.end())
           throw UsageError(entry.path().string() + " belongs to " + option_label(o) + " and would be overwritten by " +
                            option_label(it->second) + ": umbra never writes over its inputs");

@@ -18,11 +18,9 @@ class ToolApp : public CLI::App {
   // (tests/tools/test_examples.sh runs every one).
   ToolApp& example(const std::string& command);
 
-  // Marks `option` as naming a file (or folder) the tool writes. Before the work starts, run() refuses two
-  // outputs that name one file, and an output that is a file given to another option (what the user gave is
-  // never overwritten). Returns `option`, for chaining.
-  CLI::Option* output(CLI::Option* option);
-  // The same for options given by name ("-o", "--report").
+  // Marks the options named ("-o", "--report") as naming files (or folders) the tool writes. Before the work
+  // starts, run() refuses two outputs that name one file, and an output that is a file given to another option
+  // (what the user gave is never overwritten).
   void outputs(std::initializer_list<const char*> names);
   // Marks `option` as naming a folder whose files the tool reads (a COLMAP model): no output may be one of them.
   void input_folder(const char* name);
