@@ -13,9 +13,10 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 option(UMBRA_FUZZ "Build the libFuzzer harnesses (needs clang)" OFF)
 if(UMBRA_FUZZ)
   # Every undefined behaviour stops the run, except float-cast-overflow, which is recoverable so that
-  # tests/fuzz/ubsan-suppressions.txt can name the one in CGAL's OFF scanner (scripts/fuzz.sh).
+  # tests/fuzz/ubsan-suppressions.txt can name the one in CGAL's OFF scanner (scripts/fuzz.sh). -O1 and line
+  # tables only: ASan's own advice, and half the compile time of -O2 -g on a 2-core CI machine.
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
-                      -fsanitize-recover=float-cast-overflow -g)
+                      -fsanitize-recover=float-cast-overflow -O1 -gline-tables-only)
   add_link_options(-fsanitize=address,undefined)
 endif()
 # Rebuilds on a 2-core machine are mostly recompiles of unchanged files: let ccache serve them where it is installed.
@@ -23,6 +24,14 @@ find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
   set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
 endif()
+# Without ccache (a clean machine, CI), Eigen, JSON and Catch2 would be parsed again in every file: precompile
+# them. With ccache they are left out, since ccache cannot cache what a precompiled header builds.
+if(CCACHE_PROGRAM)
+  set(precompiled_default OFF)
+else()
+  set(precompiled_default ON)
+endif()
+option(UMBRA_PRECOMPILED_HEADERS "Precompile the heaviest headers" ${precompiled_default})
 
 list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)
 

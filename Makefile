@@ -9,7 +9,7 @@ BUILD ?= build
 JOBS ?= $(shell nproc)
 DEMO ?= demo-out
 
-.PHONY: all deps build test demo bench docs fuzz clean
+.PHONY: all deps build test demo bench docs sanitize-build sanitize fuzz clean
 all: build
 
 # Installs the Debian packages that are missing (as root), or prints the one command that does.
@@ -35,15 +35,25 @@ bench: build
 docs: build
 	./scripts/tool-docs.sh $(BUILD)
 
-# libFuzzer over every parser (tests/fuzz), FUZZ_SECONDS each, in a clang build with ASan and UBSan (build-fuzz);
-# FUZZ_MODE=fixed runs a fixed number of inputs from a fixed seed instead (CI).
+# The test suite under AddressSanitizer and UBSan: a clang build of the libraries, the Catch2 tests and the fuzz
+# harnesses (build-sanitize), every unit test run there without the real scenes (those run in `make test`).
+SANITIZE_BUILD ?= build-sanitize
+FUZZ_HARNESSES := fuzz_mesh fuzz_colmap fuzz_json_files fuzz_rpc fuzz_time fuzz_sensor_files
+sanitize-build: deps
+	CXX=clang++-14 cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DUMBRA_FUZZ=ON \
+	  -DUMBRA_PRECOMPILED_HEADERS=ON -DUMBRA_DATA_DIR=$(CURDIR)/$(SANITIZE_BUILD)/no-real-data
+	cmake --build $(SANITIZE_BUILD) -j $(JOBS) --target umbra_tests $(FUZZ_HARNESSES)
+
+sanitize: sanitize-build
+	cd $(SANITIZE_BUILD) && UBSAN_OPTIONS=$(UBSAN_OPTIONS) ctest --output-on-failure -j $(JOBS) -L unit
+
+# libFuzzer over every parser (tests/fuzz) in the same build, FUZZ_SECONDS each; FUZZ_MODE=fixed runs a fixed
+# number of inputs from a fixed seed instead (CI).
 FUZZ_SECONDS ?= 60
 FUZZ_MODE ?= timed
-FUZZ_BUILD ?= build-fuzz
-fuzz: deps
-	CXX=clang++-14 cmake -S . -B $(FUZZ_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DUMBRA_FUZZ=ON
-	cmake --build $(FUZZ_BUILD) -j $(JOBS) --target fuzz_mesh fuzz_colmap fuzz_json_files fuzz_rpc fuzz_time
-	./scripts/fuzz.sh $(FUZZ_BUILD) $(FUZZ_SECONDS) $(FUZZ_MODE)
+UBSAN_OPTIONS := halt_on_error=1:print_stacktrace=1:suppressions=$(CURDIR)/tests/fuzz/ubsan-suppressions.txt
+fuzz: sanitize-build
+	./scripts/fuzz.sh $(SANITIZE_BUILD) $(FUZZ_SECONDS) $(FUZZ_MODE)
 
 clean:
-	rm -rf $(BUILD) $(DEMO) $(FUZZ_BUILD)
+	rm -rf $(BUILD) $(DEMO) $(SANITIZE_BUILD)

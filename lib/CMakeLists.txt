@@ -5,6 +5,10 @@ function(umbra_library name)
   target_include_directories(umbra_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(umbra_${name} PUBLIC ${ARG_DEPS})
   set_target_properties(umbra_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  list(LENGTH ARG_SOURCES files)
+  if(UMBRA_PRECOMPILED_HEADERS AND files GREATER 1)
+    target_precompile_headers(umbra_${name} PRIVATE <Eigen/Core> <Eigen/Geometry> <nlohmann/json.hpp> <string> <vector>)
+  endif()
 endfunction()
 
 umbra_library(core

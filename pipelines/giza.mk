@@ -49,12 +49,14 @@ $(OUT)/itembuf.jsonl: $(OUT)/registered.jsonl $(OUT)/frame.json
 	  --out-dir $(OUT)/buffers --register --radius 5 --overlays > $@.tmp
 	mv $@.tmp $@
 
-$(OUT)/dsm.tif: $(OUT)/pyramid-registered.ply $(OUT)/frame.json
-	$(BIN)/tools/umbra-ortho --mesh $< --frame $(OUT)/frame.json --cell $(CELL) --dsm $@ > $(OUT)/dsm.json
+$(OUT)/dsm.tif $(OUT)/dsm.json &: $(OUT)/pyramid-registered.ply $(OUT)/frame.json
+	$(BIN)/tools/umbra-ortho --mesh $< --frame $(OUT)/frame.json --cell $(CELL) --dsm $(OUT)/dsm.tif > $(OUT)/dsm.json.tmp
+	mv $(OUT)/dsm.json.tmp $(OUT)/dsm.json
 
-$(OUT)/ortho-%.tif: $(OUT)/pyramid-registered.ply $(OUT)/frame.json $(OUT)/views.jsonl
+$(OUT)/ortho-%.tif $(OUT)/ortho-%.json: $(OUT)/pyramid-registered.ply $(OUT)/frame.json $(OUT)/views.jsonl
 	$(BIN)/tools/umbra-ortho --mesh $< --frame $(OUT)/frame.json --cell $(CELL) \
-	  --views $(OUT)/views.jsonl --view $*.tif --ortho $@ > $(OUT)/ortho-$*.json
+	  --views $(OUT)/views.jsonl --view $*.tif --ortho $(OUT)/ortho-$*.tif > $(OUT)/ortho-$*.json.tmp
+	mv $(OUT)/ortho-$*.json.tmp $(OUT)/ortho-$*.json
 
 # Shadow buffers under the acquisition's sun (from the views' times) and the pyramid's cast shadow on the ground
 # against each image's dark region.

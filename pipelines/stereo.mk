@@ -60,17 +60,20 @@ $(PAIR):
 	mkdir -p $(OUT)/timings
 	$(BIN)/tools/umbra-plan $(PLAN) --name $(NAME) -o $@
 
-$(LEFT_IMAGE) $(OUT)/left.disparity.tif $(OUT)/left.pair-visibility.png &: $(PAIR)
+$(LEFT_IMAGE) $(OUT)/left.disparity.tif $(OUT)/left.pair-visibility.png $(OUT)/left.json $(OUT)/timings/render-left.json &: $(PAIR)
 	$(call timed,$(OUT)/timings/render-left.json,$(RENDER) --new-view $(LEFT) --pair $(RIGHT) --pair-axis $(AXIS) \
-	  -o $(LEFT_IMAGE) --truth $(LEFT_TRUTH) --previews -q > $(OUT)/left.json)
+	  -o $(LEFT_IMAGE) --truth $(LEFT_TRUTH) --previews -q > $(OUT)/left.json.tmp)
+	mv $(OUT)/left.json.tmp $(OUT)/left.json
 
-$(RIGHT_IMAGE): $(PAIR)
-	$(call timed,$(OUT)/timings/render-right.json,$(RENDER) --new-view $(RIGHT) -o $@ -q > $(OUT)/right.json)
+$(RIGHT_IMAGE) $(OUT)/right.json $(OUT)/timings/render-right.json &: $(PAIR)
+	$(call timed,$(OUT)/timings/render-right.json,$(RENDER) --new-view $(RIGHT) -o $(RIGHT_IMAGE) -q > $(OUT)/right.json.tmp)
+	mv $(OUT)/right.json.tmp $(OUT)/right.json
 
-$(MODEL_DSM) $(OUT)/model-objects.tif &: $(MESH) $(FRAME)
+$(MODEL_DSM) $(OUT)/model-objects.tif $(OUT)/model-dsm.json &: $(MESH) $(FRAME)
 	mkdir -p $(OUT)/timings
 	$(BIN)/tools/umbra-ortho --mesh $(MESH) --frame $(FRAME) --cell $(CELL) --dsm $(MODEL_DSM) \
-	  --objects $(OUT)/model-objects.tif > $(OUT)/model-dsm.json
+	  --objects $(OUT)/model-objects.tif > $(OUT)/model-dsm.json.tmp
+	mv $(OUT)/model-dsm.json.tmp $(OUT)/model-dsm.json
 
 # The algorithm writes to a scratch name; only a finished, non-empty output takes the real one.
 $(OUT)/algorithm-output.tif: $(LEFT_IMAGE) $(RIGHT_IMAGE) $(MODEL_DSM)
@@ -85,9 +88,11 @@ $(OUT)/disparity-score.json: $(OUT)/algorithm-output.tif $(OUT)/left.disparity.t
 	  --visibility $(OUT)/left.pair-visibility.png --preview $(OUT)/disparity-error.png -o $@
 
 ifeq ($(ALGORITHM_WRITES),disparity)
-$(OUT)/dsm.tif: $(OUT)/algorithm-output.tif $(MODEL_DSM)
+$(OUT)/dsm.tif $(OUT)/triangulation.json $(OUT)/timings/triangulate.json &: $(OUT)/algorithm-output.tif $(MODEL_DSM)
 	$(call timed,$(OUT)/timings/triangulate.json,$(BIN)/tools/umbra-triangulate --views $(PAIR) --left $(LEFT) \
-	  --right $(RIGHT) --frame $(FRAME) --disparity $< --axis $(AXIS) --like $(MODEL_DSM) -o $@ > $(OUT)/triangulation.json)
+	  --right $(RIGHT) --frame $(FRAME) --disparity $< --axis $(AXIS) --like $(MODEL_DSM) -o $(OUT)/dsm.tif \
+	  > $(OUT)/triangulation.json.tmp)
+	mv $(OUT)/triangulation.json.tmp $(OUT)/triangulation.json
 else
 $(OUT)/dsm.tif: $(OUT)/algorithm-output.tif
 	cp $< $@
@@ -106,5 +111,6 @@ $(OUT)/summary.json: $(SCORES)
 	@jq -c '{disparity_px: .["disparity-score"].visible.mean_error_px, dsm_mae_m: .["dsm-score"].all.mae_m, dsm_rmse_m: .["dsm-score"].all.rmse_m}' $@
 
 # The page to look at: inputs, renders, truth, the algorithm's output, error maps, metrics and timings.
-$(OUT)/report.html: $(OUT)/summary.json
-	$(BIN)/tools/umbra-report --run $(OUT) --views $(VIEWS) $(if $(SOURCE),--view $(SOURCE)) --title 'Evaluation run: $(notdir $(OUT))' > $(OUT)/report.json
+$(OUT)/report.html $(OUT)/report.json &: $(OUT)/summary.json
+	$(BIN)/tools/umbra-report --run $(OUT) --views $(VIEWS) $(if $(SOURCE),--view $(SOURCE)) --title 'Evaluation run: $(notdir $(OUT))' > $(OUT)/report.json.tmp
+	mv $(OUT)/report.json.tmp $(OUT)/report.json

@@ -8,12 +8,12 @@
 #   scripts/fuzz.sh BUILD_DIR SECONDS [fixed]
 set -euo pipefail
 build=$(realpath "$1"); seconds=$2; mode=${3:-timed}
-declare -A fixed_runs=([mesh]=5000 [colmap]=40000 [json_files]=50000 [rpc]=50000 [time]=500000)
+declare -A fixed_runs=([mesh]=5000 [colmap]=40000 [json_files]=50000 [rpc]=50000 [time]=500000 [sensor_files]=20000)
 here=$(cd "$(dirname "$0")/.." && pwd)
 # Any undefined behaviour stops a run, but for the dependencies' cases named (and explained) in the suppressions.
 export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1:suppressions=$here/tests/fuzz/ubsan-suppressions.txt
 status=0
-for harness in mesh colmap json_files rpc time; do
+for harness in mesh colmap json_files rpc time sensor_files; do
   work=$build/fuzz-corpus/$harness findings=$build/fuzz-findings/$harness
   mkdir -p "$work" "$findings"
   cp -n "$here"/tests/fuzz/corpus/$harness/* "$here"/tests/fuzz/regressions/$harness/* "$work"/ 2> /dev/null || true

@@ -2,6 +2,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "common/scene_options.hpp"
 #include "common/tool_app.hpp"
@@ -73,7 +74,7 @@ int main(int argc, char** argv) {
     const auto shadow =
         shadow::render_shadow_buffer(*loaded->scene, *sensor, scene.toward_sun_for(*view, frame), shadow_options);
     const auto result = light::pseudo_albedo(image, shadow, model, sky_view);
-    std::filesystem::create_directories(out_dir);
+    create_folders(out_dir);
     const io::ViewFiles files(out_dir, view->name);
     files.create_folder();
     std::vector<double> values(image.pixels.begin(), image.pixels.end());

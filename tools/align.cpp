@@ -65,7 +65,7 @@ int main(int argc, char** argv) {
     TextOutput out(output);
     io::write_views(out.stream(), io::views_from_colmap(result.model, image_dir));
     if (!model_out.empty()) {
-      std::filesystem::create_directories(model_out);
+      create_folders(model_out);
       io::write_colmap_text(result.model, model_out);
     }
     out.commit();

@@ -4,6 +4,7 @@
 
 #include "common/scene_options.hpp"
 #include "common/tool_app.hpp"
+#include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/progress.hpp"
 #include "geo/geotiff.hpp"
@@ -85,7 +86,7 @@ int main(int argc, char** argv) {
       files.claim(names, files.depth());
       if (wants_overlay) files.claim(names, overlay_path.empty() ? files.overlay() : overlay_path);
     }
-    std::filesystem::create_directories(out_dir);
+    create_folders(out_dir);
     Progress progress("item buffers", views.size(), "views");
     for (const auto& view : views) {
       const raycast::ItemBuffer buffer = raycast::render_item_buffer(*loaded->scene, *sensor::make_sensor(view, frame), buffer_options);

@@ -2,6 +2,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/progress.hpp"
 #include "common/scene_options.hpp"
@@ -49,7 +50,7 @@ int main(int argc, char** argv) {
       const io::ViewFiles files(out_dir, view.name);
       for (const auto& path : {files.shadow(), files.cast(), files.attached()}) files.claim(names, path);
     }
-    std::filesystem::create_directories(out_dir);
+    create_folders(out_dir);
     Progress progress("shadow buffers", views.size(), "views");
     for (const auto& view : views) {
       const Eigen::Vector3d sun_direction = scene.toward_sun_for(view, frame);

@@ -49,13 +49,23 @@ extern "C" void remove_temporaries_and_reraise(int signal_number) {
 }  // namespace
 
 void remove_temporaries_on_signals() {
-  for (const int s : {SIGTERM, SIGINT, SIGHUP, SIGQUIT}) {
+  // A file past the size limit (ulimit -f) must fail its write, and so end in an error that removes the
+  // temporary, not in a kill that leaves it; a reader that closed the pipe (| head) ends the run as usual.
+  std::signal(SIGXFSZ, SIG_IGN);
+  for (const int s : {SIGTERM, SIGINT, SIGHUP, SIGQUIT, SIGPIPE}) {
     struct sigaction action {};
     action.sa_handler = remove_temporaries_and_reraise;
     sigemptyset(&action.sa_mask);
     action.sa_flags = SA_RESETHAND;
     sigaction(s, &action, nullptr);
   }
+}
+
+void create_folders(const std::filesystem::path& folder) {
+  if (folder.empty()) return;
+  std::error_code ec;
+  std::filesystem::create_directories(folder, ec);
+  if (ec) fail(folder.string(), "", "cannot create the folder: " + ec.message());
 }
 
 AtomicFile::AtomicFile(std::filesystem::path target) : target_(std::move(target)) {
@@ -85,7 +95,7 @@ TextOutput::TextOutput(const std::string& path) : to_stdout_(path.empty() || pat
   if (!to_stdout_) {
     file_ = std::make_unique<AtomicFile>(path);
     out_.open(file_->temp_path());
-    if (!out_) fail(path, "", "cannot open for writing");
+    if (!out_) fail(path, "", "cannot open for writing" + system_reason());
   }
 }
 
@@ -94,11 +104,11 @@ std::ostream& TextOutput::stream() { return to_stdout_ ? std::cout : out_; }
 void TextOutput::commit() {
   if (to_stdout_) {
     std::cout.flush();
-    if (!std::cout) throw Error("cannot write to standard output");
+    if (!std::cout) throw Error("cannot write to standard output" + system_reason());
     return;
   }
   out_.close();
-  if (!out_) fail(file_->target().string(), "", "write failed");
+  if (!out_) fail(file_->target().string(), "", "write failed" + system_reason());
   file_->commit();
 }
 

@@ -27,10 +27,15 @@ class AtomicFile {
   int slot_ = -1;  // where a signal handler finds the temporary
 };
 
-// From then on SIGTERM, SIGINT, SIGHUP and SIGQUIT remove the temporaries being written before the process ends
-// as the signal says (a killed run leaves neither a half file nor a stray NAME.tmpPID). SIGKILL cannot be caught:
-// it leaves the temporary, never a half target.
+// From then on SIGTERM, SIGINT, SIGHUP, SIGQUIT and SIGPIPE remove the temporaries being written before the
+// process ends as the signal says (a killed run leaves neither a half file nor a stray NAME.tmpPID). SIGKILL
+// cannot be caught: it leaves the temporary, never a half target. SIGXFSZ is ignored: a file past the size limit
+// fails its write, which is an error like a full disk.
 void remove_temporaries_on_signals();
+
+// The folder and its parents, as std::filesystem::create_directories, with an error that names the folder first
+// and says why ("PATH: cannot create the folder: Permission denied"). An empty path is the current folder.
+void create_folders(const std::filesystem::path& folder);
 
 // Text output to a file (atomically) or to stdout when the path is empty or "-".
 class TextOutput {

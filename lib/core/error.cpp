@@ -1,6 +1,8 @@
 #include "core/error.hpp"
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 
 namespace umbra {
 
@@ -14,6 +16,8 @@ std::string located(const std::string& file, const std::string& record, const st
 void fail(const std::string& file, const std::string& record, const std::string& message) {
   throw Error(located(file, record, message));
 }
+
+std::string system_reason() { return errno ? std::string(": ") + std::strerror(errno) : std::string(); }
 
 std::string shown(double value) {
   char text[32];

@@ -23,6 +23,10 @@ std::string located(const std::string& file, const std::string& record, const st
 // A value for a message, in the shortest form that shows it (1e+300, 0.005, 640), not std::to_string's digits.
 std::string shown(double value);
 
+// ": " and the system's reason for the last failed call (errno: "No space left on device", "Permission denied"),
+// or nothing when errno is 0: what a message about a failed open or write adds so the user can act on it.
+std::string system_reason();
+
 [[noreturn]] void fail(const std::string& file, const std::string& record, const std::string& message);
 
 }  // namespace umbra

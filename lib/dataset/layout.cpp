@@ -79,7 +79,7 @@ std::vector<std::string> scene_files(const Settings& s) {
 Layout write_layout(const Settings& s, const std::string& out_dir) {
   make_safe(out_dir, "output folder");
   const fs::path parts = fs::path(out_dir) / "parts";
-  fs::create_directories(parts);
+  create_folders(parts);
   Layout layout;
   auto part = [&](const fs::path& p, const std::string& content) {
     (write_if_changed(p, content) ? layout.parts_written : layout.parts_unchanged)++;

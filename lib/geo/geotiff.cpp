@@ -59,7 +59,7 @@ void write_float_tiff(const std::string& path, const Image<float>& image, double
   AtomicFile file(path);
   {
     TiffHandle tif(XTIFFOpen(file.temp_path().c_str(), "w"));
-    if (!tif) fail(path, "", "cannot create the TIFF");
+    if (!tif) fail(path, "", "cannot create the TIFF" + system_reason());
     TIFFSetField(tif.get(), TIFFTAG_IMAGEWIDTH, std::uint32_t(image.width));
     TIFFSetField(tif.get(), TIFFTAG_IMAGELENGTH, std::uint32_t(image.height));
     TIFFSetField(tif.get(), TIFFTAG_SAMPLESPERPIXEL, std::uint16_t(image.channels));
@@ -85,8 +85,11 @@ void write_float_tiff(const std::string& path, const Image<float>& image, double
           const float v = image.at(x, y, k);
           row[std::size_t(x) * std::size_t(c) + std::size_t(k)] = std::isfinite(v) ? v : float(nodata);
         }
-      if (TIFFWriteScanline(tif.get(), row.data(), std::uint32_t(y), 0) < 0) fail(path, "row " + std::to_string(y), "write failed");
+      if (TIFFWriteScanline(tif.get(), row.data(), std::uint32_t(y), 0) < 0)
+        fail(path, "row " + std::to_string(y), "write failed" + system_reason());
     }
+    // The last strip and the directory are written here, not by the scanlines: a full disk shows only now.
+    if (!TIFFFlush(tif.get())) fail(path, "", "write failed" + system_reason());
   }
   file.commit();
 }

@@ -1,6 +1,7 @@
 #include "io/image.hpp"
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <ctime>
@@ -55,9 +56,12 @@ void write_as(const std::string& path, const Image<T>& image, OIIO::TypeDesc typ
   if (stored == OIIO::TypeDesc::UINT32 || stored == OIIO::TypeDesc::FLOAT) spec.attribute("compression", "zip");
   // OIIO stamps TIFFs with the current time unless told otherwise; the same command must give the same bytes.
   spec.attribute("DateTime", reproducible_timestamp());
-  if (!out->open(file.temp_path().string(), spec)) fail(path, "", "cannot open for writing: " + out->geterror());
-  if (!out->write_image(type, image.pixels.data())) fail(path, "", "write failed: " + out->geterror());
-  if (!out->close()) fail(path, "", "close failed: " + out->geterror());
+  // The image libraries' messages leave out the system's reason (a full disk, a size limit): errno keeps it.
+  errno = 0;
+  auto reason = [&] { return out->geterror() + system_reason(); };
+  if (!out->open(file.temp_path().string(), spec)) fail(path, "", "cannot open for writing: " + reason());
+  if (!out->write_image(type, image.pixels.data())) fail(path, "", "write failed: " + reason());
+  if (!out->close()) fail(path, "", "close failed: " + reason());
   file.commit();
 }
 

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <string>
 
+#include "core/atomic_file.hpp"
 #include "core/output_names.hpp"
 
 namespace umbra::io {
@@ -21,7 +22,7 @@ class ViewFiles {
   // Claims `path` (one of the names below) for this view in `names`, so that no other output takes it.
   void claim(OutputNames& names, const std::string& path) const { names.claim(path, owner_); }
   // The view's subfolder of DIR, made before its files are written.
-  void create_folder() const { std::filesystem::create_directories(std::filesystem::path(base_).parent_path()); }
+  void create_folder() const { create_folders(std::filesystem::path(base_).parent_path()); }
 
   // umbra-itembuf
   std::string ids() const { return base_ + ".ids.tif"; }

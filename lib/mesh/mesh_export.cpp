@@ -34,7 +34,7 @@ void write_ply(const std::string& path, const TriangleMesh& mesh) {
   AtomicFile file(path);
   {
     std::ofstream out(file.temp_path(), std::ios::binary);
-    if (!out) fail(path, "", "cannot open for writing");
+    if (!out) fail(path, "", "cannot open for writing" + system_reason());
     out << "ply\nformat " << (little_endian() ? "binary_little_endian" : "binary_big_endian") << " 1.0\n"
         << "comment written by umbra\n"
         << "element vertex " << mesh.vertices.size() << "\n"
@@ -54,7 +54,7 @@ void write_ply(const std::string& path, const TriangleMesh& mesh) {
       put(out, std::int32_t(mesh.source_faces[f]));
     }
     out.flush();
-    if (!out) fail(path, "", "write failed (disk full?)");
+    if (!out) fail(path, "", "write failed" + system_reason());
   }
   file.commit();
 }

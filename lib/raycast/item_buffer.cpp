@@ -21,37 +21,36 @@ struct Sample {
 
 // The pixel's id is the one most of its k×k samples see; ties go to the id with a sample nearest the pixel centre
 // (a tie to the smallest id would favour the background on every silhouette), then to the smallest id. Its depth
-// is the mean over that id's samples.
+// is the mean over that id's samples. One pass tallies the distinct ids (a handful on any pixel): linear in k²,
+// where comparing every sample with every other took 32 s for a 640 x 480 view at k = 16.
 Sample majority(const Sample* own, int k) {
-  const int n = k * k;
-  std::array<int, 256> off_centre;  // squared distance to the centre, in (1/2k)^2 units
+  struct Tally {
+    std::uint32_t id;
+    int count, nearest;
+    double depth_sum;
+  };
+  std::array<Tally, 256> tallies;
+  int distinct = 0;
   for (int sy = 0; sy < k; ++sy)
-    for (int sx = 0; sx < k; ++sx)
-      off_centre[std::size_t(sy) * k + sx] = (2 * sx + 1 - k) * (2 * sx + 1 - k) + (2 * sy + 1 - k) * (2 * sy + 1 - k);
-  std::uint32_t best_id = 0;
-  int best_count = 0, best_off = std::numeric_limits<int>::max();
-  for (int a = 0; a < n; ++a) {
-    int count = 0, nearest = std::numeric_limits<int>::max();
-    for (int b = 0; b < n; ++b)
-      if (own[b].id == own[a].id) {
-        ++count;
-        nearest = std::min(nearest, off_centre[b]);
-      }
-    if (count > best_count || (count == best_count && nearest < best_off) ||
-        (count == best_count && nearest == best_off && own[a].id < best_id)) {
-      best_count = count;
-      best_off = nearest;
-      best_id = own[a].id;
+    for (int sx = 0; sx < k; ++sx) {
+      const Sample& s = own[sy * k + sx];
+      const int off = (2 * sx + 1 - k) * (2 * sx + 1 - k) + (2 * sy + 1 - k) * (2 * sy + 1 - k);  // (1/2k)^2 units
+      int t = 0;
+      while (t < distinct && tallies[std::size_t(t)].id != s.id) ++t;
+      if (t == distinct) tallies[std::size_t(distinct++)] = {s.id, 0, std::numeric_limits<int>::max(), 0.0};
+      Tally& tally = tallies[std::size_t(t)];
+      ++tally.count;
+      tally.nearest = std::min(tally.nearest, off);
+      if (s.id != 0) tally.depth_sum += s.depth;
     }
+  const Tally* best = &tallies[0];
+  for (int t = 1; t < distinct; ++t) {
+    const Tally& c = tallies[std::size_t(t)];
+    if (c.count > best->count || (c.count == best->count && c.nearest < best->nearest) ||
+        (c.count == best->count && c.nearest == best->nearest && c.id < best->id))
+      best = &c;
   }
-  Sample out{best_id, std::numeric_limits<float>::quiet_NaN()};
-  if (best_id != 0) {
-    double sum = 0;
-    for (int a = 0; a < n; ++a)
-      if (own[a].id == best_id) sum += own[a].depth;
-    out.depth = float(sum / best_count);
-  }
-  return out;
+  return {best->id, best->id != 0 ? float(best->depth_sum / best->count) : std::numeric_limits<float>::quiet_NaN()};
 }
 
 }  // namespace

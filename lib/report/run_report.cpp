@@ -152,7 +152,7 @@ td:first-child, th:first-child { text-align: left; } code { font-size: 0.85em; }
 RunReport write_run_report(const RunReportOptions& o) {
   const fs::path run(o.run_dir);
   const json summary = read_json_file((run / "summary.json").string());
-  fs::create_directories(run / "report");
+  create_folders(run / "report");
   RunReport r;
   r.page = (run / "report.html").string();
   Gallery gallery(run, o, r);

@@ -18,7 +18,6 @@ namespace {
 
 constexpr double kAuMetres = 149597870700.0;
 constexpr double kLightAuPerDay = 173.1446326846693;  // speed of light in au/day
-constexpr double kSunRadiusDeg = 0.26667;              // SPA's apparent solar radius
 
 double degrees(double r) { return r * 180 / M_PI; }
 double radians(double d) { return d * M_PI / 180; }

@@ -13,6 +13,8 @@
 
 namespace umbra::sun {
 
+constexpr double kSunRadiusDeg = 0.26667;  // SPA's apparent solar radius
+
 // A UTC instant, parsed from ISO 8601 with a time zone: 2003-10-17T12:30:30-07:00, ...Z, ...+02:00, and EXIF's
 // 2010:10:12 14:43:07 with an explicit zone argument.
 struct UtcTime {

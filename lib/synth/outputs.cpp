@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <map>
 
+#include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/statistics.hpp"
 #include "geo/geotiff.hpp"
@@ -215,7 +216,7 @@ nlohmann::json write_outputs(const std::string& path, const RenderResult& r, con
   if (ext == ".png" && bits == 32) fail(path, "", "PNG stores 8 or 16 bits, not float");
   if (ext == ".exr" && bits != 32) fail(path, "", "EXR output is float (--bits 32)");
   if (!std::filesystem::path(path).parent_path().empty())
-    std::filesystem::create_directories(std::filesystem::path(path).parent_path());
+    create_folders(std::filesystem::path(path).parent_path());
   nlohmann::json out = {{"image", path}, {"layers", nlohmann::json::object()}, {"previews", nlohmann::json::object()}};
   LayerWriter writer(path, o, out);
   write_geometry_layers(writer, r, L, o);

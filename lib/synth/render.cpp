@@ -175,6 +175,9 @@ void check_options(const FaceDefaults& defaults, const RenderOptions& options) {
     if (n != 1 && int(n) != defaults.channels)
       throw Error("render: the light has " + std::to_string(n) + " channels, the sources " +
                   std::to_string(defaults.channels));
+    const Eigen::Vector3d& sun = options.relight->toward_sun;
+    if (!sun.allFinite() || std::abs(sun.norm() - 1) > 1e-9)
+      throw Error("render: the direction toward the sun must be a finite unit vector");
   }
 }
 

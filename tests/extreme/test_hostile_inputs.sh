@@ -111,6 +111,13 @@ jq -c '.utc_time = "2020-01-01T12:00:60Z"' <<< "$line1" > bad-time.jsonl
 expect_error "a views file's bad utc_time" "bad-time.jsonl:view1.png: utc_time: .*second 60" sun --views bad-time.jsonl
 expect_error "--height 1e12" "height" sun --time 2020-01-01T12:00:00Z --height 1e12
 expect_error "--delta-t 1e300" "delta-t" sun --time 2020-01-01T12:00:00Z --delta-t 1e300
+jq -c '.name = "new" | .image = "" | .cam_from_world.translation[0] -= 3' <<< "$line1" > new.jsonl
+printf '{"cos_theta1": 0.8, "channels": [{"a": 0.3, "b": 0.875, "u": 0.01, "v": 0.9}]}\n' > light.json
+for toward in "0.6 0.5 -0.1" "1 0 -0.005"; do  # 5.7 and 0.29 deg below the horizon: walls facing it would be lit
+  expect_error "--toward-sun $toward" "below the horizon" "$tools/umbra-render" --views views.jsonl --mesh mesh.ply \
+    --new new.jsonl -o below/new.png --toward-sun $toward --albedo-dir . --light light.json
+  no_files below
+done
 
 # --- mesh files that crashed or hung the readers, or claim more than they hold ---------------------------
 printf 'ply\nformat ascii 1.0\nproperty float x\nend_header\n' > property-first.ply  # crashed CGAL's reader
@@ -211,7 +218,6 @@ expect_error "a views file named like a folder" "a-folder: cannot move" "$tools/
 [ -z "$(ls -A a-folder)" ] && [ -z "$(find . -maxdepth 1 -name 'a-folder.tmp*')" ] || fail "a temporary left beside a-folder"
 
 # --- the same command, the same bytes (any thread count) ---------------------------------------------------
-jq -c '.name = "new" | .image = "" | .cam_from_world.translation[0] -= 3' <<< "$line1" > new.jsonl
 for threads in 1 2; do
   "$tools/umbra-render" --views views.jsonl --mesh mesh.ply --new new.jsonl -o same-$threads/new.png --truth all --previews \
     --adaptive -k 4 --threads $threads -q > render-$threads.json

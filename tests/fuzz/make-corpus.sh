@@ -10,7 +10,7 @@ work=$(mktemp -d); trap 'rm -rf "$work"' EXIT
 (cd "$work" && "$bin/tools/umbra-import-colmap" scene/sparse --images scene/images -o views.jsonl -q)
 "$bin/tools/umbra-import-mesh" "$work/scene/mesh.obj" -o "$work/mesh.ply" -q 2> /dev/null
 corpus=$here/corpus
-rm -rf "$corpus"; mkdir -p "$corpus"/{mesh,colmap,json_files,rpc,time}
+rm -rf "$corpus"; mkdir -p "$corpus"/{mesh,colmap,json_files,rpc,time,sensor_files}
 seed() { local dir=$1 name=$2 selector=$3 file=$4; { printf "\\x$(printf %02x "$selector")"; cat "$file"; } > "$corpus/$dir/$name"; }
 seed mesh sample.ply 0 "$work/mesh.ply"
 seed mesh sample.obj 1 "$work/scene/mesh.obj"
@@ -25,6 +25,7 @@ for f in cameras images points3D; do  # text form, selector: (file index << 1) |
   seed colmap "$f.txt" $((i << 1)) "$work/$f.txt"
 done
 head -2 "$work/views.jsonl" > "$work/two.jsonl"; seed json_files views.jsonl 0 "$work/two.jsonl"
+seed json_files views-pushbroom.jsonl 0 "$here/../../samples/sensors/pushbroom.jsonl"
 for frame in "$here"/../../samples/frames/*.json; do seed json_files "frame-$(basename "$frame")" 1 "$frame"; done
 printf '{"cos_theta1": 0.8, "channels": [{"a": 0.3, "b": 0.8, "u": 0.01, "v": 0.9}]}\n' > "$work/light.json"
 seed json_files light.json 2 "$work/light.json"
@@ -45,6 +46,16 @@ seed rpc square.geom 1 "$work/rpc.geom"
   --ground 40 -o "$work/p.ply" --frame-out "$work/p.json" -q 2> /dev/null
 "$bin/tools/umbra-ortho" --mesh "$work/p.ply" --frame "$work/p.json" --cell 8 --dsm "$work/dsm.tif" > /dev/null
 seed rpc dsm.tif 0 "$work/dsm.tif"
+sensors=$here/../../samples/sensors
+for f in line-scanner-errors pleiades-like-errors; do seed sensor_files "sensor-$f.json" 0 "$sensors/$f.json"; done
+for f in flight-over-sample-jitter orbit-over-giza-jitter orbit-pass-giza; do seed sensor_files "platform-$f.json" 1 "$sensors/$f.json"; done
+{ printf '{"type": "samples", "coordinates": "scene", "interpolation_order": 2, "samples": [\n'
+  for t in 0 1 2 3; do printf '  {"t": %s, "position": [%s, 0, 100], "attitude": [0, 1, 0, 0]}%s\n' $t $((t * 10)) "$([ $t = 3 ] || echo ,)"; done
+  printf '], "errors": {"seed": 2, "roll": {"bias_urad": 5, "random_walk_urad_per_sqrt_s": 3}}}\n'; } > "$work/samples.json"
+seed sensor_files platform-samples.json 1 "$work/samples.json"
+seed sensor_files dataset-sample.json 2 "$here/../../samples/datasets/sample.json"
+printf '{"up": [0, 0, 1], "pairs": [{"corner": [2, 2, 3], "view": "a", "tip_pixel": [400, 300]},\n  {"corner": [-2, 2, 3], "view": "a", "tip_pixel": [250, 310]}]}\n' > "$work/pairs.json"
+seed sensor_files pairs.json 3 "$work/pairs.json"
 for t in 2003-10-17T12:30:30-07:00 "2016-12-31 23:59:60.5Z" "2013:02:08 08:36:09 +0100"; do
   printf '%s' "$t" > "$corpus/time/$(echo "$t" | tr -c 'A-Za-z0-9' _)"
 done

@@ -13,6 +13,10 @@ int main(int argc, char** argv) {
   std::size_t inputs = 0;
   for (int a = 1; a < argc; ++a) {
     std::vector<std::filesystem::path> files;
+    if (!std::filesystem::exists(argv[a])) {  // a harness's regressions folder before its first finding
+      std::cout << argv[0] << ": " << argv[a] << " does not exist (no inputs there yet)\n";
+      continue;
+    }
     if (std::filesystem::is_directory(argv[a])) {
       for (const auto& e : std::filesystem::recursive_directory_iterator(argv[a]))
         if (e.is_regular_file()) files.push_back(e.path());

@@ -123,7 +123,7 @@ TEST_CASE("alignment refuses what it cannot determine", "[register]") {
 TEST_CASE("a moved camera sees the moved scene exactly as before", "[register]") {
   const auto motion = known_motion();
   const Rigid3 cam = look_at({5, -7, 3}, {0, 0, 1});
-  for (const Vector3d x : {Vector3d(0, 0, 0), Vector3d(1, 2, 3), Vector3d(-2, 0.5, 1)}) {
+  for (const Vector3d& x : {Vector3d(0, 0, 0), Vector3d(1, 2, 3), Vector3d(-2, 0.5, 1)}) {
     const Vector3d before = cam * x, after = registration::moved_camera(cam, motion) * (motion * x);
     CHECK((before / before.z() - after / after.z()).norm() < 1e-12);
   }

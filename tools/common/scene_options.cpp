@@ -1,6 +1,7 @@
 #include "common/scene_options.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "core/error.hpp"
 #include "core/json_reader.hpp"
@@ -87,8 +88,17 @@ Eigen::Vector3d SceneOptions::up_or_default(const std::optional<geo::Frame>& f) 
 }
 
 Eigen::Vector3d SceneOptions::toward_sun_for(const io::View& v, const std::optional<geo::Frame>& f) const {
-  if (!sun_path.empty()) return read_sun_file(sun_path);
-  return sun::toward_sun_given_or_of_view(toward_sun, v.name, v.utc_time, f);
+  const Eigen::Vector3d d =
+      sun_path.empty() ? sun::toward_sun_given_or_of_view(toward_sun, v.name, v.utc_time, f) : read_sun_file(sun_path);
+  // A sun given as a direction below the horizon would light the walls that face it through the Earth: the
+  // mesh cannot cast the Earth's shadow, so there is no direct light to render (a time does the same check).
+  const Eigen::Vector3d up = up_or_default(f);
+  const double elevation_deg = std::asin(std::clamp(d.dot(up), -1.0, 1.0)) * 180 / M_PI;
+  if (elevation_deg + sun::kSunRadiusDeg <= 0)
+    throw Error(std::string(sun_path.empty() ? "--toward-sun" : sun_path) + ": the sun is " + shown(-elevation_deg) +
+                " deg below the horizon of up (" + shown(up.x()) + ", " + shown(up.y()) + ", " +
+                shown(up.z()) + "): no direct light (give --up if the scene's up is another direction)");
+  return d;
 }
 
 Eigen::Vector3d read_sun_file(const std::string& path) {

@@ -115,6 +115,9 @@ int ToolApp::run(int argc, char** argv, const std::function<void()>& body) {
     refuse_non_finite_numbers(*this);
     check_outputs();
     body();
+    // A report on a full disk or a closed descriptor is lost: that is an error, not a success.
+    std::cout.flush();
+    if (!std::cout) throw Error("cannot write the results to standard output" + system_reason());
     return 0;
   } catch (const UsageError& e) {
     std::cerr << get_name() << ": " << e.what() << "\n(run " << get_name() << " --help for usage)\n";
