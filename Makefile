@@ -9,7 +9,7 @@ BUILD ?= build
 JOBS ?= $(shell nproc)
 DEMO ?= demo-out
 
-.PHONY: all deps build test demo bench docs sanitize-build sanitize fuzz clean
+.PHONY: all deps build test demo bench docs sanitize-build sanitize sanitize-quick fuzz clean
 all: build
 
 # Installs the Debian packages that are missing (as root), or prints the one command that does.
@@ -47,8 +47,14 @@ sanitize-build: deps
 sanitize: sanitize-build
 	cd $(SANITIZE_BUILD) && UBSAN_OPTIONS=$(UBSAN_OPTIONS) ctest --output-on-failure -j $(JOBS) -L unit
 
+# CI's share of it: all but the unit tests that take over 40 s each under the sanitizers (Ceres and Eigen loops,
+# 25 to 50 times slower there: 1,200 of the suite's 1,390 CPU seconds).
+SANITIZE_SLOW := RPC view renders back|mesh bundle adjustment|pushbroom fitted to a known one|register_views finds|sun from shading|adaptive supersampling matches|a roll jitter shows|along-track pushbroom pair: rows are
+sanitize-quick: sanitize-build
+	cd $(SANITIZE_BUILD) && UBSAN_OPTIONS=$(UBSAN_OPTIONS) ctest --output-on-failure -j $(JOBS) -L unit -E '$(SANITIZE_SLOW)'
+
 # libFuzzer over every parser (tests/fuzz) in the same build, FUZZ_SECONDS each; FUZZ_MODE=fixed runs a fixed
-# number of inputs from a fixed seed instead (CI).
+# number of inputs from a fixed seed instead (CI), FUZZ_MODE=runs:N runs N inputs each (runs:1000000).
 FUZZ_SECONDS ?= 60
 FUZZ_MODE ?= timed
 UBSAN_OPTIONS := halt_on_error=1:print_stacktrace=1:suppressions=$(CURDIR)/tests/fuzz/ubsan-suppressions.txt

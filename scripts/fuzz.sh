@@ -4,8 +4,9 @@
 # umbra::Error) is kept in BUILD/fuzz-findings/HARNESS/ and makes the run fail: copy it into
 # tests/fuzz/regressions/HARNESS/ once fixed, so every `make test` replays it.
 # With a third argument "fixed", each harness instead runs a fixed number of inputs from seed 1 (about 20 s each
-# here): the same build then finds the same things on any machine, so CI cannot fail by chance.
-#   scripts/fuzz.sh BUILD_DIR SECONDS [fixed]
+# here): the same build then finds the same things on any machine, so CI cannot fail by chance. "runs:N" runs
+# N inputs per harness (the long campaigns: runs:1000000).
+#   scripts/fuzz.sh BUILD_DIR SECONDS [timed|fixed|runs:N]
 set -euo pipefail
 build=$(realpath "$1"); seconds=$2; mode=${3:-timed}
 declare -A fixed_runs=([mesh]=5000 [colmap]=40000 [json_files]=50000 [rpc]=50000 [time]=500000 [sensor_files]=20000)
@@ -20,6 +21,7 @@ for harness in mesh colmap json_files rpc time sensor_files; do
   log=$build/fuzz-$harness.log
   limit=(-max_total_time="$seconds")
   [ "$mode" = fixed ] && limit=(-runs="${fixed_runs[$harness]}" -seed=1)
+  [[ $mode == runs:* ]] && limit=(-runs="${mode#runs:}")
   rc=0
   (cd "$findings" && "$build/tests/fuzz_$harness" "${limit[@]}" -timeout=10 -rss_limit_mb=4096 \
      -max_len=65536 -print_final_stats=1 "$work") > "$log" 2>&1 || rc=$?

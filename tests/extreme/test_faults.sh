@@ -39,9 +39,11 @@ check_against_reference() {  # RUN LABEL [complete]
   fi
 }
 
+# The reference runs every tool on one thread, the disturbed runs on all cores: comparing them also shows that
+# the whole demo gives the same bytes on any thread count.
 ref=$out/reference
 rm -rf "$out"/*
-demo "$ref" > "$out/reference.log" 2>&1 || fail "the undisturbed demo failed: $(tail -5 "$out/reference.log")"
+UMBRA_THREADS=1 demo "$ref" > "$out/reference.log" 2>&1 || fail "the undisturbed demo failed: $(tail -5 "$out/reference.log")"
 outputs=$(cd "$ref" && find . -type f | wc -l)
 checksums() { (cd "$1" && find . -type f | sort | xargs md5sum); }
 inputs_before=$(checksums "$ref")  # the read-only runs read the reference as their inputs
@@ -64,7 +66,7 @@ done
 demo "$run" > "$out/killed.log" 2>&1 || fail "the demo did not complete after the kills: $(tail -5 "$out/killed.log")"
 check_against_reference "$run" "resumed after $kills kills" complete
 [ $kills -ge 6 ] || fail "only $kills kills landed before the demo finished"
-echo "faults: $kills SIGKILLs (in:$in_tools), each left only whole files; resumed, the $outputs outputs are the undisturbed run's"
+echo "faults: $kills SIGKILLs (in:$in_tools), each left only whole files; resumed on 2 threads, the $outputs outputs are those of the undisturbed run on 1"
 
 # --- out of space: the failing tool names its file, nothing half-written is left as done ----------------------
 # expect_out_of_space DIR LOG PATTERN: the demo in DIR failed with PATTERN, a tool said which file, all whole.

@@ -24,8 +24,10 @@ ToolApp::ToolApp(const std::string& name, const std::string& description) : CLI:
   add_option_function<double>("--memory-gb", [](double gib) { set_memory_budget_gib(gib); },
                               "the most memory one allocation may ask for, GiB (default 16)")
       ->check(CLI::PositiveNumber);
+  // From the environment too, so that a whole pipeline can be run on one thread (the determinism test does).
   add_option("--threads", threads_, "worker threads (0: all cores); outputs are the same for any number")
-      ->check(CLI::Range(0, 4096));
+      ->check(CLI::Range(0, 4096))
+      ->envname("UMBRA_THREADS");
   get_formatter()->column_width(34);
 }
 
