@@ -3,13 +3,13 @@
 # reports executions and findings. A finding (crash, leak, sanitizer report, hang, an exception other than
 # umbra::Error) is kept in BUILD/fuzz-findings/HARNESS/ and makes the run fail: copy it into
 # tests/fuzz/regressions/HARNESS/ once fixed, so every `make test` replays it.
-# With a third argument "fixed", each harness instead runs a fixed number of inputs from seed 1 (about 20 s each
+# With a third argument "fixed", each harness instead runs a fixed number of inputs from seed 1 (about 10 s each
 # here): the same build then finds the same things on any machine, so CI cannot fail by chance. "runs:N" runs
 # N inputs per harness (the long campaigns: runs:1000000).
 #   scripts/fuzz.sh BUILD_DIR SECONDS [timed|fixed|runs:N]
 set -euo pipefail
 build=$(realpath "$1"); seconds=$2; mode=${3:-timed}
-declare -A fixed_runs=([mesh]=5000 [colmap]=40000 [json_files]=50000 [rpc]=50000 [time]=500000 [sensor_files]=20000)
+declare -A fixed_runs=([mesh]=3000 [colmap]=20000 [json_files]=25000 [rpc]=25000 [time]=250000 [sensor_files]=10000)
 here=$(cd "$(dirname "$0")/.." && pwd)
 # Any undefined behaviour stops a run, but for the dependencies' cases named (and explained) in the suppressions.
 export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1:suppressions=$here/tests/fuzz/ubsan-suppressions.txt

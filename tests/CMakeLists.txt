@@ -101,3 +101,8 @@ if(UMBRA_PRECOMPILED_HEADERS)
   set_source_files_properties(test_main.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)  # it defines Catch's main
 endif()
 catch_discover_tests(umbra_tests PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:" LABELS unit)
+
+# Without a previous run's timings (a clean CI checkout) ctest starts tests in the order they are declared: the
+# real-data pipelines (5-6 min each) would start last and run alone. Their cost puts them first.
+set_tests_properties(sceaux_registration giza_pipeline PROPERTIES COST 1000)
+set_tests_properties(tool_examples faults tools_end_to_end hostile_inputs PROPERTIES COST 100)
