@@ -116,6 +116,10 @@ echo "faults: a full standard output is an error that says so; a closed pipe end
 as_user() { if [ "$(id -u)" = 0 ]; then setpriv --reuid=65534 --regid=65534 --clear-groups "$@"; else "$@"; fi; }
 ro=$out/read-only
 mkdir -p "$ro"; chmod 555 "$ro"
+if ! as_user test -x "$bin/tools/umbra-render" -a -r "$ref/views.jsonl" 2> /dev/null; then
+  echo "faults: read-only folder not tested: nobody cannot reach the build folder here (its parents are private)"
+  exit 0
+fi
 expect_refused() {  # LABEL COMMAND...
   local label=$1; shift
   local rc=0
