@@ -32,6 +32,30 @@ else()
   set(precompiled_default ON)
 endif()
 option(UMBRA_PRECOMPILED_HEADERS "Precompile the heaviest headers" ${precompiled_default})
+# Precompiled headers shared by many targets: umbra_use_precompiled(TARGET HEADERS ...) makes one,
+# umbra_use_precompiled(TARGET FROM PROVIDER) reuses it. The libraries share umbra_core's (the target with the
+# fewest definitions: GCC refuses a header made with macros its user lacks), the executables umbra_toolkit's,
+# which adds CLI11: parsing CLI11 alone takes 11 s a file here, a third of a clean build over 30 tools. Both
+# compilers also refuse a header made with -fPIC in a file compiled without it, so every target that makes or
+# takes one is compiled position-independent.
+function(umbra_use_precompiled target)
+  cmake_parse_arguments(ARG "" "FROM" "HEADERS" ${ARGN})
+  if(NOT UMBRA_PRECOMPILED_HEADERS)
+    return()
+  endif()
+  if(ARG_HEADERS)
+    target_precompile_headers(${target} PRIVATE ${ARG_HEADERS})
+  else()
+    target_precompile_headers(${target} REUSE_FROM ${ARG_FROM})
+  endif()
+  get_target_property(type ${target} TYPE)
+  if(type STREQUAL "EXECUTABLE")
+    target_compile_options(${target} PRIVATE -fPIC)  # CMake's own property would give -fPIE
+  else()
+    set_target_properties(${target} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  endif()
+endfunction()
+set(UMBRA_COMMON_HEADERS <Eigen/Core> <Eigen/Geometry> <nlohmann/json.hpp> <string> <vector>)
 
 list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)
 

@@ -25,8 +25,11 @@ RENDER_OPTIONS ?=
 ALGORITHM ?=
 
 STEREO = $(MAKE) -f pipelines/stereo.mk BIN=$(BIN) VIEWS=$(GIZA)/registered.jsonl MESH=$(GIZA)/pyramid.ply \
-  FRAME=$(GIZA)/frame.json SOURCE=img1.tif CELL=$(CELL) $(if $(ALGORITHM),ALGORITHM='$(value ALGORITHM)')
-INPUTS := $(GIZA)/registered.jsonl $(GIZA)/pyramid.ply $(GIZA)/frame.json pipelines/stereo.mk
+  FRAME=$(GIZA)/frame.json SOURCE=img1.tif SOURCE_BUFFERS=$(GIZA)/buffers CELL=$(CELL) \
+  $(if $(ALGORITHM),ALGORITHM='$(value ALGORITHM)')
+# The item buffers of giza.mk's itembuf.jsonl (written before it) serve every render: 0.7 s a pair's image
+# where casting them took 1.5 s.
+INPUTS := $(GIZA)/registered.jsonl $(GIZA)/pyramid.ply $(GIZA)/frame.json $(GIZA)/itembuf.jsonl pipelines/stereo.mk
 
 # The largest disparity of a pair of base-to-height ratio $(1) at height $(2) over the relief, in pixels, with 8
 # to spare.

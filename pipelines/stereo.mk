@@ -24,6 +24,9 @@ LEFT ?= $(NAME)-left
 RIGHT ?= $(NAME)-right
 AXIS ?= x
 RENDER_OPTIONS ?=
+# A folder of the real views' item buffers (umbra-itembuf --out-dir for VIEWS and MESH): every render reuses
+# them (checked against a few rays) instead of casting them again. Empty: each render casts its own.
+SOURCE_BUFFERS ?=
 CELL ?= 1
 # The disparity range the algorithm searches: a user's prior on the scene's relief (as s2p takes one from SRTM).
 DMIN ?= -8
@@ -41,7 +44,8 @@ ALGORITHM ?= $(BIN)/algorithms/sgbm-disparity $(LEFT_IMAGE) $(RIGHT_IMAGE) -o $(
 ALGORITHM_WRITES ?= disparity
 
 LEFT_TRUTH := object,mask
-RENDER := $(BIN)/tools/umbra-render --views $(VIEWS) --mesh $(MESH) --frame $(FRAME) --new $(PAIR) $(if $(SOURCE),--only $(SOURCE)) $(RENDER_OPTIONS)
+RENDER := $(BIN)/tools/umbra-render --views $(VIEWS) --mesh $(MESH) --frame $(FRAME) --new $(PAIR) $(if $(SOURCE),--only $(SOURCE)) \
+  $(if $(SOURCE_BUFFERS),--source-buffers $(SOURCE_BUFFERS)) $(RENDER_OPTIONS)
 
 ifeq ($(ALGORITHM_WRITES),disparity)
 SCORES := $(OUT)/disparity-score.json $(OUT)/dsm-score.json

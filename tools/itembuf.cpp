@@ -112,7 +112,7 @@ int main(int argc, char** argv) {
       }
       if (wants_overlay) {
         const std::string path = overlay_path.empty() ? files.overlay() : overlay_path;
-        io::write_image(path, registration::overlay(io::read_image_preview(view.image),
+        io::write_preview_image(path, registration::overlay(io::read_image_preview(view.image),
                                                     registration::scored_boundary_map(buffer, mesh, scored)));
         line["overlay"] = path;
       }

@@ -207,6 +207,12 @@ Camera::Camera(Model model, int width, int height, std::vector<double> params)
     fold_radius_ = distortion_.is_identity() ? std::numeric_limits<double>::infinity()
                                              : camera::fold_radius(distortion_, std::max(10.0, 8 * corner));
   }
+  // Only tangential and prism terms need the Jacobian walked per pixel; the image's own disk is checked once here.
+  if (!fov_omega_ && !distortion_.is_radial_only()) {
+    const double corner = std::hypot(std::max(cx_, width_ - cx_) / fx_, std::max(cy_, height_ - cy_) / fy_);
+    const double ideal_corner = projection_ == Projection::Equidistant ? M_PI : 2 * corner;
+    jacobian_positive_radius_ = camera::jacobian_positive_radius(distortion_, fold_radius_, ideal_corner);
+  }
 }
 
 Eigen::Vector2d Camera::distort(const Eigen::Vector2d& m) const {
@@ -225,7 +231,7 @@ std::optional<UndistortResult> Camera::undistort(const Eigen::Vector2d& d) const
     return result;
   }
   if (distortion_.is_identity()) return UndistortResult{d, 0, 0.0};
-  return camera::undistort(distortion_, d, fold_radius_);
+  return camera::undistort(distortion_, d, fold_radius_, {}, jacobian_positive_radius_);
 }
 
 namespace {

@@ -89,6 +89,7 @@ class Camera {
   Distortion distortion_;
   std::optional<double> fov_omega_;  // the FOV model's own radial law
   double fold_radius_ = 0;
+  double jacobian_positive_radius_ = 0;  // see camera::jacobian_positive_radius
 };
 
 // Centre of pixel (column, row) in COLMAP's convention.

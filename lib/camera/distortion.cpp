@@ -126,8 +126,24 @@ bool positive_along_segment(const Distortion& dist, const Eigen::Vector2d& m) {
 
 }  // namespace
 
+double jacobian_positive_radius(const Distortion& dist, double r_fold, double r_limit) {
+  constexpr int kRings = 256, kRays = 256;
+  const double outer = std::min(r_fold, r_limit);
+  if (!(outer > 0) || !std::isfinite(outer)) return 0;
+  Eigen::Matrix2d jacobian;
+  for (int ring = 1; ring <= kRings; ++ring) {
+    const double r = outer * ring / kRings;
+    for (int ray = 0; ray < kRays; ++ray) {
+      const double angle = 2 * M_PI * ray / kRays;
+      dist.apply(Eigen::Vector2d(r * std::cos(angle), r * std::sin(angle)), jacobian);
+      if (!(jacobian.determinant() > 0)) return std::max(0.0, outer * (ring - 2) / kRings);
+    }
+  }
+  return outer * (kRings - 1) / kRings;
+}
+
 std::optional<UndistortResult> undistort(const Distortion& dist, const Eigen::Vector2d& d, double r_fold,
-                                         const UndistortSettings& settings) {
+                                         const UndistortSettings& settings, double r_positive) {
   if (!d.allFinite()) return std::nullopt;
   UndistortResult result;
   const double rho = d.norm();
@@ -168,7 +184,8 @@ std::optional<UndistortResult> undistort(const Distortion& dist, const Eigen::Ve
   result.m = m;
   result.residual = residual.norm();
   if (!(result.residual <= 10 * settings.tolerance + 1e-15 * rho)) return std::nullopt;
-  if (!(m.norm() < r_fold) || !positive_along_segment(dist, m)) return std::nullopt;
+  if (!(m.norm() < r_fold)) return std::nullopt;
+  if (!(m.norm() < r_positive) && !positive_along_segment(dist, m)) return std::nullopt;
   return result;
 }
 

@@ -41,8 +41,14 @@ struct UndistortSettings {
 // Returns r_limit when it does not fold before.
 double fold_radius(const Distortion& dist, double r_limit);
 
+// A radius within which the Jacobian of apply() was found positive on a dense polar grid (256 rings x 256 rays
+// up to min(r_fold, r_limit), one ring's step of margin): inside it, undistort() need not walk the segment.
+// 0 when the grid finds a non-positive Jacobian on the first ring.
+double jacobian_positive_radius(const Distortion& dist, double r_fold, double r_limit);
+
 // Solves apply(m) = d for the m on the unfolded sheet (|m| < r_fold, Jacobian positive from the centre to m).
+// r_positive: a radius from jacobian_positive_radius() (0: check every segment).
 std::optional<UndistortResult> undistort(const Distortion& dist, const Eigen::Vector2d& d, double r_fold,
-                                         const UndistortSettings& settings = {});
+                                         const UndistortSettings& settings = {}, double r_positive = 0);
 
 }  // namespace umbra::camera

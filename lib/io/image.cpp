@@ -47,13 +47,15 @@ Image<T> read_as(const std::string& path, OIIO::TypeDesc type) {
 }
 
 template <typename T>
-void write_as(const std::string& path, const Image<T>& image, OIIO::TypeDesc type, OIIO::TypeDesc stored) {
+void write_as(const std::string& path, const Image<T>& image, OIIO::TypeDesc type, OIIO::TypeDesc stored,
+              int png_compression = 6) {
   if (image.width <= 0 || image.height <= 0) fail(path, "", "refusing to write an empty image");
   AtomicFile file(path);
   auto out = OIIO::ImageOutput::create(path);
   if (!out) fail(path, "", "no image writer for this file name: " + OIIO::geterror());
   OIIO::ImageSpec spec(image.width, image.height, image.channels, stored);
   if (stored == OIIO::TypeDesc::UINT32 || stored == OIIO::TypeDesc::FLOAT) spec.attribute("compression", "zip");
+  spec.attribute("png:compressionLevel", png_compression);
   // OIIO stamps TIFFs with the current time unless told otherwise; the same command must give the same bytes.
   spec.attribute("DateTime", reproducible_timestamp());
   // The image libraries' messages leave out the system's reason (a full disk, a size limit): errno keeps it.
@@ -164,6 +166,10 @@ void write_image(const std::string& path, const Image<double>& image) {
 }
 void write_image(const std::string& path, const Image<std::uint8_t>& image) {
   write_as(path, image, OIIO::TypeDesc::UINT8, OIIO::TypeDesc::UINT8);
+}
+
+void write_preview_image(const std::string& path, const Image<std::uint8_t>& image) {
+  write_as(path, image, OIIO::TypeDesc::UINT8, OIIO::TypeDesc::UINT8, 1);
 }
 void write_image(const std::string& path, const Image<float>& image, int bits) {
   if (bits != 8 && bits != 16 && bits != 32) fail(path, "", "bits must be 8, 16 or 32, got " + std::to_string(bits));

@@ -35,6 +35,9 @@ void write_image(const std::string& path, const Image<float>& image);
 void write_image(const std::string& path, const Image<std::uint32_t>& image);
 void write_image(const std::string& path, const Image<double>& image);  // float64 TIFF: coordinates
 void write_image(const std::string& path, const Image<std::uint8_t>& image);
+// A picture for eyes only (overlays): PNG at zlib level 1, which writes a 6 Mpixel photo in half the time for
+// files 8% larger.
+void write_preview_image(const std::string& path, const Image<std::uint8_t>& image);
 // Float values stored as 8 or 16-bit integers (0..1 scaled, clamped) or as 32-bit float.
 void write_image(const std::string& path, const Image<float>& image, int bits);
 // The sRGB transfer function applied, in place (values in 0..1): linear light made ready for 8/16-bit display.

@@ -13,6 +13,12 @@ Eigen::Vector3d TriangleMesh::face_normal(std::size_t f) const {
   return (vertices[t[1]] - vertices[t[0]]).cross(vertices[t[2]] - vertices[t[0]]).normalized();
 }
 
+std::vector<Eigen::Vector3d> TriangleMesh::face_normals() const {
+  std::vector<Eigen::Vector3d> normals(faces.size());
+  for (std::size_t f = 0; f < faces.size(); ++f) normals[f] = face_normal(f);
+  return normals;
+}
+
 double TriangleMesh::face_area(std::size_t f) const {
   const auto& t = faces[f];
   return 0.5 * (vertices[t[1]] - vertices[t[0]]).cross(vertices[t[2]] - vertices[t[0]]).norm();

@@ -19,6 +19,7 @@ struct TriangleMesh {
 
   std::size_t num_faces() const { return faces.size(); }
   Eigen::Vector3d face_normal(std::size_t f) const;  // unit, counter-clockwise winding
+  std::vector<Eigen::Vector3d> face_normals() const;  // every face's, for loops that meet faces many times
   double face_area(std::size_t f) const;
   // Axis-aligned bounds of the vertices.
   std::pair<Eigen::Vector3d, Eigen::Vector3d> bounds() const;

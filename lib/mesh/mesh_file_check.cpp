@@ -1,9 +1,11 @@
 #include "mesh/mesh_file_check.hpp"
 
+#include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <string_view>
 #include <vector>
 
 #include "core/error.hpp"
@@ -24,13 +26,83 @@ std::size_t ply_type_bytes(const std::string& type) {
   return it == sizes.end() ? 0 : it->second;
 }
 
+bool ply_type_signed(const std::string& type) {
+  return type == "char" || type == "short" || type == "int" || type == "int8" || type == "int16" || type == "int32";
+}
+
+bool ply_type_integer(const std::string& type) { return type.find("float") == std::string::npos && type != "double"; }
+
+struct PlyProperty {
+  bool list = false;
+  std::string type;        // a scalar's type, or a list's count type
+  std::string item_type;   // a list's item type
+};
+
 struct PlyElement {
   std::string name;
   std::map<std::string, std::string> scalar_types;  // property name -> type
+  std::vector<PlyProperty> properties;
   unsigned long long count = 0;
   std::size_t least_bytes = 0;  // binary: the bytes of one element with its lists empty
-  std::size_t properties = 0;
 };
+
+// A binary list count as the file stores it; negative for a negative signed count.
+long double binary_count(const unsigned char* p, const std::string& type, bool big_endian) {
+  const std::size_t n = ply_type_bytes(type);
+  unsigned long long raw = 0;
+  for (std::size_t i = 0; i < n; ++i) raw |= (unsigned long long)p[big_endian ? n - 1 - i : i] << (8 * i);
+  if (!ply_type_integer(type)) return -1;  // a float count: refused below
+  if (ply_type_signed(type) && (raw >> (8 * n - 1)) & 1) return -1;
+  return (long double)raw;
+}
+
+// The readers reserve what a list count says before they read its items: a count of 2^31 in a small file is
+// an allocation of gigabytes. Every list count is checked against the bytes (binary) or tokens (ASCII) left.
+void check_ply_lists(const std::string& path, const std::string& body, const std::vector<PlyElement>& elements,
+                     const std::string& format) {
+  const bool ascii = format == "ascii", big_endian = format == "binary_big_endian";
+  std::size_t at = 0;
+  auto next_token = [&]() -> std::string_view {
+    while (at < body.size() && std::isspace((unsigned char)body[at])) ++at;
+    const std::size_t start = at;
+    while (at < body.size() && !std::isspace((unsigned char)body[at])) ++at;
+    return std::string_view(body).substr(start, at - start);
+  };
+  for (const auto& e : elements)
+    for (unsigned long long record = 0; record < e.count; ++record)
+      for (const auto& p : e.properties) {
+        const auto place = [&] { return "element " + e.name + " record " + std::to_string(record); };
+        if (ascii) {
+          const std::string_view token = next_token();
+          if (token.empty()) fail(path, place(), "the file ends inside the element list");
+          if (!p.list) continue;
+          if (token.find_first_not_of("0123456789") != std::string_view::npos || token.size() > 18)
+            fail(path, place(), "a list count must be a non-negative integer, found '" + std::string(token) + "'");
+          const unsigned long long items = std::stoull(std::string(token));
+          // Each item takes at least two characters: a digit and a separator.
+          if (items > (body.size() - at) / 2 + 1)
+            fail(path, place(), "a list of " + std::to_string(items) + " items; the file has " +
+                                  std::to_string(body.size() - at) + " bytes left");
+          for (unsigned long long i = 0; i < items; ++i)
+            if (next_token().empty()) fail(path, place(), "the file ends inside a list");
+          continue;
+        }
+        const std::size_t bytes = ply_type_bytes(p.type);
+        if (body.size() - at < bytes) fail(path, place(), "the file ends inside the element list");
+        if (!p.list) {
+          at += bytes;
+          continue;
+        }
+        const long double items = binary_count(reinterpret_cast<const unsigned char*>(body.data() + at), p.type, big_endian);
+        at += bytes;
+        if (items < 0) fail(path, place(), "a list count must be a non-negative integer (count type " + p.type + ")");
+        const long double item_bytes = items * (long double)ply_type_bytes(p.item_type);
+        if (item_bytes > (long double)(body.size() - at))
+          fail(path, place(), "a list of " + std::to_string((unsigned long long)items) + " items; the file has " +
+                                std::to_string(body.size() - at) + " bytes left");
+        at += std::size_t(item_bytes);
+      }
+}
 
 void check_ply(const std::string& path, std::uintmax_t file_size) {
   std::ifstream in(path, std::ios::binary);
@@ -74,14 +146,16 @@ void check_ply(const std::string& path, std::uintmax_t file_size) {
       std::string count_type, item_type;
       if (!(ss >> count_type >> item_type >> name) || (ss >> rest) || !ply_type_bytes(count_type) || !ply_type_bytes(item_type))
         fail(path, where(n), "expected 'property list COUNT_TYPE ITEM_TYPE NAME', found '" + line + "'");
+      if (!ply_type_integer(count_type)) fail(path, where(n), "a list count type must be an integer type, found " + count_type);
       elements.back().least_bytes += ply_type_bytes(count_type);
+      elements.back().properties.push_back({true, count_type, item_type});
     } else {
       if (!ply_type_bytes(type) || !(ss >> name) || (ss >> rest))
         fail(path, where(n), "expected 'property TYPE NAME' with a PLY type, found '" + line + "'");
       elements.back().least_bytes += ply_type_bytes(type);
       elements.back().scalar_types[name] = type;
+      elements.back().properties.push_back({false, type, ""});
     }
-    ++elements.back().properties;
   }
   if (!ended) fail(path, "header", "no end_header within " + std::to_string(kMaxHeaderLines) + " lines");
   // CGAL's reader takes a vertex coordinate for a float or a double without looking (another type crashed it).
@@ -94,13 +168,17 @@ void check_ply(const std::string& path, std::uintmax_t file_size) {
         if (t != "float" && t != "double" && t != "float32" && t != "float64")
           fail(path, "header", std::string("vertex property ") + axis + " is " + t + "; expected float or double");
       }
-  const std::uintmax_t body = file_size - std::uintmax_t(in.tellg());
+  const std::uintmax_t body_start = std::uintmax_t(in.tellg());
+  const std::uintmax_t body = file_size - body_start;
   // Each element takes at least its bytes in binary, and at least two characters a property in ASCII.
   long double least = 0;
   for (const auto& e : elements)
-    least += (long double)e.count * (long double)(format == "ascii" ? 2 * e.properties : e.least_bytes);
+    least += (long double)e.count * (long double)(format == "ascii" ? 2 * e.properties.size() : e.least_bytes);
   if (least > (long double)body)
     fail(path, "header", "declares more elements than the file holds (" + std::to_string(body) + " bytes after the header)");
+  std::string body_bytes(body, '\0');
+  if (!in.read(body_bytes.data(), std::streamsize(body))) fail(path, "", "cannot read the mesh file's body");
+  check_ply_lists(path, body_bytes, elements, format);
 }
 
 void check_off(const std::string& path, std::uintmax_t file_size) {

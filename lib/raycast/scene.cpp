@@ -54,6 +54,7 @@ struct Scene::Impl {
 
 Scene::Scene(const mesh::TriangleMesh& mesh) : impl_(std::make_unique<Impl>()), mesh_(mesh) {
   mesh.validate("scene");
+  normals_ = mesh.face_normals();
   if (mesh.faces.empty()) throw Error("scene: the mesh has no faces");
   const auto [lo, hi] = mesh.bounds();
   origin_.origin = 0.5 * (lo + hi);
@@ -126,7 +127,7 @@ std::optional<Hit> Scene::intersect(const Eigen::Vector3d& origin, const Eigen::
   fill_ray(rh, local, direction, t_near, t_far);
   rtcIntersect1(impl_->scene, &context, &rh);
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
-  return Hit{rh.hit.primID, double(rh.ray.tfar), mesh_.face_normal(rh.hit.primID)};
+  return Hit{rh.hit.primID, double(rh.ray.tfar), normals_[rh.hit.primID]};
 }
 
 void Scene::intersect16(const std::array<Eigen::Vector3d, 16>& origins, const std::array<Eigen::Vector3d, 16>& directions,
@@ -163,7 +164,7 @@ void Scene::intersect16(const std::array<Eigen::Vector3d, 16>& origins, const st
       continue;
     }
     const std::uint32_t face = packet.hit.primID[i];
-    hits[i] = Hit{face, double(packet.ray.tfar[i]), mesh_.face_normal(face)};
+    hits[i] = Hit{face, double(packet.ray.tfar[i]), normals_[face]};
   }
 }
 

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <vector>
 
 #include "core/rigid.hpp"
 #include "mesh/mesh.hpp"
@@ -38,6 +39,7 @@ class Scene {
   struct Impl;
   std::unique_ptr<Impl> impl_;
   const mesh::TriangleMesh& mesh_;
+  std::vector<Eigen::Vector3d> normals_;  // per face: a hit's normal is one load, not three vertices and a cross
   LocalOrigin origin_;
 };
 

@@ -12,6 +12,7 @@ Image<float> model_edge_strength(const Image<std::uint32_t>& ids, const Image<fl
   Image<float> out(w, h, 1, 0.f);
   const double crease_chord = std::max(2 * std::sin(options.crease_deg * M_PI / 360), 1e-3);
   const Eigen::Vector3d up = options.up.normalized();
+  const std::vector<Eigen::Vector3d> normals = options.creases ? mesh.face_normals() : std::vector<Eigen::Vector3d>{};
   auto strength = [&](int x0, int y0, int x1, int y1) -> float {
     const std::uint32_t a = ids.at(x0, y0), b = ids.at(x1, y1);
     if (a == b) return 0;
@@ -26,10 +27,10 @@ Image<float> model_edge_strength(const Image<std::uint32_t>& ids, const Image<fl
     if (mesh.object_ids[a - 1] != mesh.object_ids[b - 1]) return options.object_changes ? 1.f : 0.f;
     if (!options.creases) return 0.f;
     if (options.crease_side != BoundaryOptions::CreaseSide::Any) {
-      const bool under = mesh.face_normal(a - 1).dot(up) < -0.5 || mesh.face_normal(b - 1).dot(up) < -0.5;
+      const bool under = normals[a - 1].dot(up) < -0.5 || normals[b - 1].dot(up) < -0.5;
       if (under != (options.crease_side == BoundaryOptions::CreaseSide::NextToUnderside)) return 0.f;
     }
-    return float(std::min(1.0, (mesh.face_normal(a - 1) - mesh.face_normal(b - 1)).norm() / crease_chord));
+    return float(std::min(1.0, (normals[a - 1] - normals[b - 1]).norm() / crease_chord));
   };
   tbb::parallel_for(0, h, [&](int y) {
     for (int x = 0; x < w; ++x) {

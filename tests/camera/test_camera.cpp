@@ -2,10 +2,15 @@
 #include <cmath>
 
 #include "camera/camera.hpp"
+#include "camera/distortion.hpp"
 #include "core/error.hpp"
 
 using umbra::camera::Camera;
 using umbra::camera::Model;
+using umbra::camera::Distortion;
+using umbra::camera::fold_radius;
+using umbra::camera::jacobian_positive_radius;
+using umbra::camera::undistort;
 
 namespace {
 
@@ -235,4 +240,35 @@ TEST_CASE("model table follows COLMAP's ids and names", "[camera]") {
   CHECK(umbra::camera::find_model("THIN_PRISM_FISHEYE")->colmap_id == 10);
   CHECK(umbra::camera::find_model(11) == nullptr);
   CHECK(umbra::camera::find_model("KANNALA") == nullptr);
+}
+
+TEST_CASE("the Jacobian disk checked once gives the per-pixel segment walk's answers", "[camera]") {
+  // Tangential and prism terms (OPENCV, THIN_PRISM_FISHEYE-like): undistort() walks the segment from the centre
+  // unless the point lies inside the disk jacobian_positive_radius() found. Both must agree everywhere, also
+  // beyond the disk and near a fold.
+  for (const double k1 : {-0.25, -0.6}) {
+    Distortion d;
+    d.radial_num = {k1, 0.33, 0, 0};
+    d.p1 = 0.0016;
+    d.p2 = -0.0003;
+    d.sx1 = 0.002;
+    const double fold = fold_radius(d, 10);
+    const double disk = jacobian_positive_radius(d, fold, 2.0);
+    INFO("k1 " << k1 << " fold " << fold << " disk " << disk);
+    CHECK(disk > 0.3);
+    CHECK(disk < fold);
+    int compared = 0, with_inverse = 0;
+    for (double u = -1.5; u <= 1.5; u += 0.0137)
+      for (double v = -1.2; v <= 1.2; v += 0.0191) {
+        const Eigen::Vector2d distorted(u, v);
+        const auto walked = undistort(d, distorted, fold);
+        const auto shortcut = undistort(d, distorted, fold, {}, disk);
+        ++compared;
+        REQUIRE(bool(walked) == bool(shortcut));
+        if (!walked) continue;
+        ++with_inverse;
+        CHECK((walked->m - shortcut->m).norm() == 0);
+      }
+    CHECK(with_inverse > compared / 2);
+  }
 }

@@ -129,6 +129,19 @@ expect_error "a PLY format line 'format ascii x'" "bad-format.ply:header line 2"
 sed 's/element vertex 3/element vertex 999999999999/' bad-format.ply | sed 's/format ascii x/format ascii 1.0/' > huge-count.ply
 expect_error "a PLY claiming 10^12 vertices" "huge-count.ply:header: declares more elements than the file holds" \
   "$tools/umbra-import-mesh" huge-count.ply -o m.ply
+sed 's/format ascii x/format ascii 1.0/; s/^3 0 1 2$/2000000000 0 1 2/' bad-format.ply > huge-list.ply
+expect_error "an ASCII PLY face of 2*10^9 corners" "huge-list.ply:element face record 0: a list of 2000000000 items" \
+  "$tools/umbra-import-mesh" huge-list.ply -o m.ply
+{ printf 'ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n'
+  printf 'element face 1\nproperty list int32 int vertex_indices\nend_header\n'
+  head -c 36 /dev/zero; printf '\xff\xff\xff\x7f'; head -c 12 /dev/zero; } > huge-binary-list.ply  # made CGAL take 6.8 GB
+expect_error "a binary PLY face of 2^31 - 1 corners" "huge-binary-list.ply:element face record 0: a list of 2147483647 items" \
+  "$tools/umbra-import-mesh" huge-binary-list.ply -o m.ply
+{ printf 'ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n'
+  printf 'element face 1\nproperty list int32 int vertex_indices\nend_header\n'
+  head -c 36 /dev/zero; printf '\xfd\xff\xff\xff'; head -c 12 /dev/zero; } > negative-list.ply
+expect_error "a binary PLY face of -3 corners" "negative-list.ply:element face record 0: a list count must be a non-negative" \
+  "$tools/umbra-import-mesh" negative-list.ply -o m.ply
 printf 'OFF\n100000000 1 0\n0 0 0\n' > huge.off
 expect_error "an OFF claiming 10^8 vertices" "huge.off:line 2" "$tools/umbra-import-mesh" huge.off -o m.ply
 { head -c 80 /dev/zero; printf '\xff\xff\xff\x0f'; head -c 100 /dev/zero; } > huge.stl
