@@ -35,20 +35,29 @@ NccShift ncc_shift_search(const Image<float>& fixed, const Image<float>& moving,
   NccShift out;
   out.radius = radius;
   out.grid.assign(std::size_t(n) * n, -2);
+  // The pixels that count, with their fixed value, listed once in row order: every shift then walks a compact
+  // list instead of the whole image and its mask (the sums, and so the scores, are the same to the bit).
+  struct Used {
+    int x, y;
+    float value;
+  };
+  std::vector<Used> used;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const bool inside = window == ShiftWindow::Overlap || (x >= radius && x < w - radius && y >= radius && y < h - radius);
+      if (inside && use.at(x, y) != Mask{} && std::isfinite(fixed.at(x, y))) used.push_back({x, y, fixed.at(x, y)});
+    }
   tbb::parallel_for(0, n * n, [&](int k) {
     const int dx = k % n - radius, dy = k / n - radius;
-    const bool interior = window == ShiftWindow::Interior;
-    const int y0 = interior ? radius : std::max(0, -dy), y1 = interior ? h - radius : std::min(h, h - dy);
-    const int x0 = interior ? radius : std::max(0, -dx), x1 = interior ? w - radius : std::min(w, w - dx);
     double sa = 0, sb = 0, saa = 0, sbb = 0, sab = 0;
     std::size_t count = 0;
-    for (int y = y0; y < y1; ++y)
-      for (int x = x0; x < x1; ++x) {
-        if (use.at(x, y) == Mask{}) continue;
-        const double va = fixed.at(x, y), vb = moving.at(x + dx, y + dy);
-        if (!std::isfinite(va) || !std::isfinite(vb)) continue;
-        sa += va, sb += vb, saa += va * va, sbb += vb * vb, sab += va * vb, ++count;
-      }
+    for (const Used& u : used) {
+      const int xb = u.x + dx, yb = u.y + dy;
+      if (xb < 0 || yb < 0 || xb >= w || yb >= h) continue;  // Overlap only: Interior pixels always have a partner
+      const double va = u.value, vb = moving.at(xb, yb);
+      if (!std::isfinite(vb)) continue;
+      sa += va, sb += vb, saa += va * va, sbb += vb * vb, sab += va * vb, ++count;
+    }
     if (count < 2) return;
     const double ca = saa - sa * sa / count, cb = sbb - sb * sb / count, cab = sab - sa * sb / count;
     out.grid[std::size_t(k)] = ca > 0 && cb > 0 ? cab / std::sqrt(ca * cb) : 0;
