@@ -33,11 +33,12 @@ else()
 endif()
 option(UMBRA_PRECOMPILED_HEADERS "Precompile the heaviest headers" ${precompiled_default})
 # Precompiled headers shared by many targets: umbra_use_precompiled(TARGET HEADERS ...) makes one,
-# umbra_use_precompiled(TARGET FROM PROVIDER) reuses it. The libraries share umbra_core's (the target with the
-# fewest definitions: GCC refuses a header made with macros its user lacks), the executables umbra_toolkit's,
-# which adds CLI11: parsing CLI11 alone takes 11 s a file here, a third of a clean build over 30 tools. Both
-# compilers also refuse a header made with -fPIC in a file compiled without it, so every target that makes or
-# takes one is compiled position-independent.
+# umbra_use_precompiled(TARGET FROM PROVIDER) reuses it. Every library and executable of umbra reuses umbra_core's
+# (the target with the fewest definitions: GCC refuses a header made with macros its user lacks); one per
+# library cost 10-20 s each. Both compilers also refuse a header made with -fPIC in a file compiled without it,
+# so every target that takes it is compiled position-independent. Adding CLI11 to the executables' header did
+# not pay: their compile time is CLI11's code generation (about 146 kB of it in each tool's object), not its
+# parsing.
 function(umbra_use_precompiled target)
   cmake_parse_arguments(ARG "" "FROM" "HEADERS" ${ARGN})
   if(NOT UMBRA_PRECOMPILED_HEADERS)
