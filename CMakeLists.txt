@@ -32,22 +32,20 @@ else()
   set(precompiled_default ON)
 endif()
 option(UMBRA_PRECOMPILED_HEADERS "Precompile the heaviest headers" ${precompiled_default})
-# Precompiled headers shared by many targets: umbra_use_precompiled(TARGET HEADERS ...) makes one,
-# umbra_use_precompiled(TARGET FROM PROVIDER) reuses it. Every library and executable of umbra reuses umbra_core's
-# (the target with the fewest definitions: GCC refuses a header made with macros its user lacks); one per
-# library cost 10-20 s each. Both compilers also refuse a header made with -fPIC in a file compiled without it,
-# so every target that takes it is compiled position-independent. Adding CLI11 to the executables' header did
-# not pay: their compile time is CLI11's code generation (about 146 kB of it in each tool's object), not its
-# parsing.
+# One precompiled header for every library and executable of umbra: umbra_core makes it, every other target
+# reuses it (umbra_use_precompiled). umbra_core has the fewest definitions, and GCC refuses a header made with
+# macros its user lacks; one header per library cost 10-20 s each. Both compilers also refuse a header made
+# with -fPIC in a file compiled without it, so every target that takes it is compiled position-independent.
+# Adding CLI11 to it did not pay: a tool's compile time is CLI11's code generation (about 146 kB of it in each
+# tool's object), not its parsing.
 function(umbra_use_precompiled target)
-  cmake_parse_arguments(ARG "" "FROM" "HEADERS" ${ARGN})
   if(NOT UMBRA_PRECOMPILED_HEADERS)
     return()
   endif()
-  if(ARG_HEADERS)
-    target_precompile_headers(${target} PRIVATE ${ARG_HEADERS})
+  if(target STREQUAL "umbra_core")
+    target_precompile_headers(umbra_core PRIVATE <Eigen/Core> <Eigen/Geometry> <nlohmann/json.hpp> <string> <vector>)
   else()
-    target_precompile_headers(${target} REUSE_FROM ${ARG_FROM})
+    target_precompile_headers(${target} REUSE_FROM umbra_core)
   endif()
   get_target_property(type ${target} TYPE)
   if(type STREQUAL "EXECUTABLE")
@@ -56,7 +54,6 @@ function(umbra_use_precompiled target)
     set_target_properties(${target} PROPERTIES POSITION_INDEPENDENT_CODE ON)
   endif()
 endfunction()
-set(UMBRA_COMMON_HEADERS <Eigen/Core> <Eigen/Geometry> <nlohmann/json.hpp> <string> <vector>)
 
 list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)
 

@@ -5,11 +5,7 @@ function(umbra_library name)
   target_include_directories(umbra_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(umbra_${name} PUBLIC ${ARG_DEPS})
   set_target_properties(umbra_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
-  if(name STREQUAL "core")
-    umbra_use_precompiled(umbra_core HEADERS ${UMBRA_COMMON_HEADERS})
-  else()
-    umbra_use_precompiled(umbra_${name} FROM umbra_core)
-  endif()
+  umbra_use_precompiled(umbra_${name})
 endfunction()
 
 umbra_library(core

@@ -87,7 +87,7 @@ foreach(h ${UMBRA_FUZZ_HARNESSES})
   endif()
   target_link_libraries(fuzz_${h} PRIVATE ${fuzz_deps_${h}})
   target_include_directories(fuzz_${h} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/fuzz)
-  umbra_use_precompiled(fuzz_${h} FROM umbra_core)
+  umbra_use_precompiled(fuzz_${h})
 endforeach()
 
 get_property(test_sources GLOBAL PROPERTY UMBRA_TEST_SOURCES)

@@ -2,12 +2,12 @@
 add_library(umbra_toolkit STATIC common/tool_app.cpp common/scene_options.cpp common/selection_options.cpp common/camera_options.cpp)
 target_include_directories(umbra_toolkit PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(umbra_toolkit PUBLIC umbra_raycast umbra_sun umbra_io umbra_synth CLI11::CLI11)
-umbra_use_precompiled(umbra_toolkit FROM umbra_core)
+umbra_use_precompiled(umbra_toolkit)
 
 function(umbra_tool name source)
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE umbra_toolkit ${ARGN})
-  umbra_use_precompiled(${name} FROM umbra_core)
+  umbra_use_precompiled(${name})
 endfunction()
 
 umbra_tool(umbra-import-colmap import_colmap.cpp umbra_io)

@@ -197,19 +197,18 @@ Camera::Camera(Model model, int width, int height, std::vector<double> params)
   distortion_ = lens.distortion;
   fov_omega_ = lens.fov_omega;
 
+  const double corner = std::hypot(std::max(cx_, width_ - cx_) / fx_, std::max(cy_, height_ - cy_) / fy_);
   if (projection_ == Projection::Equidistant) {
     fold_radius_ = camera::fold_radius(distortion_, M_PI);
   } else if (fov_omega_) {
     fold_radius_ = std::numeric_limits<double>::infinity();  // atan law: monotonic over the whole half space
   } else {
     // Search the fold well beyond the image: barrel distortion maps large ideal radii into the frame.
-    const double corner = std::hypot(std::max(cx_, width_ - cx_) / fx_, std::max(cy_, height_ - cy_) / fy_);
     fold_radius_ = distortion_.is_identity() ? std::numeric_limits<double>::infinity()
                                              : camera::fold_radius(distortion_, std::max(10.0, 8 * corner));
   }
   // Only tangential and prism terms need the Jacobian walked per pixel; the image's own disk is checked once here.
   if (!fov_omega_ && !distortion_.is_radial_only()) {
-    const double corner = std::hypot(std::max(cx_, width_ - cx_) / fx_, std::max(cy_, height_ - cy_) / fy_);
     const double ideal_corner = projection_ == Projection::Equidistant ? M_PI : 2 * corner;
     jacobian_positive_radius_ = camera::jacobian_positive_radius(distortion_, fold_radius_, ideal_corner);
   }

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <string_view>
 #include <vector>
@@ -46,14 +47,13 @@ struct PlyElement {
   std::size_t least_bytes = 0;  // binary: the bytes of one element with its lists empty
 };
 
-// A binary list count as the file stores it; negative for a negative signed count.
-long double binary_count(const unsigned char* p, const std::string& type, bool big_endian) {
+// A binary list count (an integer type: the header refuses others) as the file stores it; nothing when negative.
+std::optional<unsigned long long> binary_count(const unsigned char* p, const std::string& type, bool big_endian) {
   const std::size_t n = ply_type_bytes(type);
   unsigned long long raw = 0;
   for (std::size_t i = 0; i < n; ++i) raw |= (unsigned long long)p[big_endian ? n - 1 - i : i] << (8 * i);
-  if (!ply_type_integer(type)) return -1;  // a float count: refused below
-  if (ply_type_signed(type) && (raw >> (8 * n - 1)) & 1) return -1;
-  return (long double)raw;
+  if (ply_type_signed(type) && (raw >> (8 * n - 1)) & 1) return std::nullopt;
+  return raw;
 }
 
 // The readers reserve what a list count says before they read its items: a count of 2^31 in a small file is
@@ -93,12 +93,12 @@ void check_ply_lists(const std::string& path, const std::string& body, const std
           at += bytes;
           continue;
         }
-        const long double items = binary_count(reinterpret_cast<const unsigned char*>(body.data() + at), p.type, big_endian);
+        const auto items = binary_count(reinterpret_cast<const unsigned char*>(body.data() + at), p.type, big_endian);
         at += bytes;
-        if (items < 0) fail(path, place(), "a list count must be a non-negative integer (count type " + p.type + ")");
-        const long double item_bytes = items * (long double)ply_type_bytes(p.item_type);
+        if (!items) fail(path, place(), "a list count must be a non-negative integer (count type " + p.type + ")");
+        const long double item_bytes = (long double)*items * (long double)ply_type_bytes(p.item_type);
         if (item_bytes > (long double)(body.size() - at))
-          fail(path, place(), "a list of " + std::to_string((unsigned long long)items) + " items; the file has " +
+          fail(path, place(), "a list of " + std::to_string(*items) + " items; the file has " +
                                 std::to_string(body.size() - at) + " bytes left");
         at += std::size_t(item_bytes);
       }
@@ -168,8 +168,7 @@ void check_ply(const std::string& path, std::uintmax_t file_size) {
         if (t != "float" && t != "double" && t != "float32" && t != "float64")
           fail(path, "header", std::string("vertex property ") + axis + " is " + t + "; expected float or double");
       }
-  const std::uintmax_t body_start = std::uintmax_t(in.tellg());
-  const std::uintmax_t body = file_size - body_start;
+  const std::uintmax_t body = file_size - std::uintmax_t(in.tellg());
   // Each element takes at least its bytes in binary, and at least two characters a property in ASCII.
   long double least = 0;
   for (const auto& e : elements)
