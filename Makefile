@@ -27,9 +27,13 @@ demo: build
 	$(MAKE) -f pipelines/sample.mk BIN=$(BUILD) OUT=$(DEMO)
 
 # Error against run time of the geometric core (JSON lines); BENCH_ARGS='--views V --mesh M' for a real scene.
+# Then umbra's ray stages against a minimal Embree + TBB loop on the same scenes (a table);
+# SPEED_ARGS='--mesh M --views V' adds a real scene.
 BENCH_ARGS ?=
+SPEED_ARGS ?=
 bench: build
 	$(BUILD)/benchmarks/umbra-bench $(BENCH_ARGS)
+	$(BUILD)/benchmarks/umbra-bench-speed --table $(SPEED_ARGS)
 
 # The reference pages' usage sections from the tools' --help (the tool_examples test checks they agree).
 docs: build

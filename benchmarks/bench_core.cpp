@@ -14,6 +14,7 @@
 #include "common/tool_app.hpp"
 #include "io/views.hpp"
 #include "mesh/mesh.hpp"
+#include "boxes.hpp"
 #include "raycast/item_buffer.hpp"
 
 namespace umbra::bench {
@@ -28,14 +29,6 @@ using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-void add_box(mesh::TriangleMesh& m, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
-  const auto base = std::uint32_t(m.vertices.size());
-  for (int i = 0; i < 8; ++i)
-    m.vertices.emplace_back(i & 1 ? hi.x() : lo.x(), i & 2 ? hi.y() : lo.y(), i & 4 ? hi.z() : lo.z());
-  const std::uint32_t faces[12][3] = {{0, 2, 3}, {0, 3, 1}, {4, 5, 7}, {4, 7, 6}, {0, 1, 5}, {0, 5, 4},
-                                      {2, 6, 7}, {2, 7, 3}, {0, 4, 6}, {0, 6, 2}, {1, 3, 7}, {1, 7, 5}};
-  for (const auto& f : faces) m.faces.push_back({base + f[0], base + f[1], base + f[2]});
-}
 
 mesh::TriangleMesh built_scene() {
   mesh::TriangleMesh m;
@@ -48,7 +41,7 @@ mesh::TriangleMesh built_scene() {
       m.faces.push_back({a, b, d});
       m.faces.push_back({a, d, c});
     }
-  for (int k = 0; k < 25; ++k) add_box(m, {-12.0 + 5 * (k % 5), -12.0 + 5 * (k / 5), 0}, {-9.5 + 5 * (k % 5), -10.0 + 5 * (k / 5), 1.0 + k % 4});
+  for (int k = 0; k < 25; ++k) bench::add_box(m, {-12.0 + 5 * (k % 5), -12.0 + 5 * (k / 5), 0}, {-9.5 + 5 * (k % 5), -10.0 + 5 * (k / 5), 1.0 + k % 4});
   m.object_ids.assign(m.faces.size(), 0);
   m.source_faces.resize(m.faces.size());
   for (std::size_t i = 0; i < m.faces.size(); ++i) m.source_faces[i] = std::uint32_t(i);

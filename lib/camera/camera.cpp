@@ -198,13 +198,14 @@ Camera::Camera(Model model, int width, int height, std::vector<double> params)
   fov_omega_ = lens.fov_omega;
 
   const double corner = std::hypot(std::max(cx_, width_ - cx_) / fx_, std::max(cy_, height_ - cy_) / fy_);
+  lens_is_ideal_ = distortion_.is_identity();  // the FOV law is checked before it wherever it is used
   if (projection_ == Projection::Equidistant) {
     fold_radius_ = camera::fold_radius(distortion_, M_PI);
   } else if (fov_omega_) {
     fold_radius_ = std::numeric_limits<double>::infinity();  // atan law: monotonic over the whole half space
   } else {
     // Search the fold well beyond the image: barrel distortion maps large ideal radii into the frame.
-    fold_radius_ = distortion_.is_identity() ? std::numeric_limits<double>::infinity()
+    fold_radius_ = lens_is_ideal_ ? std::numeric_limits<double>::infinity()
                                              : camera::fold_radius(distortion_, std::max(10.0, 8 * corner));
   }
   // Only tangential and prism terms need the Jacobian walked per pixel; the image's own disk is checked once here.
@@ -216,6 +217,7 @@ Camera::Camera(Model model, int width, int height, std::vector<double> params)
 
 Eigen::Vector2d Camera::distort(const Eigen::Vector2d& m) const {
   if (fov_omega_) return m * fov_factor(*fov_omega_, m.squaredNorm());
+  if (lens_is_ideal_) return m;
   return distortion_.apply(m);
 }
 
@@ -229,7 +231,7 @@ std::optional<UndistortResult> Camera::undistort(const Eigen::Vector2d& d) const
     result.residual = (distort(result.m) - d).norm();
     return result;
   }
-  if (distortion_.is_identity()) return UndistortResult{d, 0, 0.0};
+  if (lens_is_ideal_) return UndistortResult{d, 0, 0.0};
   return camera::undistort(distortion_, d, fold_radius_, {}, jacobian_positive_radius_);
 }
 
@@ -292,7 +294,7 @@ std::optional<RayReport> Camera::ray_report(const Eigen::Vector2d& pixel) const 
   return report;
 }
 
-std::optional<Eigen::Vector3d> Camera::ray(const Eigen::Vector2d& pixel) const {
+std::optional<Eigen::Vector3d> Camera::ray_through_lens(const Eigen::Vector2d& pixel) const {
   auto report = ray_report(pixel);
   if (!report) return std::nullopt;
   return report->direction;

@@ -71,13 +71,19 @@ class Camera {
   std::optional<Eigen::Vector2d> project_with(const double* params, const Eigen::Vector3d& point_in_cam) const;
   // Unit direction of the ray through a pixel position, or nothing where the distortion folds or the
   // inverse does not converge.
-  std::optional<Eigen::Vector3d> ray(const Eigen::Vector2d& pixel) const;
+  std::optional<Eigen::Vector3d> ray(const Eigen::Vector2d& pixel) const {
+    // A lens without distortion: the ray in closed form, inline (it is cast for every pixel of every image).
+    if (lens_is_ideal_ && !fov_omega_ && projection_ == Projection::Perspective)
+      return Eigen::Vector3d((pixel.x() - cx_) / fx_, (pixel.y() - cy_) / fy_, 1).normalized();
+    return ray_through_lens(pixel);
+  }
   std::optional<RayReport> ray_report(const Eigen::Vector2d& pixel) const;
 
   // Largest ideal radius |m| that the model images without folding.
   double fold_radius() const { return fold_radius_; }
 
  private:
+  std::optional<Eigen::Vector3d> ray_through_lens(const Eigen::Vector2d& pixel) const;
   Eigen::Vector2d distort(const Eigen::Vector2d& m) const;
   std::optional<UndistortResult> undistort(const Eigen::Vector2d& d) const;
 
@@ -87,6 +93,7 @@ class Camera {
   Projection projection_ = Projection::Perspective;
   double fx_ = 0, fy_ = 0, cx_ = 0, cy_ = 0;
   Distortion distortion_;
+  bool lens_is_ideal_ = false;  // no distortion terms (and no FOV law): project and ray skip the lens
   std::optional<double> fov_omega_;  // the FOV model's own radial law
   double fold_radius_ = 0;
   double jacobian_positive_radius_ = 0;  // see camera::jacobian_positive_radius

@@ -53,6 +53,53 @@ Sample majority(const Sample* own, int k) {
   return {best->id, best->id != 0 ? float(best->depth_sum / best->count) : std::numeric_limits<float>::quiet_NaN()};
 }
 
+// One ray a pixel, cast as 4 x 4 tiles of pixels (a packet's rays stay close together, so its traversal of the
+// BVH does too): the item buffer without supersampling. Returns the pixels without a ray.
+std::size_t cast_pixel_tiles(const Scene& scene, const sensor::Sensor& sensor, DepthKind depth, bool packets,
+                             ItemBuffer& out) {
+  const int width = sensor.width(), height = sensor.height();
+  std::atomic<std::size_t> without_ray{0};
+  tbb::parallel_for(tbb::blocked_range<int>(0, (height + 3) / 4), [&](const tbb::blocked_range<int>& tile_rows) {
+    std::size_t local_without_ray = 0;
+    std::array<sensor::WorldRay, 16> rays;
+    std::array<Eigen::Vector3d, 16> origins, dirs;
+    std::array<bool, 16> valid{};
+    std::array<std::uint32_t, 16> faces;
+    std::array<float, 16> distances;
+    for (int ty = tile_rows.begin(); ty != tile_rows.end(); ++ty)
+      for (int x0 = 0; x0 < width; x0 += 4) {
+        for (int l = 0; l < 16; ++l) {
+          const int x = x0 + (l & 3), y = 4 * ty + (l >> 2);
+          const auto ray = x < width && y < height ? sensor.ray({x + 0.5, y + 0.5}) : std::nullopt;
+          if (!ray && x < width && y < height) ++local_without_ray;
+          valid[std::size_t(l)] = bool(ray);
+          if (ray) rays[std::size_t(l)] = *ray;
+          origins[std::size_t(l)] = ray ? ray->origin : Eigen::Vector3d::Zero();
+          dirs[std::size_t(l)] = ray ? ray->direction : Eigen::Vector3d::UnitZ();
+        }
+        if (packets) {
+          scene.intersect16(origins, dirs, valid, faces, distances);
+        } else {
+          for (std::size_t l = 0; l < 16; ++l) {
+            const auto hit = valid[l] ? scene.intersect(origins[l], dirs[l]) : std::nullopt;
+            faces[l] = hit ? hit->face : Scene::kNoFace;
+            distances[l] = hit ? float(hit->distance) : 0.f;
+          }
+        }
+        for (int l = 0; l < 16; ++l) {
+          if (faces[std::size_t(l)] == Scene::kNoFace) continue;
+          const int x = x0 + (l & 3), y = 4 * ty + (l >> 2);
+          const double distance = distances[std::size_t(l)];
+          out.ids.at(x, y) = faces[std::size_t(l)] + 1;
+          out.depth.at(x, y) =
+              float(depth == DepthKind::Range ? distance : *sensor.axial_depth(rays[std::size_t(l)], distance));
+        }
+      }
+    without_ray += local_without_ray;
+  });
+  return without_ray;
+}
+
 }  // namespace
 
 ItemBuffer render_item_buffer(const Scene& scene, const camera::Camera& camera, const Rigid3& cam_from_world,
@@ -75,12 +122,14 @@ ItemBuffer render_item_buffer(const Scene& scene, const sensor::Sensor& sensor, 
   out.depth = Image<float>(width, height, 1, std::numeric_limits<float>::quiet_NaN());
   std::atomic<std::size_t> without_ray{0};
 
-  tbb::parallel_for(tbb::blocked_range<int>(0, height), [&](const tbb::blocked_range<int>& rows) {
+  if (k == 1) without_ray = cast_pixel_tiles(scene, sensor, options.depth, options.packets, out);
+  if (k > 1) tbb::parallel_for(tbb::blocked_range<int>(0, height), [&](const tbb::blocked_range<int>& rows) {
     const int samples_per_row = width * k;
     std::vector<Sample> samples(std::size_t(samples_per_row) * k);
     std::vector<sensor::WorldRay> rays(samples.size());
     std::vector<bool> has_ray(samples.size());
     std::size_t local_without_ray = 0;
+    std::array<Sample, 256> own;  // one pixel's k×k samples
     for (int y = rows.begin(); y != rows.end(); ++y) {
       // Rays of every sample of this pixel row, then packets of 16 consecutive samples.
       for (int sy = 0; sy < k; ++sy)
@@ -116,7 +165,6 @@ ItemBuffer render_item_buffer(const Scene& scene, const sensor::Sensor& sensor, 
         }
       }
       for (int x = 0; x < width; ++x) {
-        std::array<Sample, 256> own;
         for (int sy = 0; sy < k; ++sy)
           for (int sx = 0; sx < k; ++sx) {
             const std::size_t i = std::size_t(sy) * samples_per_row + std::size_t(x) * k + sx;

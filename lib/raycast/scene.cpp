@@ -2,6 +2,7 @@
 
 #include <embree3/rtcore.h>
 
+#include <cmath>
 #include <string>
 
 #include "core/error.hpp"
@@ -111,8 +112,35 @@ void fill_ray(RTCRayHit& rh, const Eigen::Vector3f& o, const Eigen::Vector3d& d,
 // a message (io::kMaxCameraDistance); this keeps any other path from aborting.
 bool traceable(const Eigen::Vector3f& local_origin, const Eigen::Vector3d& direction) {
   constexpr float kLargest = 1e18f;
-  return local_origin.allFinite() && local_origin.cwiseAbs().maxCoeff() < kLargest && direction.allFinite() &&
-         direction.squaredNorm() > 0;
+  // Written out (not Eigen's allFinite and cwiseAbs): it runs for every ray. A NaN fails every comparison.
+  return std::abs(local_origin.x()) < kLargest && std::abs(local_origin.y()) < kLargest &&
+         std::abs(local_origin.z()) < kLargest && std::isfinite(direction.x()) && std::isfinite(direction.y()) &&
+         std::isfinite(direction.z()) && direction.squaredNorm() > 0;
+}
+
+// A packet's rays in the local float frame; `lanes` marks the traced ones (-1) as Embree wants. Embree's
+// coherent path reads every lane, traced or not: an untraced lane holds a harmless ray.
+void fill_packet(const LocalOrigin& origin, const std::array<Eigen::Vector3d, 16>& origins,
+                 const std::array<Eigen::Vector3d, 16>& directions, const std::array<bool, 16>& valid, double t_near,
+                 RTCRay16& packet, int (&lanes)[16]) {
+  for (int i = 0; i < 16; ++i) {
+    const Eigen::Vector3f local = origin.to_local(origins[i]);
+    const bool traced = valid[i] && traceable(local, directions[i]);
+    lanes[i] = traced ? -1 : 0;
+    const Eigen::Vector3f o = traced ? local : Eigen::Vector3f(Eigen::Vector3f::Zero());
+    const Eigen::Vector3f d = traced ? Eigen::Vector3f(directions[i].cast<float>()) : Eigen::Vector3f(Eigen::Vector3f::UnitZ());
+    packet.org_x[i] = o.x();
+    packet.org_y[i] = o.y();
+    packet.org_z[i] = o.z();
+    packet.dir_x[i] = d.x();
+    packet.dir_y[i] = d.y();
+    packet.dir_z[i] = d.z();
+    packet.tnear[i] = float(t_near);
+    packet.tfar[i] = std::numeric_limits<float>::infinity();
+    packet.mask[i] = 0xFFFFFFFFu;
+    packet.flags[i] = 0;
+    packet.time[i] = 0;
+  }
 }
 
 }  // namespace
@@ -130,41 +158,59 @@ std::optional<Hit> Scene::intersect(const Eigen::Vector3d& origin, const Eigen::
   return Hit{rh.hit.primID, double(rh.ray.tfar), normals_[rh.hit.primID]};
 }
 
+bool Scene::occluded(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double t_near,
+                     double t_far) const {
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  RTCRayHit rh;
+  const Eigen::Vector3f local = origin_.to_local(origin);
+  if (!traceable(local, direction)) return false;
+  fill_ray(rh, local, direction, t_near, t_far);
+  rtcOccluded1(impl_->scene, &context, &rh.ray);
+  return rh.ray.tfar < 0;  // Embree marks a blocked ray with tfar = -inf
+}
+
+void Scene::occluded16(const std::array<Eigen::Vector3d, 16>& origins, const std::array<Eigen::Vector3d, 16>& directions,
+                       const std::array<bool, 16>& valid, double t_near, std::array<bool, 16>& blocked) const {
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  alignas(64) RTCRay16 packet;
+  alignas(64) int lanes[16];
+  fill_packet(origin_, origins, directions, valid, t_near, packet, lanes);
+  rtcOccluded16(lanes, impl_->scene, &context, &packet);
+  for (int i = 0; i < 16; ++i) blocked[i] = lanes[i] != 0 && packet.tfar[i] < 0;
+}
+
 void Scene::intersect16(const std::array<Eigen::Vector3d, 16>& origins, const std::array<Eigen::Vector3d, 16>& directions,
-                        const std::array<bool, 16>& valid, std::array<std::optional<Hit>, 16>& hits) const {
+                        const std::array<bool, 16>& valid, std::array<std::uint32_t, 16>& faces,
+                        std::array<float, 16>& distances) const {
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
   alignas(64) RTCRayHit16 packet;
   alignas(64) int lanes[16];
-  for (int i = 0; i < 16; ++i) {
-    const Eigen::Vector3f local = origin_.to_local(origins[i]);
-    const bool traced = valid[i] && traceable(local, directions[i]);
-    lanes[i] = traced ? -1 : 0;
-    // Embree's coherent path checks every lane, traced or not: an untraced lane holds a harmless ray.
-    const Eigen::Vector3f o = traced ? local : Eigen::Vector3f(Eigen::Vector3f::Zero());
-    const Eigen::Vector3f d = traced ? Eigen::Vector3f(directions[i].cast<float>()) : Eigen::Vector3f(Eigen::Vector3f::UnitZ());
-    packet.ray.org_x[i] = o.x();
-    packet.ray.org_y[i] = o.y();
-    packet.ray.org_z[i] = o.z();
-    packet.ray.dir_x[i] = d.x();
-    packet.ray.dir_y[i] = d.y();
-    packet.ray.dir_z[i] = d.z();
-    packet.ray.tnear[i] = 0;
-    packet.ray.tfar[i] = std::numeric_limits<float>::infinity();
-    packet.ray.mask[i] = 0xFFFFFFFFu;
-    packet.ray.flags[i] = 0;
-    packet.ray.time[i] = 0;
-    packet.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
-  }
+  fill_packet(origin_, origins, directions, valid, 0.0, packet.ray, lanes);
+  for (int i = 0; i < 16; ++i) packet.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
   rtcIntersect16(lanes, impl_->scene, &context, &packet);
   for (int i = 0; i < 16; ++i) {
-    if (lanes[i] == 0 || packet.hit.geomID[i] == RTC_INVALID_GEOMETRY_ID) {
+    const bool hit = lanes[i] != 0 && packet.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID;
+    faces[i] = hit ? packet.hit.primID[i] : kNoFace;
+    distances[i] = packet.ray.tfar[i];
+  }
+}
+
+void Scene::intersect16(const std::array<Eigen::Vector3d, 16>& origins, const std::array<Eigen::Vector3d, 16>& directions,
+                        const std::array<bool, 16>& valid, std::array<std::optional<Hit>, 16>& hits) const {
+  std::array<std::uint32_t, 16> faces;
+  std::array<float, 16> distances;
+  intersect16(origins, directions, valid, faces, distances);
+  for (int i = 0; i < 16; ++i) {
+    if (faces[i] == kNoFace) {
       hits[i].reset();
       continue;
     }
-    const std::uint32_t face = packet.hit.primID[i];
-    hits[i] = Hit{face, double(packet.ray.tfar[i]), normals_[face]};
+    hits[i] = Hit{faces[i], double(distances[i]), normals_[faces[i]]};
   }
 }
 

@@ -2,6 +2,8 @@
 // The Embree scene of a triangle mesh. Geometry stays in double in the mesh; Embree gets float coordinates
 // relative to a local origin (the centre of the mesh's bounds), so that UTM or ECEF magnitudes lose no precision.
 #include <Eigen/Core>
+#include <array>
+#include <limits>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -31,6 +33,20 @@ class Scene {
   // Up to 16 rays at once (Embree's packet path); `valid` marks the lanes in use.
   void intersect16(const std::array<Eigen::Vector3d, 16>& origins, const std::array<Eigen::Vector3d, 16>& directions,
                    const std::array<bool, 16>& valid, std::array<std::optional<Hit>, 16>& hits) const;
+
+  // The same query where only the face and the distance count (item buffers): `faces` gets kNoFace on the lanes
+  // that hit nothing or are not in use.
+  static constexpr std::uint32_t kNoFace = 0xFFFFFFFFu;
+  void intersect16(const std::array<Eigen::Vector3d, 16>& origins, const std::array<Eigen::Vector3d, 16>& directions,
+                   const std::array<bool, 16>& valid, std::array<std::uint32_t, 16>& faces,
+                   std::array<float, 16>& distances) const;
+  // Whether anything is hit along origin + t·direction, t in [t_near, t_far]: Embree's any-hit query, cheaper
+  // than intersect() where only the answer counts (shadow rays).
+  bool occluded(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double t_near = 0,
+                double t_far = std::numeric_limits<double>::infinity()) const;
+  // Up to 16 of them at once; `blocked` is false on the lanes not in use.
+  void occluded16(const std::array<Eigen::Vector3d, 16>& origins, const std::array<Eigen::Vector3d, 16>& directions,
+                  const std::array<bool, 16>& valid, double t_near, std::array<bool, 16>& blocked) const;
 
   const LocalOrigin& local_origin() const { return origin_; }
   const mesh::TriangleMesh& mesh() const { return mesh_; }

@@ -2,7 +2,9 @@
 
 #include <tbb/parallel_for.h>
 
+#include <array>
 #include <atomic>
+#include <optional>
 #include <chrono>
 #include <cmath>
 
@@ -30,33 +32,48 @@ ShadowBuffer render_shadow_buffer(const raycast::Scene& scene, const sensor::Sen
   const Eigen::Vector3d up = options.up.normalized();
   out.offset = shadow_ray_offset(scene.mesh(), options.relative_offset);
   std::atomic<std::size_t> rays{0};
+  // Per row, packets of 16 pixels: their primary rays, then one occlusion ray toward the sun per front-lit hit.
   tbb::parallel_for(0, h, [&](int y) {
     std::size_t local_rays = 0;
-    for (int x = 0; x < w; ++x) {
-      const auto ray = sensor.ray({x + 0.5, y + 0.5});
-      if (!ray) continue;
-      const auto hit = scene.intersect(ray->origin, ray->direction);
-      if (!hit) continue;
-      out.ids.at(x, y) = hit->face + 1;
-      // The normal that faces the viewer: a face seen from behind is lit from the side the viewer sees.
-      Eigen::Vector3d normal = hit->geometric_normal;
-      if (normal.dot(ray->direction) > 0) normal = -normal;
-      const double cosine = normal.dot(toward_sun);
-      out.cos_incidence.at(x, y) = float(cosine);
-      out.cos_up.at(x, y) = float(normal.dot(up));
-      if (cosine <= 0) {
-        out.delta_cos.at(x, y) = 0;
-        out.mask.at(x, y) = kAttached;
-        continue;
+    for (int x0 = 0; x0 < w; x0 += 16) {
+      std::array<Eigen::Vector3d, 16> origins, directions, points, normals;
+      points.fill(Eigen::Vector3d::Zero());
+      std::array<bool, 16> valid{}, lit_side{}, blocked{};
+      std::array<std::optional<raycast::Hit>, 16> hits;
+      for (int l = 0; l < 16; ++l) {
+        const auto ray = x0 + l < w ? sensor.ray({x0 + l + 0.5, y + 0.5}) : std::nullopt;
+        valid[l] = bool(ray);
+        origins[l] = ray ? ray->origin : Eigen::Vector3d::Zero();
+        directions[l] = ray ? ray->direction : Eigen::Vector3d::UnitZ();
       }
-      const Eigen::Vector3d point = ray->origin + hit->distance * ray->direction;
-      ++local_rays;
-      if (blocked_toward_sun(scene, point, normal, toward_sun, out.offset)) {
-        out.delta_cos.at(x, y) = 0;
-        out.mask.at(x, y) = kCast;
-      } else {
-        out.delta_cos.at(x, y) = float(cosine);
-        out.mask.at(x, y) = kLit;
+      scene.intersect16(origins, directions, valid, hits);
+      for (int l = 0; l < 16; ++l) {
+        if (!hits[l]) continue;
+        const int x = x0 + l;
+        out.ids.at(x, y) = hits[l]->face + 1;
+        // The normal that faces the viewer: a face seen from behind is lit from the side the viewer sees.
+        normals[l] = hits[l]->geometric_normal;
+        if (normals[l].dot(directions[l]) > 0) normals[l] = -normals[l];
+        const double cosine = normals[l].dot(toward_sun);
+        out.cos_incidence.at(x, y) = float(cosine);
+        out.cos_up.at(x, y) = float(normals[l].dot(up));
+        if (cosine <= 0) {
+          out.delta_cos.at(x, y) = 0;
+          out.mask.at(x, y) = kAttached;
+          continue;
+        }
+        lit_side[l] = true;
+        ++local_rays;
+        points[l] = origins[l] + hits[l]->distance * directions[l] + out.offset * normals[l];
+      }
+      std::array<Eigen::Vector3d, 16> suns;
+      suns.fill(toward_sun);
+      scene.occluded16(points, suns, lit_side, out.offset, blocked);
+      for (int l = 0; l < 16; ++l) {
+        if (!lit_side[l]) continue;
+        const int x = x0 + l;
+        out.delta_cos.at(x, y) = blocked[l] ? 0.f : out.cos_incidence.at(x, y);
+        out.mask.at(x, y) = blocked[l] ? kCast : kLit;
       }
     }
     rays += local_rays;

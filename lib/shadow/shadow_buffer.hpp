@@ -39,7 +39,7 @@ double shadow_ray_offset(const mesh::TriangleMesh& mesh, double relative_offset)
 // the sun: the one shadow ray of a cast-shadow test.
 inline bool blocked_toward_sun(const raycast::Scene& scene, const Eigen::Vector3d& point, const Eigen::Vector3d& normal,
                                const Eigen::Vector3d& toward_sun, double offset) {
-  return bool(scene.intersect(point + offset * normal, toward_sun, offset));
+  return scene.occluded(point + offset * normal, toward_sun, offset);
 }
 
 // toward_sun: unit direction toward the sun in the scene's frame.

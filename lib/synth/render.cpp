@@ -70,28 +70,67 @@ class Evaluator {
 
   int channels() const { return channels_; }
 
-  // `shadow_rays` counts the rays toward the sun this sample casts (per thread: no shared counter here).
-  Sample at(const Eigen::Vector2d& pixel, std::vector<Candidate>& scratch, std::size_t& shadow_rays) const {
-    Sample s;
-    s.colour.fill(options_.background);
-    s.albedo.fill(NAN);
-    const auto ray = target_.ray(pixel);
-    if (!ray) return s;
-    const auto hit = scene_.intersect(ray->origin, ray->direction);
-    if (!hit) return s;
+  // The samples at `pixels` (n of them) into `out`, their primary rays cast 16 at a time and then their rays toward
+  // the sun 16 at a time. `shadow_rays` counts the latter (per thread: no shared counter here).
+  void at(const Eigen::Vector2d* pixels, std::size_t n, Sample* out, std::vector<Candidate>& scratch,
+          std::size_t& shadow_rays) const {
+    for (std::size_t base = 0; base < n; base += 16) {
+      const std::size_t lanes = std::min<std::size_t>(16, n - base);
+      std::array<Eigen::Vector3d, 16> origins, directions;
+      std::array<bool, 16> valid{}, toward_sun{}, blocked{};
+      std::array<std::optional<raycast::Hit>, 16> hits;
+      for (std::size_t l = 0; l < 16; ++l) {
+        const auto ray = l < lanes ? target_.ray(pixels[base + l]) : std::nullopt;
+        valid[l] = bool(ray);
+        origins[l] = ray ? ray->origin : Eigen::Vector3d::Zero();
+        directions[l] = ray ? ray->direction : Eigen::Vector3d::UnitZ();
+      }
+      scene_.intersect16(origins, directions, valid, hits);
+      std::array<Eigen::Vector3d, 16> sun_origins;
+      sun_origins.fill(Eigen::Vector3d::Zero());
+      std::array<Next, 16> next;
+      next.fill(Next::Done);
+      for (std::size_t l = 0; l < lanes; ++l) {
+        Sample& s = out[base + l];
+        s = Sample{};
+        s.colour.fill(options_.background);
+        s.albedo.fill(NAN);
+        if (!hits[l]) continue;
+        const Eigen::Vector3d x = origins[l] + hits[l]->distance * directions[l];
+        next[l] = surface(pixels[base + l], directions[l], *hits[l], x, s, scratch);
+        toward_sun[l] = next[l] == Next::SunRay;
+        if (toward_sun[l]) sun_origins[l] = x + shadow_offset_ * s.normal;
+      }
+      if (std::find(toward_sun.begin(), toward_sun.end(), true) != toward_sun.end()) {
+        std::array<Eigen::Vector3d, 16> suns;
+        suns.fill(options_.relight->toward_sun);
+        scene_.occluded16(sun_origins, suns, toward_sun, shadow_offset_, blocked);
+      }
+      for (std::size_t l = 0; l < lanes; ++l)
+        if (next[l] != Next::Done) light(out[base + l], next[l] == Next::SunRay, blocked[l], shadow_rays);
+    }
+  }
+
+ private:
+  enum class Next { Done, Light, SunRay };  // what a sample needs after surface()
+
+  // The surface part of a sample that hit face `hit.face` at x: geometry, candidates, the mapped value. Without a
+  // sun its colour is then its value (Done); with one it needs the light (Light), after a ray toward the sun
+  // where the face faces it (SunRay).
+  Next surface(const Eigen::Vector2d& pixel, const Eigen::Vector3d& direction, const raycast::Hit& hit,
+               const Eigen::Vector3d& x, Sample& s, std::vector<Candidate>& scratch) const {
     s.hit = true;
-    s.face = hit->face;
-    s.range = hit->distance;
-    s.normal = hit->geometric_normal.dot(ray->direction) > 0 ? -hit->geometric_normal : hit->geometric_normal;
+    s.face = hit.face;
+    s.range = hit.distance;
+    s.normal = hit.geometric_normal.dot(direction) > 0 ? -hit.geometric_normal : hit.geometric_normal;
     s.mask = 0;
-    const Eigen::Vector3d x = ray->origin + hit->distance * ray->direction;
     const auto& sel = options_.selection;
     const double footprint = sel.blend > 1 && sel.resolution_weight > 0
-                                 ? pixel_footprint(target_, x, pixel, -ray->direction, hit->distance)
+                                 ? pixel_footprint(target_, x, pixel, -direction, hit.distance)
                                  : NAN;
     scratch.clear();
-    gather_candidates(sources_, x, hit->face, s.normal, -ray->direction, footprint, sel, scratch);
-    const Choice choice = choose(scratch, sel);
+    gather_candidates(sources_, x, hit.face, s.normal, -direction, footprint, sel, scratch);
+    const Choice choice = choose(sources_, hit.face, scratch, sel);
     s.mask = choice.mask;
     if (choice.count > 0) {
       for (int c = 0; c < channels_; ++c) {
@@ -104,37 +143,41 @@ class Evaluator {
       }
       s.source = scratch[choice.candidate[0]].source;
       s.source_pixel = scratch[choice.candidate[0]].pixel;
-    } else if (sel.defaults && defaults_.seen(hit->face)) {
-      for (int c = 0; c < channels_; ++c) s.albedo[c] = defaults_.mean[std::size_t(hit->face) * channels_ + c];
+    } else if (sel.defaults && defaults_.seen(hit.face)) {
+      for (int c = 0; c < channels_; ++c) s.albedo[c] = defaults_.mean[std::size_t(hit.face) * channels_ + c];
       s.mask |= kDefaultFilled;
     } else if (sel.defaults) {
       for (int c = 0; c < channels_; ++c) s.albedo[c] = defaults_.global[c];
       s.mask |= kDefaultFilled | kNoInformation;
     } else {
       s.mask |= kNoInformation;
-      return s;  // the background value, with the geometry of the hit
+      return Next::Done;  // the background value, with the geometry of the hit
     }
     if (!options_.relight) {
       s.colour = s.albedo;
-      return s;
+      return Next::Done;
     }
-    const Relight& r = *options_.relight;
-    const double cosine = s.normal.dot(r.toward_sun);
+    const double cosine = s.normal.dot(options_.relight->toward_sun);
     s.cos_incidence = float(cosine);
-    if (cosine <= 0) {
-      s.shade = shadow::kAttached;
-    } else {
+    s.shade = cosine <= 0 ? shadow::kAttached : shadow::kLit;  // kLit until the ray toward the sun says otherwise
+    return cosine > 0 ? Next::SunRay : Next::Light;
+  }
+
+  // The light of a relit sample whose surface() is done: `cast` whether it sent a ray toward the sun, `blocked`
+  // what the ray met.
+  void light(Sample& s, bool cast, bool blocked, std::size_t& shadow_rays) const {
+    const Relight& r = *options_.relight;
+    if (cast) {
       ++shadow_rays;
-      s.shade = shadow::blocked_toward_sun(scene_, x, s.normal, r.toward_sun, shadow_offset_) ? shadow::kCast
-                                                                                               : shadow::kLit;
+      s.shade = blocked ? shadow::kCast : shadow::kLit;
     }
     const bool in_shade = s.shade != shadow::kLit;
+    const double cosine = s.normal.dot(r.toward_sun);
     const double view = r.sky_view ? (1 + s.normal.dot(r.up.normalized())) / 2 : 1.0;
     for (int c = 0; c < channels_; ++c) {
       const auto& l = r.light.channels[r.light.channels.size() == 1 ? 0 : std::size_t(c)];
       s.colour[c] = float(light::intensity_of(l, s.albedo[c], in_shade, in_shade ? 0 : cosine, view));
     }
-    return s;
   }
 
  private:
@@ -200,28 +243,42 @@ class PixelSampler {
   PixelSampler(const Evaluator& eval, const RenderOptions& options, int width, bool centre_wanted, BandCounts& counts)
       : eval_(eval), options_(options), width_(width), counts_(counts),
         // The pixel-centre sample carries the ground truth; it is one of the k×k samples when k is odd.
-        cast_centre_(centre_wanted || options.adaptive || options.supersampling % 2 == 1) {}
+        cast_centre_(centre_wanted || options.adaptive || options.supersampling % 2 == 1),
+        // k×k grids are cast for this many pixels at a time: packets stay full, the buffer stays small.
+        chunk_(std::max(1, 256 / (options.supersampling * options.supersampling))) {}
 
   void begin_band(int first_row) {
     if (options_.adaptive) corner_row(first_row, upper_);
   }
+  // The row's shared samples: its lower corners (adaptive) and its pixel centres, each row in one batch.
   void begin_row(int y) {
     if (options_.adaptive) corner_row(y + 1, lower_);
+    grid_first_ = grid_end_ = 0;
+    if (!cast_centre_) return;
+    positions_.clear();
+    for (int x = 0; x < width_; ++x) positions_.emplace_back(x + 0.5, y + 0.5);
+    centres_.resize(std::size_t(width_));
+    eval_.at(positions_.data(), positions_.size(), centres_.data(), scratch_, counts_.shadow_rays);
+    counts_.rays += std::size_t(width_);
   }
   void end_row() {
     if (options_.adaptive) std::swap(upper_, lower_);
   }
 
   // The pixel's value into `value`; its centre sample, when one was cast.
-  const std::optional<Sample>& pixel(int x, int y, std::array<double, kMaxChannels>& value) {
-    centre_.reset();
-    if (cast_centre_) {
-      centre_ = eval_.at({x + 0.5, y + 0.5}, scratch_, counts_.shadow_rays);
-      ++counts_.rays;
-    }
+  const Sample* pixel(int x, int y, std::array<double, kMaxChannels>& value) {
+    centre_ = cast_centre_ ? &centres_[std::size_t(x)] : nullptr;
+    pixel_rays_ = cast_centre_ ? 1 : 0;
     const int channels = eval_.channels(), k = options_.supersampling;
+    if (!options_.adaptive && k == 1 && centre_) {  // one sample, the centre: its colour is the pixel's
+      for (int c = 0; c < channels; ++c) value[c] = double(centre_->colour[c]);
+      return centre_;
+    }
     if (!options_.adaptive) {
-      grid(k, x, y);
+      if (x >= grid_end_) cast_grids(k, x, std::min(x + chunk_, width_), y);
+      pixel_rays_ += std::size_t(k * k) - (centre_ && k % 2 == 1 ? 1 : 0);
+      const auto first = grids_.begin() + std::ptrdiff_t(x - grid_first_) * k * k;
+      samples_.assign(first, first + k * k);
     } else {
       samples_ = {upper_[x], upper_[x + 1], lower_[x], lower_[x + 1], *centre_};
       if (!disagree(samples_, channels, options_)) {
@@ -233,7 +290,10 @@ class PixelSampler {
       }
       ++counts_.refined;
       for (int n = 4;; n *= 2) {
-        grid(std::min(n, k), x, y);
+        const int side = std::min(n, k);
+        cast_grids(side, x, x + 1, y);
+        pixel_rays_ += std::size_t(side * side) - (side % 2 == 1 ? 1 : 0);
+        samples_.assign(grids_.begin(), grids_.begin() + side * side);
         if (n >= k || !disagree(samples_, channels, options_)) break;
       }
     }
@@ -245,27 +305,41 @@ class PixelSampler {
     return centre_;
   }
 
+  // The rays the last pixel() cast for that pixel alone (an adaptive pixel's corners are shared: not counted).
+  std::size_t pixel_rays() const { return pixel_rays_; }
+
   // The sample whose mask the pixel counts: the centre, else the first of the grid.
   const Sample& reference() const { return centre_ ? *centre_ : samples_.front(); }
 
  private:
   void corner_row(int cy, std::vector<Sample>& row) {
-    row.clear();
-    for (int cx = 0; cx <= width_; ++cx) row.push_back(eval_.at({double(cx), double(cy)}, scratch_, counts_.shadow_rays));
+    positions_.clear();
+    for (int cx = 0; cx <= width_; ++cx) positions_.emplace_back(double(cx), double(cy));
+    row.resize(positions_.size());
+    eval_.at(positions_.data(), positions_.size(), row.data(), scratch_, counts_.shadow_rays);
     counts_.rays += std::size_t(width_) + 1;
   }
 
-  void grid(int n, int x, int y) {
-    samples_.clear();
-    for (int sy = 0; sy < n; ++sy)
-      for (int sx = 0; sx < n; ++sx) {
-        if (centre_ && n % 2 == 1 && sx == n / 2 && sy == n / 2) {
-          samples_.push_back(*centre_);
-          continue;
-        }
-        samples_.push_back(eval_.at({x + (sx + 0.5) / n, y + (sy + 0.5) / n}, scratch_, counts_.shadow_rays));
-        ++counts_.rays;
-      }
+  // The n×n grids of pixels [x0, x1) of row y into grids_ (n² samples a pixel, in row-major order), in one batch;
+  // an odd grid's middle sample is the pixel's centre, already cast.
+  void cast_grids(int n, int x0, int x1, int y) {
+    const bool reuse_centre = centre_ && n % 2 == 1;
+    positions_.clear();
+    for (int x = x0; x < x1; ++x)
+      for (int sy = 0; sy < n; ++sy)
+        for (int sx = 0; sx < n; ++sx)
+          if (!(reuse_centre && sx == n / 2 && sy == n / 2)) positions_.emplace_back(x + (sx + 0.5) / n, y + (sy + 0.5) / n);
+    cast_.resize(positions_.size());
+    eval_.at(positions_.data(), positions_.size(), cast_.data(), scratch_, counts_.shadow_rays);
+    counts_.rays += positions_.size();
+    grids_.clear();
+    std::size_t next = 0;
+    for (int x = x0; x < x1; ++x)
+      for (int sy = 0; sy < n; ++sy)
+        for (int sx = 0; sx < n; ++sx)
+          grids_.push_back(reuse_centre && sx == n / 2 && sy == n / 2 ? centres_[std::size_t(x)] : cast_[next++]);
+    grid_first_ = x0;
+    grid_end_ = x1;
   }
 
   const Evaluator& eval_;
@@ -273,9 +347,13 @@ class PixelSampler {
   int width_;
   BandCounts& counts_;
   bool cast_centre_;
+  int chunk_;
   std::vector<Candidate> scratch_;
-  std::vector<Sample> samples_, upper_, lower_;
-  std::optional<Sample> centre_;
+  std::vector<Eigen::Vector2d> positions_;
+  std::vector<Sample> samples_, upper_, lower_, centres_, cast_, grids_;
+  int grid_first_ = 0, grid_end_ = 0;  // the pixels whose grids grids_ holds
+  const Sample* centre_ = nullptr;
+  std::size_t pixel_rays_ = 0;
 };
 
 // The ground-truth layers asked for, allocated at the view's size, filled from pixel-centre samples.
@@ -373,12 +451,11 @@ RenderResult render_view(const raycast::Scene& scene, const sensor::Sensor& targ
     for (int y = rows.begin(); y != rows.end(); ++y) {
       sampler.begin_row(y);
       for (int x = 0; x < w; ++x) {
-        const std::size_t rays_before = counts.rays;
-        const auto& centre = sampler.pixel(x, y, value);
+        const Sample* centre = sampler.pixel(x, y, value);
         for (int c = 0; c < channels; ++c) out.image.at(x, y, c) = float(value[c]);
         counts.count_mask(sampler.reference().mask);
         // Adaptive: a pixel's share of the corners it shares with its neighbours counts as one sample.
-        truth.record_samples(x, y, counts.rays - rays_before + (options.adaptive ? 1 : 0));
+        truth.record_samples(x, y, sampler.pixel_rays() + (options.adaptive ? 1 : 0));
         if (centre) truth.record(x, y, *centre);
       }
       sampler.end_row();

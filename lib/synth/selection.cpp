@@ -27,6 +27,19 @@ bool sees(const Source& s, int px, int py, std::uint32_t face, double range, con
   return std::abs(double(s.buffer.depth.at(px, py)) - range) <= o.depth_tolerance * range;
 }
 
+// Whether all 3x3 pixels around (px, py) pass the visibility test. Most of them show the face itself: compared
+// a row at a time, the depth test only where they do not.
+bool neighbourhood_sees(const Source& s, int px, int py, std::uint32_t face, double range, const SelectionOptions& o) {
+  const auto& ids = s.buffer.ids;
+  if (px < 1 || py < 1 || px + 1 >= ids.width || py + 1 >= ids.height) return false;  // a neighbour is outside
+  for (int y = py - 1; y <= py + 1; ++y) {
+    const std::uint32_t* row = &ids.at(px - 1, y);
+    for (int dx = 0; dx < 3; ++dx)
+      if (row[dx] != face + 1 && !sees(s, px - 1 + dx, y, face, range, o)) return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 void gather_candidates(const SourceSet& sources, const Eigen::Vector3d& x, std::uint32_t face,
@@ -47,13 +60,12 @@ void gather_candidates(const SourceSet& sources, const Eigen::Vector3d& x, std::
     c.pixel = *p;
     c.cos_orientation = cos_orientation;
     c.cos_priority = toward_view.dot(line->toward_sensor);
-    c.neighbourhood_ok = true;
-    for (int dy = -1; dy <= 1 && c.neighbourhood_ok; ++dy)
-      for (int dx = -1; dx <= 1; ++dx)
-        if (!sees(source, px + dx, py + dy, face, line->range, options)) {
-          c.neighbourhood_ok = false;
-          break;
-        }
+    c.range = line->range;
+    // A blend needs every candidate's test; a single source only the winner's (choose()).
+    if (options.neighbourhood && options.blend > 1) {
+      c.neighbourhood_ok = neighbourhood_sees(source, px, py, face, line->range, options);
+      c.neighbourhood_tested = true;
+    }
     if (options.blend > 1 && options.resolution_weight > 0 && footprint > 0) {
       const double own = pixel_footprint(*source.sensor, x, *p, line->toward_sensor, line->range);
       c.resolution_penalty = std::isfinite(own) ? std::max(0.0, std::log(own / footprint)) : 0;
@@ -62,27 +74,52 @@ void gather_candidates(const SourceSet& sources, const Eigen::Vector3d& x, std::
   }
 }
 
-Choice choose(const std::vector<Candidate>& candidates, const SelectionOptions& o) {
+namespace {
+
+double single_source_score(const Candidate& c, const SelectionOptions& o) {
+  return (o.priority ? o.priority_weight * c.cos_priority : 0) + (o.orientation ? o.orientation_weight * c.cos_orientation : 0);
+}
+
+// The best-scoring candidate that passes the neighbourhood test, testing in the order of the score (ties: the
+// first); -1 where none passes. The same answer as testing all and taking the best of those that pass.
+int best_in_neighbourhood(const SourceSet& sources, std::uint32_t face, std::vector<Candidate>& candidates,
+                          const SelectionOptions& o) {
+  for (;;) {
+    int best = -1;
+    for (int i = 0; i < int(candidates.size()); ++i) {
+      const auto& c = candidates[i];
+      if (c.neighbourhood_tested && !c.neighbourhood_ok) continue;
+      if (best < 0 || single_source_score(c, o) > single_source_score(candidates[best], o)) best = i;
+    }
+    if (best < 0) return -1;
+    Candidate& c = candidates[best];
+    if (!c.neighbourhood_tested) {
+      c.neighbourhood_ok = neighbourhood_sees(*sources[c.source], int(c.pixel.x()), int(c.pixel.y()), face, c.range, o);
+      c.neighbourhood_tested = true;
+    }
+    if (c.neighbourhood_ok) return best;
+  }
+}
+
+}  // namespace
+
+Choice choose(const SourceSet& sources, std::uint32_t face, std::vector<Candidate>& candidates,
+              const SelectionOptions& o) {
   Choice choice;
   if (candidates.empty()) return choice;
-  // The neighbourhood test first: only where no source passes it do the others count (and the pixel says so).
-  std::vector<int> pool;
-  for (int i = 0; i < int(candidates.size()); ++i)
-    if (!o.neighbourhood || candidates[i].neighbourhood_ok) pool.push_back(i);
-  if (pool.empty()) {
-    choice.mask |= kNeighbourhoodFailed;
-    pool.resize(candidates.size());
-    std::iota(pool.begin(), pool.end(), 0);
-  }
-  const double tangential = std::cos(o.tangential_deg * M_PI / 180);
+  // The same options come with every sample of a render: their cosine once per thread, not once per sample.
+  thread_local double tangential_deg = NAN, tangential = NAN;
+  if (!(o.tangential_deg == tangential_deg)) tangential_deg = o.tangential_deg, tangential = std::cos(o.tangential_deg * M_PI / 180);
   if (o.blend <= 1) {
-    int best = pool.front();
-    double best_score = -INFINITY;
-    for (int i : pool) {
-      const auto& c = candidates[i];
-      const double score = (o.priority ? o.priority_weight * c.cos_priority : 0) +
-                           (o.orientation ? o.orientation_weight * c.cos_orientation : 0);
-      if (score > best_score) best_score = score, best = i;  // ties (criteria off) keep the first source
+    // The neighbourhood test first: only where no source passes it do the others count (and the pixel says so).
+    int best = o.neighbourhood ? best_in_neighbourhood(sources, face, candidates, o) : -1;
+    if (best < 0) {
+      if (o.neighbourhood) choice.mask |= kNeighbourhoodFailed;
+      double best_score = -INFINITY;
+      for (int i = 0; i < int(candidates.size()); ++i) {
+        const double score = single_source_score(candidates[i], o);
+        if (score > best_score) best_score = score, best = i;  // ties (criteria off) keep the first source
+      }
     }
     choice.count = 1;
     choice.candidate[0] = best;
@@ -90,10 +127,15 @@ Choice choose(const std::vector<Candidate>& candidates, const SelectionOptions& 
     if (candidates[best].cos_orientation < tangential) choice.mask |= kTangential;
     return choice;
   }
+  const bool any_passes = !o.neighbourhood || std::any_of(candidates.begin(), candidates.end(),
+                                                           [](const Candidate& c) { return c.neighbourhood_ok; });
+  if (!any_passes) choice.mask |= kNeighbourhoodFailed;
+  const auto in_pool = [&](const Candidate& c) { return !o.neighbourhood || !any_passes || c.neighbourhood_ok; };
   // Unstructured-lumigraph blending: penalties, the n best, weights falling to zero at the (n+1)-th penalty.
   std::vector<std::pair<double, int>> ranked;
-  for (int i : pool) {
+  for (int i = 0; i < int(candidates.size()); ++i) {
     const auto& c = candidates[i];
+    if (!in_pool(c)) continue;
     const double penalty = (o.priority ? o.priority_weight * (1 - c.cos_priority) : 0) +
                            (o.orientation ? o.orientation_weight * (1 - c.cos_orientation) : 0) +
                            o.resolution_weight * c.resolution_penalty;

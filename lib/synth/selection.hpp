@@ -45,6 +45,10 @@ struct Candidate {
   double cos_priority = 0;     // between the directions toward the new view and toward the source
   double cos_orientation = 0;  // between the surface normal and the direction toward the source
   double resolution_penalty = 0;  // max(0, log(source footprint / new footprint))
+  double range = 0;               // from the source to the point
+  // The neighbourhood test (9 lookups) is made only where it can change the choice: for a single source, on the
+  // candidates in the order of their score until one passes (choose()).
+  bool neighbourhood_tested = false;
   bool neighbourhood_ok = false;
 };
 
@@ -63,7 +67,10 @@ void gather_candidates(const SourceSet& sources, const Eigen::Vector3d& x, std::
                        const Eigen::Vector3d& normal, const Eigen::Vector3d& toward_view, double footprint,
                        const SelectionOptions& options, std::vector<Candidate>& out);
 
-Choice choose(const std::vector<Candidate>& candidates, const SelectionOptions& options);
+// The source (or the blend) for the point on `face` that gave `candidates` (gather_candidates() with the same
+// sources and options); makes the neighbourhood tests gather_candidates() left to it.
+Choice choose(const SourceSet& sources, std::uint32_t face, std::vector<Candidate>& candidates,
+              const SelectionOptions& options);
 
 // The size of a sensor's pixel at x (scene units), from projecting x and a point beside it.
 double pixel_footprint(const sensor::Sensor& sensor, const Eigen::Vector3d& x, const Eigen::Vector2d& pixel,

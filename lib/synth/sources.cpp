@@ -333,13 +333,14 @@ Source textured_source(const raycast::Scene& scene, std::unique_ptr<sensor::Sens
   Source s;
   s.name = name;
   s.image = Image<float>(sensor->width(), sensor->height(), 1, 0.f);
-  for (int y = 0; y < s.image.height; ++y)
+  tbb::parallel_for(0, s.image.height, [&](int y) {
     for (int x = 0; x < s.image.width; ++x) {
       const auto ray = sensor->ray({x + 0.5, y + 0.5});
       if (!ray) continue;
       if (const auto hit = scene.intersect(ray->origin, ray->direction))
         s.image.at(x, y) = float(texture(ray->origin + hit->distance * ray->direction));
     }
+  });
   s.buffer = raycast::render_item_buffer(scene, *sensor);
   s.gain = {1.0};
   s.offset = {0.0};

@@ -161,3 +161,57 @@ TEST_CASE("adaptive supersampling refines only where faces meet, and agrees with
   CHECK(adaptive.rays < full.rays / 5);
   CHECK(differ <= object / 500);
 }
+
+TEST_CASE("occlusion queries, single and 16 at a time, agree with closest-hit queries", "[raycast]") {
+  const auto cube = unit_cube();
+  const raycast::Scene scene(cube);
+  // Rays from a grid of points around the cube toward a fixed direction: some pass it, some meet it, some start
+  // inside it; t_near and t_far cut some of the hits off.
+  const Vector3d direction = Vector3d(0.3, -0.5, 0.8).normalized();
+  std::array<Vector3d, 16> origins, directions;
+  std::array<bool, 16> valid{}, blocked{};
+  int lane = 0, met = 0, checked = 0;
+  for (int i = 0; i < 12; ++i)
+    for (int j = 0; j < 12; ++j)
+      for (int k = 0; k < 4; ++k) {
+        const Vector3d o(-1 + 0.25 * i, -1 + 0.25 * j, -1.5 + 0.9 * k);
+        const double t_near = (i + j) % 3 == 0 ? 0.4 : 0.0, t_far = (i + k) % 5 == 0 ? 1.0 : INFINITY;
+        const bool expected = bool(scene.intersect(o, direction, t_near, t_far));
+        CHECK(scene.occluded(o, direction, t_near, t_far) == expected);
+        met += expected;
+        if (t_near == 0 && std::isinf(t_far)) {
+          origins[lane] = o, directions[lane] = direction, valid[lane] = (i + j + k) % 7 != 0;
+          if (++lane == 16) {
+            scene.occluded16(origins, directions, valid, 0.0, blocked);
+            for (int l = 0; l < 16; ++l) {
+              CHECK(blocked[l] == (valid[l] && bool(scene.intersect(origins[l], directions[l]))));
+              ++checked;
+            }
+            lane = 0;
+          }
+        }
+      }
+  CHECK(met > 50);
+  CHECK(checked > 200);
+}
+
+TEST_CASE("tiled packets give the item buffer of single rays", "[raycast]") {
+  const auto cube = unit_cube();
+  const raycast::Scene scene(cube);
+  const camera::Camera cam(camera::Model::OpenCV, 203, 149, {180, 185, 101, 74, -0.1, 0.02, 0.001, -0.002});
+  const Eigen::Quaterniond q(Eigen::AngleAxisd(0.4, Vector3d(1, -1, 0.3).normalized()));
+  const Rigid3 pose{q, -(q * Vector3d(0.1, -0.6, -2.8))};
+  raycast::ItemBufferOptions single;
+  single.packets = false;
+  const auto a = raycast::render_item_buffer(scene, cam, pose, single);
+  const auto b = raycast::render_item_buffer(scene, cam, pose, {});
+  std::size_t differing = 0, visible = 0;
+  for (std::size_t i = 0; i < a.ids.pixels.size(); ++i) {
+    differing += a.ids.pixels[i] != b.ids.pixels[i];
+    visible += a.ids.pixels[i] != 0;
+    if (a.ids.pixels[i] == b.ids.pixels[i] && a.ids.pixels[i]) CHECK(a.depth.pixels[i] == b.depth.pixels[i]);
+  }
+  CHECK(visible > 2000);
+  CHECK(differing <= 3);  // a ray through an edge two faces share may go to either
+  CHECK(a.rays == b.rays);
+}

@@ -41,7 +41,7 @@ tools="umbra-make-sample umbra-import-colmap umbra-import-mesh umbra-align umbra
        umbra-albedo umbra-make-pyramid umbra-plan umbra-georef umbra-import-rpc umbra-register umbra-fit-sensor umbra-ortho
        umbra-render sgbm-disparity umbra-triangulate umbra-eval-disparity umbra-eval-dsm shadow-threshold umbra-eval-shadow
        umbra-dataset umbra-report
-       umbra-itembuf umbra-shadowbuf umbra-bench"
+       umbra-itembuf umbra-shadowbuf umbra-bench umbra-bench-speed"
 for tool in $tools; do
   help=$("$tool" --help) || fail "$tool --help exits non-zero"
   grep -q "^Examples" <<< "$help" || fail "$tool --help shows no example"
