@@ -176,9 +176,15 @@ std::optional<RpcPixel> RpcCamera::project(const GroundPoint& g) const {
 
 std::optional<RpcLocalization> RpcCamera::localize(const Eigen::Vector2d& pixel, double height_m, int max_iterations,
                                                    double tolerance_px) const {
+  return localize_from({rpc_.lon_off, rpc_.lat_off}, pixel, height_m, max_iterations, tolerance_px);
+}
+
+std::optional<RpcLocalization> RpcCamera::localize_from(const Eigen::Vector2d& start_lon_lat, const Eigen::Vector2d& pixel,
+                                                        double height_m, int max_iterations, double tolerance_px) const {
   if (!std::isfinite(pixel.x()) || !std::isfinite(pixel.y()) || !std::isfinite(height_m)) return std::nullopt;
   if (!(std::abs((height_m - rpc_.height_off) / rpc_.height_scale) <= kExtrapolationLimit)) return std::nullopt;
-  Eigen::Vector2d ll(rpc_.lon_off, rpc_.lat_off);
+  if (!start_lon_lat.allFinite()) return std::nullopt;
+  Eigen::Vector2d ll = start_lon_lat;
   for (int iteration = 1; iteration <= max_iterations; ++iteration) {
     const auto e = evaluate(ll.x(), ll.y(), height_m, true);
     if (!e.finite) return std::nullopt;

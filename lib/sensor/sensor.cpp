@@ -47,12 +47,37 @@ RpcSensor::RpcSensor(camera::RpcCamera rpc, geo::Frame frame, Eigen::Vector2d im
   if (!frame_.georeferenced() || !frame_.cartesian())
     throw Error("RPC sensor: the scene's frame must be a georeferenced Cartesian frame (enu or ecef); convert UTM or "
                 "other data with umbra-georef");
+  start_.step = std::max(16, (std::max(rpc_.width(), rpc_.height()) + 127) / 128);
+  start_.columns = rpc_.width() / start_.step + 2;
+  start_.rows = rpc_.height() / start_.step + 2;
+  const Eigen::Vector2d nowhere(NAN, NAN);
+  for (int j = 0; j < start_.rows; ++j)
+    for (int i = 0; i < start_.columns; ++i) {
+      const Eigen::Vector2d at(i * start_.step, j * start_.step);
+      const auto top = rpc_.localize(at, rpc_.max_height()), bottom = rpc_.localize(at, rpc_.min_height());
+      start_.top.push_back(top ? Eigen::Vector2d(top->ground.lon_deg, top->ground.lat_deg) : nowhere);
+      start_.bottom.push_back(bottom ? Eigen::Vector2d(bottom->ground.lon_deg, bottom->ground.lat_deg) : nowhere);
+    }
+}
+
+std::optional<Eigen::Vector2d> RpcSensor::start_at(const std::vector<Eigen::Vector2d>& nodes,
+                                                   const Eigen::Vector2d& at) const {
+  const double u = at.x() / start_.step, v = at.y() / start_.step;
+  if (!(u >= 0 && v >= 0 && u < start_.columns - 1 && v < start_.rows - 1)) return std::nullopt;
+  const int i = int(u), j = int(v);
+  const double fu = u - i, fv = v - j;
+  const auto node = [&](int di, int dj) { return nodes[std::size_t(j + dj) * start_.columns + std::size_t(i + di)]; };
+  const Eigen::Vector2d start = (1 - fv) * ((1 - fu) * node(0, 0) + fu * node(1, 0)) + fv * ((1 - fu) * node(0, 1) + fu * node(1, 1));
+  if (!start.allFinite()) return std::nullopt;
+  return start;
 }
 
 std::optional<WorldRay> RpcSensor::ray(const Eigen::Vector2d& pixel) const {
   const Eigen::Vector2d at = pixel - image_shift_;
-  const auto top = rpc_.localize(at, rpc_.max_height());
-  const auto bottom = rpc_.localize(at, rpc_.min_height());
+  const auto top_start = start_at(start_.top, at), bottom_start = start_at(start_.bottom, at);
+  const auto top = top_start ? rpc_.localize_from(*top_start, at, rpc_.max_height()) : rpc_.localize(at, rpc_.max_height());
+  const auto bottom =
+      bottom_start ? rpc_.localize_from(*bottom_start, at, rpc_.min_height()) : rpc_.localize(at, rpc_.min_height());
   if (!top || !bottom) return std::nullopt;
   const Eigen::Vector3d a = frame_.local_from_geodetic({top->ground.lat_deg, top->ground.lon_deg, top->ground.height_m});
   const Eigen::Vector3d b =

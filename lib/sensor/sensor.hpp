@@ -79,9 +79,19 @@ class RpcSensor final : public Sensor {
   const camera::RpcCamera& rpc() const { return rpc_; }
 
  private:
+  // Exact localizations at the top and bottom heights every `step` pixels over the image (16, or more so that
+  // a side has at most 128 nodes): each ray's Newton iterations start from their bilinear interpolation, not
+  // from the RPC's centre (NaN nodes: from the centre).
+  struct StartGrid {
+    int step = 16, columns = 0, rows = 0;
+    std::vector<Eigen::Vector2d> top, bottom;  // (lon, lat) per node, row-major
+  };
+  std::optional<Eigen::Vector2d> start_at(const std::vector<Eigen::Vector2d>& nodes, const Eigen::Vector2d& at) const;
+
   camera::RpcCamera rpc_;
   geo::Frame frame_;
   Eigen::Vector2d image_shift_;
+  StartGrid start_;
 };
 
 // A nadir orthographic camera over a map grid: each cell looks straight down (along the ellipsoid normal) from

@@ -1,6 +1,9 @@
 #include "synth/sources.hpp"
 
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+
+#include <exception>
 
 #include <algorithm>
 #include <cmath>
@@ -173,7 +176,6 @@ nlohmann::json normalise(const std::vector<Source*>& sources, const mesh::Triang
   // the transforms stop changing, at most 50 rounds. The scale of the whole set is free: after each round the
   // source of median gain is made the identity.
   std::vector<std::size_t> used(n, 0);
-  std::vector<double> all;
   int rounds = 0;
   bool converged = false;
   // The values' scale per channel (median magnitude), for a convergence test that radiances and photos share.
@@ -201,27 +203,31 @@ nlohmann::json normalise(const std::vector<Source*>& sources, const mesh::Triang
     for (int c = 0; c < channels; ++c) {
       std::vector<double> before_gain, before_offset;
       for (const Source* src : sources) before_gain.push_back(src->gain[c]), before_offset.push_back(src->offset[c]);
+      // Faces, then sources, are independent of each other: in parallel, with the same result.
       std::vector<double> ref(faces, NAN);
-      for (std::size_t f = 0; f < faces; ++f) {
-        all.clear();
-        for (std::size_t j = 0; j < n; ++j) {
-          const float v = values[(f * n + j) * channels + c];
-          if (std::isfinite(v)) all.push_back(sources[j]->gain[c] * v + sources[j]->offset[c]);
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, faces), [&](const tbb::blocked_range<std::size_t>& range) {
+        std::vector<double> all;
+        for (std::size_t f = range.begin(); f != range.end(); ++f) {
+          all.clear();
+          for (std::size_t j = 0; j < n; ++j) {
+            const float v = values[(f * n + j) * channels + c];
+            if (std::isfinite(v)) all.push_back(sources[j]->gain[c] * v + sources[j]->offset[c]);
+          }
+          if (all.size() >= 2) ref[f] = median(all);
         }
-        if (all.size() >= 2) ref[f] = median(all);
-      }
-      for (std::size_t i = 0; i < n; ++i) {
+      });
+      tbb::parallel_for(std::size_t(0), n, [&](std::size_t i) {
         std::vector<double> m, r;
         for (std::size_t f = 0; f < faces; ++f) {
           const float own = values[(f * n + i) * channels + c];
           if (std::isfinite(own) && std::isfinite(ref[f])) m.push_back(own), r.push_back(ref[f]);
         }
         used[i] = m.size();
-        if (m.size() < 10) continue;  // too few shared faces: left as it is, and the report says so
+        if (m.size() < 10) return;  // too few shared faces: left as it is, and the report says so
         const LineFit fit = fit_line(m, r, mode == Normalisation::Affine);
         sources[i]->gain[c] = fit.gain;
         sources[i]->offset[c] = fit.offset;
-      }
+      });
       fix_gauge(c);
       for (std::size_t i = 0; i < n; ++i)
         change = std::max({change, std::abs(sources[i]->gain[c] - before_gain[i]),
@@ -267,6 +273,37 @@ void check_cached_buffer(const raycast::Scene& scene, const sensor::Sensor& sens
 
 }  // namespace
 
+namespace {
+
+// One view's source: its image, and its item buffer read from `buffer_dir` (checked) or cast.
+Source load_source(const raycast::Scene& scene, const io::View& view, std::unique_ptr<sensor::Sensor> sensor,
+                   const std::string& path, int supersampling, const std::string& buffer_dir, bool adaptive) {
+  Source s;
+  s.name = view.name;
+  s.sensor = std::move(sensor);
+  s.image = io::read_image_float(path);
+  if (s.image.width != s.sensor->width() || s.image.height != s.sensor->height())
+    throw Error(path + ": " + std::to_string(s.image.width) + "x" + std::to_string(s.image.height) +
+                " pixels, but view " + s.name + "'s camera has " + std::to_string(s.sensor->width()) + "x" +
+                std::to_string(s.sensor->height()));
+  const io::ViewFiles cached(buffer_dir, view.name);
+  if (!buffer_dir.empty() && std::filesystem::exists(cached.ids())) {
+    s.buffer.ids = io::read_image_u32(cached.ids());
+    s.buffer.depth = io::read_image_float(cached.depth());
+    check_cached_buffer(scene, *s.sensor, s.buffer, cached.ids());
+  } else {
+    raycast::ItemBufferOptions options;
+    options.supersampling = supersampling;
+    options.adaptive = adaptive && supersampling > 1;
+    s.buffer = raycast::render_item_buffer(scene, *s.sensor, options);
+  }
+  s.gain.assign(s.image.channels, 1.0);
+  s.offset.assign(s.image.channels, 0.0);
+  return s;
+}
+
+}  // namespace
+
 std::vector<Source> load_sources(const raycast::Scene& scene, const std::vector<io::View>& views,
                                  const std::optional<geo::Frame>& frame,
                                  const std::function<std::string(const io::View&)>& image_of,
@@ -280,36 +317,26 @@ std::vector<Source> load_sources(const raycast::Scene& scene, const std::vector<
     raw.push_back(sensors.back().get());
   }
   const auto reach = reaches(raw, points);
-  std::vector<Source> out;
+  std::vector<std::size_t> wanted;
   for (std::size_t i = 0; i < views.size(); ++i) {
-    if (!reach[i]) {
-      left_out.push_back(views[i].name);
-      continue;
-    }
-    Source s;
-    s.name = views[i].name;
-    s.sensor = std::move(sensors[i]);
-    const std::string path = image_of(views[i]);
-    s.image = io::read_image_float(path);
-    if (s.image.width != s.sensor->width() || s.image.height != s.sensor->height())
-      throw Error(path + ": " + std::to_string(s.image.width) + "x" + std::to_string(s.image.height) +
-                  " pixels, but view " + s.name + "'s camera has " + std::to_string(s.sensor->width()) + "x" +
-                  std::to_string(s.sensor->height()));
-    const io::ViewFiles cached(buffer_dir, views[i].name);
-    if (!buffer_dir.empty() && std::filesystem::exists(cached.ids())) {
-      s.buffer.ids = io::read_image_u32(cached.ids());
-      s.buffer.depth = io::read_image_float(cached.depth());
-      check_cached_buffer(scene, *s.sensor, s.buffer, cached.ids());
-    } else {
-      raycast::ItemBufferOptions options;
-      options.supersampling = supersampling;
-      options.adaptive = adaptive && supersampling > 1;
-      s.buffer = raycast::render_item_buffer(scene, *s.sensor, options);
-    }
-    s.gain.assign(s.image.channels, 1.0);
-    s.offset.assign(s.image.channels, 0.0);
-    out.push_back(std::move(s));
+    if (reach[i]) wanted.push_back(i);
+    else left_out.push_back(views[i].name);
   }
+  // The photos are decoded and their buffers read or cast in parallel (decoding a JPEG is one thread's work);
+  // an error is reported for the first view in the file's order that has one, whichever thread met it first.
+  std::vector<Source> out(wanted.size());
+  std::vector<std::exception_ptr> errors(wanted.size());
+  tbb::parallel_for(std::size_t(0), wanted.size(), [&](std::size_t j) {
+    try {
+      const std::size_t i = wanted[j];
+      out[j] = load_source(scene, views[i], std::move(sensors[i]), image_of(views[i]), supersampling, buffer_dir,
+                           adaptive);
+    } catch (...) {
+      errors[j] = std::current_exception();
+    }
+  });
+  for (const auto& e : errors)
+    if (e) std::rethrow_exception(e);
   return out;
 }
 

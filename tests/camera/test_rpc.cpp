@@ -89,6 +89,28 @@ TEST_CASE("RPC: synthetic model round trips and validity", "[camera][rpc]") {
   CHECK_FALSE(rpc.localize({1e7, 500}, 300));
 }
 
+TEST_CASE("RPC: localizing from a neighbour's answer gives the same point in fewer iterations", "[camera][rpc]") {
+  const RpcCamera rpc(camera::read_ossim_geom(write("warm", synthetic_geom())), 1200, 1000);
+  int from_centre = 0, from_neighbour = 0, checked = 0;
+  for (int j = 0; j <= 10; ++j)
+    for (int i = 0; i <= 10; ++i) {
+      const Eigen::Vector2d pixel(120.0 * i + 3.3, 100.0 * j + 7.1);
+      const auto cold = rpc.localize(pixel, 450);
+      REQUIRE(cold);
+      // The start a sensor interpolates from its grid: the answer 16 px away.
+      const auto neighbour = rpc.localize(pixel + Eigen::Vector2d(16, -16), 450);
+      REQUIRE(neighbour);
+      const auto warm = rpc.localize_from({neighbour->ground.lon_deg, neighbour->ground.lat_deg}, pixel, 450);
+      REQUIRE(warm);
+      CHECK(std::abs(warm->ground.lon_deg - cold->ground.lon_deg) < 1e-12);
+      CHECK(std::abs(warm->ground.lat_deg - cold->ground.lat_deg) < 1e-12);
+      CHECK(warm->residual_px < 1e-9);
+      from_centre += cold->iterations, from_neighbour += warm->iterations, ++checked;
+    }
+  CHECK(from_neighbour < from_centre);
+  CHECK_FALSE(rpc.localize_from({NAN, 45.0}, {600, 500}, 450));
+}
+
 TEST_CASE("RPC: coefficients for the image's own pixels fold in the crop and a shift", "[camera][rpc]") {
   const auto coefficients = camera::read_ossim_geom(write("crop", synthetic_geom()));
   const RpcCamera crop(coefficients, 300, 200, {250, 100});
