@@ -14,7 +14,7 @@
 #include "common/tool_app.hpp"
 #include "io/views.hpp"
 #include "mesh/mesh.hpp"
-#include "boxes.hpp"
+#include "mesh/box.hpp"
 #include "raycast/item_buffer.hpp"
 
 namespace umbra::bench {
@@ -41,7 +41,7 @@ mesh::TriangleMesh built_scene() {
       m.faces.push_back({a, b, d});
       m.faces.push_back({a, d, c});
     }
-  for (int k = 0; k < 25; ++k) bench::add_box(m, {-12.0 + 5 * (k % 5), -12.0 + 5 * (k / 5), 0}, {-9.5 + 5 * (k % 5), -10.0 + 5 * (k / 5), 1.0 + k % 4});
+  for (int k = 0; k < 25; ++k) mesh::add_box(m, {-12.0 + 5 * (k % 5), -12.0 + 5 * (k / 5), 0}, {-9.5 + 5 * (k % 5), -10.0 + 5 * (k / 5), 1.0 + k % 4});
   m.object_ids.assign(m.faces.size(), 0);
   m.source_faces.resize(m.faces.size());
   for (std::size_t i = 0; i < m.faces.size(); ++i) m.source_faces[i] = std::uint32_t(i);

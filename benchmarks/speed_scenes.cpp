@@ -3,7 +3,7 @@
 #include <cmath>
 #include <filesystem>
 
-#include "boxes.hpp"
+#include "mesh/box.hpp"
 #include "core/error.hpp"
 #include "io/views.hpp"
 
@@ -44,7 +44,7 @@ SpeedScene generated_scene(const std::string& name, int n, int boxes, int frames
   const int side = int(std::ceil(std::sqrt(double(boxes))));
   for (int k = 0; k < boxes; ++k) {
     const double x = -14.0 + 28.0 * (k % side) / std::max(side - 1, 1), y = -14.0 + 28.0 * (k / side) / std::max(side - 1, 1);
-    add_box(m, {x, y, 0}, {x + 3.0, y + 2.0, 1.0 + k % 4});
+    mesh::add_box(m, {x, y, 0}, {x + 3.0, y + 2.0, 1.0 + k % 4});
   }
   finish_mesh(m);
   const Eigen::Vector3d up = Eigen::Vector3d::UnitZ(), centre = Eigen::Vector3d::Zero();

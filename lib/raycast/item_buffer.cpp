@@ -100,30 +100,13 @@ std::size_t cast_pixel_tiles(const Scene& scene, const sensor::Sensor& sensor, D
   return without_ray;
 }
 
-}  // namespace
-
-ItemBuffer render_item_buffer(const Scene& scene, const camera::Camera& camera, const Rigid3& cam_from_world,
-                              const ItemBufferOptions& options) {
-  return render_item_buffer(scene, sensor::CentralSensor(camera, cam_from_world), options);
-}
-
-ItemBuffer render_item_buffer(const Scene& scene, const sensor::Sensor& sensor, const ItemBufferOptions& options) {
-  const int k_most = options.supersampling;
-  // Adaptive: one ray a pixel first, k×k only where a neighbour shows another face (edges and silhouettes).
-  const int k = options.adaptive ? 1 : k_most;
-  if (k_most < 1 || k_most > 16) throw Error("item buffer: supersampling must be 1..16, got " + std::to_string(k_most));
-  const auto start = std::chrono::steady_clock::now();
+// k×k rays a pixel (k > 1), a pixel row's samples at a time in packets of 16 consecutive samples, each pixel
+// the majority of its samples. Returns the samples without a ray.
+std::size_t cast_supersampled_rows(const Scene& scene, const sensor::Sensor& sensor, const ItemBufferOptions& options,
+                                   int k, ItemBuffer& out) {
   const int width = sensor.width(), height = sensor.height();
-  if (options.depth == DepthKind::Z && !sensor.axial_depth({Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ()}, 1))
-    throw Error("item buffer: z depth needs a central camera; use range depth for this sensor");
-  check_memory(double(width) * height * 8, "a " + std::to_string(width) + " x " + std::to_string(height) + " item buffer");
-  ItemBuffer out;
-  out.ids = Image<std::uint32_t>(width, height, 1, 0);
-  out.depth = Image<float>(width, height, 1, std::numeric_limits<float>::quiet_NaN());
   std::atomic<std::size_t> without_ray{0};
-
-  if (k == 1) without_ray = cast_pixel_tiles(scene, sensor, options.depth, options.packets, out);
-  if (k > 1) tbb::parallel_for(tbb::blocked_range<int>(0, height), [&](const tbb::blocked_range<int>& rows) {
+  tbb::parallel_for(tbb::blocked_range<int>(0, height), [&](const tbb::blocked_range<int>& rows) {
     const int samples_per_row = width * k;
     std::vector<Sample> samples(std::size_t(samples_per_row) * k);
     std::vector<sensor::WorldRay> rays(samples.size());
@@ -178,50 +161,84 @@ ItemBuffer render_item_buffer(const Scene& scene, const sensor::Sensor& sensor, 
     }
     without_ray += local_without_ray;
   });
+  return without_ray;
+}
+
+// Adaptive supersampling's second pass: k×k rays on the pixels whose 4 neighbours do not all show their face.
+// Returns how many pixels it refined.
+std::size_t refine_edges(const Scene& scene, const sensor::Sensor& sensor, const ItemBufferOptions& options,
+                         int k_most, ItemBuffer& out) {
+  const int width = sensor.width(), height = sensor.height();
+  std::vector<std::pair<int, int>> edges;
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) {
+      const std::uint32_t id = out.ids.at(x, y);
+      if ((x > 0 && out.ids.at(x - 1, y) != id) || (x + 1 < width && out.ids.at(x + 1, y) != id) ||
+          (y > 0 && out.ids.at(x, y - 1) != id) || (y + 1 < height && out.ids.at(x, y + 1) != id))
+        edges.emplace_back(x, y);
+    }
+  const int n = k_most * k_most;
+  tbb::parallel_for(std::size_t(0), edges.size(), [&](std::size_t e) {
+    const auto [x, y] = edges[e];
+    std::array<Sample, 256> own;
+    for (int base = 0; base < n; base += 16) {
+      std::array<Eigen::Vector3d, 16> origins, dirs;
+      std::array<bool, 16> valid{};
+      std::array<std::optional<Hit>, 16> hits;
+      std::array<sensor::WorldRay, 16> rays;
+      for (int l = 0; l < 16; ++l) {
+        const int i = base + l;
+        std::optional<sensor::WorldRay> ray;
+        if (i < n) ray = sensor.ray({x + (i % k_most + 0.5) / k_most, y + (i / k_most + 0.5) / k_most});
+        valid[l] = bool(ray);
+        if (ray) rays[l] = *ray;
+        origins[l] = valid[l] ? rays[l].origin : Eigen::Vector3d::Zero();
+        dirs[l] = valid[l] ? rays[l].direction : Eigen::Vector3d(0, 0, 1);
+      }
+      scene.intersect16(origins, dirs, valid, hits);
+      for (int l = 0; l < 16 && base + l < n; ++l) {
+        own[base + l] = Sample{};
+        if (!hits[l]) continue;
+        const double d = options.depth == DepthKind::Range ? hits[l]->distance
+                                                           : *sensor.axial_depth(rays[l], hits[l]->distance);
+        own[base + l] = Sample{hits[l]->face + 1, float(d)};
+      }
+    }
+    const Sample pixel = majority(own.data(), k_most);
+    out.ids.at(x, y) = pixel.id;
+    out.depth.at(x, y) = pixel.depth;
+  });
+  return edges.size();
+}
+
+}  // namespace
+
+ItemBuffer render_item_buffer(const Scene& scene, const camera::Camera& camera, const Rigid3& cam_from_world,
+                              const ItemBufferOptions& options) {
+  return render_item_buffer(scene, sensor::CentralSensor(camera, cam_from_world), options);
+}
+
+ItemBuffer render_item_buffer(const Scene& scene, const sensor::Sensor& sensor, const ItemBufferOptions& options) {
+  const int k_most = options.supersampling;
+  // Adaptive: one ray a pixel first, k×k only where a neighbour shows another face (edges and silhouettes).
+  const int k = options.adaptive ? 1 : k_most;
+  if (k_most < 1 || k_most > 16) throw Error("item buffer: supersampling must be 1..16, got " + std::to_string(k_most));
+  const auto start = std::chrono::steady_clock::now();
+  const int width = sensor.width(), height = sensor.height();
+  if (options.depth == DepthKind::Z && !sensor.axial_depth({Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ()}, 1))
+    throw Error("item buffer: z depth needs a central camera; use range depth for this sensor");
+  check_memory(double(width) * height * 8, "a " + std::to_string(width) + " x " + std::to_string(height) + " item buffer");
+  ItemBuffer out;
+  out.ids = Image<std::uint32_t>(width, height, 1, 0);
+  out.depth = Image<float>(width, height, 1, std::numeric_limits<float>::quiet_NaN());
+  std::size_t without_ray = 0;
+  if (k == 1) without_ray = cast_pixel_tiles(scene, sensor, options.depth, options.packets, out);
+  else without_ray = cast_supersampled_rows(scene, sensor, options, k, out);
   out.rays = std::size_t(width) * height * k * k;
   out.pixels_without_ray = without_ray / std::size_t(k * k);
   if (options.adaptive && k_most > 1) {
-    std::vector<std::pair<int, int>> edges;
-    for (int y = 0; y < height; ++y)
-      for (int x = 0; x < width; ++x) {
-        const std::uint32_t id = out.ids.at(x, y);
-        if ((x > 0 && out.ids.at(x - 1, y) != id) || (x + 1 < width && out.ids.at(x + 1, y) != id) ||
-            (y > 0 && out.ids.at(x, y - 1) != id) || (y + 1 < height && out.ids.at(x, y + 1) != id))
-          edges.emplace_back(x, y);
-      }
-    const int n = k_most * k_most;
-    tbb::parallel_for(std::size_t(0), edges.size(), [&](std::size_t e) {
-      const auto [x, y] = edges[e];
-      std::array<Sample, 256> own;
-      for (int base = 0; base < n; base += 16) {
-        std::array<Eigen::Vector3d, 16> origins, dirs;
-        std::array<bool, 16> valid{};
-        std::array<std::optional<Hit>, 16> hits;
-        std::array<sensor::WorldRay, 16> rays;
-        for (int l = 0; l < 16; ++l) {
-          const int i = base + l;
-          std::optional<sensor::WorldRay> ray;
-          if (i < n) ray = sensor.ray({x + (i % k_most + 0.5) / k_most, y + (i / k_most + 0.5) / k_most});
-          valid[l] = bool(ray);
-          if (ray) rays[l] = *ray;
-          origins[l] = valid[l] ? rays[l].origin : Eigen::Vector3d::Zero();
-          dirs[l] = valid[l] ? rays[l].direction : Eigen::Vector3d(0, 0, 1);
-        }
-        scene.intersect16(origins, dirs, valid, hits);
-        for (int l = 0; l < 16 && base + l < n; ++l) {
-          own[base + l] = Sample{};
-          if (!hits[l]) continue;
-          const double d = options.depth == DepthKind::Range ? hits[l]->distance
-                                                             : *sensor.axial_depth(rays[l], hits[l]->distance);
-          own[base + l] = Sample{hits[l]->face + 1, float(d)};
-        }
-      }
-      const Sample pixel = majority(own.data(), k_most);
-      out.ids.at(x, y) = pixel.id;
-      out.depth.at(x, y) = pixel.depth;
-    });
-    out.rays += edges.size() * std::size_t(n);
-    out.pixels_refined = edges.size();
+    out.pixels_refined = refine_edges(scene, sensor, options, k_most, out);
+    out.rays += out.pixels_refined * std::size_t(k_most * k_most);
   }
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;

@@ -76,7 +76,7 @@ TEST_CASE("outlines where the mesh itself ends are told apart from the scene's s
   mesh::TriangleMesh m;
   m.vertices = {{-2, 0, 0}, {-0.5, 0, 0}, {-0.5, 0, 1.5}, {-2, 0, 1.5}};
   m.faces = {{0, 1, 2}, {0, 2, 3}};
-  umbra::testing::add_box(m, {0.5, 0, 0}, {2, 1.5, 1.5});
+  mesh::add_box(m, {0.5, 0, 0}, {2, 1.5, 1.5});
   m.object_ids.assign(m.faces.size(), 0);
   m.source_faces.resize(m.faces.size());
   for (std::size_t i = 0; i < m.faces.size(); ++i) m.source_faces[i] = std::uint32_t(i);

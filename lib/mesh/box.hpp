@@ -1,12 +1,13 @@
 #pragma once
-// The benchmarks' building block: an axis-aligned box of 12 outward triangles appended to a mesh.
+// An axis-aligned box of 12 outward triangles appended to a mesh: the building block of generated test and
+// benchmark scenes.
 #include <Eigen/Core>
 
 #include "mesh/mesh.hpp"
 
-namespace umbra::bench {
+namespace umbra::mesh {
 
-inline void add_box(mesh::TriangleMesh& m, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+inline void add_box(TriangleMesh& m, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
   const auto base = std::uint32_t(m.vertices.size());
   for (int i = 0; i < 8; ++i)
     m.vertices.emplace_back(i & 1 ? hi.x() : lo.x(), i & 2 ? hi.y() : lo.y(), i & 4 ? hi.z() : lo.z());
@@ -15,4 +16,4 @@ inline void add_box(mesh::TriangleMesh& m, const Eigen::Vector3d& lo, const Eige
   for (const auto& f : faces) m.faces.push_back({base + f[0], base + f[1], base + f[2]});
 }
 
-}  // namespace umbra::bench
+}  // namespace umbra::mesh
