@@ -9,7 +9,7 @@ BUILD ?= build
 JOBS ?= $(shell nproc)
 DEMO ?= demo-out
 
-.PHONY: all deps build test demo bench docs sanitize-build sanitize sanitize-quick fuzz clean
+.PHONY: all deps build test demo bench error-vs-time docs sanitize-build sanitize sanitize-quick fuzz clean
 all: build
 
 # Installs the Debian packages that are missing (as root), or prints the one command that does.
@@ -34,6 +34,10 @@ SPEED_ARGS ?=
 bench: build
 	$(BUILD)/benchmarks/umbra-bench $(BENCH_ARGS)
 	$(BUILD)/benchmarks/umbra-bench-speed --table $(SPEED_ARGS)
+
+# Error against run time of the approximate stages: CSVs and one plot in bench-out/ (docs/speed.md).
+error-vs-time: build
+	$(MAKE) -f pipelines/error-vs-time.mk BIN=$(BUILD) OUT=bench-out
 
 # The reference pages' usage sections from the tools' --help (the tool_examples test checks they agree).
 docs: build

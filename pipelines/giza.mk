@@ -28,7 +28,8 @@ UTC2 ?= 2013-02-08T08:36:00Z
 all: $(OUT)/itembuf.jsonl $(OUT)/dsm.tif $(OUT)/ortho-img1.tif $(OUT)/ortho-img2.tif $(OUT)/shadows.jsonl \
      $(OUT)/albedo-img1.json $(OUT)/albedo-img2.json $(OUT)/render/img2-from-img1.json \
      $(OUT)/render/img1-relit-from-img1.json $(OUT)/render/img1-relit-from-img2.json \
-     $(OUT)/render/img1-west.json $(OUT)/render/img1-grazing.json
+     $(OUT)/render/img1-west.json $(OUT)/render/img1-grazing.json \
+     $(OUT)/registration.json $(OUT)/dsm.json
 
 $(OUT)/views.jsonl:
 	mkdir -p $(OUT)

@@ -19,7 +19,8 @@ RENDER := $(BIN)/tools/umbra-render --views $(OUT)/registered.jsonl --mesh $(OUT
 comma := ,
 
 .PHONY: all
-all: $(P)/img2-physical-from-img1.json $(P)/img2-physical-errors.json $(P)/backward.json $(P)/backward-errors.json
+all: $(P)/img2-physical-from-img1.json $(P)/img2-physical-errors.json $(P)/backward.json $(P)/backward-errors.json \
+     $(P)/img2-physical-fit.json
 
 $(P)/img2-physical.jsonl $(P)/img2-physical-fit.json &: $(OUT)/registered.jsonl $(OUT)/frame.json
 	mkdir -p $(P)

@@ -7,7 +7,10 @@ OUT ?= demo-out
 SCENE := $(OUT)/scene
 
 .PHONY: all
-all: $(OUT)/itembuf.jsonl $(OUT)/shadows.jsonl $(OUT)/albedo.jsonl $(OUT)/relit/relit.json $(OUT)/stereo/report.html $(OUT)/relit/shadow-score.json
+# With every output of the rules that write several (make looks only at the targets something needs).
+all: $(OUT)/itembuf.jsonl $(OUT)/shadows.jsonl $(OUT)/albedo.jsonl $(OUT)/relit/relit.json $(OUT)/stereo/report.html \
+     $(OUT)/relit/shadow-score.json $(OUT)/colmap-check.json $(OUT)/mesh-report.json $(OUT)/stereo/summary.json \
+     $(SCENE)/sun.json
 
 $(SCENE)/sparse/points3D.txt $(SCENE)/mesh.obj $(SCENE)/sun.json &:
 	$(BIN)/samples/umbra-make-sample $(SCENE)

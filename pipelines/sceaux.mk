@@ -11,7 +11,8 @@ MESH_FILE := $(if $(filter refine,$(MESH)),$(DATA)/mesh/scene_mesh_refine.ply,$(
 
 .PHONY: all
 all: $(OUT)/itembuf-$(MESH).jsonl $(OUT)/itembuf-$(MESH)-aligned.jsonl $(OUT)/itembuf-$(MESH)-adjusted.jsonl \
-     $(OUT)/itembuf-$(MESH)-adjusted-ncc.jsonl $(OUT)/check-text.json
+     $(OUT)/itembuf-$(MESH)-adjusted-ncc.jsonl $(OUT)/check-text.json \
+     $(OUT)/check-binary.json $(OUT)/align-$(MESH).json $(OUT)/adjust-$(MESH).json
 
 $(OUT)/views.jsonl $(OUT)/check-binary.json &:
 	mkdir -p $(OUT)

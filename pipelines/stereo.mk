@@ -106,8 +106,17 @@ $(OUT)/dsm-score.json: $(OUT)/dsm.tif $(MODEL_DSM)
 	$(BIN)/tools/umbra-eval-dsm --reference $(MODEL_DSM) --estimate $< --objects $(OUT)/model-objects.tif --mesh $(MESH) \
 	  --max-shift $(MAX_SHIFT) --preview $(OUT)/dsm-error.png --error-map $(OUT)/dsm-error.tif -o $@
 
+# Every output of the rules with several: make looks only at the targets something needs, so one left missing
+# by a run killed between two renames would otherwise never be made again.
+SIDE_OUTPUTS := $(OUT)/left.disparity.tif $(OUT)/left.pair-visibility.png $(OUT)/left.json \
+  $(OUT)/timings/render-left.json $(OUT)/right.json $(OUT)/timings/render-right.json $(OUT)/model-objects.tif \
+  $(OUT)/model-dsm.json
+ifeq ($(ALGORITHM_WRITES),disparity)
+SIDE_OUTPUTS += $(OUT)/triangulation.json $(OUT)/timings/triangulate.json
+endif
+
 # Scores and timings (seconds per stage) in one file.
-$(OUT)/summary.json: $(SCORES)
+$(OUT)/summary.json: $(SCORES) $(SIDE_OUTPUTS)
 	{ for f in $(SCORES); do jq -c --arg k "$$(basename $$f .json)" '{($$k): .}' $$f; done; \
 	  for f in $(OUT)/timings/*.json; do jq -c --arg k "$$(basename $$f .json)" '{timings: {($$k): .seconds}}' $$f; done; } \
 	  | jq -s --arg algorithm '$(ALGORITHM)' 'reduce .[] as $$x ({algorithm: $$algorithm}; . * $$x)' > $@.tmp

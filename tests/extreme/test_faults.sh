@@ -66,6 +66,12 @@ done
 demo "$run" > "$out/killed.log" 2>&1 || fail "the demo did not complete after the kills: $(tail -5 "$out/killed.log")"
 check_against_reference "$run" "resumed after $kills kills" complete
 [ $kills -ge 6 ] || fail "only $kills kills landed before the demo finished"
+
+# A kill between the two renames of a rule with several outputs leaves one of them missing; make must make it
+# again even though nothing downstream needs it (a CI run once killed umbra-ortho's rule just after its DSM).
+rm -f "$run/stereo/model-dsm.json" "$run/stereo/summary.json" "$run/stereo/report.html" "$run/stereo/report.json"
+demo "$run" > "$out/killed.log" 2>&1 || fail "the demo did not complete after a side output was lost: $(tail -5 "$out/killed.log")"
+check_against_reference "$run" "stereo/model-dsm.json lost between two renames" complete
 echo "faults: $kills SIGKILLs (in:$in_tools), each left only whole files; resumed on 2 threads, the $outputs outputs are those of the undisturbed run on 1"
 
 # --- out of space: the failing tool names its file, nothing half-written is left as done ----------------------

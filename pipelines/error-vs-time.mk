@@ -1,0 +1,42 @@
+# Error against run time of umbra's approximate stages, each a CSV and one log-log plot (error up, time across):
+# item-buffer supersampling (k x k and adaptive, against a k = REFERENCE_K reference: the share of pixels whose
+# face differs), renderer supersampling (k x k and adaptive, against 16 x 16: the mean absolute error), and RPC
+# fitting (grid density and height layers, against the exact sensor: the RMS check error in pixels).
+#   make -f pipelines/error-vs-time.mk BIN=build OUT=bench-out
+include $(dir $(lastword $(MAKEFILE_LIST)))common.mk
+
+BIN ?= build
+OUT ?= bench-out
+REFERENCE_K ?= 8
+PLOT := $(dir $(lastword $(MAKEFILE_LIST)))error-vs-time.gnuplot
+
+.PHONY: all
+all: $(OUT)/error-vs-time.png
+
+$(OUT)/bench.jsonl:
+	mkdir -p $(OUT)
+	$(BIN)/benchmarks/umbra-bench --reference-k $(REFERENCE_K) --repeat 2 > $@.tmp
+	mv $@.tmp $@
+
+$(OUT)/item-buffer-supersampling.csv: $(OUT)/bench.jsonl
+	{ echo "mode,k,seconds,pixels_differing"; \
+	  jq -r 'select(.bench == "item_buffer_supersampling") | ["uniform", .k, .seconds, .pixels_differing_from_reference] | @csv' $<; \
+	  jq -r 'select(.bench == "item_buffer_adaptive") | ["adaptive", .k, .seconds, .pixels_differing_from_reference] | @csv' $<; \
+	} | tr -d '"' > $@.tmp
+	mv $@.tmp $@
+
+$(OUT)/render-supersampling.csv: $(OUT)/bench.jsonl
+	{ echo "mode,k,samples_per_pixel,seconds,mean_abs_error"; \
+	  jq -r 'select(.bench == "render_supersampling") | [.mode, .k, .samples_per_pixel, .seconds, .mean_abs_error_vs_16x16] | @csv' $<; \
+	} | tr -d '"' > $@.tmp
+	mv $@.tmp $@
+
+$(OUT)/rpc-fit.csv: $(OUT)/bench.jsonl
+	{ echo "sensor,grid,heights,points,seconds,check_rms_px,check_max_px"; \
+	  jq -r 'select(.bench == "rpc_fit") | [.sensor, .grid, .heights, .points, .seconds, .check_rms_px, .check_max_px] | @csv' $<; \
+	} | tr -d '"' > $@.tmp
+	mv $@.tmp $@
+
+$(OUT)/error-vs-time.png: $(OUT)/item-buffer-supersampling.csv $(OUT)/render-supersampling.csv $(OUT)/rpc-fit.csv $(PLOT)
+	gnuplot -e "dir='$(OUT)'; output='$@.tmp.png'; reference_k='$(REFERENCE_K)'" $(PLOT)
+	mv $@.tmp.png $@
