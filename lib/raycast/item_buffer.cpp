@@ -53,6 +53,42 @@ Sample majority(const Sample* own, int k) {
   return {best->id, best->id != 0 ? float(best->depth_sum / best->count) : std::numeric_limits<float>::quiet_NaN()};
 }
 
+// The samples at up to 16 pixel positions (the lanes marked in `used`): their rays cast as one packet (or one
+// at a time without packets), each sample's face + 1 and depth into `out`. Returns the used lanes without a ray.
+std::size_t cast_lanes(const Scene& scene, const sensor::Sensor& sensor, const std::array<Eigen::Vector2d, 16>& pixels,
+                       const std::array<bool, 16>& used, DepthKind depth, bool packets, std::array<Sample, 16>& out) {
+  std::array<sensor::WorldRay, 16> rays;
+  std::array<Eigen::Vector3d, 16> origins, dirs;
+  std::array<bool, 16> valid{};
+  std::array<std::uint32_t, 16> faces;
+  std::array<float, 16> distances;
+  std::size_t without_ray = 0;
+  for (std::size_t l = 0; l < 16; ++l) {
+    const auto ray = used[l] ? sensor.ray(pixels[l]) : std::nullopt;
+    without_ray += used[l] && !ray;
+    valid[l] = bool(ray);
+    if (ray) rays[l] = *ray;
+    origins[l] = ray ? ray->origin : Eigen::Vector3d::Zero();
+    dirs[l] = ray ? ray->direction : Eigen::Vector3d::UnitZ();
+  }
+  if (packets) {
+    scene.intersect16(origins, dirs, valid, faces, distances);
+  } else {
+    for (std::size_t l = 0; l < 16; ++l) {
+      const auto hit = valid[l] ? scene.intersect(origins[l], dirs[l]) : std::nullopt;
+      faces[l] = hit ? hit->face : Scene::kNoFace;
+      distances[l] = hit ? float(hit->distance) : 0.f;
+    }
+  }
+  for (std::size_t l = 0; l < 16; ++l) {
+    out[l] = Sample{};
+    if (faces[l] == Scene::kNoFace) continue;
+    const double distance = distances[l];
+    out[l] = Sample{faces[l] + 1, float(depth == DepthKind::Range ? distance : *sensor.axial_depth(rays[l], distance))};
+  }
+  return without_ray;
+}
+
 // One ray a pixel, cast as 4 x 4 tiles of pixels (a packet's rays stay close together, so its traversal of the
 // BVH does too): the item buffer without supersampling. Returns the pixels without a ray.
 std::size_t cast_pixel_tiles(const Scene& scene, const sensor::Sensor& sensor, DepthKind depth, bool packets,
@@ -61,38 +97,22 @@ std::size_t cast_pixel_tiles(const Scene& scene, const sensor::Sensor& sensor, D
   std::atomic<std::size_t> without_ray{0};
   tbb::parallel_for(tbb::blocked_range<int>(0, (height + 3) / 4), [&](const tbb::blocked_range<int>& tile_rows) {
     std::size_t local_without_ray = 0;
-    std::array<sensor::WorldRay, 16> rays;
-    std::array<Eigen::Vector3d, 16> origins, dirs;
-    std::array<bool, 16> valid{};
-    std::array<std::uint32_t, 16> faces;
-    std::array<float, 16> distances;
+    std::array<Eigen::Vector2d, 16> pixels;
+    std::array<bool, 16> used{};
+    std::array<Sample, 16> samples;
     for (int ty = tile_rows.begin(); ty != tile_rows.end(); ++ty)
       for (int x0 = 0; x0 < width; x0 += 4) {
         for (int l = 0; l < 16; ++l) {
           const int x = x0 + (l & 3), y = 4 * ty + (l >> 2);
-          const auto ray = x < width && y < height ? sensor.ray({x + 0.5, y + 0.5}) : std::nullopt;
-          if (!ray && x < width && y < height) ++local_without_ray;
-          valid[std::size_t(l)] = bool(ray);
-          if (ray) rays[std::size_t(l)] = *ray;
-          origins[std::size_t(l)] = ray ? ray->origin : Eigen::Vector3d::Zero();
-          dirs[std::size_t(l)] = ray ? ray->direction : Eigen::Vector3d::UnitZ();
+          used[std::size_t(l)] = x < width && y < height;
+          pixels[std::size_t(l)] = {x + 0.5, y + 0.5};
         }
-        if (packets) {
-          scene.intersect16(origins, dirs, valid, faces, distances);
-        } else {
-          for (std::size_t l = 0; l < 16; ++l) {
-            const auto hit = valid[l] ? scene.intersect(origins[l], dirs[l]) : std::nullopt;
-            faces[l] = hit ? hit->face : Scene::kNoFace;
-            distances[l] = hit ? float(hit->distance) : 0.f;
-          }
-        }
+        local_without_ray += cast_lanes(scene, sensor, pixels, used, depth, packets, samples);
         for (int l = 0; l < 16; ++l) {
-          if (faces[std::size_t(l)] == Scene::kNoFace) continue;
+          if (!samples[std::size_t(l)].id) continue;
           const int x = x0 + (l & 3), y = 4 * ty + (l >> 2);
-          const double distance = distances[std::size_t(l)];
-          out.ids.at(x, y) = faces[std::size_t(l)] + 1;
-          out.depth.at(x, y) =
-              float(depth == DepthKind::Range ? distance : *sensor.axial_depth(rays[std::size_t(l)], distance));
+          out.ids.at(x, y) = samples[std::size_t(l)].id;
+          out.depth.at(x, y) = samples[std::size_t(l)].depth;
         }
       }
     without_ray += local_without_ray;
@@ -107,53 +127,28 @@ std::size_t cast_supersampled_rows(const Scene& scene, const sensor::Sensor& sen
   const int width = sensor.width(), height = sensor.height();
   std::atomic<std::size_t> without_ray{0};
   tbb::parallel_for(tbb::blocked_range<int>(0, height), [&](const tbb::blocked_range<int>& rows) {
-    const int samples_per_row = width * k;
-    std::vector<Sample> samples(std::size_t(samples_per_row) * k);
-    std::vector<sensor::WorldRay> rays(samples.size());
-    std::vector<bool> has_ray(samples.size());
+    const std::size_t samples_per_row = std::size_t(width) * k, count = samples_per_row * k;
+    std::vector<Sample> samples(count);
     std::size_t local_without_ray = 0;
+    std::array<Eigen::Vector2d, 16> pixels;
+    std::array<bool, 16> used{};
+    std::array<Sample, 16> lanes;
     std::array<Sample, 256> own;  // one pixel's k×k samples
     for (int y = rows.begin(); y != rows.end(); ++y) {
-      // Rays of every sample of this pixel row, then packets of 16 consecutive samples.
-      for (int sy = 0; sy < k; ++sy)
-        for (int sx = 0; sx < samples_per_row; ++sx) {
-          const std::size_t i = std::size_t(sy) * samples_per_row + sx;
-          const Eigen::Vector2d pixel((sx + 0.5) / k, y + (sy + 0.5) / k);
-          const auto ray = sensor.ray(pixel);
-          has_ray[i] = bool(ray);
-          if (ray) rays[i] = *ray;
-          samples[i] = Sample{};
-        }
-      for (std::size_t base = 0; base < samples.size(); base += 16) {
-        std::array<Eigen::Vector3d, 16> origins, dirs;
-        std::array<bool, 16> valid{};
-        std::array<std::optional<Hit>, 16> hits;
+      // The row's k sample rows, 16 consecutive samples a packet.
+      for (std::size_t base = 0; base < count; base += 16) {
         for (std::size_t l = 0; l < 16; ++l) {
-          const std::size_t i = base + l;
-          valid[l] = i < samples.size() && has_ray[i];
-          origins[l] = valid[l] ? rays[i].origin : Eigen::Vector3d::Zero();
-          dirs[l] = valid[l] ? rays[i].direction : Eigen::Vector3d(0, 0, 1);
+          const std::size_t i = base + l, sx = i % samples_per_row, sy = i / samples_per_row;
+          used[l] = i < count;
+          pixels[l] = {(double(sx) + 0.5) / k, y + (double(sy) + 0.5) / k};
         }
-        if (options.packets) {
-          scene.intersect16(origins, dirs, valid, hits);
-        } else {
-          for (std::size_t l = 0; l < 16; ++l)
-            if (valid[l]) hits[l] = scene.intersect(origins[l], dirs[l]);
-        }
-        for (std::size_t l = 0; l < 16 && base + l < samples.size(); ++l) {
-          if (!hits[l]) continue;
-          const double d = options.depth == DepthKind::Range ? hits[l]->distance
-                                                             : *sensor.axial_depth(rays[base + l], hits[l]->distance);
-          samples[base + l] = Sample{hits[l]->face + 1, float(d)};
-        }
+        local_without_ray += cast_lanes(scene, sensor, pixels, used, options.depth, options.packets, lanes);
+        for (std::size_t l = 0; l < 16 && base + l < count; ++l) samples[base + l] = lanes[l];
       }
       for (int x = 0; x < width; ++x) {
         for (int sy = 0; sy < k; ++sy)
-          for (int sx = 0; sx < k; ++sx) {
-            const std::size_t i = std::size_t(sy) * samples_per_row + std::size_t(x) * k + sx;
-            if (!has_ray[i]) ++local_without_ray;
-            own[std::size_t(sy) * k + sx] = samples[i];
-          }
+          for (int sx = 0; sx < k; ++sx)
+            own[std::size_t(sy) * k + sx] = samples[std::size_t(sy) * samples_per_row + std::size_t(x) * k + sx];
         const Sample pixel = majority(own.data(), k);
         out.ids.at(x, y) = pixel.id;
         out.depth.at(x, y) = pixel.depth;
@@ -181,28 +176,17 @@ std::size_t refine_edges(const Scene& scene, const sensor::Sensor& sensor, const
   tbb::parallel_for(std::size_t(0), edges.size(), [&](std::size_t e) {
     const auto [x, y] = edges[e];
     std::array<Sample, 256> own;
+    std::array<Eigen::Vector2d, 16> pixels;
+    std::array<bool, 16> used{};
+    std::array<Sample, 16> lanes;
     for (int base = 0; base < n; base += 16) {
-      std::array<Eigen::Vector3d, 16> origins, dirs;
-      std::array<bool, 16> valid{};
-      std::array<std::optional<Hit>, 16> hits;
-      std::array<sensor::WorldRay, 16> rays;
       for (int l = 0; l < 16; ++l) {
         const int i = base + l;
-        std::optional<sensor::WorldRay> ray;
-        if (i < n) ray = sensor.ray({x + (i % k_most + 0.5) / k_most, y + (i / k_most + 0.5) / k_most});
-        valid[l] = bool(ray);
-        if (ray) rays[l] = *ray;
-        origins[l] = valid[l] ? rays[l].origin : Eigen::Vector3d::Zero();
-        dirs[l] = valid[l] ? rays[l].direction : Eigen::Vector3d(0, 0, 1);
+        used[std::size_t(l)] = i < n;
+        pixels[std::size_t(l)] = {x + (i % k_most + 0.5) / k_most, y + (i / k_most + 0.5) / k_most};
       }
-      scene.intersect16(origins, dirs, valid, hits);
-      for (int l = 0; l < 16 && base + l < n; ++l) {
-        own[base + l] = Sample{};
-        if (!hits[l]) continue;
-        const double d = options.depth == DepthKind::Range ? hits[l]->distance
-                                                           : *sensor.axial_depth(rays[l], hits[l]->distance);
-        own[base + l] = Sample{hits[l]->face + 1, float(d)};
-      }
+      cast_lanes(scene, sensor, pixels, used, options.depth, true, lanes);
+      for (int l = 0; l < 16 && base + l < n; ++l) own[std::size_t(base + l)] = lanes[std::size_t(l)];
     }
     const Sample pixel = majority(own.data(), k_most);
     out.ids.at(x, y) = pixel.id;

@@ -37,7 +37,6 @@ ShadowBuffer render_shadow_buffer(const raycast::Scene& scene, const sensor::Sen
     std::size_t local_rays = 0;
     for (int x0 = 0; x0 < w; x0 += 16) {
       std::array<Eigen::Vector3d, 16> origins, directions, points, normals;
-      points.fill(Eigen::Vector3d::Zero());
       std::array<bool, 16> valid{}, lit_side{}, blocked{};
       std::array<std::optional<raycast::Hit>, 16> hits;
       for (int l = 0; l < 16; ++l) {
@@ -64,11 +63,9 @@ ShadowBuffer render_shadow_buffer(const raycast::Scene& scene, const sensor::Sen
         }
         lit_side[l] = true;
         ++local_rays;
-        points[l] = origins[l] + hits[l]->distance * directions[l] + out.offset * normals[l];
+        points[l] = origins[l] + hits[l]->distance * directions[l];
       }
-      std::array<Eigen::Vector3d, 16> suns;
-      suns.fill(toward_sun);
-      scene.occluded16(points, suns, lit_side, out.offset, blocked);
+      blocked_toward_sun16(scene, points, normals, lit_side, toward_sun, out.offset, blocked);
       for (int l = 0; l < 16; ++l) {
         if (!lit_side[l]) continue;
         const int x = x0 + l;

@@ -2,6 +2,8 @@
 // The paper's shadow buffer (section 3.1): per pixel of an image, δ·cosθ (0 in shade, 1 where there is no model,
 // the cosine of the sun's incidence otherwise), from one ray toward the sun per visible point. Faces turned
 // away from the sun are in their own (attached) shadow without a ray; cast shadow needs the ray.
+#include <algorithm>
+#include <array>
 #include <cstdint>
 
 #include "core/image.hpp"
@@ -40,6 +42,17 @@ double shadow_ray_offset(const mesh::TriangleMesh& mesh, double relative_offset)
 inline bool blocked_toward_sun(const raycast::Scene& scene, const Eigen::Vector3d& point, const Eigen::Vector3d& normal,
                                const Eigen::Vector3d& toward_sun, double offset) {
   return scene.occluded(point + offset * normal, toward_sun, offset);
+}
+// The same test for up to 16 points at once (Embree's packet path); `blocked` is false on the lanes not `tested`.
+inline void blocked_toward_sun16(const raycast::Scene& scene, const std::array<Eigen::Vector3d, 16>& points,
+                                 const std::array<Eigen::Vector3d, 16>& normals, const std::array<bool, 16>& tested,
+                                 const Eigen::Vector3d& toward_sun, double offset, std::array<bool, 16>& blocked) {
+  blocked.fill(false);
+  if (std::find(tested.begin(), tested.end(), true) == tested.end()) return;
+  std::array<Eigen::Vector3d, 16> origins, suns;
+  for (std::size_t l = 0; l < 16; ++l) origins[l] = tested[l] ? Eigen::Vector3d(points[l] + offset * normals[l]) : Eigen::Vector3d::Zero();
+  suns.fill(toward_sun);
+  scene.occluded16(origins, suns, tested, offset, blocked);
 }
 
 // toward_sun: unit direction toward the sun in the scene's frame.

@@ -86,8 +86,7 @@ class Evaluator {
         directions[l] = ray ? ray->direction : Eigen::Vector3d::UnitZ();
       }
       scene_.intersect16(origins, directions, valid, hits);
-      std::array<Eigen::Vector3d, 16> sun_origins;
-      sun_origins.fill(Eigen::Vector3d::Zero());
+      std::array<Eigen::Vector3d, 16> points, normals;
       std::array<Next, 16> next;
       next.fill(Next::Done);
       for (std::size_t l = 0; l < lanes; ++l) {
@@ -99,13 +98,11 @@ class Evaluator {
         const Eigen::Vector3d x = origins[l] + hits[l]->distance * directions[l];
         next[l] = surface(pixels[base + l], directions[l], *hits[l], x, s, scratch);
         toward_sun[l] = next[l] == Next::SunRay;
-        if (toward_sun[l]) sun_origins[l] = x + shadow_offset_ * s.normal;
+        points[l] = x, normals[l] = s.normal;
       }
-      if (std::find(toward_sun.begin(), toward_sun.end(), true) != toward_sun.end()) {
-        std::array<Eigen::Vector3d, 16> suns;
-        suns.fill(options_.relight->toward_sun);
-        scene_.occluded16(sun_origins, suns, toward_sun, shadow_offset_, blocked);
-      }
+      if (options_.relight)
+        shadow::blocked_toward_sun16(scene_, points, normals, toward_sun, options_.relight->toward_sun, shadow_offset_,
+                                     blocked);
       for (std::size_t l = 0; l < lanes; ++l)
         if (next[l] != Next::Done) light(out[base + l], next[l] == Next::SunRay, blocked[l], shadow_rays);
     }

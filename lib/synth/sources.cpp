@@ -3,10 +3,9 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
-#include <exception>
-
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <filesystem>
 
 #include "core/error.hpp"
@@ -270,10 +269,6 @@ void check_cached_buffer(const raycast::Scene& scene, const sensor::Sensor& sens
     fail(ids_path, "", std::to_string(wrong) + " of " + std::to_string(checked) +
                                     " checked pixels disagree with this mesh and view (another mesh, pose, or z depth?)");
 }
-
-}  // namespace
-
-namespace {
 
 // One view's source: its image, and its item buffer read from `buffer_dir` (checked) or cast.
 Source load_source(const raycast::Scene& scene, const io::View& view, std::unique_ptr<sensor::Sensor> sensor,
