@@ -135,23 +135,11 @@ LineFit fit_line(const std::vector<double>& m, const std::vector<double>& ref, b
   return fit;
 }
 
-}  // namespace
-
-nlohmann::json normalise(const std::vector<Source*>& sources, const mesh::TriangleMesh& mesh, Normalisation mode) {
-  nlohmann::json out = nlohmann::json::array();
-  if (sources.empty()) return out;
-  const int channels = sources.front()->image.channels;
-  for (Source* s : sources) {
-    s->gain.assign(channels, 1.0);
-    s->offset.assign(channels, 0.0);
-  }
-  if (mode == Normalisation::None) {
-    for (const Source* s : sources)
-      out.push_back({{"name", s->name}, {"gain", s->gain}, {"offset", s->offset}, {"faces", 0}});
-    return out;
-  }
-  // Each face's centre as each source shows it, where the source's item buffer shows that face at the pixel and
-  // all around it: the same scene point in every image, so the values differ by the images' transforms alone.
+// Each face's centre as each source shows it (faces x sources x channels, NaN where not shown), where the
+// source's item buffer shows that face at the pixel and all around it: the same scene point in every image,
+// so the values differ by the images' transforms alone.
+std::vector<float> face_centre_values(const std::vector<Source*>& sources, const mesh::TriangleMesh& mesh,
+                                      int channels) {
   const std::size_t faces = mesh.num_faces(), n = sources.size();
   std::vector<float> values(faces * n * channels, NAN);
   tbb::parallel_for(std::size_t(0), faces, [&](std::size_t f) {
@@ -170,64 +158,127 @@ nlohmann::json normalise(const std::vector<Source*>& sources, const mesh::Triang
       for (int c = 0; c < channels; ++c) values[(f * n + i) * channels + c] = s.bilinear(*p, c);  // gain 1 here
     }
   });
-  // The reference at each face is the median of the sources' transformed values there, and each source's
-  // transform is fitted to the references: alternated (a face two sources see has their mean for a median) until
-  // the transforms stop changing, at most 50 rounds. The scale of the whole set is free: after each round the
-  // source of median gain is made the identity.
-  std::vector<std::size_t> used(n, 0);
-  int rounds = 0;
-  bool converged = false;
+  return values;
+}
+
+// One channel's values at the faces two or more sources show (the only ones with a reference), packed: per
+// face its sources' values in source order, and per source its faces in face order. The rounds then read only
+// these, in the order the full arrays would be read, so the sums and medians are the same to the bit.
+struct SharedFaces {
+  struct Entry {
+    std::uint32_t index;  // the source (in by_face) or the shared face (in by_source)
+    float value;
+  };
+  std::vector<std::size_t> start;            // by_face[start[k]..start[k+1]) are shared face k's values
+  std::vector<Entry> by_face;
+  std::vector<std::vector<Entry>> by_source;  // per source: (shared face, value)
+};
+
+SharedFaces shared_faces(const std::vector<float>& values, std::size_t faces, std::size_t n, int channels, int c) {
+  SharedFaces out;
+  out.by_source.resize(n);
+  out.start.push_back(0);
+  for (std::size_t f = 0; f < faces; ++f) {
+    std::size_t seen = 0;
+    for (std::size_t j = 0; j < n; ++j) seen += std::isfinite(values[(f * n + j) * channels + c]);
+    if (seen < 2) continue;
+    const auto k = std::uint32_t(out.start.size() - 1);
+    for (std::size_t j = 0; j < n; ++j) {
+      const float v = values[(f * n + j) * channels + c];
+      if (!std::isfinite(v)) continue;
+      out.by_face.push_back({std::uint32_t(j), v});
+      out.by_source[j].push_back({k, v});
+    }
+    out.start.push_back(out.by_face.size());
+  }
+  return out;
+}
+
+// One round for one channel: each shared face's reference (the median of its sources' transformed values),
+// then each source's transform fitted to the references. Faces, then sources, are independent: in parallel.
+void normalisation_round(const SharedFaces& shared, const std::vector<Source*>& sources, int c, bool affine,
+                         std::vector<std::size_t>& used) {
+  const std::size_t count = shared.start.size() - 1;
+  std::vector<double> ref(count);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count), [&](const tbb::blocked_range<std::size_t>& range) {
+    std::vector<double> all;
+    for (std::size_t k = range.begin(); k != range.end(); ++k) {
+      all.clear();
+      for (std::size_t e = shared.start[k]; e < shared.start[k + 1]; ++e) {
+        const auto& [j, v] = shared.by_face[e];
+        all.push_back(sources[j]->gain[c] * v + sources[j]->offset[c]);
+      }
+      ref[k] = median(all);
+    }
+  });
+  tbb::parallel_for(std::size_t(0), sources.size(), [&](std::size_t i) {
+    const auto& mine = shared.by_source[i];
+    used[i] = mine.size();
+    if (mine.size() < 10) return;  // too few shared faces: left as it is, and the report says so
+    std::vector<double> m, r;
+    m.reserve(mine.size()), r.reserve(mine.size());
+    for (const auto& [k, v] : mine) m.push_back(v), r.push_back(ref[k]);
+    const LineFit fit = fit_line(m, r, affine);
+    sources[i]->gain[c] = fit.gain;
+    sources[i]->offset[c] = fit.offset;
+  });
+}
+
+// After each round the source of median gain is made the identity: the scale of the whole set is free.
+void fix_gauge(const std::vector<Source*>& sources, int c) {
+  const std::size_t n = sources.size();
+  std::vector<std::pair<double, std::size_t>> gains;
+  for (std::size_t i = 0; i < n; ++i) gains.emplace_back(sources[i]->gain[c], i);
+  std::nth_element(gains.begin(), gains.begin() + n / 2, gains.end());
+  const Source& middle = *sources[gains[n / 2].second];
+  const double alpha = 1 / middle.gain[c], beta = -middle.offset[c] / middle.gain[c];
+  for (Source* src : sources) {
+    src->gain[c] *= alpha;
+    src->offset[c] = alpha * src->offset[c] + beta;
+  }
+}
+
+}  // namespace
+
+nlohmann::json normalise(const std::vector<Source*>& sources, const mesh::TriangleMesh& mesh, Normalisation mode) {
+  nlohmann::json out = nlohmann::json::array();
+  if (sources.empty()) return out;
+  const int channels = sources.front()->image.channels;
+  for (Source* s : sources) {
+    s->gain.assign(channels, 1.0);
+    s->offset.assign(channels, 0.0);
+  }
+  if (mode == Normalisation::None) {
+    for (const Source* s : sources)
+      out.push_back({{"name", s->name}, {"gain", s->gain}, {"offset", s->offset}, {"faces", 0}});
+    return out;
+  }
+  const std::size_t faces = mesh.num_faces(), n = sources.size();
+  const std::vector<float> values = face_centre_values(sources, mesh, channels);
   // The values' scale per channel (median magnitude), for a convergence test that radiances and photos share.
   std::vector<double> scale(channels, 1.0);
+  std::vector<SharedFaces> shared;
   for (int c = 0; c < channels; ++c) {
     std::vector<double> v;
     for (std::size_t k = c; k < values.size(); k += channels)
       if (std::isfinite(values[k])) v.push_back(std::abs(values[k]));
     if (!v.empty()) scale[c] = std::max(median(v), 1e-12);
+    shared.push_back(shared_faces(values, faces, n, channels, c));
   }
-  auto fix_gauge = [&](int c) {
-    std::vector<std::pair<double, std::size_t>> gains;
-    for (std::size_t i = 0; i < n; ++i) gains.emplace_back(sources[i]->gain[c], i);
-    std::nth_element(gains.begin(), gains.begin() + n / 2, gains.end());
-    const Source& middle = *sources[gains[n / 2].second];
-    const double alpha = 1 / middle.gain[c], beta = -middle.offset[c] / middle.gain[c];
-    for (Source* src : sources) {
-      src->gain[c] *= alpha;
-      src->offset[c] = alpha * src->offset[c] + beta;
-    }
-  };
+  // The reference at each face is the median of the sources' transformed values there, and each source's
+  // transform is fitted to the references: alternated (a face two sources see has their mean for a median) until
+  // the transforms stop changing, at most 50 rounds.
+  std::vector<std::size_t> used(n, 0);
+  int rounds = 0;
+  bool converged = false;
   while (!converged && rounds < 50) {
     ++rounds;
     double change = 0;
     for (int c = 0; c < channels; ++c) {
       std::vector<double> before_gain, before_offset;
       for (const Source* src : sources) before_gain.push_back(src->gain[c]), before_offset.push_back(src->offset[c]);
-      // Faces, then sources, are independent of each other: in parallel, with the same result.
-      std::vector<double> ref(faces, NAN);
-      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, faces), [&](const tbb::blocked_range<std::size_t>& range) {
-        std::vector<double> all;
-        for (std::size_t f = range.begin(); f != range.end(); ++f) {
-          all.clear();
-          for (std::size_t j = 0; j < n; ++j) {
-            const float v = values[(f * n + j) * channels + c];
-            if (std::isfinite(v)) all.push_back(sources[j]->gain[c] * v + sources[j]->offset[c]);
-          }
-          if (all.size() >= 2) ref[f] = median(all);
-        }
-      });
-      tbb::parallel_for(std::size_t(0), n, [&](std::size_t i) {
-        std::vector<double> m, r;
-        for (std::size_t f = 0; f < faces; ++f) {
-          const float own = values[(f * n + i) * channels + c];
-          if (std::isfinite(own) && std::isfinite(ref[f])) m.push_back(own), r.push_back(ref[f]);
-        }
-        used[i] = m.size();
-        if (m.size() < 10) return;  // too few shared faces: left as it is, and the report says so
-        const LineFit fit = fit_line(m, r, mode == Normalisation::Affine);
-        sources[i]->gain[c] = fit.gain;
-        sources[i]->offset[c] = fit.offset;
-      });
-      fix_gauge(c);
+      normalisation_round(shared[c], sources, c, mode == Normalisation::Affine, used);
+      fix_gauge(sources, c);
       for (std::size_t i = 0; i < n; ++i)
         change = std::max({change, std::abs(sources[i]->gain[c] - before_gain[i]),
                            std::abs(sources[i]->offset[c] - before_offset[i]) / scale[c]});
