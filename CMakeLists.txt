@@ -69,6 +69,8 @@ find_package(CLI11 CONFIG REQUIRED)
 find_package(Catch2 2 REQUIRED)
 find_package(TIFF REQUIRED)
 find_package(Ceres 2 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
 
 # The real scenes live beside the project; tests that need them skip when absent.
 set(UMBRA_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH "Folder of real test scenes")

@@ -37,8 +37,8 @@ umbra_library(calibration
   SOURCES calibration/pushbroom_fit.cpp calibration/frame_sensor.cpp
   DEPS umbra_sensor Ceres::ceres)
 umbra_library(raycast
-  SOURCES raycast/scene.cpp raycast/item_buffer.cpp
-  DEPS umbra_sensor umbra_mesh embree TBB::tbb)
+  SOURCES raycast/scene.cpp raycast/item_buffer.cpp raycast/item_buffer_cache.cpp
+  DEPS umbra_sensor umbra_mesh embree TBB::tbb PkgConfig::XXHASH)
 umbra_library(register
   SOURCES register/edges.cpp register/registration.cpp register/model_alignment.cpp register/keypoint_transfer.cpp register/edge_alignment.cpp register/mesh_bundle.cpp register/multi_view.cpp register/model_to_mesh.cpp register/view_score.cpp
   DEPS umbra_raycast umbra_io umbra_sensor Ceres::ceres)

@@ -9,7 +9,7 @@ packages=(
   build-essential cmake pkg-config
   libembree-dev libtbb-dev libopenimageio-dev openimageio-tools libopencv-dev
   libeigen3-dev libcgal-dev libopenmesh-dev libgeographiclib-dev
-  catch2 nlohmann-json3-dev libcli11-dev libgeotiff-dev libtiff-dev liberfa-dev libceres-dev
+  catch2 nlohmann-json3-dev libcli11-dev libgeotiff-dev libtiff-dev liberfa-dev libceres-dev libxxhash-dev
   gdal-bin jq python3 gnuplot-nox ffmpeg chromium slurm-wlm clang-14 libclang-rt-14-dev
 )
 if ! command -v dpkg-query > /dev/null; then

@@ -17,6 +17,7 @@ umbra_test(test_colmap_model SOURCES io/test_colmap_model.cpp DEPS umbra_io)
 umbra_test(test_mesh SOURCES mesh/test_mesh.cpp DEPS umbra_mesh)
 umbra_test(test_shapes SOURCES mesh/test_shapes.cpp DEPS umbra_mesh)
 umbra_test(test_item_buffer SOURCES raycast/test_item_buffer.cpp DEPS umbra_raycast)
+umbra_test(test_item_buffer_cache SOURCES raycast/test_item_buffer_cache.cpp DEPS umbra_raycast umbra_mesh)
 umbra_test(test_frame SOURCES geo/test_frame.cpp DEPS umbra_geo)
 umbra_test(test_geotiff SOURCES geo/test_geotiff.cpp DEPS umbra_geo)
 

@@ -79,9 +79,12 @@ int main(int argc, char** argv) {
   app.add_option("-k,--supersampling", job.render.supersampling, "k: k x k samples per pixel (adaptive: the most)")->check(CLI::Range(1, 16));
   app.add_flag("--adaptive", job.render.adaptive, "corners and centre first, refined where they disagree in face, depth or colour");
   app.add_option("--colour-tolerance", job.render.colour_tolerance, "adaptive: samples disagree beyond this value");
-  app.add_option("--source-buffers", job.source_buffers, "reuse the real views' item buffers umbra-itembuf wrote in this folder");
-  app.add_option("--source-supersampling", job.source_supersampling, "k x k samples per pixel of the real images' item buffers")->check(CLI::Range(1, 16));
-  app.add_flag("--source-adaptive", job.source_adaptive, "the real images' item buffers: k x k only where faces meet");
+  app.add_option("--source-buffers", job.source_buffers.itembuf_dir, "reuse the real views' item buffers umbra-itembuf wrote in this folder");
+  app.add_option("--buffer-cache", job.source_buffers.cache_dir,
+                 "folder of the real views' item buffers keyed by mesh, sensor and sampling: read when there\n"
+                 "(checked), cast and stored when not");
+  app.add_option("--source-supersampling", job.source_buffers.supersampling, "k x k samples per pixel of the real images' item buffers")->check(CLI::Range(1, 16));
+  app.add_flag("--source-adaptive", job.source_buffers.adaptive, "the real images' item buffers: k x k only where faces meet");
   cli::add_selection_options(app, job.render.selection, visibility);
   app.add_option("--normalise", job.normalisation, "histogram normalisation of the sources: none, gain, affine")
       ->check(CLI::IsMember({"none", "gain", "affine"}));

@@ -258,7 +258,12 @@ nlohmann::json render_report(const RenderResult& r, const sensor::Sensor& target
                                        {"refined", r.pixels_refined}}},
                            {"render_seconds", r.seconds},
                            {"outputs", written}};
-  for (const Source* s : used) report["sources"].push_back(s->name);
+  nlohmann::json origins = nlohmann::json::object();  // how the sources' item buffers were had, and how many
+  for (const Source* s : used) {
+    report["sources"].push_back(s->name);
+    origins[s->buffer_origin] = origins.value(s->buffer_origin, 0) + 1;
+  }
+  report["source_buffers"] = origins;
   return report;
 }
 

@@ -186,8 +186,7 @@ nlohmann::json run_render_job(const raycast::Scene& scene, RenderJob job, const 
   stages.start("load sources and their item buffers");
   std::vector<std::string> left_out;
   const auto image_of = job.image_of ? job.image_of : [](const io::View& v) { return v.image; };
-  std::vector<Source> sources = load_sources(scene, candidates, job.frame, image_of, points, job.source_supersampling,
-                                             left_out, job.source_buffers, job.source_adaptive);
+  std::vector<Source> sources = load_sources(scene, candidates, job.frame, image_of, points, job.source_buffers, left_out);
   if (sources.empty()) fail(job.real_views_path, "", "no real image can see what the new view sees");
   nlohmann::json summary = {{"leave_one_out", nlohmann::json::array()}};
   std::vector<double> nccs, baselines;

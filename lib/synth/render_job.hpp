@@ -11,6 +11,7 @@
 #include "geo/frame.hpp"
 #include "io/views.hpp"
 #include "synth/sensor_noise.hpp"
+#include "synth/sources.hpp"
 #include "synth/outputs.hpp"
 #include "synth/render.hpp"
 
@@ -21,8 +22,8 @@ struct RenderJob {
   std::string real_views_path;        // for messages
   std::optional<io::View> target;     // the new view; none: leave one out
   std::optional<io::View> pair;       // the other view of a pair: correspondence truth toward it (pair_truth.hpp)
-  bool pair_rows = false;
-  SensorNoise noise;                  // added to each image after its truth is taken             // its disparity is a row difference (a pair rectified along columns)
+  bool pair_rows = false;             // its disparity is a row difference (a pair rectified along columns)
+  SensorNoise noise;                  // added to each image after its truth is taken
   std::string output;                 // the image (one target)
   std::string leave_one_out_dir;      // leave one out: DIR/NAME.png per real view
   std::vector<io::View> sequence;     // or every one of these views, sources loaded once: DIR/NAME.png each
@@ -32,9 +33,7 @@ struct RenderJob {
   std::string compare_with;           // a real view's name (one target)
   // Relighting: each source's image is its pseudo-albedo; `image_of` names it (the views' images otherwise).
   std::function<std::string(const io::View&)> image_of;
-  std::string source_buffers;         // umbra-itembuf's folder of cached item buffers
-  int source_supersampling = 1;
-  bool source_adaptive = false;
+  SourceBufferOptions source_buffers;  // how the sources' item buffers are cast, read or cached
   int footprint_step = 8;
   std::string normalisation = "affine";
   std::string transforms_path;        // where the normalisation's transforms go (one target)

@@ -2,6 +2,7 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_pipeline.h>
 
 #include <algorithm>
 #include <cmath>
@@ -9,11 +10,13 @@
 #include <filesystem>
 
 #include "core/error.hpp"
+#include "core/progress.hpp"
 #include "core/robust.hpp"
 #include "core/statistics.hpp"
 #include "sensor/view_sensor.hpp"
 #include "io/image.hpp"
 #include "io/view_files.hpp"
+#include "raycast/item_buffer_cache.hpp"
 
 namespace umbra::synth {
 
@@ -51,17 +54,24 @@ std::vector<bool> reaches(const std::vector<const sensor::Sensor*>& sensors, con
 
 namespace {
 
-// Per face and channel: the sum of the source's values where its item buffer shows the face, and the count.
-void accumulate(const Source& source, std::vector<double>& sums, std::vector<std::uint32_t>& counts) {
+// One source's sums per face and channel of its values where its item buffer shows the face, and the counts.
+struct FaceSums {
+  std::vector<double> sums;
+  std::vector<std::uint32_t> counts;
+};
+
+FaceSums face_sums(const Source& source, std::size_t faces) {
   const int channels = source.image.channels;
+  FaceSums out{std::vector<double>(faces * channels, 0.0), std::vector<std::uint32_t>(faces, 0)};
   const auto& ids = source.buffer.ids;
   for (int y = 0; y < ids.height; ++y)
     for (int x = 0; x < ids.width; ++x) {
       const std::uint32_t id = ids.at(x, y);
       if (id == 0) continue;
-      for (int c = 0; c < channels; ++c) sums[std::size_t(id - 1) * channels + c] += source.value(x, y, c);
-      ++counts[id - 1];
+      for (int c = 0; c < channels; ++c) out.sums[std::size_t(id - 1) * channels + c] += source.value(x, y, c);
+      ++out.counts[id - 1];
     }
+  return out;
 }
 
 }  // namespace
@@ -69,14 +79,28 @@ void accumulate(const Source& source, std::vector<double>& sums, std::vector<std
 FaceDefaults face_defaults(const SourceSet& sources, std::size_t faces) {
   FaceDefaults out;
   out.channels = sources.empty() ? 1 : sources.front()->image.channels;
-  std::vector<double> sums(faces * out.channels, 0.0);
-  out.pixels.assign(faces, 0);
-  for (const Source* s : sources) {
+  for (const Source* s : sources)
     if (s->image.channels != out.channels)
       throw Error("source " + s->name + ": " + std::to_string(s->image.channels) + " channels, the others have " +
                   std::to_string(out.channels));
-    accumulate(*s, sums, out.pixels);
-  }
+  std::vector<double> sums(faces * out.channels, 0.0);
+  out.pixels.assign(faces, 0);
+  // Each source's sums in parallel, added to the total in the sources' order (the same result for any number
+  // of threads), with at most three sources' sums held at once.
+  std::size_t next = 0;
+  tbb::parallel_pipeline(
+      3,
+      tbb::make_filter<void, std::size_t>(tbb::filter_mode::serial_in_order,
+                                          [&](tbb::flow_control& control) -> std::size_t {
+                                            if (next == sources.size()) control.stop();
+                                            return next++;
+                                          }) &
+          tbb::make_filter<std::size_t, FaceSums>(tbb::filter_mode::parallel,
+                                                  [&](std::size_t i) { return face_sums(*sources[i], faces); }) &
+          tbb::make_filter<FaceSums, void>(tbb::filter_mode::serial_in_order, [&](const FaceSums& one) {
+            for (std::size_t k = 0; k < sums.size(); ++k) sums[k] += one.sums[k];
+            for (std::size_t f = 0; f < faces; ++f) out.pixels[f] += one.counts[f];
+          }));
   out.mean.assign(faces * out.channels, NAN);
   std::vector<double> total(out.channels, 0.0);
   std::size_t all = 0;
@@ -113,6 +137,7 @@ LineFit fit_line(const std::vector<double>& m, const std::vector<double>& ref, b
   std::vector<double> w(m.size(), 1.0);
   LineFit fit;
   double sigma = 0;
+  std::vector<double> residuals(m.size());
   for (int pass = 0; pass < 4; ++pass) {
     double sm = 0, sr = 0, smm = 0, smr = 0, n = 0;
     for (std::size_t i = 0; i < m.size(); ++i) {
@@ -127,8 +152,8 @@ LineFit fit_line(const std::vector<double>& m, const std::vector<double>& ref, b
       fit.gain = smr / smm;
       fit.offset = 0;
     }
-    std::vector<double> residuals;
-    for (std::size_t i = 0; i < m.size(); ++i) residuals.push_back(std::abs(ref[i] - fit.gain * m[i] - fit.offset));
+    if (pass == 3) break;  // the last pass's weights would not be used
+    for (std::size_t i = 0; i < m.size(); ++i) residuals[i] = std::abs(ref[i] - fit.gain * m[i] - fit.offset);
     if (pass == 0) sigma = std::max(robust_sigma(residuals), 1e-12);
     for (std::size_t i = 0; i < m.size(); ++i) w[i] = cauchy_weight(residuals[i], sigma);
   }
@@ -208,7 +233,9 @@ void normalisation_round(const SharedFaces& shared, const std::vector<Source*>& 
         const auto& [j, v] = shared.by_face[e];
         all.push_back(sources[j]->gain[c] * v + sources[j]->offset[c]);
       }
-      ref[k] = median(all);
+      const auto middle = all.begin() + std::ptrdiff_t(all.size() / 2);  // median(), without its copy
+      std::nth_element(all.begin(), middle, all.end());
+      ref[k] = *middle;
     }
   });
   tbb::parallel_for(std::size_t(0), sources.size(), [&](std::size_t i) {
@@ -266,7 +293,7 @@ nlohmann::json normalise(const std::vector<Source*>& sources, const mesh::Triang
     shared.push_back(shared_faces(values, faces, n, channels, c));
   }
   // The reference at each face is the median of the sources' transformed values there, and each source's
-  // transform is fitted to the references: alternated (a face two sources see has their mean for a median) until
+  // transform is fitted to the references: alternated (of an even count the upper middle value) until
   // the transforms stop changing, at most 50 rounds.
   std::vector<std::size_t> used(n, 0);
   int rounds = 0;
@@ -293,37 +320,9 @@ nlohmann::json normalise(const std::vector<Source*>& sources, const mesh::Triang
 
 namespace {
 
-// A cached item buffer must be this mesh's, seen by this sensor, with range depth: 2000 pixels spread over the
-// image are cast again and must agree (face, and depth to 1e-4 relative) where the cache has a face.
-void check_cached_buffer(const raycast::Scene& scene, const sensor::Sensor& sensor, const raycast::ItemBuffer& b,
-                         const std::string& ids_path) {
-  if (b.ids.width != sensor.width() || b.ids.height != sensor.height() || b.depth.width != b.ids.width ||
-      b.depth.height != b.ids.height)
-    fail(ids_path, "", "item buffer of " + std::to_string(b.ids.width) + "x" + std::to_string(b.ids.height) +
-                                    " pixels, the view has " + std::to_string(sensor.width()) + "x" +
-                                    std::to_string(sensor.height()));
-  std::size_t checked = 0, wrong = 0;
-  for (int k = 0; k < 2000; ++k) {
-    // A low-discrepancy walk over the image (golden-ratio steps).
-    const int x = int(std::fmod(0.5 + k * 0.6180339887, 1.0) * sensor.width());
-    const int y = int((k + 0.5) / 2000 * sensor.height());
-    const std::uint32_t id = b.ids.at(x, y);
-    if (id == 0) continue;
-    if (id > scene.mesh().num_faces()) fail(ids_path, "", "face id " + std::to_string(id) + " beyond the mesh");
-    const auto ray = sensor.ray({x + 0.5, y + 0.5});
-    const auto hit = ray ? scene.intersect(ray->origin, ray->direction) : std::nullopt;
-    ++checked;
-    if (!hit || hit->face + 1 != id || std::abs(hit->distance - b.depth.at(x, y)) > 1e-4 * hit->distance) ++wrong;
-  }
-  // Supersampled buffers keep the majority face, which differs from the centre ray near edges: a few percent.
-  if (checked > 0 && wrong > checked / 10)
-    fail(ids_path, "", std::to_string(wrong) + " of " + std::to_string(checked) +
-                                    " checked pixels disagree with this mesh and view (another mesh, pose, or z depth?)");
-}
-
-// One view's source: its image, and its item buffer read from `buffer_dir` (checked) or cast.
+// One view's source: its image, and its item buffer from umbra-itembuf's folder (checked), the cache, or cast.
 Source load_source(const raycast::Scene& scene, const io::View& view, std::unique_ptr<sensor::Sensor> sensor,
-                   const std::string& path, int supersampling, const std::string& buffer_dir, bool adaptive) {
+                   const std::string& path, const SourceBufferOptions& buffers) {
   Source s;
   s.name = view.name;
   s.sensor = std::move(sensor);
@@ -332,15 +331,21 @@ Source load_source(const raycast::Scene& scene, const io::View& view, std::uniqu
     throw Error(path + ": " + std::to_string(s.image.width) + "x" + std::to_string(s.image.height) +
                 " pixels, but view " + s.name + "'s camera has " + std::to_string(s.sensor->width()) + "x" +
                 std::to_string(s.sensor->height()));
-  const io::ViewFiles cached(buffer_dir, view.name);
-  if (!buffer_dir.empty() && std::filesystem::exists(cached.ids())) {
-    s.buffer.ids = io::read_image_u32(cached.ids());
-    s.buffer.depth = io::read_image_float(cached.depth());
-    check_cached_buffer(scene, *s.sensor, s.buffer, cached.ids());
+  raycast::ItemBufferOptions options;
+  options.supersampling = buffers.supersampling;
+  options.adaptive = buffers.adaptive && buffers.supersampling > 1;
+  const io::ViewFiles written(buffers.itembuf_dir, view.name);
+  if (!buffers.itembuf_dir.empty() && std::filesystem::exists(written.ids())) {
+    s.buffer.ids = io::read_image_u32(written.ids());
+    s.buffer.depth = io::read_image_float(written.depth());
+    raycast::check_item_buffer(scene, *s.sensor, s.buffer, raycast::DepthKind::Range, written.ids());
+    s.buffer_origin = "read";
+  } else if (!buffers.cache_dir.empty()) {
+    auto cached = raycast::cached_item_buffer(scene, *s.sensor, options, buffers.cache_dir);
+    if (!cached.note.empty()) log("view " + view.name + ": " + cached.note);
+    s.buffer = std::move(cached.buffer);
+    s.buffer_origin = cached.from_cache ? "cache" : cached.stored ? "cast and cached" : "cast";
   } else {
-    raycast::ItemBufferOptions options;
-    options.supersampling = supersampling;
-    options.adaptive = adaptive && supersampling > 1;
     s.buffer = raycast::render_item_buffer(scene, *s.sensor, options);
   }
   s.gain.assign(s.image.channels, 1.0);
@@ -353,9 +358,8 @@ Source load_source(const raycast::Scene& scene, const io::View& view, std::uniqu
 std::vector<Source> load_sources(const raycast::Scene& scene, const std::vector<io::View>& views,
                                  const std::optional<geo::Frame>& frame,
                                  const std::function<std::string(const io::View&)>& image_of,
-                                 const std::vector<Eigen::Vector3d>& points, int supersampling,
-                                 std::vector<std::string>& left_out, const std::string& buffer_dir,
-                                 bool adaptive) {
+                                 const std::vector<Eigen::Vector3d>& points, const SourceBufferOptions& buffers,
+                                 std::vector<std::string>& left_out) {
   std::vector<std::unique_ptr<sensor::Sensor>> sensors;
   std::vector<const sensor::Sensor*> raw;
   for (const auto& v : views) {
@@ -375,8 +379,7 @@ std::vector<Source> load_sources(const raycast::Scene& scene, const std::vector<
   tbb::parallel_for(std::size_t(0), wanted.size(), [&](std::size_t j) {
     try {
       const std::size_t i = wanted[j];
-      out[j] = load_source(scene, views[i], std::move(sensors[i]), image_of(views[i]), supersampling, buffer_dir,
-                           adaptive);
+      out[j] = load_source(scene, views[i], std::move(sensors[i]), image_of(views[i]), buffers);
     } catch (...) {
       errors[j] = std::current_exception();
     }

@@ -25,6 +25,9 @@ struct Source {
   std::unique_ptr<sensor::Sensor> sensor;
   Image<float> image;       // values mapped onto the model
   raycast::ItemBuffer buffer;   // ids and range depth at the image's own pixels
+  // How the buffer was had: "cast", "read" (umbra-itembuf's files), "cache" (read from the cache) or "cast and
+  // cached" (cast, then stored in the cache).
+  std::string buffer_origin = "cast";
   std::vector<double> gain, offset;  // per channel: value' = gain·value + offset (identity without normalisation)
 
   float value(int x, int y, int c) const { return float(gain[c] * image.at(x, y, c) + offset[c]); }
@@ -68,18 +71,27 @@ nlohmann::json normalise(const std::vector<Source*>& sources, const mesh::Triang
 Source textured_source(const raycast::Scene& scene, std::unique_ptr<sensor::Sensor> sensor, const std::string& name,
                        const std::function<double(const Eigen::Vector3d&)>& texture);
 
+// How the sources' item buffers are had: cast (k x k supersampled, or adaptively: k x k only where faces meet),
+// read from umbra-itembuf's folder of NAME.ids.tif and NAME.depth.tif (range depth), or from a cache folder
+// keyed by content (raycast/item_buffer_cache.hpp: read when there, cast and stored when not).
+struct SourceBufferOptions {
+  int supersampling = 1;
+  bool adaptive = false;
+  std::string itembuf_dir;  // umbra-itembuf's output folder
+  std::string cache_dir;    // a content-keyed cache
+};
+
 // The sources of a render: of `views`, those that can see one of `points` (the new view's, visible_points()),
-// each with its item buffer (k×k supersampled, or adaptively: k×k only where faces meet) and the image
-// `image_of(view)` names. The others are not loaded; their names go to `left_out`. With `buffer_dir`, item buffers umbra-itembuf wrote there (NAME.ids.tif,
-// NAME.depth.tif, range depth) are read instead of cast, after a check against 2000 freshly cast rays (same face
-// and depth, or the file is refused as made from another mesh, pose or depth kind). Throws umbra::Error naming
-// the view whose image and camera differ in size.
+// each with its item buffer and the image `image_of(view)` names. The others are not loaded; their names go to
+// `left_out`. Item buffers read from a folder or a cache are checked against 2000 freshly cast rays (same face
+// and depth): a file of umbra-itembuf's that fails is refused as made from another mesh, pose or depth kind; a
+// cache entry that fails is cast again (with a line on stderr). Throws umbra::Error naming the view whose image
+// and camera differ in size.
 std::vector<Source> load_sources(const raycast::Scene& scene, const std::vector<io::View>& views,
                                  const std::optional<geo::Frame>& frame,
                                  const std::function<std::string(const io::View&)>& image_of,
-                                 const std::vector<Eigen::Vector3d>& points, int supersampling,
-                                 std::vector<std::string>& left_out, const std::string& buffer_dir = "",
-                                 bool adaptive = false);
+                                 const std::vector<Eigen::Vector3d>& points, const SourceBufferOptions& buffers,
+                                 std::vector<std::string>& left_out);
 
 // The sources of one render: all of `sources` but the one named `leave_out` (a leave-one-out run renders each
 // view from the others), and of those only the ones that reach `points` (the target's visible_points()); the

@@ -127,6 +127,24 @@ jq -e '.samples_per_pixel > 1 and .samples_per_pixel < 6 and .pixels.refined > 1
   -o "$out/formats/view2.exr" > /dev/null
 oiiotool --info "$out/formats/view2.png" | grep -q "uint16" || fail "16-bit PNG: $(oiiotool --info "$out/formats/view2.png")"
 oiiotool "$out/formats/view2.png" "$out/formats/view2.exr" --fail 0.0001 --diff > /dev/null || fail "16-bit PNG and EXR differ"
+# The item buffer cache: the first run casts and stores the sources' buffers, the second reads them (same
+# image), a damaged entry is named on stderr and cast again (same image), and the user's files are untouched.
+for run in 1 2 3; do
+  [ $run -eq 3 ] && printf 'damaged' | dd of="$(ls "$out/cache"/*.ibuf | head -1)" bs=1 seek=200 conv=notrunc 2> /dev/null
+  "$bin/tools/umbra-render" --views "$out/views.jsonl" --mesh "$out/mesh.ply" --like view2.png --exclude view2.png \
+    -o "$out/formats/cached$run.png" --buffer-cache "$out/cache" > "$out/cached$run.json" 2> "$out/cached$run.err"
+done
+jq -e '.source_buffers == {"cast and cached": 3}' "$out/cached1.json" > /dev/null \
+  || fail "cache, first run: $(jq -c .source_buffers "$out/cached1.json")"
+jq -e '.source_buffers == {"cache": 3}' "$out/cached2.json" > /dev/null \
+  || fail "cache, second run: $(jq -c .source_buffers "$out/cached2.json")"
+jq -e '.source_buffers == {"cache": 2, "cast and cached": 1}' "$out/cached3.json" > /dev/null \
+  && grep -q "cache entry not used (its pixels do not match their checksum)" "$out/cached3.err" \
+  || fail "cache, damaged entry: $(jq -c .source_buffers "$out/cached3.json") $(cat "$out/cached3.err")"
+cmp "$out/formats/cached1.png" "$out/formats/cached2.png" && cmp "$out/formats/cached1.png" "$out/formats/cached3.png" \
+  || fail "renders from cast and cached item buffers differ"
+[ "$(ls "$out/cache" | grep -c '\.ibuf$')" -eq 3 ] && [ -z "$(ls "$out/cache" | grep -v '\.ibuf$')" ] \
+  || fail "cache folder: $(ls "$out/cache")"
 oiiotool "$out/relit/view2.shadow.png" "$out/relit/east.shadow.png" --sub --abs --printstats > "$out/moved.txt"
 grep -q 'Stats Avg: 0\.0*[1-9]' "$out/moved.txt" || fail "a new sun must move the shadows: $(grep Avg "$out/moved.txt")"
 set +e

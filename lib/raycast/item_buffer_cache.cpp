@@ -1,0 +1,238 @@
+#include "raycast/item_buffer_cache.hpp"
+
+#include <xxhash.h>
+
+#include <array>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <system_error>
+
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
+
+namespace umbra::raycast {
+
+namespace {
+
+// Raised whenever the layout below or what goes into the key changes: older entries then miss, never mislead.
+constexpr std::uint32_t kFormatVersion = 1;
+constexpr char kMagic[8] = {'U', 'M', 'B', 'R', 'A', 'I', 'B', '\n'};
+constexpr int kKeyGrid = 17;  // the sensor's rays through 17 x 17 pixels go into the key
+
+// The entry's header, then width x height face ids (uint32), the depths (float), and an XXH3-64 of those two.
+// Native byte order: the version and the magic word refuse an entry from another kind of machine.
+struct Header {
+  char magic[8];
+  std::uint32_t version, width, height, depth_kind;
+  std::uint64_t key_high, key_low;
+  std::uint64_t rays, pixels_without_ray, pixels_refined;
+};
+static_assert(sizeof(Header) == 64, "the header's layout is part of the file format");
+
+struct HashState {
+  XXH3_state_t* state = XXH3_createState();
+  HashState() {
+    if (!state || XXH3_128bits_reset(state) == XXH_ERROR) throw Error("item buffer cache: cannot start a hash");
+  }
+  ~HashState() { XXH3_freeState(state); }
+  HashState(const HashState&) = delete;
+  HashState& operator=(const HashState&) = delete;
+  void add(const void* data, std::size_t bytes) { XXH3_128bits_update(state, data, bytes); }
+  template <class T>
+  void add_value(const T& value) {
+    add(&value, sizeof value);
+  }
+};
+
+std::uint64_t payload_checksum(const ItemBuffer& b) {
+  XXH3_state_t* state = XXH3_createState();
+  if (!state) throw Error("item buffer cache: cannot start a hash");
+  XXH3_64bits_reset(state);
+  XXH3_64bits_update(state, b.ids.pixels.data(), b.ids.pixels.size() * sizeof(std::uint32_t));
+  XXH3_64bits_update(state, b.depth.pixels.data(), b.depth.pixels.size() * sizeof(float));
+  const std::uint64_t sum = XXH3_64bits_digest(state);
+  XXH3_freeState(state);
+  return sum;
+}
+
+struct FileCloser {
+  void operator()(std::FILE* f) const { std::fclose(f); }
+};
+using File = std::unique_ptr<std::FILE, FileCloser>;
+
+bool read_exactly(std::FILE* f, void* data, std::size_t bytes) { return std::fread(data, 1, bytes, f) == bytes; }
+
+// The entry at `path` when it holds `key` for a width x height buffer; otherwise none, and `why` says why.
+std::optional<ItemBuffer> read_entry(const std::string& path, const ItemBufferKey& key, int width, int height,
+                                     DepthKind kind, std::string& why) {
+  File f(std::fopen(path.c_str(), "rb"));
+  if (!f) {
+    why = std::strerror(errno);
+    return std::nullopt;
+  }
+  Header h{};
+  if (!read_exactly(f.get(), &h, sizeof h) || std::memcmp(h.magic, kMagic, sizeof kMagic) != 0 ||
+      h.version != kFormatVersion) {
+    why = "not an item buffer entry of this version";
+    return std::nullopt;
+  }
+  if (h.key_high != key.high || h.key_low != key.low || int(h.width) != width || int(h.height) != height ||
+      h.depth_kind != std::uint32_t(kind)) {
+    why = "its header is another buffer's (key, size or depth kind)";
+    return std::nullopt;
+  }
+  ItemBuffer b;
+  b.ids = Image<std::uint32_t>(width, height, 1);
+  b.depth = Image<float>(width, height, 1);
+  std::uint64_t stored_sum = 0;
+  if (!read_exactly(f.get(), b.ids.pixels.data(), b.ids.pixels.size() * sizeof(std::uint32_t)) ||
+      !read_exactly(f.get(), b.depth.pixels.data(), b.depth.pixels.size() * sizeof(float)) ||
+      !read_exactly(f.get(), &stored_sum, sizeof stored_sum) || std::fgetc(f.get()) != EOF) {
+    why = "truncated or too long";
+    return std::nullopt;
+  }
+  if (payload_checksum(b) != stored_sum) {
+    why = "its pixels do not match their checksum";
+    return std::nullopt;
+  }
+  b.rays = h.rays;
+  b.pixels_without_ray = h.pixels_without_ray;
+  b.pixels_refined = h.pixels_refined;
+  return b;
+}
+
+void write_to(std::FILE* f, const void* data, std::size_t bytes, const std::string& path) {
+  if (std::fwrite(data, 1, bytes, f) != bytes) throw Error(path + ": cannot write: " + std::strerror(errno));
+}
+
+// Written under a temporary name and renamed: a reader sees a whole entry or none. One writer at a time in
+// this process (two views with the same sensor would share the temporary's name).
+void write_entry(const std::string& path, const ItemBufferKey& key, const ItemBuffer& b, DepthKind kind) {
+  static std::mutex writing;
+  const std::lock_guard<std::mutex> lock(writing);
+  AtomicFile file(path);
+  {
+    File f(std::fopen(file.temp_path().c_str(), "wb"));
+    if (!f) throw Error(file.temp_path().string() + ": cannot create: " + std::strerror(errno));
+    Header h{};
+    std::memcpy(h.magic, kMagic, sizeof kMagic);
+    h.version = kFormatVersion;
+    h.width = std::uint32_t(b.ids.width), h.height = std::uint32_t(b.ids.height);
+    h.depth_kind = std::uint32_t(kind);
+    h.key_high = key.high, h.key_low = key.low;
+    h.rays = b.rays, h.pixels_without_ray = b.pixels_without_ray, h.pixels_refined = b.pixels_refined;
+    const std::uint64_t sum = payload_checksum(b);
+    write_to(f.get(), &h, sizeof h, path);
+    write_to(f.get(), b.ids.pixels.data(), b.ids.pixels.size() * sizeof(std::uint32_t), path);
+    write_to(f.get(), b.depth.pixels.data(), b.depth.pixels.size() * sizeof(float), path);
+    write_to(f.get(), &sum, sizeof sum, path);
+    if (std::fclose(f.release()) != 0) throw Error(path + ": cannot write: " + std::strerror(errno));
+  }
+  file.commit();
+}
+
+}  // namespace
+
+std::string ItemBufferKey::hex() const {
+  char text[33];
+  std::snprintf(text, sizeof text, "%016llx%016llx", static_cast<unsigned long long>(high),
+                static_cast<unsigned long long>(low));
+  return text;
+}
+
+ItemBufferKey item_buffer_key(const Scene& scene, const sensor::Sensor& sensor, const ItemBufferOptions& options) {
+  HashState hash;
+  hash.add_value(kFormatVersion);
+  const auto& mesh = scene.mesh();
+  hash.add_value(mesh.vertices.size());
+  static_assert(sizeof(Eigen::Vector3d) == 3 * sizeof(double), "vertices are hashed as one array");
+  hash.add(mesh.vertices.data(), mesh.vertices.size() * sizeof(Eigen::Vector3d));
+  hash.add_value(mesh.faces.size());
+  hash.add(mesh.faces.data(), mesh.faces.size() * sizeof(mesh.faces[0]));
+  const std::array<std::int32_t, 5> sampling = {sensor.width(), sensor.height(), options.supersampling,
+                                                options.adaptive ? 1 : 0, std::int32_t(options.depth)};
+  hash.add(sampling.data(), sizeof sampling);
+  for (int j = 0; j < kKeyGrid; ++j)
+    for (int i = 0; i < kKeyGrid; ++i) {
+      const Eigen::Vector2d pixel(0.5 + (sensor.width() - 1) * double(i) / (kKeyGrid - 1),
+                                  0.5 + (sensor.height() - 1) * double(j) / (kKeyGrid - 1));
+      const auto ray = sensor.ray(pixel);
+      const std::uint8_t has_ray = ray ? 1 : 0;
+      hash.add_value(has_ray);
+      if (!ray) continue;
+      hash.add(ray->origin.data(), 3 * sizeof(double));
+      hash.add(ray->direction.data(), 3 * sizeof(double));
+    }
+  const XXH128_hash_t digest = XXH3_128bits_digest(hash.state);
+  return {digest.high64, digest.low64};
+}
+
+void check_item_buffer(const Scene& scene, const sensor::Sensor& sensor, const ItemBuffer& b, DepthKind kind,
+                       const std::string& where) {
+  if (b.ids.width != sensor.width() || b.ids.height != sensor.height() || b.depth.width != b.ids.width ||
+      b.depth.height != b.ids.height)
+    fail(where, "", "item buffer of " + std::to_string(b.ids.width) + "x" + std::to_string(b.ids.height) +
+                        " pixels, the view has " + std::to_string(sensor.width()) + "x" +
+                        std::to_string(sensor.height()));
+  std::size_t checked = 0, wrong = 0;
+  for (int k = 0; k < 2000; ++k) {
+    // A low-discrepancy walk over the image (golden-ratio steps).
+    const int x = int(std::fmod(0.5 + k * 0.6180339887, 1.0) * sensor.width());
+    const int y = int((k + 0.5) / 2000 * sensor.height());
+    const std::uint32_t id = b.ids.at(x, y);
+    if (id == 0) continue;
+    if (id > scene.mesh().num_faces()) fail(where, "", "face id " + std::to_string(id) + " beyond the mesh");
+    const auto ray = sensor.ray({x + 0.5, y + 0.5});
+    const auto hit = ray ? scene.intersect(ray->origin, ray->direction) : std::nullopt;
+    ++checked;
+    if (!hit || hit->face + 1 != id) {
+      ++wrong;
+      continue;
+    }
+    const auto depth = kind == DepthKind::Range ? std::optional<double>(hit->distance)
+                                                : sensor.axial_depth(*ray, hit->distance);
+    if (!depth || std::abs(*depth - b.depth.at(x, y)) > 1e-4 * std::abs(*depth)) ++wrong;
+  }
+  if (checked > 0 && wrong > checked / 10)
+    fail(where, "", std::to_string(wrong) + " of " + std::to_string(checked) +
+                        " checked pixels disagree with this mesh and view (another mesh, pose, or depth kind?)");
+}
+
+CachedItemBuffer cached_item_buffer(const Scene& scene, const sensor::Sensor& sensor, const ItemBufferOptions& options,
+                                    const std::string& dir) {
+  CachedItemBuffer out;
+  const ItemBufferKey key = item_buffer_key(scene, sensor, options);
+  out.path = (std::filesystem::path(dir) / (key.hex() + ".ibuf")).string();
+  std::error_code ec;
+  if (std::filesystem::exists(out.path, ec)) {
+    std::string why;
+    if (auto b = read_entry(out.path, key, sensor.width(), sensor.height(), options.depth, why)) {
+      try {
+        check_item_buffer(scene, sensor, *b, options.depth, out.path);
+        out.buffer = std::move(*b);
+        out.from_cache = true;
+        return out;
+      } catch (const Error& e) {
+        why = e.what();
+      }
+    }
+    out.note = out.path + ": cache entry not used (" + why + "); cast again";
+  }
+  out.buffer = render_item_buffer(scene, sensor, options);
+  try {
+    create_folders(dir);
+    write_entry(out.path, key, out.buffer, options.depth);
+    out.stored = true;
+  } catch (const Error& e) {
+    out.note += (out.note.empty() ? "" : "; ") + std::string("not stored in the cache: ") + e.what();
+  }
+  return out;
+}
+
+}  // namespace umbra::raycast
