@@ -1,5 +1,5 @@
 # Benchmarks print numbers (JSON lines); they are built with everything and run by `make bench`, never timed by tests.
-add_executable(umbra-bench bench_core.cpp bench_render.cpp bench_sensor.cpp)
+add_executable(umbra-bench bench_core.cpp bench_render.cpp bench_sensor.cpp bench_solvers.cpp)
 target_link_libraries(umbra-bench PRIVATE umbra_toolkit umbra_raycast umbra_synth)
 umbra_use_precompiled(umbra-bench)
 

@@ -12,6 +12,8 @@
 
 namespace umbra::bench {
 
+void bench_solvers(const camera::RpcCamera& rpc);  // bench_solvers.cpp
+
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -80,6 +82,11 @@ void bench_pushbroom(const raycast::Scene& scene) {
   bench_ray_project(ideal);
   bench_rpc_fit(ideal, frame, "ideal");
   bench_rpc_fit(satellite(frame, true), frame, "roll jitter 1 urad at 50 Hz");
+  sensor::RpcFitOptions fit;
+  fit.heights = 5;
+  fit.min_height_m = 40;
+  fit.max_height_m = 250;
+  bench_solvers(camera::RpcCamera(sensor::fit_rpc(ideal, frame, fit).rpc, ideal.width(), ideal.height()));
   // A 1000-line airborne image of the built scene against a pinhole of the same size.
   const auto fp = camera::FocalPlane::from_json(
       json::parse(R"({"type": "pushbroom", "focal_length_mm": 20, "line_period_ms": 4,

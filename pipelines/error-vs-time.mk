@@ -1,7 +1,9 @@
 # Error against run time of umbra's approximate stages, each a CSV and one log-log plot (error up, time across):
 # item-buffer supersampling (k x k and adaptive, against a k = REFERENCE_K reference: the share of pixels whose
-# face differs), renderer supersampling (k x k and adaptive, against 16 x 16: the mean absolute error), and RPC
-# fitting (grid density and height layers, against the exact sensor: the RMS check error in pixels).
+# face differs), renderer supersampling (k x k and adaptive, against 16 x 16: the mean absolute error), RPC
+# fitting (grid density and height layers, against the exact sensor: the RMS check error in pixels), and the
+# iterative inverses against their tolerance: lens undistortion per model (ray error in pixels) and RPC
+# localization from the RPC's centre or a start grid (ground error in metres), against converged answers.
 #   make -f pipelines/error-vs-time.mk BIN=build OUT=bench-out
 include $(dir $(lastword $(MAKEFILE_LIST)))common.mk
 
@@ -37,6 +39,19 @@ $(OUT)/rpc-fit.csv: $(OUT)/bench.jsonl
 	} | tr -d '"' > $@.tmp
 	mv $@.tmp $@
 
-$(OUT)/error-vs-time.png: $(OUT)/item-buffer-supersampling.csv $(OUT)/render-supersampling.csv $(OUT)/rpc-fit.csv $(PLOT)
+$(OUT)/undistortion.csv: $(OUT)/bench.jsonl
+	{ echo "model,tolerance,ns_per_ray,mean_iterations,mean_error_px,max_error_px,failed"; \
+	  jq -r 'select(.bench == "undistortion_tolerance") | [.model, .tolerance, .ns_per_ray, .mean_iterations, .mean_error_px, .max_error_px, .failed] | @csv' $<; \
+	} | tr -d '"' > $@.tmp
+	mv $@.tmp $@
+
+$(OUT)/rpc-localization.csv: $(OUT)/bench.jsonl
+	{ echo "start,tolerance_px,us_per_point,mean_iterations,mean_error_m,max_error_m,failed"; \
+	  jq -r 'select(.bench == "rpc_localization_tolerance") | [.start, .tolerance_px, .us_per_point, .mean_iterations, .mean_error_m, .max_error_m, .failed] | @csv' $<; \
+	} | tr -d '"' > $@.tmp
+	mv $@.tmp $@
+
+CSVS := item-buffer-supersampling render-supersampling rpc-fit undistortion rpc-localization
+$(OUT)/error-vs-time.png: $(CSVS:%=$(OUT)/%.csv) $(PLOT)
 	gnuplot -e "dir='$(OUT)'; output='$@.tmp.png'; reference_k='$(REFERENCE_K)'" $(PLOT)
 	mv $@.tmp.png $@

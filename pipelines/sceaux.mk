@@ -64,8 +64,9 @@ MOVIE_KEYS ?= --key -3.08 7.52 1.37 0 0 -0.5 --key 1.23 8.96 0.6 0 0 -0.5 --key 
 MOVIE_FRAMES ?= 60
 MOVIE_SIZE ?= 1000
 # Where the item buffers of the adjusted views are already there (the itembuf target above has run), the movie
-# reuses them: its setup was 52 s of the 61 s a 6-frame movie takes, most of it casting 11 x 6 M rays.
-MOVIE_BUFFERS := $(if $(wildcard $(OUT)/itembuf-$(MESH)-adjusted.jsonl),--source-buffers $(OUT)/buffers-$(MESH)-adjusted)
+# reuses them: its setup was 52 s of the 61 s a 6-frame movie takes, most of it casting 11 x 6 M rays. Otherwise
+# the first movie casts them into a cache that every later one reads (umbra-render --buffer-cache).
+MOVIE_BUFFERS := $(if $(wildcard $(OUT)/itembuf-$(MESH)-adjusted.jsonl),--source-buffers $(OUT)/buffers-$(MESH)-adjusted,--buffer-cache $(OUT)/buffer-cache)
 .PHONY: movie
 movie: $(OUT)/views-adjusted-$(MESH).jsonl $(OUT)/mesh-$(MESH).ply
 	$(MAKE) -f pipelines/movie.mk BIN=$(BIN) VIEWS=$(OUT)/views-adjusted-$(MESH).jsonl MESH=$(OUT)/mesh-$(MESH).ply \

@@ -221,18 +221,18 @@ Eigen::Vector2d Camera::distort(const Eigen::Vector2d& m) const {
   return distortion_.apply(m);
 }
 
-std::optional<UndistortResult> Camera::undistort(const Eigen::Vector2d& d) const {
+std::optional<UndistortResult> Camera::undistort(const Eigen::Vector2d& d, const UndistortSettings& settings) const {
   if (fov_omega_) {
     UndistortResult result;
     const double rho = d.norm();
-    const auto r = fov_radius(*fov_omega_, rho, {}, result.iterations);
+    const auto r = fov_radius(*fov_omega_, rho, settings, result.iterations);
     if (!r) return std::nullopt;
     result.m = rho > 0 ? Eigen::Vector2d(d * (*r / rho)) : d;
     result.residual = (distort(result.m) - d).norm();
     return result;
   }
   if (lens_is_ideal_) return UndistortResult{d, 0, 0.0};
-  return camera::undistort(distortion_, d, fold_radius_, {}, jacobian_positive_radius_);
+  return camera::undistort(distortion_, d, fold_radius_, settings, jacobian_positive_radius_);
 }
 
 namespace {
@@ -271,9 +271,9 @@ std::optional<Eigen::Vector2d> Camera::project_with(const double* params, const 
   return Eigen::Vector2d(lens.fx * d.x() + lens.cx, lens.fy * d.y() + lens.cy);
 }
 
-std::optional<RayReport> Camera::ray_report(const Eigen::Vector2d& pixel) const {
+std::optional<RayReport> Camera::ray_report(const Eigen::Vector2d& pixel, const UndistortSettings& settings) const {
   const Eigen::Vector2d d((pixel.x() - cx_) / fx_, (pixel.y() - cy_) / fy_);
-  const auto solved = undistort(d);
+  const auto solved = undistort(d, settings);
   if (!solved) return std::nullopt;
   RayReport report;
   report.iterations = solved->iterations;

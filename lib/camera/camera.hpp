@@ -77,7 +77,8 @@ class Camera {
       return Eigen::Vector3d((pixel.x() - cx_) / fx_, (pixel.y() - cy_) / fy_, 1).normalized();
     return ray_through_lens(pixel);
   }
-  std::optional<RayReport> ray_report(const Eigen::Vector2d& pixel) const;
+  // The same with the inverse's iterations reported, under `settings` (a looser tolerance: error against run time).
+  std::optional<RayReport> ray_report(const Eigen::Vector2d& pixel, const UndistortSettings& settings = {}) const;
 
   // Largest ideal radius |m| that the model images without folding.
   double fold_radius() const { return fold_radius_; }
@@ -85,7 +86,7 @@ class Camera {
  private:
   std::optional<Eigen::Vector3d> ray_through_lens(const Eigen::Vector2d& pixel) const;
   Eigen::Vector2d distort(const Eigen::Vector2d& m) const;
-  std::optional<UndistortResult> undistort(const Eigen::Vector2d& d) const;
+  std::optional<UndistortResult> undistort(const Eigen::Vector2d& d, const UndistortSettings& settings) const;
 
   const ModelInfo* info_;
   int width_, height_;

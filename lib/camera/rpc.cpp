@@ -2,6 +2,7 @@
 
 #include <Eigen/LU>
 #include <cmath>
+#include <limits>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -195,8 +196,13 @@ std::optional<RpcLocalization> RpcCamera::localize_from(const Eigen::Vector2d& s
     ll += step;
     const double l = (ll.x() - rpc_.lon_off) / rpc_.lon_scale, p = (ll.y() - rpc_.lat_off) / rpc_.lat_scale;
     if (!(std::max(std::abs(l), std::abs(p)) <= kExtrapolationLimit)) return std::nullopt;
-    // The step's effect in pixels: the residual that remains is second order in it.
-    if ((e.d_pixel_d_ll * step).norm() < tolerance_px || residual.norm() < tolerance_px) {
+    // The step's effect in pixels: the residual that remains is second order in it. A tolerance finer than
+    // what double degrees can resolve here (a few units in the last place of lon and lat, through the
+    // Jacobian: 1e-7 px for 3 cm pixels at longitude 120) could never be met; that floor is met instead.
+    const double floor_px = 4 * std::numeric_limits<double>::epsilon() *
+                            (std::abs(ll.x()) * e.d_pixel_d_ll.col(0).norm() + std::abs(ll.y()) * e.d_pixel_d_ll.col(1).norm());
+    const double enough = std::max(tolerance_px, floor_px);
+    if ((e.d_pixel_d_ll * step).norm() < enough || residual.norm() < enough) {
       const auto final_eval = evaluate(ll.x(), ll.y(), height_m, false);
       if (!final_eval.finite) return std::nullopt;
       return RpcLocalization{{ll.x(), ll.y(), height_m}, validity(ll.x(), ll.y(), height_m), iteration,

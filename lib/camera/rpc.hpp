@@ -68,7 +68,8 @@ class RpcCamera {
   // that far is meaningless); flagged Outside beyond the box plus `margin` (normalised units).
   std::optional<RpcPixel> project(const GroundPoint& ground) const;
   // Newton on (lon, lat) at a fixed height: at most max_iterations, converged when the step moves the
-  // projection by less than tolerance_px; nothing when it does not converge or leaves the extrapolation limit.
+  // projection by less than tolerance_px, or by less than what double degrees resolve there where that is more
+  // (fine pixels far from the meridian); nothing when it does not converge or leaves the extrapolation limit.
   std::optional<RpcLocalization> localize(const Eigen::Vector2d& pixel, double height_m, int max_iterations = 30,
                                           double tolerance_px = 1e-9) const;
   // The same Newton iteration started at `start_lon_lat` (degrees) instead of the RPC's centre: from a start

@@ -89,6 +89,29 @@ TEST_CASE("RPC: synthetic model round trips and validity", "[camera][rpc]") {
   CHECK_FALSE(rpc.localize({1e7, 500}, 300));
 }
 
+TEST_CASE("RPC: fine pixels far from Greenwich still localize: the tolerance meets the floor of double degrees",
+          "[camera][rpc]") {
+  // 0.25 µdeg (3 cm) a pixel at longitude 120: one unit in the last place of the longitude moves the projection
+  // by about 1e-7 px, far above the default tolerance of 1e-9 px, which Newton then could never meet.
+  std::string geom = synthetic_geom();
+  for (const auto& [key, value] : {std::pair{"lat_scale", "0.0001"}, {"long_off", "120.0"}, {"long_scale", "0.00015"}}) {
+    const auto at = geom.find(std::string("\n") + key + ":");
+    REQUIRE(at != std::string::npos);
+    geom.replace(at + 1, geom.find('\n', at + 1) - at - 1, std::string(key) + ":  " + value);
+  }
+  const RpcCamera rpc(camera::read_ossim_geom(write("fine", geom)), 1200, 1000);
+  double worst = 0;
+  int failures = 0, checked = 0;
+  round_trips(rpc, worst, failures, checked);
+  CHECK(failures == 0);
+  CHECK(worst < 1e-5);
+  // A tolerance that was met before is met as it was: the synthetic model's own round trips stay below 1e-9 px.
+  const RpcCamera coarse(camera::read_ossim_geom(write("coarse", synthetic_geom())), 1200, 1000);
+  const auto l = coarse.localize({600.3, 500.7}, 300);
+  REQUIRE(l);
+  CHECK(l->residual_px < 1e-9);
+}
+
 TEST_CASE("RPC: localizing from a neighbour's answer gives the same point in fewer iterations", "[camera][rpc]") {
   const RpcCamera rpc(camera::read_ossim_geom(write("warm", synthetic_geom())), 1200, 1000);
   int from_centre = 0, from_neighbour = 0, checked = 0;
