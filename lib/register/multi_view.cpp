@@ -14,13 +14,16 @@ namespace umbra::registration {
 
 namespace {
 
-Image<float> boundaries_of(const raycast::Scene& scene, const mesh::TriangleMesh& mesh, const sensor::Sensor& s) {
-  const auto buffer = raycast::render_item_buffer(scene, s);
+Image<float> boundaries_of(const raycast::ItemBuffer& buffer, const mesh::TriangleMesh& mesh) {
   return model_boundaries(model_edge_strength(buffer.ids, buffer.depth, mesh));
 }
 
+Image<float> boundaries_of(const raycast::Scene& scene, const mesh::TriangleMesh& mesh, const sensor::Sensor& s) {
+  return boundaries_of(raycast::render_item_buffer(scene, s), mesh);
+}
+
 // Edge residuals over all boundaries, and separately over creases (an object's own folds) and outlines.
-nlohmann::json residuals_by_kind(const raycast::Scene& scene, const mesh::TriangleMesh& mesh, const sensor::Sensor& s,
+nlohmann::json residuals_by_kind(const raycast::ItemBuffer& buffer, const mesh::TriangleMesh& mesh,
                                  const Image<float>& photo) {
   BoundaryOptions creases, outlines;
   creases.silhouettes = creases.object_changes = false;
@@ -28,7 +31,6 @@ nlohmann::json residuals_by_kind(const raycast::Scene& scene, const mesh::Triang
   // Two readings: any image edge within 5 px (texture included), and strong edges (above the score's
   // saturation, 4 median gradients) within 3 px, which is where the model's edge has a counterpart at all.
   // One item buffer serves the three kinds of boundary.
-  const auto buffer = raycast::render_item_buffer(scene, s);
   auto json_of = [&](const BoundaryOptions& kinds) {
     const auto map = model_boundaries(model_edge_strength(buffer.ids, buffer.depth, mesh, kinds));
     nlohmann::json j;
@@ -75,8 +77,9 @@ ViewShift shift_of_view(const io::View& view, const Image<float>& photo, const r
   ViewShift out;
   out.name = view.name;
   const auto s = sensor::make_sensor(view, frame);
-  auto alignment = align_edges(photo, boundaries_of(scene, mesh, *s), options.radius);
-  out.residuals_before = residuals_by_kind(scene, mesh, *s, photo);
+  const auto buffer = raycast::render_item_buffer(scene, *s);  // the search's and the residuals' before it
+  auto alignment = align_edges(photo, boundaries_of(buffer, mesh), options.radius);
+  out.residuals_before = residuals_by_kind(buffer, mesh, photo);
   if (view.rpc) refine_rpc_shift(view, photo, scene, mesh, frame, options, alignment, out);
   const auto [lo, hi] = mesh.bounds();
   const Eigen::Vector3d centre = 0.5 * (lo + hi);
@@ -143,9 +146,11 @@ MultiViewResult register_views(const std::vector<io::View>& views, const std::ve
     v.explained_px = v.jacobian * result.report.model_translation;
     v.disagreement_px = (v.shift_px - v.explained_px).norm();
     if (views[i].rpc)
-      v.residuals_after_shift = residuals_by_kind(scene, mesh, *sensor::make_sensor(result.views[i], frame), photos[i]);
+      v.residuals_after_shift = residuals_by_kind(
+          raycast::render_item_buffer(scene, *sensor::make_sensor(result.views[i], frame)), mesh, photos[i]);
     // The model moved instead of the image: the view as given.
-    v.residuals_after_translation = residuals_by_kind(moved_scene, result.moved, *sensor::make_sensor(views[i], frame), photos[i]);
+    v.residuals_after_translation = residuals_by_kind(
+        raycast::render_item_buffer(moved_scene, *sensor::make_sensor(views[i], frame)), result.moved, photos[i]);
   }
   progress.done("translation " + std::to_string(result.report.model_translation.norm()));
   return result;
