@@ -24,6 +24,30 @@ double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock:
 
 constexpr double kTolerances[] = {1e-1, 1e-2, 1e-3, 1e-4, 1e-6, 1e-8, 1e-10, 1e-13};
 
+// Each answer against its reference where the reference has one: the errors, the iterations, and the failures.
+struct Errors {
+  double worst = 0, sum = 0;
+  std::size_t compared = 0, iterations = 0, failed = 0;
+  double mean() const { return compared ? sum / double(compared) : 0.0; }
+  double mean_iterations() const { return compared ? double(iterations) / double(compared) : 0.0; }
+};
+
+template <class Answer, class Reference, class ErrorOf>
+Errors errors_of(const std::vector<std::optional<Answer>>& got, const std::vector<std::optional<Reference>>& reference,
+                 const ErrorOf& error_of) {
+  Errors e;
+  for (std::size_t i = 0; i < got.size(); ++i) {
+    if (!reference[i]) continue;
+    if (!got[i]) {
+      ++e.failed;
+      continue;
+    }
+    const double error = error_of(*got[i], *reference[i]);
+    e.worst = std::max(e.worst, error), e.sum += error, ++e.compared, e.iterations += std::size_t(got[i]->iterations);
+  }
+  return e;
+}
+
 void bench_undistortion_model(const char* name, const camera::Camera& cam) {
   std::vector<Eigen::Vector2d> pixels;
   for (int y = 1; y < cam.height(); y += 4)
@@ -41,24 +65,13 @@ void bench_undistortion_model(const char* name, const camera::Camera& cam) {
     const auto t0 = Clock::now();
     for (std::size_t i = 0; i < pixels.size(); ++i) got[i] = cam.ray_report(pixels[i], settings);
     const double seconds = since(t0);
-    double worst = 0, sum = 0;
-    std::size_t compared = 0, iterations = 0, failed = 0;
-    for (std::size_t i = 0; i < pixels.size(); ++i) {
-      if (!reference[i]) continue;
-      if (!got[i]) {
-        ++failed;
-        continue;
-      }
-      // The angle between the rays, in pixels at the focal length.
-      const double error = focal * std::atan2(got[i]->direction.cross(*reference[i]).norm(),
-                                              got[i]->direction.dot(*reference[i]));
-      worst = std::max(worst, error), sum += error, ++compared, iterations += std::size_t(got[i]->iterations);
-    }
+    // The angle between the rays, in pixels at the focal length.
+    const Errors e = errors_of(got, reference, [&](const camera::RayReport& r, const Eigen::Vector3d& truth) {
+      return focal * std::atan2(r.direction.cross(truth).norm(), r.direction.dot(truth));
+    });
     std::cout << json{{"bench", "undistortion_tolerance"}, {"model", name}, {"tolerance", tolerance},
-                      {"rays", compared}, {"failed", failed},
-                      {"ns_per_ray", 1e9 * seconds / double(pixels.size())},
-                      {"mean_iterations", compared ? double(iterations) / double(compared) : 0.0},
-                      {"mean_error_px", compared ? sum / double(compared) : 0.0}, {"max_error_px", worst}}
+                      {"rays", e.compared}, {"failed", e.failed}, {"ns_per_ray", 1e9 * seconds / double(pixels.size())},
+                      {"mean_iterations", e.mean_iterations()}, {"mean_error_px", e.mean()}, {"max_error_px", e.worst}}
                      .dump()
               << std::endl;
   }
@@ -112,22 +125,13 @@ void bench_rpc_localization(const camera::RpcCamera& rpc) {
                        : rpc.localize(pixels[i], height, 30, tolerance);
       }
       const double seconds = since(t0);
-      double worst = 0, sum = 0;
-      std::size_t compared = 0, iterations = 0, failed = 0;
-      for (std::size_t i = 0; i < pixels.size(); ++i) {
-        if (!reference[i]) continue;
-        if (!got[i]) {
-          ++failed;
-          continue;
-        }
-        const double error = metres_between(got[i]->ground, *reference[i]);
-        worst = std::max(worst, error), sum += error, ++compared, iterations += std::size_t(got[i]->iterations);
-      }
+      const Errors e = errors_of(got, reference, [](const camera::RpcLocalization& l, const camera::GroundPoint& truth) {
+        return metres_between(l.ground, truth);
+      });
       std::cout << json{{"bench", "rpc_localization_tolerance"}, {"start", from_grid ? "grid" : "centre"},
-                        {"tolerance_px", tolerance}, {"points", compared}, {"failed", failed},
+                        {"tolerance_px", tolerance}, {"points", e.compared}, {"failed", e.failed},
                         {"us_per_point", 1e6 * seconds / double(pixels.size())},
-                        {"mean_iterations", compared ? double(iterations) / double(compared) : 0.0},
-                        {"mean_error_m", compared ? sum / double(compared) : 0.0}, {"max_error_m", worst}}
+                        {"mean_iterations", e.mean_iterations()}, {"mean_error_m", e.mean()}, {"max_error_m", e.worst}}
                        .dump()
                 << std::endl;
     }
