@@ -116,6 +116,7 @@ void write_to(std::FILE* f, const void* data, std::size_t bytes, const std::stri
 void write_entry(const std::string& path, const ItemBufferKey& key, const ItemBuffer& b, DepthKind kind) {
   static std::mutex writing;
   const std::lock_guard<std::mutex> lock(writing);
+  create_folders(std::filesystem::path(path).parent_path());
   AtomicFile file(path);
   {
     File f(std::fopen(file.temp_path().c_str(), "wb"));
@@ -226,7 +227,6 @@ CachedItemBuffer cached_item_buffer(const Scene& scene, const sensor::Sensor& se
   }
   out.buffer = render_item_buffer(scene, sensor, options);
   try {
-    create_folders(dir);
     write_entry(out.path, key, out.buffer, options.depth);
     out.stored = true;
   } catch (const Error& e) {
