@@ -44,6 +44,11 @@ nlohmann::json residuals_by_kind(const raycast::ItemBuffer& buffer, const mesh::
   return {{"all", json_of({})}, {"creases", json_of(creases)}, {"outlines", json_of(outlines)}};
 }
 
+void warn(ViewShift& view, const std::string& message) {
+  log("warning: " + view.name + ": " + message);
+  view.warnings.push_back(message);
+}
+
 // An RPC view can take a sub-pixel shift: re-render at the estimate until the update is small.
 void refine_rpc_shift(const io::View& view, const Image<float>& photo, const raycast::Scene& scene,
                       const mesh::TriangleMesh& mesh, const std::optional<geo::Frame>& frame,
@@ -62,8 +67,8 @@ void refine_rpc_shift(const io::View& view, const Image<float>& photo, const ray
   }
   out.refinement_settled = out.last_refinement_px < options.refinement_tolerance_px;
   if (!out.refinement_settled)
-    log(view.name + ": the shift refinement did not settle below " + std::to_string(options.refinement_tolerance_px) +
-        " px (last update " + std::to_string(out.last_refinement_px) + " px)");
+    warn(out, "the shift refinement did not settle below " + std::to_string(options.refinement_tolerance_px) +
+                  " px (last update " + std::to_string(out.last_refinement_px) + " px)");
   alignment.best_dx = total.x();
   alignment.best_dy = total.y();
 }
@@ -80,6 +85,12 @@ ViewShift shift_of_view(const io::View& view, const Image<float>& photo, const r
   const auto buffer = raycast::render_item_buffer(scene, *s);  // the search's and the residuals' before it
   auto alignment = align_edges(photo, boundaries_of(buffer, mesh), options.radius);
   out.residuals_before = residuals_by_kind(buffer, mesh, photo);
+  if (std::max(std::abs(alignment.best_dx), std::abs(alignment.best_dy)) >= options.radius - 0.5) {
+    out.at_search_edge = true;
+    warn(out, "the best shift (" + std::to_string(alignment.best_dx) + ", " + std::to_string(alignment.best_dy) +
+                  ") px is at the edge of the search window (--radius " + std::to_string(options.radius) +
+                  "): the true shift may lie beyond it");
+  }
   if (view.rpc) refine_rpc_shift(view, photo, scene, mesh, frame, options, alignment, out);
   const auto [lo, hi] = mesh.bounds();
   const Eigen::Vector3d centre = 0.5 * (lo + hi);
@@ -165,6 +176,9 @@ nlohmann::json MultiViewReport::json() const {
                         {"peak_ratio", v.peak_ratio},
                         {"refinements", v.refinements},
                         {"last_refinement_px", v.last_refinement_px},
+                        {"refinement_settled", v.refinement_settled},
+                        {"at_search_edge", v.at_search_edge},
+                        {"warnings", v.warnings},
                         {"score_at_zero", v.score_at_zero},
                         {"best_score", v.best_score},
                         {"edge_residuals_before", v.residuals_before},

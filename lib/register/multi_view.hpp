@@ -28,6 +28,8 @@ struct ViewShift {
   int refinements = 0;
   double last_refinement_px = 0;
   bool refinement_settled = true;
+  bool at_search_edge = false;  // the search's best shift lies on its window's edge: the true one may be beyond
+  std::vector<std::string> warnings;  // each also on stderr: a shift at the window's edge, a refinement unsettled
   Eigen::Matrix<double, 2, 3> jacobian;  // image motion of the model's centre per unit translation
   Eigen::Vector2d explained_px{0, 0};   // the part of the shift the common translation explains
   double disagreement_px = 0;

@@ -24,8 +24,23 @@ bool listed(const std::vector<std::string>& names, const std::string& name) {
   return std::find(names.begin(), names.end(), name) != names.end();
 }
 
+// Every name given to --exclude or --only must be a view of the file: a typo would otherwise leave a target
+// among its own sources, and a comparison with it would look like a new view's.
+void check_listed_names(const RenderJob& job) {
+  for (const auto& [option, names] : {std::pair{"--exclude", &job.exclude}, std::pair{"--only", &job.only}})
+    for (const auto& name : *names)
+      if (std::none_of(job.real.begin(), job.real.end(), [&](const io::View& v) { return v.name == name; })) {
+        std::string known;
+        for (std::size_t i = 0; i < job.real.size() && i < 8; ++i) known += (i ? ", " : "") + job.real[i].name;
+        if (job.real.size() > 8) known += ", ...";
+        fail(job.real_views_path, "", std::string(option) + " names '" + name + "', which is no view of this file (" +
+                                          known + ")");
+      }
+}
+
 // The real views that may texture: not excluded, in --only when it is given, with an image.
 std::vector<io::View> candidates_of(const RenderJob& job) {
+  check_listed_names(job);
   std::vector<io::View> out;
   for (const auto& v : job.real)
     if (!listed(job.exclude, v.name) && (job.only.empty() || listed(job.only, v.name)) && !v.image.empty()) out.push_back(v);

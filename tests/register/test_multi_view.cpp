@@ -63,6 +63,31 @@ TEST_CASE("register_views finds the translation that moved the model", "[registe
   const auto again = registration::register_views(views, photos, result.moved, std::nullopt, options);
   for (const auto& v : again.report.views) CHECK(v.shift_px.norm() < 0.35);
   CHECK(result.report.json()["views"].size() == 3);
+  for (const auto& v : result.report.json()["views"]) {
+    CHECK_FALSE(v["at_search_edge"].get<bool>());
+    CHECK(v["warnings"].empty());
+  }
+}
+
+TEST_CASE("register_views flags a best shift at the edge of its search window", "[register]") {
+  const mesh::TriangleMesh model = testing::town();
+  mesh::TriangleMesh moved = model;
+  for (auto& v : moved.vertices) v += Eigen::Vector3d(0.12, -0.08, 0.1);  // as above: over a pixel
+  const std::vector<io::View> views = {pinhole_view("a", {-140, -120, 100})};
+  const std::vector<Image<float>> photos = {shaded_photo(moved, views[0])};
+  registration::MultiViewOptions options;
+  options.radius = 6;
+  const auto wide = registration::register_views(views, photos, model, std::nullopt, options);
+  INFO("shift in a window of 6 px: " << wide.report.views[0].shift_px.transpose());
+  REQUIRE(wide.report.views[0].shift_px.cwiseAbs().maxCoeff() > 1.2);
+  CHECK_FALSE(wide.report.views[0].at_search_edge);
+  options.radius = 1;
+  const auto narrow = registration::register_views(views, photos, model, std::nullopt, options);
+  const auto j = narrow.report.json()["views"][0];
+  INFO(j.dump());
+  CHECK(j["at_search_edge"].get<bool>());
+  REQUIRE(j["warnings"].size() == 1);
+  CHECK_THAT(j["warnings"][0].get<std::string>(), Catch::Contains("edge of the search window (--radius 1)"));
 }
 
 TEST_CASE("register_views refuses photos of another size", "[register]") {

@@ -158,6 +158,16 @@ set +e
 set -e
 [ $rc -eq 1 ] && grep -q "view3.albedo-filtered.tif" "$out/err.txt" || fail "missing albedo: exit $rc, $(cat "$out/err.txt")"
 [ ! -e "$out/bad-relit.png" ] || fail "partial output left behind by umbra-render"
+# A name that is no view (a typo) is an error, not a render with the target among its own sources.
+for option in --exclude --only; do
+  set +e
+  "$bin/tools/umbra-render" --views "$out/views.jsonl" --mesh "$out/mesh.ply" --like view2.png $option view2.pgn \
+    -o "$out/bad-name.png" 2> "$out/err.txt"; rc=$?
+  set -e
+  [ $rc -eq 1 ] && grep -q "views.jsonl: $option names 'view2.pgn', which is no view of this file (view1.png" "$out/err.txt" \
+    || fail "$option with no such view: exit $rc, $(cat "$out/err.txt")"
+  [ ! -e "$out/bad-name.png" ] || fail "umbra-render $option with no such view left an output"
+done
 
 # Mesh support: the sample's own points support all of its faces.
 "$bin/tools/umbra-import-mesh" "$out/scene/mesh.obj" -o "$out/supported.ply" --support "$out/scene/sparse" --report "$out/supported.json"
