@@ -43,6 +43,7 @@ umbra_test(test_render SOURCES synth/test_render.cpp DEPS umbra_synth)
 umbra_test(test_selection SOURCES synth/test_selection.cpp DEPS umbra_synth)
 umbra_test(test_edges SOURCES register/test_edges.cpp DEPS umbra_register)
 umbra_test(test_multi_view SOURCES register/test_multi_view.cpp DEPS umbra_register)
+umbra_test(test_view_score SOURCES register/test_view_score.cpp DEPS umbra_register)
 umbra_test(test_shadow_pairs SOURCES shadow/test_shadow_pairs.cpp DEPS umbra_shadow)
 umbra_test(test_json_reader SOURCES core/test_json_reader.cpp DEPS umbra_core)
 add_test(NAME tool_examples

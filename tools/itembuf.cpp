@@ -106,6 +106,7 @@ int main(int argc, char** argv) {
         const Image<float> photo = io::to_gray(io::read_image_float(view.image));
         try {
           line["registration"] = registration::score_view(buffer, mesh, photo, boundary, scored, score_options);
+          for (const auto& w : line["registration"]["warnings"]) log("warning: " + view.name + ": " + w.get<std::string>());
         } catch (const Error& e) {
           fail(view.image, "", e.what());
         }

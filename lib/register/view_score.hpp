@@ -36,7 +36,9 @@ Image<float> scored_boundary_map(const raycast::ItemBuffer& buffer, const mesh::
                                  const BoundaryOptions& scored);
 
 // The score at the camera's pose and the best shift (JSON: the tool's "registration" record). photo: grey, the
-// buffer's size. base: all boundary kinds (the NCC score uses them all); scored: the kinds scored.
+// buffer's size. base: all boundary kinds (the NCC score uses them all); scored: the kinds scored. The record
+// says whether the best shift lies on the search window's edge (at_search_edge) and lists warnings; an NCC
+// whose best correlation is not positive gives no shift (best_shift_px null).
 nlohmann::json score_view(const raycast::ItemBuffer& buffer, const mesh::TriangleMesh& mesh, const Image<float>& photo,
                           const BoundaryOptions& base, const BoundaryOptions& scored, const ViewScoreOptions& options);
 

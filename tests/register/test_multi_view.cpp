@@ -2,42 +2,13 @@
 // translation: the per-view shifts and the common translation come back.
 #include <catch2/catch.hpp>
 
-#include "raycast/item_buffer.hpp"
 #include "register/multi_view.hpp"
 #include "register/town_scene.hpp"
-#include "sensor/view_sensor.hpp"
 
 using namespace umbra;
 
-namespace {
-
-// Lambertian shading of each face under a fixed light: every face boundary is an edge of the photo.
-Image<float> shaded_photo(const mesh::TriangleMesh& mesh, const io::View& view) {
-  const raycast::Scene scene(mesh);
-  const auto buffer = raycast::render_item_buffer(scene, *sensor::make_sensor(view, std::nullopt));
-  const Eigen::Vector3d light = Eigen::Vector3d(0.3, -0.5, 0.8).normalized();
-  Image<float> photo(buffer.ids.width, buffer.ids.height, 1, 0.05f);
-  for (std::size_t i = 0; i < photo.pixels.size(); ++i) {
-    const auto id = buffer.ids.pixels[i];
-    if (id == 0) continue;
-    const auto& f = mesh.faces[id - 1];
-    const Eigen::Vector3d n =
-        (mesh.vertices[f[1]] - mesh.vertices[f[0]]).cross(mesh.vertices[f[2]] - mesh.vertices[f[0]]).normalized();
-    photo.pixels[i] = float(0.2 + 0.7 * std::abs(n.dot(light)));
-  }
-  return photo;
-}
-
-io::View pinhole_view(const std::string& name, const Eigen::Vector3d& eye) {
-  io::View v;
-  v.name = name;
-  v.image = name;
-  v.camera = camera::Camera(camera::Model::Pinhole, 640, 480, {6000, 6000, 320, 240});
-  v.cam_from_world = testing::look_at(eye, {0, 1, 1});
-  return v;
-}
-
-}  // namespace
+using testing::pinhole_view;
+using testing::shaded_photo;
 
 TEST_CASE("register_views finds the translation that moved the model", "[register]") {
   const mesh::TriangleMesh model = testing::town();

@@ -9,7 +9,10 @@
 #include "io/colmap_model.hpp"
 #include "mesh/box.hpp"
 #include "mesh/mesh.hpp"
+#include "io/views.hpp"
+#include "raycast/item_buffer.hpp"
 #include "raycast/scene.hpp"
+#include "sensor/view_sensor.hpp"
 
 namespace umbra::testing {
 
@@ -88,6 +91,33 @@ inline io::ColmapModel observed_model(const raycast::Scene& scene, const camera:
     model.points3d[next++] = p;
   }
   return model;
+}
+
+// Lambertian shading of each face under a fixed light: every face boundary is an edge of the photo.
+inline Image<float> shaded_photo(const mesh::TriangleMesh& mesh, const io::View& view) {
+  const raycast::Scene scene(mesh);
+  const auto buffer = raycast::render_item_buffer(scene, *sensor::make_sensor(view, std::nullopt));
+  const Eigen::Vector3d light = Eigen::Vector3d(0.3, -0.5, 0.8).normalized();
+  Image<float> photo(buffer.ids.width, buffer.ids.height, 1, 0.05f);
+  for (std::size_t i = 0; i < photo.pixels.size(); ++i) {
+    const auto id = buffer.ids.pixels[i];
+    if (id == 0) continue;
+    const auto& f = mesh.faces[id - 1];
+    const Eigen::Vector3d n =
+        (mesh.vertices[f[1]] - mesh.vertices[f[0]]).cross(mesh.vertices[f[2]] - mesh.vertices[f[0]]).normalized();
+    photo.pixels[i] = float(0.2 + 0.7 * std::abs(n.dot(light)));
+  }
+  return photo;
+}
+
+// A far, narrow pinhole looking at the town, as satellites see a scene: a translation moves the image alike.
+inline io::View pinhole_view(const std::string& name, const Eigen::Vector3d& eye) {
+  io::View v;
+  v.name = name;
+  v.image = name;
+  v.camera = camera::Camera(camera::Model::Pinhole, 640, 480, {6000, 6000, 320, 240});
+  v.cam_from_world = look_at(eye, {0, 1, 1});
+  return v;
 }
 
 }  // namespace umbra::testing
