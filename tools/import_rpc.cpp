@@ -10,6 +10,7 @@
 #include "geo/geotiff.hpp"
 #include "io/image.hpp"
 #include "io/views.hpp"
+#include "sun/sun.hpp"
 
 using namespace umbra;
 
@@ -34,6 +35,13 @@ int main(int argc, char** argv) {
     using namespace umbra;
     if (!geoms.empty() && geoms.size() != images.size()) throw UsageError("--geom: give one per image or none");
     if (!times.empty() && times.size() != images.size()) throw UsageError("--utc: give one per image or none");
+    // A date alone would put the sun wherever midnight has it: the time of day and the zone are required.
+    for (const auto& t : times) try {
+        sun::parse_time(t);
+      } catch (const Error& e) {
+        throw UsageError("--utc " + t + ": an acquisition time needs the date, the time of day and the zone "
+                         "(2013-02-08T08:36:09.1Z); " + e.what());
+      }
     std::vector<io::View> views;
     for (std::size_t i = 0; i < images.size(); ++i) {
       const std::string& image = images[i];

@@ -69,6 +69,13 @@ set +e
 "$bin/tools/umbra-import-rpc" "$out/no-rpc.tif" -o "$out/bad-rpc.jsonl" 2> "$out/err.txt"; rc=$?
 set -e
 [ $rc -eq 1 ] && grep -q "no-rpc" "$out/err.txt" && [ ! -e "$out/bad-rpc.jsonl" ] || fail "TIFF without RPC: $(cat "$out/err.txt")"
+for utc in 2013-02-08 2013-02-08T08:36 2013-02-08T08:36:09; do  # no time of day, no seconds, no zone
+  set +e
+  "$bin/tools/umbra-import-rpc" "$out/no-rpc.tif" --utc "$utc" -o "$out/bad-rpc.jsonl" 2> "$out/err.txt"; rc=$?
+  set -e
+  [ $rc -eq 2 ] && grep -q -- "--utc $utc: an acquisition time needs the date, the time of day and the zone" "$out/err.txt" \
+    && [ ! -e "$out/bad-rpc.jsonl" ] || fail "--utc $utc: exit $rc, $(cat "$out/err.txt")"
+done
 
 # The sun: NREL's SPA test case through the tool, and a place without a north refused.
 "$bin/tools/umbra-sun" --time 2003-10-17T12:30:30-07:00 --lat 39.742476 --lon -105.1786 --height 1830.14 \
