@@ -24,11 +24,13 @@ int main(int argc, char** argv) {
   std::vector<std::string> images, geoms;
   std::string output = "-";
   std::vector<std::string> times;
-  bool full_product = false;
+  bool rpc_of_image = false;
   app.add_option("IMAGES", images, "satellite images (TIFF)")->required();
   app.add_option("--geom", geoms, "OSSIM keyword lists, one per image (default: IMAGE with .geom, else the TIFF tag)");
-  app.add_option("--utc", times, "acquisition time per image (ISO 8601), written to the views");
-  app.add_flag("--full-product", full_product, "the images are whole products: no crop offset");
+  app.add_option("--utc", times, "acquisition time per image (ISO 8601 with the time of day and the zone), written to the views");
+  app.add_flag("--rpc-of-image,--full-product", rpc_of_image,
+               "the RPCs apply to the images' own pixels (whole products, or crops whose RPCs were re-based):\n"
+               "no crop offset is read from the TIFF");
   app.add_option("-o,--output", output, "views file ('-' for stdout)");
   app.outputs({"-o"});
   return app.run(argc, argv, [&] {
@@ -56,7 +58,13 @@ int main(int argc, char** argv) {
         if (!rpc) fail(image, "", "no RPC: neither " + geom + " nor an RPC tag in the TIFF");
       }
       const auto [width, height] = io::image_size(image);
-      const Eigen::Vector2d offset = full_product ? Eigen::Vector2d(0, 0) : geo::sensor_crop_offset(image);
+      Eigen::Vector2d offset(0, 0);
+      if (!rpc_of_image) try {
+          offset = geo::sensor_crop_offset(image);
+        } catch (const Error& e) {
+          throw Error(std::string(e.what()) + " (if its RPC already applies to this image's own pixels, as for a whole "
+                      "product or a re-based crop, say so with --rpc-of-image)");
+        }
       io::View view{std::filesystem::path(image).filename().string(), image, std::nullopt, Rigid3{},
                     camera::RpcCamera(*rpc, width, height, offset, true), {0, 0}, std::nullopt, std::nullopt};
       if (!times.empty()) view.utc_time = times[i];

@@ -9,7 +9,8 @@ if [ ! -e "$data/giza/img1.tif" ]; then
   exit 0
 fi
 fail() { echo "FAILED: $*" >&2; exit 1; }
-rm -rf "$out"; mkdir -p "$(dirname "$out")"
+rm -rf "$out" "$out-extra"; mkdir -p "$(dirname "$out")" "$out-extra"
+scratch=$out-extra
 make -s -C "$source_dir" -f pipelines/giza.mk BIN="$bin" DATA="$data/giza" OUT="$out" -j2 > "$out.log" 2>&1 || { cat "$out.log"; fail "pipeline"; }
 jq -e 'all(.views[]; .disagreement_px < 0.6 and .edge_residuals_after_translation.creases.strong_within_3px.median_abs_px < 1.0)' \
   "$out/registration.json" > /dev/null || fail "registration: $(jq -c '[.views[] | [.disagreement_px, .edge_residuals_after_translation.creases.strong_within_3px.median_abs_px]]' "$out/registration.json")"
@@ -22,6 +23,22 @@ for f in "$out/dsm.tif" "$out/ortho-img1.tif" "$out/ortho-img2.tif" "$out/buffer
   gdalinfo "$f" > /dev/null || fail "gdalinfo cannot read $f"
 done
 gdalinfo "$out/buffers/img1.depth.tif" | grep -q "RPC Metadata" || fail "the RPC view's depth lost its RPC"
+# That depth's RPC is re-based to its own pixels (crop and shift folded in, no tie point): importing it asks for
+# --rpc-of-image, and with it the view sees the model where the registered view does.
+set +e
+"$bin/tools/umbra-import-rpc" "$out/buffers/img1.depth.tif" -o "$scratch/rebased.jsonl" 2> "$scratch/err.txt"; rc=$?
+set -e
+[ $rc -eq 1 ] && grep -q "no ModelTransformation or tie point.*--rpc-of-image" "$scratch/err.txt" \
+  && [ ! -e "$scratch/rebased.jsonl" ] || fail "a re-based RPC crop without --rpc-of-image: exit $rc, $(cat "$scratch/err.txt")"
+"$bin/tools/umbra-import-rpc" "$out/buffers/img1.depth.tif" --rpc-of-image -o "$scratch/rebased.jsonl"
+"$bin/tools/umbra-itembuf" --views "$scratch/rebased.jsonl" --mesh "$out/pyramid.ply" --frame "$out/frame.json" \
+  --out-dir "$scratch/rebased" > /dev/null
+# (OIIO's statistics do not read uint32 ids: GDAL's XYZ text, pixel by pixel; at most 0.1% may differ)
+gdal_translate -q -of XYZ "$scratch/rebased/img1.depth.ids.tif" "$scratch/rebased.xyz"
+gdal_translate -q -of XYZ "$out/buffers/img1.ids.tif" "$scratch/registered.xyz"
+differing=$(paste -d' ' "$scratch/rebased.xyz" "$scratch/registered.xyz" \
+  | awk '{ n++; if ($3 != $6) d++ } END { print (n > 0 ? d / n : 1) }')
+awk -v d="$differing" 'BEGIN { exit !(d <= 0.001) }' || fail "the re-based RPC's item buffer differs from the registered view's on a share $differing of the pixels"
 # New views: view 2 from view 1 alone, view 1 relit under its own sun (from either view's pseudo-albedo).
 jq -e '.compare.objects["0"].ncc > 0.95 and .compare.objects["1"].ncc > 0.95' "$out/render/img2-from-img1.json" > /dev/null \
   || fail "view 2 from view 1: $(jq -c '.compare.objects' "$out/render/img2-from-img1.json")"
