@@ -40,6 +40,7 @@ add_test(NAME sceaux_registration
                  ${CMAKE_BINARY_DIR}/test-scratch/sceaux ${CMAKE_SOURCE_DIR})
 set_tests_properties(sceaux_registration PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:")
 umbra_test(test_render SOURCES synth/test_render.cpp DEPS umbra_synth)
+umbra_test(test_compare SOURCES synth/test_compare.cpp DEPS umbra_synth)
 umbra_test(test_selection SOURCES synth/test_selection.cpp DEPS umbra_synth)
 umbra_test(test_edges SOURCES register/test_edges.cpp DEPS umbra_register)
 umbra_test(test_multi_view SOURCES register/test_multi_view.cpp DEPS umbra_register)

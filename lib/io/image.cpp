@@ -144,6 +144,16 @@ std::pair<int, int> image_size(const std::string& path) {
   return {in->spec().width, in->spec().height};
 }
 
+int integer_bits(const std::string& path) {
+  auto in = OIIO::ImageInput::open(path);
+  if (!in) fail(path, "", "cannot read image: " + OIIO::geterror());
+  const auto base = in->spec().format.basetype;
+  if (base == OIIO::TypeDesc::UINT8 || base == OIIO::TypeDesc::INT8) return 8;
+  if (base == OIIO::TypeDesc::UINT16 || base == OIIO::TypeDesc::INT16) return 16;
+  if (base == OIIO::TypeDesc::UINT32 || base == OIIO::TypeDesc::INT32) return 32;
+  return 0;
+}
+
 Image<float> to_gray(const Image<float>& image) {
   if (image.channels == 1) return image;
   Image<float> gray(image.width, image.height, 1);

@@ -20,6 +20,8 @@ Image<std::uint8_t> read_image_u8(const std::string& path);
 // pixels equal to `nodata` (a raster's) are left out of the stretch and black, as NaN is (all black: no value).
 Image<std::uint8_t> read_image_preview(const std::string& path, std::optional<double> nodata = std::nullopt);
 std::pair<int, int> image_size(const std::string& path);
+// Bits per sample of the file's integer samples (8, 16, 32: what read_image_float scales to 0..1), 0 for float.
+int integer_bits(const std::string& path);
 // Whether the file stores 8-bit values (photos: sRGB-encoded, not proportional to light).
 bool is_8bit(const std::string& path);
 // The sRGB transfer function undone, in place (values in 0..1): what a radiometric model needs from a photo.

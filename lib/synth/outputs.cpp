@@ -234,7 +234,9 @@ nlohmann::json write_outputs(const std::string& path, const RenderResult& r, con
 namespace {
 
 nlohmann::json agreement_json(const Agreement& a) {
-  return {{"ncc", a.ncc}, {"psnr_db", a.psnr_db}, {"psnr_peak", a.peak}, {"rmse", a.rmse}, {"pixels", a.pixels}};
+  nlohmann::json j = {{"ncc", a.ncc}, {"psnr_db", a.psnr_db}, {"psnr_peak", a.peak}, {"rmse", a.rmse}, {"pixels", a.pixels}};
+  if (a.peak_bits > 0) j["psnr_peak_bits"] = a.peak_bits;  // the peak is 2^bits - 1 in the data's own codes
+  return j;
 }
 
 }  // namespace
@@ -272,13 +274,14 @@ nlohmann::json compare_with_view(const RenderResult& r, const io::View& view, co
   if (view.image.empty()) fail(view.name, "", "--compare needs a view with an image");
   if (r.mask.pixels.empty() || r.object.pixels.empty()) throw Error("compare: the render has no mask or object layer");
   const Image<float> real = io::read_image_float(view.image);
+  const int bits = io::integer_bits(view.image);
   Image<std::uint8_t> use(r.image.width, r.image.height, 1, 0);
   for (std::size_t i = 0; i < use.pixels.size(); ++i)
     use.pixels[i] = (r.mask.pixels[i] & (kDefaultFilled | kNoInformation)) == 0;
   nlohmann::json out = {{"with", view.name}, {"render_srgb_encoded", srgb}};
   Image<float> rendered = r.image;
   if (srgb) io::linear_to_srgb(rendered);
-  out["render"] = agreement_json(compare_images(rendered, real, use));
+  out["render"] = agreement_json(compare_images(rendered, real, use, bits));
   const ShiftSearch shift = best_shift(rendered, real, use);
   out["render"]["best_shift_px"] = {shift.best_dx, shift.best_dy};
   out["render"]["ncc_at_best_shift"] = shift.ncc_at_best;
@@ -301,7 +304,7 @@ nlohmann::json compare_with_view(const RenderResult& r, const io::View& view, co
     if (d < best) best = d, nearest = s;
   }
   if (nearest) {
-    out["baseline"] = agreement_json(compare_images(nearest->image, real, use));
+    out["baseline"] = agreement_json(compare_images(nearest->image, real, use, bits));
     out["baseline"]["photo"] = nearest->name;
     out["baseline"]["centre_distance"] = best;
   } else {
@@ -312,7 +315,7 @@ nlohmann::json compare_with_view(const RenderResult& r, const io::View& view, co
     std::size_t n = 0;
     for (auto v : m.pixels) n += v;
     if (n < 2) continue;
-    nlohmann::json o = agreement_json(compare_images(rendered, real, m));
+    nlohmann::json o = agreement_json(compare_images(rendered, real, m, bits));
     if (id < mesh.object_names.size() && !mesh.object_names[id].empty()) o["name"] = mesh.object_names[id];
     objects[std::to_string(id)] = o;
   }
