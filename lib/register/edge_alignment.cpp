@@ -215,4 +215,11 @@ EdgeAlignment align_edges(const Image<float>& photo, const Image<float>& boundar
   return result;
 }
 
+std::optional<std::string> search_edge_warning(double best_dx, double best_dy, int radius) {
+  if (std::max(std::abs(best_dx), std::abs(best_dy)) < radius - 0.5) return std::nullopt;
+  return "the best shift (" + std::to_string(best_dx) + ", " + std::to_string(best_dy) +
+         ") px is at the edge of the search window (--radius " + std::to_string(radius) +
+         "): the true shift may lie beyond it";
+}
+
 }  // namespace umbra::registration

@@ -3,6 +3,8 @@
 // along the model's boundaries, at every shift of the model in a window. Unlike a correlation over the whole
 // footprint it ignores texture inside faces and edges of things the model does not have (shadows, buildings
 // left out), as long as they do not run parallel to a model boundary close by.
+#include <optional>
+#include <string>
 #include <vector>
 
 #include "core/image.hpp"
@@ -20,6 +22,10 @@ struct EdgeAlignment {
 
 // boundaries: the model's boundary map (non-zero on boundary pixels) seen through the camera; photo: grey.
 EdgeAlignment align_edges(const Image<float>& photo, const Image<float>& boundaries, int radius);
+
+// A best shift on the edge of a ±radius search window may have a better one beyond it: the warning to give
+// (umbra-register's and umbra-itembuf --register's words), or none.
+std::optional<std::string> search_edge_warning(double best_dx, double best_dy, int radius);
 
 // How far the photo's edges lie from the model's boundaries: per boundary pixel, the offset along its normal
 // (within ±reach px, sub-pixel) where the photo's gradient across it peaks.

@@ -85,11 +85,9 @@ ViewShift shift_of_view(const io::View& view, const Image<float>& photo, const r
   const auto buffer = raycast::render_item_buffer(scene, *s);  // the search's and the residuals' before it
   auto alignment = align_edges(photo, boundaries_of(buffer, mesh), options.radius);
   out.residuals_before = residuals_by_kind(buffer, mesh, photo);
-  if (std::max(std::abs(alignment.best_dx), std::abs(alignment.best_dy)) >= options.radius - 0.5) {
+  if (const auto edge = search_edge_warning(alignment.best_dx, alignment.best_dy, options.radius)) {
     out.at_search_edge = true;
-    warn(out, "the best shift (" + std::to_string(alignment.best_dx) + ", " + std::to_string(alignment.best_dy) +
-                  ") px is at the edge of the search window (--radius " + std::to_string(options.radius) +
-                  "): the true shift may lie beyond it");
+    warn(out, *edge);
   }
   if (view.rpc) refine_rpc_shift(view, photo, scene, mesh, frame, options, alignment, out);
   const auto [lo, hi] = mesh.bounds();

@@ -1,8 +1,5 @@
 #include "register/view_score.hpp"
 
-#include <algorithm>
-#include <cmath>
-
 #include "core/error.hpp"
 #include "register/edge_alignment.hpp"
 #include "register/registration.hpp"
@@ -35,14 +32,12 @@ Image<float> scored_boundary_map(const raycast::ItemBuffer& buffer, const mesh::
 
 namespace {
 
-// The search's verdict beside its shift: a best shift on the window's edge may have a better one beyond it.
-nlohmann::json search_warnings(nlohmann::json j, double dx, double dy, int radius) {
-  j["at_search_edge"] = std::max(std::abs(dx), std::abs(dy)) >= radius - 0.5;
+// The search's verdict beside its shift: whether it lies on the window's edge, and the warnings.
+nlohmann::json with_search_verdict(nlohmann::json j, double dx, double dy, int radius) {
+  const auto edge = search_edge_warning(dx, dy, radius);
+  j["at_search_edge"] = edge.has_value();
   j["warnings"] = nlohmann::json::array();
-  if (j["at_search_edge"].get<bool>())
-    j["warnings"].push_back("the best shift (" + std::to_string(dx) + ", " + std::to_string(dy) +
-                            ") px is at the edge of the search window (--radius " + std::to_string(radius) +
-                            "): the true shift may lie beyond it");
+  if (edge) j["warnings"].push_back(*edge);
   return j;
 }
 
@@ -52,7 +47,7 @@ nlohmann::json oriented_score(const Image<float>& photo, Image<float> boundaries
       for (int x = 0; x < boundaries.width; ++x)
         if (x < (*b)[0] || y < (*b)[1] || x >= (*b)[2] || y >= (*b)[3]) boundaries.at(x, y) = 0;
   const auto r = align_edges(photo, boundaries, options.radius);
-  return search_warnings(
+  return with_search_verdict(
       {{"score", "oriented"}, {"score_at_zero", r.score_at_zero}, {"best_shift_px", {r.best_dx, r.best_dy}},
        {"sigma_px", {r.sigma_dx, r.sigma_dy}}, {"best_score", r.best_score}, {"peak_ratio", r.peak_ratio},
        {"edge_pixels", r.edge_pixels}, {"boundaries", options.kinds}, {"search_radius_px", r.search_radius}},
@@ -65,16 +60,14 @@ nlohmann::json ncc_score(const raycast::ItemBuffer& buffer, const Image<float>& 
   for (std::size_t i = 0; i < footprint.pixels.size(); ++i) footprint.pixels[i] = buffer.ids.pixels[i] != 0;
   footprint = blur(footprint, 3);
   const auto r = register_edges(gradient_magnitude(blur(photo)), blur(strength), footprint, radius);
-  auto j = search_warnings({{"score", "ncc"}, {"score_at_zero", r.score_at_zero}, {"best_shift_px", {r.best_dx, r.best_dy}},
-                            {"best_score", r.best_score}, {"search_radius_px", r.search_radius}},
-                           r.best_dx, r.best_dy, radius);
-  // A negative correlation at its best matches nothing: no shift, rather than the least bad one.
-  if (!(r.best_score > 0)) {
-    j["best_shift_px"] = nullptr;
-    j["at_search_edge"] = false;
-    j["warnings"] = {"the best correlation is " + std::to_string(r.best_score) +
-                     " (not positive): the model's edges match nothing in the image, and no shift is reported"};
-  }
+  nlohmann::json j = {{"score", "ncc"}, {"score_at_zero", r.score_at_zero}, {"best_shift_px", {r.best_dx, r.best_dy}},
+                      {"best_score", r.best_score}, {"search_radius_px", r.search_radius}};
+  if (r.best_score > 0) return with_search_verdict(j, r.best_dx, r.best_dy, radius);
+  // A correlation that is not positive at its best matches nothing: no shift, rather than the least bad one.
+  j["best_shift_px"] = nullptr;
+  j["at_search_edge"] = false;
+  j["warnings"] = {"the best correlation is " + std::to_string(r.best_score) +
+                   " (not positive): the model's edges match nothing in the image, and no shift is reported"};
   return j;
 }
 
