@@ -43,8 +43,11 @@ umbra_library(register
   SOURCES register/edges.cpp register/registration.cpp register/model_alignment.cpp register/keypoint_transfer.cpp register/edge_alignment.cpp register/mesh_bundle.cpp register/multi_view.cpp register/model_to_mesh.cpp register/view_score.cpp
   DEPS umbra_raycast umbra_io umbra_sensor Ceres::ceres)
 umbra_library(ortho
-  SOURCES ortho/ortho.cpp
-  DEPS umbra_raycast umbra_geo)
+  SOURCES ortho/ortho.cpp ortho/ortho_job.cpp
+  DEPS umbra_raycast umbra_geo umbra_io umbra_sensor)
+umbra_library(dsm
+  SOURCES dsm/dsm_raster.cpp dsm/holes.cpp dsm/grid_mesh.cpp dsm/simplify.cpp dsm/import_dsm.cpp
+  DEPS umbra_raycast umbra_geo umbra_io OpenMeshCore OpenMeshTools)
 umbra_library(sun
   SOURCES sun/sun.cpp
   DEPS umbra_geo erfa)

@@ -28,6 +28,7 @@ umbra_test(test_mesh_bundle SOURCES register/test_mesh_bundle.cpp DEPS umbra_reg
 # The benchmark must keep running (its numbers are not checked here: timings belong to `make bench`).
 add_test(NAME benchmark_runs COMMAND umbra-bench --reference-k 2 --repeat 1)
 umbra_test(test_ortho SOURCES ortho/test_ortho.cpp DEPS umbra_ortho)
+umbra_test(test_dsm SOURCES dsm/test_grid_mesh.cpp dsm/test_simplify.cpp dsm/test_import_dsm.cpp DEPS umbra_dsm umbra_ortho)
 umbra_test(test_sun SOURCES sun/test_sun.cpp DEPS umbra_sun)
 umbra_test(test_shadow_buffer SOURCES shadow/test_shadow_buffer.cpp DEPS umbra_shadow)
 umbra_test(test_light SOURCES light/test_light.cpp DEPS umbra_light)

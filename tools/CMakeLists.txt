@@ -12,6 +12,7 @@ endfunction()
 
 umbra_tool(umbra-import-colmap import_colmap.cpp umbra_io)
 umbra_tool(umbra-import-mesh import_mesh.cpp umbra_mesh umbra_io)
+umbra_tool(umbra-import-dsm import_dsm.cpp umbra_dsm)
 umbra_tool(umbra-itembuf itembuf.cpp umbra_register umbra_geo)
 umbra_tool(umbra-align align.cpp umbra_register)
 umbra_tool(umbra-import-rpc import_rpc.cpp umbra_geo umbra_io umbra_sun)

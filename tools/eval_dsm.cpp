@@ -15,7 +15,7 @@ namespace {
 
 // A GeoTIFF's heights with its nodata value as NaN.
 Image<float> read_heights(const std::string& path, const geo::GeoRasterInfo& info) {
-  Image<float> image = io::read_image_float(path);
+  Image<float> image = io::read_image_values(path);  // an integer DSM holds metres, not 0..1
   if (image.channels != 1) fail(path, "", "expected one band (heights), found " + std::to_string(image.channels));
   if (info.nodata)
     for (float& v : image.pixels)

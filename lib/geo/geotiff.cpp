@@ -242,6 +242,8 @@ GeoRasterInfo read_geotiff_info(const std::string& path) {
       info.grid.x0 -= 0.5 * info.grid.cell;
       info.grid.y0 += 0.5 * info.grid.cell;
     }
+    unsigned short vertical = 0;
+    if (GTIFKeyGet(gtif, VerticalCSTypeGeoKey, &vertical, 0, 1) == 1) info.vertical_cs = vertical;
   } catch (...) {
     GTIFFree(gtif);
     throw;

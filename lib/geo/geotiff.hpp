@@ -30,6 +30,7 @@ void write_geotiff(const std::string& path, const Image<float>& image, const Map
 struct GeoRasterInfo {
   MapGrid grid;
   std::optional<double> nodata;
+  std::optional<int> vertical_cs;  // VerticalCSTypeGeoKey when present (5030: the WGS84 ellipsoid; 5773: EGM96)
 };
 GeoRasterInfo read_geotiff_info(const std::string& path);
 

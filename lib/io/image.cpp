@@ -70,6 +70,38 @@ void write_as(const std::string& path, const Image<T>& image, OIIO::TypeDesc typ
 }  // namespace
 
 Image<float> read_image_float(const std::string& path) { return read_as<float>(path, OIIO::TypeDesc::FLOAT); }
+namespace {
+
+template <typename Stored>
+Image<float> read_native(const std::string& path, OIIO::TypeDesc type) {
+  const Image<Stored> stored = read_as<Stored>(path, type);
+  Image<float> values(stored.width, stored.height, stored.channels);
+  std::transform(stored.pixels.begin(), stored.pixels.end(), values.pixels.begin(), [](Stored v) { return float(v); });
+  return values;
+}
+
+}  // namespace
+
+Image<float> read_image_values(const std::string& path) {
+  OIIO::TypeDesc stored;
+  {
+    auto in = OIIO::ImageInput::open(path);
+    if (!in) fail(path, "", "cannot read image: " + OIIO::geterror());
+    stored = in->spec().format;
+  }
+  // Read in the stored type (OIIO converts nothing then) and convert here: OIIO would scale integers to 0..1.
+  switch (stored.basetype) {
+    case OIIO::TypeDesc::UINT8: return read_native<std::uint8_t>(path, stored);
+    case OIIO::TypeDesc::INT8: return read_native<std::int8_t>(path, stored);
+    case OIIO::TypeDesc::UINT16: return read_native<std::uint16_t>(path, stored);
+    case OIIO::TypeDesc::INT16: return read_native<std::int16_t>(path, stored);
+    case OIIO::TypeDesc::UINT32: return read_native<std::uint32_t>(path, stored);
+    case OIIO::TypeDesc::INT32: return read_native<std::int32_t>(path, stored);
+    case OIIO::TypeDesc::DOUBLE: return read_native<double>(path, stored);
+    default: return read_image_float(path);  // float and half: as stored
+  }
+}
+
 Image<std::uint32_t> read_image_u32(const std::string& path) {
   {
     auto in = OIIO::ImageInput::open(path);

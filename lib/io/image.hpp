@@ -11,6 +11,9 @@ namespace umbra::io {
 
 // Reads any format OpenImageIO knows, converted to float (8-bit images scaled to 0..1).
 Image<float> read_image_float(const std::string& path);
+// Reads the samples as the numbers they store, integers not scaled (a DSM in int16 metres, a 12-bit count):
+// what rasters of measurements need, where read_image_float would map integers to 0..1.
+Image<float> read_image_values(const std::string& path);
 // Reads a 32-bit integer image (item buffers); throws naming the file when it stores another type.
 Image<std::uint32_t> read_image_u32(const std::string& path);
 // Reads and converts to 8-bit, 1 to 4 channels as stored.

@@ -47,6 +47,25 @@ geo::MapGrid grid_over(const mesh::TriangleMesh& mesh, const geo::Frame& frame, 
   return grid;
 }
 
+geo::MapGrid grid_from_bounds(const geo::Crs& crs, const std::array<double, 4>& bounds, double cell) {
+  const auto [xmin, ymin, xmax, ymax] = bounds;
+  if (!(cell > 0) || !std::isfinite(cell)) throw Error("ortho grid: the cell size must be positive");
+  if (!(xmax > xmin) || !(ymax > ymin) || !std::isfinite(xmax - xmin) || !std::isfinite(ymax - ymin))
+    throw Error("ortho grid: bounds must be xmin ymin xmax ymax with xmin < xmax and ymin < ymax");
+  geo::MapGrid grid;
+  grid.crs = crs;
+  grid.cell = cell;
+  grid.x0 = xmin;
+  grid.y0 = ymax;
+  // Whole cells; a remainder below a millionth of a cell is rounding, not another column.
+  grid.width = int(std::ceil((xmax - xmin) / cell - 1e-6));
+  grid.height = int(std::ceil((ymax - ymin) / cell - 1e-6));
+  if (double(grid.width) * grid.height > 4e8)
+    throw Error("ortho grid: " + std::to_string(grid.width) + " x " + std::to_string(grid.height) +
+                " cells; choose a larger cell size");
+  return grid;
+}
+
 Products render_products(const raycast::Scene& scene, const mesh::TriangleMesh& mesh, const geo::Frame& frame,
                          const geo::MapGrid& grid, const std::optional<Source>& source) {
   const auto start = std::chrono::steady_clock::now();

@@ -39,6 +39,7 @@ run_example() {
 
 tools="umbra-make-sample umbra-import-colmap umbra-import-mesh umbra-align umbra-estimate-up umbra-sun umbra-fit-light
        umbra-albedo umbra-make-pyramid umbra-plan umbra-georef umbra-import-rpc umbra-register umbra-fit-sensor umbra-ortho
+       umbra-import-dsm
        umbra-render sgbm-disparity umbra-triangulate umbra-eval-disparity umbra-eval-dsm shadow-threshold umbra-eval-shadow
        umbra-dataset umbra-report
        umbra-itembuf umbra-shadowbuf umbra-bench umbra-bench-speed"

@@ -60,6 +60,32 @@ printf '{"type": "utm", "zone": 36, "hemisphere": "north"}\n' > "$out/utm.json"
 "$bin/tools/umbra-georef" --from "$out/pyramid-frame.json" --to "$out/utm.json" --mesh "$out/pyramid.ply" -o "$out/pyramid-utm.ply"
 "$bin/tools/umbra-georef" --from "$out/utm.json" --to-enu-centre --frame-out "$out/back-frame.json" --mesh "$out/pyramid-utm.ply" -o "$out/pyramid-back.ply"
 jq -e '.type == "enu" and ((.origin.lat - 29.97917) | fabs) < 1e-6' "$out/back-frame.json" > /dev/null || fail "frame of the converted mesh"
+# A DSM as GDAL writes one (16-bit integers, its own nodata tag) back to a mesh, and umbra-ortho on its grid
+# gives its heights again.
+gdal_translate -q -ot Int16 "$out/dsm.tif" "$out/dsm16.tif"
+"$bin/tools/umbra-import-dsm" "$out/dsm16.tif" -o "$out/dsm-mesh.ply" --frame "$out/pyramid-frame.json" --report "$out/dsm-mesh.json"
+jq -e '.height_check.max_abs_error_m < 1e-3 and .height_check.missed == 0 and .nodata_cells > 0 and .holes.holes > 0
+       and .grid.epsg == 32636 and (.warnings | not)' "$out/dsm-mesh.json" > /dev/null || fail "import-dsm report: $(cat "$out/dsm-mesh.json")"
+"$bin/tools/umbra-ortho" --mesh "$out/dsm-mesh.ply" --frame "$out/pyramid-frame.json" --like "$out/dsm16.tif" --dsm "$out/dsm-again.tif" > /dev/null
+gdal_translate -q -of XYZ "$out/dsm16.tif" "$out/a.xyz"; gdal_translate -q -of XYZ "$out/dsm-again.tif" "$out/b.xyz"
+paste -d' ' "$out/a.xyz" "$out/b.xyz" | awk '$3 > -9000 { d = $6 - $3; if (d < 0) d = -d; if (d > m) m = d; n++ }
+  $3 <= -9000 && $6 > -9000 { holes++ } END { exit !(n > 1000 && m < 0.01 && holes == 0) }' || fail "DSM round trip through import-dsm and ortho"
+"$bin/tools/umbra-ortho" --mesh "$out/pyramid.ply" --frame "$out/pyramid-frame.json" --bounds 320000 3318000 320101 3318050 --cell 2 \
+  --dsm "$out/dsm-bounds.tif" | jq -e '.width == 51 and .height == 25 and .x0 == 320000 and .y0 == 3318050' > /dev/null || fail "ortho --bounds"
+set +e
+"$bin/tools/umbra-import-dsm" "$out/dsm16.tif" -o "$out/no-frame.ply" 2> "$out/err.txt"; rc=$?
+set -e
+[ $rc -eq 2 ] && grep -q -- "--frame" "$out/err.txt" && [ ! -e "$out/no-frame.ply" ] || fail "import-dsm without a frame: $rc $(cat "$out/err.txt")"
+gdal_translate -q -a_nodata none -outsize 50% 50% "$out/dsm.tif" "$out/dsm-untagged.tif"
+set +e
+"$bin/tools/umbra-import-dsm" "$out/dsm-untagged.tif" -o "$out/untagged.ply" --frame-out "$out/untagged-frame.json" 2> "$out/err.txt"; rc=$?
+set -e
+[ $rc -eq 1 ] && grep -q -- "--nodata -9999" "$out/err.txt" && [ ! -e "$out/untagged.ply" ] && [ ! -e "$out/untagged-frame.json" ] \
+  || fail "a DSM whose nodata nobody named: $rc $(cat "$out/err.txt")"
+"$bin/tools/umbra-import-dsm" "$out/dsm-untagged.tif" -o "$out/untagged.ply" --frame-out "$out/untagged-frame.json" --nodata -9999 \
+  --max-height-error 0.5 --fill-holes --report "$out/untagged.json"
+jq -e '.simplification.faces_after < .simplification.faces_before / 10 and .height_check.max_abs_error_m <= 0.501
+       and .holes.filled_cells == .holes.cells' "$out/untagged.json" > /dev/null || fail "simplified import: $(cat "$out/untagged.json")"
 set +e
 "$bin/tools/umbra-georef" --from "$out/utm.json" --to "$out/pyramid-frame.json" --views "$out/views.jsonl" -o "$out/bad-views.jsonl" 2> "$out/err.txt"; rc=$?
 set -e
