@@ -57,7 +57,7 @@ sanitize: sanitize-build
 
 # CI's share of it: all but the unit tests that take over 40 s each under the sanitizers (Ceres and Eigen loops,
 # 25 to 50 times slower there: 1,200 of the suite's 1,390 CPU seconds).
-SANITIZE_SLOW := RPC view renders back|mesh bundle adjustment|pushbroom fitted to a known one|register_views finds|sun from shading|adaptive supersampling matches|a roll jitter shows|along-track pushbroom pair: rows are
+SANITIZE_SLOW := terraces under a low sun|a pyramid under a low sun|RPC view renders back|mesh bundle adjustment|pushbroom fitted to a known one|register_views finds|sun from shading|adaptive supersampling matches|a roll jitter shows|along-track pushbroom pair: rows are
 sanitize-quick: sanitize-build
 	cd $(SANITIZE_BUILD) && UBSAN_OPTIONS=$(UBSAN_OPTIONS) ctest --output-on-failure -j $(JOBS) -L unit -E '$(SANITIZE_SLOW)'
 

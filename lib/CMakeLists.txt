@@ -28,7 +28,7 @@ umbra_library(platform
   SOURCES platform/trajectory.cpp platform/platform_errors.cpp platform/platform_file.cpp
   DEPS umbra_core umbra_geo umbra_sun)
 umbra_library(sensor
-  SOURCES sensor/sensor.cpp sensor/view_sensor.cpp sensor/platform_sensor.cpp sensor/rpc_fit.cpp sensor/ray_height.cpp
+  SOURCES sensor/sensor.cpp sensor/view_sensor.cpp sensor/platform_sensor.cpp sensor/rpc_fit.cpp sensor/ray_height.cpp sensor/rpc_import.cpp
   DEPS umbra_camera umbra_geo umbra_io umbra_platform)
 umbra_library(plan
   SOURCES plan/acquisition.cpp plan/flight_lines.cpp plan/orbit_passes.cpp
@@ -40,8 +40,8 @@ umbra_library(raycast
   SOURCES raycast/scene.cpp raycast/item_buffer.cpp raycast/item_buffer_cache.cpp
   DEPS umbra_sensor umbra_mesh embree TBB::tbb PkgConfig::XXHASH)
 umbra_library(register
-  SOURCES register/edges.cpp register/registration.cpp register/model_alignment.cpp register/keypoint_transfer.cpp register/edge_alignment.cpp register/mesh_bundle.cpp register/multi_view.cpp register/model_to_mesh.cpp register/view_score.cpp
-  DEPS umbra_raycast umbra_io umbra_sensor Ceres::ceres)
+  SOURCES register/edges.cpp register/registration.cpp register/model_alignment.cpp register/keypoint_transfer.cpp register/edge_alignment.cpp register/mesh_bundle.cpp register/multi_view.cpp register/model_to_mesh.cpp register/view_score.cpp register/predicted_edges.cpp
+  DEPS umbra_raycast umbra_io umbra_sensor umbra_shadow umbra_sun Ceres::ceres)
 umbra_library(ortho
   SOURCES ortho/ortho.cpp ortho/ortho_job.cpp
   DEPS umbra_raycast umbra_geo umbra_io umbra_sensor)
@@ -49,7 +49,7 @@ umbra_library(dsm
   SOURCES dsm/dsm_raster.cpp dsm/holes.cpp dsm/grid_mesh.cpp dsm/simplify.cpp dsm/import_dsm.cpp
   DEPS umbra_raycast umbra_geo umbra_io OpenMeshCore OpenMeshTools)
 umbra_library(sun
-  SOURCES sun/sun.cpp
+  SOURCES sun/sun.cpp sun/acquisition_time.cpp
   DEPS umbra_geo erfa)
 umbra_library(shadow
   SOURCES shadow/shadow_buffer.cpp shadow/shadow_check.cpp shadow/sun_from_shadows.cpp shadow/sun_from_shading.cpp shadow/shadow_pairs.cpp

@@ -21,8 +21,10 @@ SLOPE_DEG ?= 51.84
 GROUND ?= 700
 RADIUS ?= 40
 CELL ?= 0.5
-UTC1 ?= 2013-02-08T08:36:09.1Z
-UTC2 ?= 2013-02-08T08:36:00Z
+# Acquisition times: the products' own (GDAL metadata IMAGING_DATE + IMAGING_TIME: 08:36:09.1Z and
+# 08:36:01.3Z); UTC1=... UTC2=... give others.
+UTC1 ?=
+UTC2 ?=
 
 .PHONY: all side-sweep
 all: $(OUT)/itembuf.jsonl $(OUT)/dsm.tif $(OUT)/ortho-img1.tif $(OUT)/ortho-img2.tif $(OUT)/shadows.jsonl \
@@ -33,7 +35,7 @@ all: $(OUT)/itembuf.jsonl $(OUT)/dsm.tif $(OUT)/ortho-img1.tif $(OUT)/ortho-img2
 
 $(OUT)/views.jsonl:
 	mkdir -p $(OUT)
-	$(BIN)/tools/umbra-import-rpc $(DATA)/img1.tif $(DATA)/img2.tif --utc $(UTC1) --utc $(UTC2) -o $@
+	$(BIN)/tools/umbra-import-rpc $(DATA)/img1.tif $(DATA)/img2.tif $(if $(UTC1),--utc $(UTC1) --utc $(UTC2)) -o $@
 
 $(OUT)/pyramid.ply $(OUT)/frame.json &:
 	mkdir -p $(OUT)

@@ -63,7 +63,7 @@ int main(int argc, char** argv) {
     }
     const auto result = registration::align_model_to_mesh(model, *mesh->scene, options);
     TextOutput out(output);
-    io::write_views(out.stream(), io::views_from_colmap(result.model, image_dir));
+    io::write_views(out.stream(), io::views_from_colmap(result.model, image_dir), output);
     if (!model_out.empty()) {
       create_folders(model_out);
       io::write_colmap_text(result.model, model_out);

@@ -69,7 +69,7 @@ int main(int argc, char** argv) {
       if (!fit.converged) log("warning: the fit did not converge: " + fit.termination);
     }
     TextOutput out(output);
-    io::write_views(out.stream(), {fitted});
+    io::write_views(out.stream(), {fitted}, output);
     out.commit();
     report["view"] = view.name;
     cli::write_report(report_path, report);

@@ -77,7 +77,7 @@ int main(int argc, char** argv) {
       v.cam_from_world = v.cam_from_world * motion->inverse();
     }
     TextOutput out(output);
-    io::write_views(out.stream(), views);
+    io::write_views(out.stream(), views, output);
     out.commit();
     if (!frame_out.empty()) target.write(frame_out);
     summary("converted " + std::to_string(views.size()) + " views");

@@ -80,7 +80,7 @@ int main(int argc, char** argv) {
     if (check || !check_output.empty()) report = check_report(model, per_point);
 
     umbra::TextOutput out(output);
-    umbra::io::write_views(out.stream(), views);
+    umbra::io::write_views(out.stream(), views, output);
     out.commit();
     if (!report.is_null()) {
       umbra::TextOutput check_out(check_output.empty() ? "" : check_output);

@@ -12,11 +12,10 @@ int main(int argc, char** argv) {
                    "The report gives the holes, the walls, and the mesh's height over every cell centre against the raster's.");
   app.example("umbra-import-dsm demo-out/pyramid-dsm.tif -o demo-out/pyramid-dsm-mesh.ply --frame demo-out/pyramid-frame.json \\\n"
               "      --report demo-out/pyramid-dsm-mesh.json");
-  app.example("umbra-import-dsm demo-out/pyramid-dsm.tif -o demo-out/pyramid-dsm-coarse.ply --frame-out demo-out/pyramid-dsm-frame.json \\\n"
-              "      --max-height-error 0.25 --fill-holes");
+  app.example("umbra-import-dsm demo-out/pyramid-dsm.tif -o demo-out/pyramid-dsm-filled.ply --frame-out demo-out/pyramid-dsm-frame.json \\\n"
+              "      --fill-holes --wall-step 0.5");
   dsm::ImportDsmOptions o;
   std::string report_path;
-  double wall_step = 0, geoid = 0, nodata = 0;
   app.add_option("DSM", o.dsm_path, "DSM GeoTIFF")->required();
   app.add_option("-o,--output", o.output, "binary PLY to write")->required();
   auto* frame = app.add_option("--frame", o.frame_path, "frame file of the output (enu, utm or ecef)");
@@ -25,22 +24,19 @@ int main(int argc, char** argv) {
   app.add_flag("--fill-holes", o.fill_holes, "fill nodata holes with the smoothest surface meeting their edges (Laplace)");
   app.add_option("--fill-max-cells", o.fill_max_cells, "with --fill-holes: leave holes larger than this open (0: fill all)")
       ->needs(app.get_option("--fill-holes"));
-  auto* wall = app.add_option("--wall-step", wall_step,
+  app.add_option("--wall-step", o.wall_step_m,
                               "height difference (m) between neighbours above which a vertical wall separates them\n"
                               "(default: two cells' width; 0: every cell a block)")->check(CLI::NonNegativeNumber);
-  auto* simplify = app.add_option("--max-height-error", o.max_height_error_m,
-                                  "simplify (OpenMesh, quadric order) while every removed vertex stays within this\n"
-                                  "vertical distance (m) of the surface; walls and the open border are kept")
-                       ->check(CLI::PositiveNumber);
-  auto* geoid_opt = app.add_option("--geoid-undulation", geoid,
-                                   "heights above a geoid: the geoid's height above the WGS84 ellipsoid (m), added");
-  auto* nodata_opt = app.add_option("--nodata", nodata, "nodata value (overrides the file's GDAL_NODATA tag)");
-  (void)simplify;
+  app.add_option("--max-height-error", o.max_height_error_m,
+                 "simplify (OpenMesh, quadric order) while every removed vertex stays within this\n"
+                 "vertical distance (m) of the surface; walls and the open border are kept (0: no simplification)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--geoid-undulation", o.read.geoid_undulation,
+                 "heights above a geoid: the geoid's height above the WGS84 ellipsoid (m), added (default: none,\n"
+                 "the heights are ellipsoidal)");
+  app.add_option("--nodata", o.read.nodata, "a nodata value besides the file's GDAL_NODATA tag (for files without one)");
   app.outputs({"-o", "--frame-out", "--report"});
   return app.run(argc, argv, [&] {
-    if (wall->count()) o.wall_step_m = wall_step;
-    if (geoid_opt->count()) o.read.geoid_undulation = geoid;
-    if (nodata_opt->count()) o.read.nodata = nodata;
     cli::write_report(report_path, dsm::import_dsm(o));
   });
 }

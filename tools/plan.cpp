@@ -175,7 +175,7 @@ int main(int argc, char** argv) {
       else views = path_views(name, camera, o);
     }
     TextOutput out(output);
-    io::write_views(out.stream(), views);
+    io::write_views(out.stream(), views, output);
     out.commit();
   });
 }

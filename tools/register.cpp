@@ -6,6 +6,8 @@
 #include "io/image.hpp"
 #include "register/multi_view.hpp"
 
+#include <map>
+
 using namespace umbra;
 
 int main(int argc, char** argv) {
@@ -26,11 +28,33 @@ int main(int argc, char** argv) {
   scene.add_mesh(app);
   scene.add_frame(app);
   app.add_option("--radius", options.radius, "largest shift tried, pixels")->check(CLI::Range(1, 200));
+  const std::map<std::string, registration::EdgeModel> edge_models{
+      {"auto", registration::EdgeModel::Auto}, {"geometric", registration::EdgeModel::Geometric},
+      {"shading", registration::EdgeModel::Shading}};
+  std::string edges = "auto";
+  app.add_option("--edges", edges,
+                 "the model's edges: shading (where its predicted shading under the sun changes, cast shadows\n"
+                 "included, and its outlines), geometric (outlines and creases), or auto (shading for views whose\n"
+                 "sun is known: --sun, or the view's utc_time in a georeferenced --frame)")
+      ->check(CLI::IsMember({"auto", "geometric", "shading"}));
+  app.add_option("--crease-deg", options.crease_deg, "geometric edges: faces meeting at a larger angle make a crease")
+      ->check(CLI::Range(0.0, 180.0));
+  std::vector<double> sun;
+  app.add_option("--sun", sun, "direction toward the sun in the scene's frame (x y z), for every view")->expected(3);
+  app.add_option("--weak-peak", options.weak_peak_ratio,
+                 "a best score less than this many times any shift 3 px away is weak evidence (a warning)")
+      ->check(CLI::Range(1.0, 10.0));
   app.add_option("-o,--output", output, "views with each RPC view's image shift set ('-' for stdout)");
   app.add_option("--mesh-out", mesh_out, "the model moved by the common translation");
   app.add_option("--report", report_path, "registration report (JSON; default stderr)");
   app.outputs({"-o", "--mesh-out", "--report"});
   return app.run(argc, argv, [&] {
+    options.edges = edge_models.at(edges);
+    if (!sun.empty()) {
+      const Eigen::Vector3d s(sun[0], sun[1], sun[2]);
+      if (!s.allFinite() || s.norm() < 1e-12) throw UsageError("--sun: expected a non-zero direction x y z");
+      options.toward_sun = s.normalized();
+    }
     const auto views = scene.read_views();
     std::vector<Image<float>> photos;
     for (const auto& view : views) {
@@ -39,7 +63,7 @@ int main(int argc, char** argv) {
     }
     const auto result = registration::register_views(views, photos, mesh::read_mesh(scene.mesh_path), scene.read_frame(), options);
     TextOutput out(output);
-    io::write_views(out.stream(), result.views);
+    io::write_views(out.stream(), result.views, output);
     if (!mesh_out.empty()) mesh::write_ply(mesh_out, result.moved);
     out.commit();
     cli::write_report(report_path, result.report.json());

@@ -25,7 +25,7 @@ double DsmRaster::cell_metres() const {
 DsmRaster read_dsm(const std::string& path, const DsmReadOptions& options) {
   const geo::GeoRasterInfo info = geo::read_geotiff_info(path);
   const auto& geoid_undulation = options.geoid_undulation;
-  const std::optional<double> nodata = options.nodata ? options.nodata : info.nodata;
+  const std::optional<double> nodata = info.nodata, named = options.nodata;
   DsmRaster dsm;
   dsm.grid = info.grid;
   dsm.vertical_cs = info.vertical_cs;
@@ -44,7 +44,7 @@ DsmRaster read_dsm(const std::string& path, const DsmReadOptions& options) {
     fail(path, "SamplesPerPixel", "expected one band of heights, found " + std::to_string(dsm.heights.channels));
   for (std::size_t k = 0; k < dsm.heights.pixels.size(); ++k) {
     float& h = dsm.heights.pixels[k];
-    if (!std::isfinite(h) || (nodata && h == float(*nodata))) {
+    if (!std::isfinite(h) || (nodata && h == float(*nodata)) || (named && h == float(*named))) {
       h = NAN;
       ++dsm.nodata_cells;
       continue;
@@ -52,7 +52,7 @@ DsmRaster read_dsm(const std::string& path, const DsmReadOptions& options) {
     if (h < -1000 || h > 10000)
       fail(path, "cell (" + std::to_string(k % std::size_t(dsm.grid.width)) + ", " +
                      std::to_string(k / std::size_t(dsm.grid.width)) + ")",
-           "height " + shown(h) + " m is no height on Earth: is it the nodata value? (give --nodata " + shown(h) + ")");
+           "height " + shown(h) + " m is no height on Earth: is it a nodata value? (give --nodata " + shown(h) + ")");
     h = float(h + dsm.geoid_undulation);
   }
   if (dsm.nodata_cells == dsm.heights.pixels.size())

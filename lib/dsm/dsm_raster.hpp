@@ -25,7 +25,7 @@ struct DsmRaster {
 // `geoid_undulation`, the geoid's height above the ellipsoid over the area, which is added to every height;
 // without it they are refused, since umbra's frames are ellipsoidal. Throws umbra::Error naming the file and
 // the field for anything else that is not such a raster (several bands, no cell with data, non-square cells).
-// `nodata` overrides the file's GDAL_NODATA tag (for files without one, such as SRTM's -32768). A height
+// `nodata` is a nodata value besides the file's GDAL_NODATA tag (for files without one, such as SRTM's -32768). A height
 // outside -1 km to 10 km above the ellipsoid that is not the nodata value is refused: it is a nodata value nobody named.
 struct DsmReadOptions {
   std::optional<double> geoid_undulation;

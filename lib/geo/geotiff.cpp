@@ -7,6 +7,8 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
+#include <regex>
 #include <memory>
 
 #include "core/atomic_file.hpp"
@@ -22,6 +24,7 @@ struct TiffCloser {
 using TiffHandle = std::unique_ptr<TIFF, TiffCloser>;
 
 constexpr ttag_t kGdalNoData = 42113;
+constexpr ttag_t kGdalMetadata = 42112;
 
 // libtiff does not know GDAL's nodata and RPC tags; register them once (chained to libgeotiff's own extender).
 TIFFExtendProc previous_extender = nullptr;
@@ -29,9 +32,10 @@ void extend_tags(TIFF* tif) {
   // Both as GDAL declares them: the RPC tag has a 16-bit count of doubles.
   static const TIFFFieldInfo fields[] = {
       {kGdalNoData, -1, -1, TIFF_ASCII, FIELD_CUSTOM, 1, 0, const_cast<char*>("GDALNoDataValue")},
+      {kGdalMetadata, -1, -1, TIFF_ASCII, FIELD_CUSTOM, 1, 0, const_cast<char*>("GDALMetadata")},
       {TIFFTAG_RPCCOEFFICIENT, TIFF_VARIABLE, TIFF_VARIABLE, TIFF_DOUBLE, FIELD_CUSTOM, 1, 1,
        const_cast<char*>("RPCCoefficientTag")}};
-  TIFFMergeFieldInfo(tif, fields, 2);
+  TIFFMergeFieldInfo(tif, fields, 3);
   if (previous_extender) previous_extender(tif);
 }
 void register_tags() {
@@ -252,6 +256,32 @@ GeoRasterInfo read_geotiff_info(const std::string& path) {
   char* nodata = nullptr;
   if (TIFFGetField(tif.get(), kGdalNoData, &nodata) && nodata) info.nodata = std::strtod(nodata, nullptr);
   return info;
+}
+
+namespace {
+
+std::string xml_unescaped(std::string text) {
+  static const std::pair<const char*, const char*> entities[] = {
+      {"&lt;", "<"}, {"&gt;", ">"}, {"&quot;", "\""}, {"&apos;", "'"}, {"&amp;", "&"}};
+  for (const auto& [entity, plain] : entities)
+    for (std::size_t at = text.find(entity); at != std::string::npos; at = text.find(entity, at + 1))
+      text.replace(at, std::strlen(entity), plain);
+  return text;
+}
+
+}  // namespace
+
+std::map<std::string, std::string> read_gdal_metadata(const std::string& path) {
+  const auto tif = open(path);
+  char* xml = nullptr;
+  std::map<std::string, std::string> items;
+  if (!TIFFGetField(tif.get(), kGdalMetadata, &xml) || !xml) return items;
+  // <Item name="IMAGING_DATE" [domain="..."] [sample="0"] [role="..."]>2013-02-08</Item>; the first of a name wins.
+  static const std::regex item(R"re(<Item\s+name="([^"]*)"[^>]*>([^<]*)</Item>)re");
+  const std::string text(xml);
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), item); it != std::sregex_iterator(); ++it)
+    items.emplace(xml_unescaped((*it)[1].str()), xml_unescaped((*it)[2].str()));
+  return items;
 }
 
 }  // namespace umbra::geo

@@ -2,6 +2,7 @@
 // GeoTIFF tags of an image (libtiff + libgeotiff): where a raster lies in its model space, and the RPC that a
 // satellite product carries (TIFFTAG_RPCCOEFFICIENT, 50844, GDAL's layout).
 #include <Eigen/Core>
+#include <map>
 #include <optional>
 #include <string>
 
@@ -33,6 +34,10 @@ struct GeoRasterInfo {
   std::optional<int> vertical_cs;  // VerticalCSTypeGeoKey when present (5030: the WGS84 ellipsoid; 5773: EGM96)
 };
 GeoRasterInfo read_geotiff_info(const std::string& path);
+
+// The items of GDAL's metadata tag (TIFFTAG 42112, the XML GDAL writes: a product's DIMAP or IMAGERY fields such
+// as IMAGING_DATE, ACQUISITIONDATETIME), by name; empty when the tag is absent.
+std::map<std::string, std::string> read_gdal_metadata(const std::string& tiff_path);
 
 // A float32 image in sensor geometry that keeps its RPC (RPCCoefficientTag, GDAL's layout), so GIS tools can
 // orthorectify it; `rpc` must already refer to this image's pixels (no crop offset left).

@@ -1,5 +1,6 @@
 #include "io/views.hpp"
 
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <iostream>
@@ -259,6 +260,36 @@ View view_from_json(const json& j, const std::string& where) {
   return view;
 }
 
+namespace {
+
+namespace fs = std::filesystem;
+
+// A relative image path in a views file is relative to the file's folder. Files written before that rule held
+// paths relative to where the tool ran: when only that path exists, it is kept, so they still read.
+std::string image_beside(const std::string& image, const std::string& views_path) {
+  if (image.empty() || views_path == "-" || fs::path(image).is_absolute()) return image;
+  const fs::path folder = fs::path(views_path).parent_path();
+  if (folder.empty()) return image;
+  const fs::path beside = (folder / image).lexically_normal();
+  std::error_code ignored;
+  if (fs::exists(beside, ignored) || !fs::exists(image, ignored)) return beside.string();
+  return image;
+}
+
+// The image path as the views file at views_path holds it: relative to the file's folder (absolute paths and
+// stdout's as they are).
+std::string image_for(const std::string& image, const std::string& views_path) {
+  if (image.empty() || views_path == "-" || fs::path(image).is_absolute()) return image;
+  std::error_code failed;
+  const fs::path folder = fs::absolute(views_path, failed).parent_path();
+  const fs::path target = fs::absolute(image, failed);
+  if (failed) return image;
+  const fs::path relative = target.lexically_normal().lexically_relative(folder.lexically_normal());
+  return relative.empty() ? image : relative.string();
+}
+
+}  // namespace
+
 std::vector<View> read_views(const std::string& path) {
   std::ifstream file;
   std::istream* in = &std::cin;
@@ -281,6 +312,7 @@ std::vector<View> read_views(const std::string& path) {
       throw Error(located(where, "", std::string("not valid JSON: ") + e.what()));
     }
     views.push_back(view_from_json(j, where));
+    views.back().image = image_beside(views.back().image, path);
     if (const auto first = first_line.emplace(views.back().name, line_no); !first.second)
       throw Error(located(where, "", "name \"" + views.back().name + "\": already the name of the view on line " +
                                          std::to_string(first.first->second)));
@@ -305,8 +337,11 @@ const View& pick_view(const std::vector<View>& views, const std::string& path, c
   fail(path, "", "no view named '" + name + "'" + asked);
 }
 
-void write_views(std::ostream& out, const std::vector<View>& views) {
-  for (const auto& v : views) out << view_to_json(v).dump() << '\n';
+void write_views(std::ostream& out, const std::vector<View>& views, const std::string& views_path) {
+  for (View v : views) {
+    v.image = image_for(v.image, views_path);
+    out << view_to_json(v).dump() << '\n';
+  }
 }
 
 std::vector<View> views_from_colmap(const ColmapModel& model, const std::string& image_dir) {

@@ -65,14 +65,18 @@ nlohmann::json view_to_json(const View& view);
 // `where` names the file and line for messages.
 View view_from_json(const nlohmann::json& j, const std::string& where);
 
-std::vector<View> read_views(const std::string& path);  // "-" reads stdin
+// "-" reads stdin. A relative image path is taken relative to the views file's folder (stdin's: the current
+// folder); one that exists only relative to the current folder (files written before this rule) is kept.
+std::vector<View> read_views(const std::string& path);
 // The view named `name` in the views file at `path`; throws umbra::Error naming the file when there is none.
 View find_view(const std::string& path, const std::string& name);
 // The view named `name` among `views` read from `path`, or with an empty name the only one; throws umbra::Error
 // naming the file (and `option`, the command-line option that asked) when there is none or several.
 const View& pick_view(const std::vector<View>& views, const std::string& path, const std::string& name,
                       const std::string& option = "");
-void write_views(std::ostream& out, const std::vector<View>& views);
+// `views_path`: where `out` goes ("-": stdout); relative image paths (relative to the current folder) are written
+// relative to that file's folder, so that the file can be read from anywhere and moved with its images.
+void write_views(std::ostream& out, const std::vector<View>& views, const std::string& views_path = "-");
 
 camera::Camera camera_from_json(const nlohmann::json& j, const std::string& where);
 nlohmann::json camera_to_json(const camera::Camera& camera);

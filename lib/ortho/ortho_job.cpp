@@ -60,7 +60,8 @@ nlohmann::json run_ortho(const OrthoOptions& o) {
   if (!o.ortho_path.empty()) {
     const io::View v = io::find_view(o.views_path, o.view_name);
     source_sensor = sensor::make_sensor(v, frame);
-    source_image = io::to_gray(io::read_image_float(v.image));
+    // The values the image stores (a 12-bit count in 16-bit words stays that count), as GIS tools keep them.
+    source_image = io::to_gray(io::read_image_values(v.image));
     if (source_image.width != v.width() || source_image.height != v.height())
       fail(v.image, "", "image size differs from its camera's");
     source = Source{source_sensor.get(), &source_image};

@@ -8,18 +8,39 @@
 #include "raycast/item_buffer.hpp"
 #include "register/edge_alignment.hpp"
 #include "register/edges.hpp"
+#include "register/predicted_edges.hpp"
 #include "sensor/view_sensor.hpp"
+#include "sun/sun.hpp"
 
 namespace umbra::registration {
 
 namespace {
 
-Image<float> boundaries_of(const raycast::ItemBuffer& buffer, const mesh::TriangleMesh& mesh) {
-  return model_boundaries(model_edge_strength(buffer.ids, buffer.depth, mesh));
+Image<float> boundaries_of(const raycast::ItemBuffer& buffer, const mesh::TriangleMesh& mesh, double crease_deg) {
+  BoundaryOptions kinds;
+  kinds.crease_deg = crease_deg;
+  return model_boundaries(model_edge_strength(buffer.ids, buffer.depth, mesh, kinds));
 }
 
-Image<float> boundaries_of(const raycast::Scene& scene, const mesh::TriangleMesh& mesh, const sensor::Sensor& s) {
-  return boundaries_of(raycast::render_item_buffer(scene, s), mesh);
+// The sun a view's edges are predicted under, or none (geometric edges).
+std::optional<Eigen::Vector3d> sun_for(const io::View& view, const std::optional<geo::Frame>& frame,
+                                       const MultiViewOptions& options) {
+  if (options.edges == EdgeModel::Geometric) return std::nullopt;
+  if (options.toward_sun) return options.toward_sun->normalized();
+  const bool known = view.utc_time && frame && frame->georeferenced();
+  if (options.edges == EdgeModel::Auto && !known) return std::nullopt;
+  return sun::toward_sun_of_view(view.name, view.utc_time, frame);  // Shading: throws, naming what is missing
+}
+
+// The model's edges through a sensor whose item buffer is `buffer`.
+Image<float> edges_of(const raycast::Scene& scene, const mesh::TriangleMesh& mesh, const sensor::Sensor& s,
+                      const raycast::ItemBuffer& buffer, const std::optional<Eigen::Vector3d>& sun, double crease_deg) {
+  if (!sun) return boundaries_of(buffer, mesh, crease_deg);
+  return predicted_edges(scene, mesh, s, buffer, *sun).boundaries;
+}
+Image<float> edges_of(const raycast::Scene& scene, const mesh::TriangleMesh& mesh, const sensor::Sensor& s,
+                      const std::optional<Eigen::Vector3d>& sun, double crease_deg) {
+  return edges_of(scene, mesh, s, raycast::render_item_buffer(scene, s), sun, crease_deg);
 }
 
 // Edge residuals over all boundaries, and separately over creases (an object's own folds) and outlines.
@@ -52,12 +73,13 @@ void warn(ViewShift& view, const std::string& message) {
 // An RPC view can take a sub-pixel shift: re-render at the estimate until the update is small.
 void refine_rpc_shift(const io::View& view, const Image<float>& photo, const raycast::Scene& scene,
                       const mesh::TriangleMesh& mesh, const std::optional<geo::Frame>& frame,
-                      const MultiViewOptions& options, EdgeAlignment& alignment, ViewShift& out) {
+                      const std::optional<Eigen::Vector3d>& sun, const MultiViewOptions& options,
+                      EdgeAlignment& alignment, ViewShift& out) {
   io::View trial = view;
   Eigen::Vector2d total(alignment.best_dx, alignment.best_dy);
   for (; out.refinements < options.max_refinements; ++out.refinements) {
     trial.rpc_image_shift = view.rpc_image_shift + total;
-    const auto refined = align_edges(photo, boundaries_of(scene, mesh, *sensor::make_sensor(trial, frame)), 3);
+    const auto refined = align_edges(photo, edges_of(scene, mesh, *sensor::make_sensor(trial, frame), sun, options.crease_deg), 3);
     const Eigen::Vector2d update(refined.best_dx, refined.best_dy);
     out.last_refinement_px = update.norm();
     total += update;
@@ -83,13 +105,15 @@ ViewShift shift_of_view(const io::View& view, const Image<float>& photo, const r
   out.name = view.name;
   const auto s = sensor::make_sensor(view, frame);
   const auto buffer = raycast::render_item_buffer(scene, *s);  // the search's and the residuals' before it
-  auto alignment = align_edges(photo, boundaries_of(buffer, mesh), options.radius);
+  const auto sun = sun_for(view, frame, options);
+  out.edge_model = sun ? "shading" : "geometric";
+  auto alignment = align_edges(photo, edges_of(scene, mesh, *s, buffer, sun, options.crease_deg), options.radius);
   out.residuals_before = residuals_by_kind(buffer, mesh, photo);
   if (const auto edge = search_edge_warning(alignment.best_dx, alignment.best_dy, options.radius)) {
     out.at_search_edge = true;
     warn(out, *edge);
   }
-  if (view.rpc) refine_rpc_shift(view, photo, scene, mesh, frame, options, alignment, out);
+  if (view.rpc) refine_rpc_shift(view, photo, scene, mesh, frame, sun, options, alignment, out);
   const auto [lo, hi] = mesh.bounds();
   const Eigen::Vector3d centre = 0.5 * (lo + hi);
   const double step = std::max(1e-3 * (hi - lo).norm(), 1e-9);
@@ -103,6 +127,11 @@ ViewShift shift_of_view(const io::View& view, const Image<float>& photo, const r
   out.shift_px = {alignment.best_dx, alignment.best_dy};
   out.sigma_px = {alignment.sigma_dx, alignment.sigma_dy};
   out.peak_ratio = alignment.peak_ratio;
+  // No shift lies 3 px away in a window of less than 3 px: the ratio is unknown (0), not weak.
+  out.weak_peak = alignment.peak_ratio > 0 && alignment.peak_ratio < options.weak_peak_ratio;
+  if (out.weak_peak)
+    warn(out, "weak evidence: the best shift scores only " + shown(alignment.peak_ratio) +
+                  " times any shift 3 px or more away; this view's shift, and the common translation it feeds, may be biased");
   out.score_at_zero = alignment.score_at_zero;
   out.best_score = alignment.best_score;
   return out;
@@ -110,7 +139,11 @@ ViewShift shift_of_view(const io::View& view, const Image<float>& photo, const r
 
 // The translation that explains the shifts best (weighted by their sigmas, floored at 0.1 px). One view
 // constrains two directions only: the translation is then the minimum-norm one (horizontal for a nadir view).
-std::pair<Eigen::Vector3d, double> common_translation(const std::vector<ViewShift>& shifts) {
+struct Translation {
+  Eigen::Vector3d value, sigma;
+  double condition;
+};
+Translation common_translation(const std::vector<ViewShift>& shifts) {
   Eigen::Matrix3d normal = Eigen::Matrix3d::Zero();
   Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
   for (const auto& v : shifts) {
@@ -123,11 +156,14 @@ std::pair<Eigen::Vector3d, double> common_translation(const std::vector<ViewShif
   }
   const Eigen::JacobiSVD<Eigen::Matrix3d> svd(normal, Eigen::ComputeFullU | Eigen::ComputeFullV);
   Eigen::Vector3d translation = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();  // the pseudo-inverse: free directions get none
   const double largest = svd.singularValues()(0);
   for (int k = 0; k < 3; ++k)
-    if (svd.singularValues()(k) > 1e-9 * largest)
+    if (svd.singularValues()(k) > 1e-9 * largest) {
       translation += svd.matrixV().col(k) * (svd.matrixU().col(k).dot(rhs) / svd.singularValues()(k));
-  return {translation, largest / std::max(svd.singularValues()(2), 1e-300)};
+      covariance += svd.matrixV().col(k) * svd.matrixV().col(k).transpose() / svd.singularValues()(k);
+    }
+  return {translation, covariance.diagonal().cwiseMax(0).cwiseSqrt(), largest / std::max(svd.singularValues()(2), 1e-300)};
 }
 
 }  // namespace
@@ -146,14 +182,23 @@ MultiViewResult register_views(const std::vector<io::View>& views, const std::ve
     if (views[i].rpc) result.views[i].rpc_image_shift += result.report.views.back().shift_px;
     progress.advance();
   }
-  std::tie(result.report.model_translation, result.report.condition) = common_translation(result.report.views);
+  const Translation translation = common_translation(result.report.views);
+  result.report.model_translation = translation.value;
+  result.report.translation_sigma = translation.sigma;
+  result.report.condition = translation.condition;
+  for (const auto& v : result.report.views)
+    if (v.weak_peak) {
+      result.report.absolute_poorly_determined = true;
+      result.report.absolute_warnings.push_back(v.name + ": weak peak (ratio " + shown(v.peak_ratio) + ")");
+    }
   result.moved = mesh;
   for (auto& v : result.moved.vertices) v += result.report.model_translation;
   const raycast::Scene moved_scene(result.moved);
   for (std::size_t i = 0; i < views.size(); ++i) {
     ViewShift& v = result.report.views[i];
     v.explained_px = v.jacobian * result.report.model_translation;
-    v.disagreement_px = (v.shift_px - v.explained_px).norm();
+    v.relative_px = v.shift_px - v.explained_px;
+    v.disagreement_px = v.relative_px.norm();
     if (views[i].rpc)
       v.residuals_after_shift = residuals_by_kind(
           raycast::render_item_buffer(scene, *sensor::make_sensor(result.views[i], frame)), mesh, photos[i]);
@@ -176,17 +221,23 @@ nlohmann::json MultiViewReport::json() const {
                         {"last_refinement_px", v.last_refinement_px},
                         {"refinement_settled", v.refinement_settled},
                         {"at_search_edge", v.at_search_edge},
+                        {"edge_model", v.edge_model},
+                        {"weak_peak", v.weak_peak},
                         {"warnings", v.warnings},
                         {"score_at_zero", v.score_at_zero},
                         {"best_score", v.best_score},
                         {"edge_residuals_before", v.residuals_before},
                         {"shift_explained_by_translation_px", {v.explained_px.x(), v.explained_px.y()}},
+                        {"relative_shift_px", {v.relative_px.x(), v.relative_px.y()}},
                         {"disagreement_px", v.disagreement_px},
                         {"edge_residuals_after_translation", v.residuals_after_translation}};
     if (!v.residuals_after_shift.is_null()) j["edge_residuals_after_shift"] = v.residuals_after_shift;
     per_view.push_back(j);
   }
   return {{"model_translation", {model_translation.x(), model_translation.y(), model_translation.z()}},
+          {"translation_sigma", {translation_sigma.x(), translation_sigma.y(), translation_sigma.z()}},
+          {"absolute_poorly_determined", absolute_poorly_determined},
+          {"absolute_warnings", absolute_warnings},
           {"condition", condition},
           {"views", per_view}};
 }

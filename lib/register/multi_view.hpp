@@ -15,10 +15,19 @@
 
 namespace umbra::registration {
 
+// What the model's edges are taken to be: its geometric boundaries (outlines and creases), or its predicted
+// shading's edges and its outlines (register/predicted_edges.hpp), which need the sun. Auto: shading for views
+// whose sun is known (options.toward_sun, or the view's time in a georeferenced frame), geometry otherwise.
+enum class EdgeModel { Auto, Geometric, Shading };
+
 struct MultiViewOptions {
   int radius = 20;                        // largest shift tried, pixels
   int max_refinements = 8;                // re-renderings of an RPC view's sub-pixel shift
   double refinement_tolerance_px = 0.05;  // the refinement has settled when an update is below this
+  EdgeModel edges = EdgeModel::Auto;
+  double crease_deg = 25;  // geometric edges: faces meeting at a larger angle make a crease
+  std::optional<Eigen::Vector3d> toward_sun;  // unit, in the scene's frame, for every view; else each view's time
+  double weak_peak_ratio = 1.05;  // a best score less distinct than this from any shift 3 px away is weak evidence
 };
 
 struct ViewShift {
@@ -29,9 +38,12 @@ struct ViewShift {
   double last_refinement_px = 0;
   bool refinement_settled = true;
   bool at_search_edge = false;  // the search's best shift lies on its window's edge: the true one may be beyond
+  std::string edge_model;       // "shading" or "geometric": what the model's edges were
+  bool weak_peak = false;       // the peak ratio is below options.weak_peak_ratio
   std::vector<std::string> warnings;  // each also on stderr: a shift at the window's edge, a refinement unsettled
   Eigen::Matrix<double, 2, 3> jacobian;  // image motion of the model's centre per unit translation
   Eigen::Vector2d explained_px{0, 0};   // the part of the shift the common translation explains
+  Eigen::Vector2d relative_px{0, 0};    // the rest: this view's own error (shift - explained)
   double disagreement_px = 0;
   // Edge residuals by boundary kind (all, creases, outlines) at the model as given, after the RPC shift, and
   // with the model moved by the common translation.
@@ -40,7 +52,12 @@ struct ViewShift {
 
 struct MultiViewReport {
   Eigen::Vector3d model_translation{0, 0, 0};
+  Eigen::Vector3d translation_sigma{0, 0, 0};  // per axis, from the views' sigmas (frame units)
   double condition = 0;  // of the translation's normal matrix: large when the views leave a direction free
+  // The common translation (the absolute shift) rests on weak evidence: some view's peak is weak, or its edges
+  // are geometric creases although the sun could be known. `absolute_warnings` says which.
+  bool absolute_poorly_determined = false;
+  std::vector<std::string> absolute_warnings;
   std::vector<ViewShift> views;
   nlohmann::json json() const;
 };

@@ -1,5 +1,7 @@
 #include "synth/outputs.hpp"
 
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -269,8 +271,75 @@ nlohmann::json render_report(const RenderResult& r, const sensor::Sensor& target
   return report;
 }
 
+namespace {
+
+// A source's own pixels at a position (umbra's convention: pixel centres at +0.5), bilinear; NaN outside.
+float raw_bilinear(const Image<float>& image, const Eigen::Vector2d& pixel, int c) {
+  const double x = pixel.x() - 0.5, y = pixel.y() - 0.5;
+  const int x0 = int(std::floor(x)), y0 = int(std::floor(y));
+  if (x0 < 0 || y0 < 0 || x0 + 1 >= image.width || y0 + 1 >= image.height) return NAN;
+  const double fx = x - x0, fy = y - y0;
+  return float((1 - fy) * ((1 - fx) * image.at(x0, y0, c) + fx * image.at(x0 + 1, y0, c)) +
+               fy * ((1 - fx) * image.at(x0, y0 + 1, c) + fx * image.at(x0 + 1, y0 + 1, c)));
+}
+
+struct WarpedBaseline {
+  const Source* source = nullptr;
+  double angle_deg = 0;
+  Image<float> image;  // on the target's grid, NaN where the source has no pixel
+};
+
+// For targets whose grid no source shares (RPC, pushbroom, other sizes): the source that looks at the rendered
+// surface from the nearest direction, its pixels carried to the target's through the model (each target pixel's
+// surface point projected into it), with no visibility test and no change of light: the source as it is.
+std::optional<WarpedBaseline> warped_baseline(const raycast::Scene& scene, const SourceSet& sources,
+                                              const sensor::Sensor& target, const Image<std::uint8_t>& use, int channels) {
+  const int w = use.width, h = use.height;
+  auto surface_point = [&](int x, int y) -> std::optional<std::pair<Eigen::Vector3d, Eigen::Vector3d>> {
+    const auto ray = target.ray({x + 0.5, y + 0.5});
+    const auto hit = ray ? scene.intersect(ray->origin, ray->direction) : std::nullopt;
+    if (!hit) return std::nullopt;
+    return std::pair{ray->origin + hit->distance * ray->direction, ray->direction};
+  };
+  // The viewing direction at the middle of what the target sees.
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero(), look = Eigen::Vector3d::Zero();
+  std::size_t n = 0;
+  for (int y = 0; y < h; y += 8)
+    for (int x = 0; x < w; x += 8)
+      if (use.at(x, y))
+        if (const auto p = surface_point(x, y)) sum += p->first, look += p->second, ++n;
+  if (n == 0) return std::nullopt;
+  const Eigen::Vector3d centre = sum / double(n), toward_target = -look.normalized();
+  WarpedBaseline best;
+  double best_cos = -2;
+  for (const Source* s : sources) {
+    if (s->image.channels != channels) continue;
+    const auto pixel = s->sensor->project(centre);
+    const auto ray = pixel ? s->sensor->ray(*pixel) : std::nullopt;
+    if (!ray) continue;
+    const double c = -ray->direction.dot(toward_target);
+    if (c > best_cos) best_cos = c, best.source = s;
+  }
+  if (!best.source) return std::nullopt;
+  best.angle_deg = std::acos(std::clamp(best_cos, -1.0, 1.0)) * 180 / M_PI;
+  best.image = Image<float>(w, h, channels, NAN);
+  tbb::parallel_for(0, h, [&](int y) {
+    for (int x = 0; x < w; ++x) {
+      if (!use.at(x, y)) continue;
+      const auto p = surface_point(x, y);
+      const auto pixel = p ? best.source->sensor->project(p->first) : std::nullopt;
+      if (!pixel) continue;
+      for (int c = 0; c < channels; ++c) best.image.at(x, y, c) = raw_bilinear(best.source->image, *pixel, c);
+    }
+  });
+  return best;
+}
+
+}  // namespace
+
 nlohmann::json compare_with_view(const RenderResult& r, const io::View& view, const SourceSet& sources,
-                                 const sensor::Sensor& target, const mesh::TriangleMesh& mesh, bool srgb) {
+                                 const sensor::Sensor& target, const raycast::Scene& scene, bool srgb) {
+  const mesh::TriangleMesh& mesh = scene.mesh();
   if (view.image.empty()) fail(view.name, "", "--compare needs a view with an image");
   if (r.mask.pixels.empty() || r.object.pixels.empty()) throw Error("compare: the render has no mask or object layer");
   const Image<float> real = io::read_image_float(view.image);
@@ -307,8 +376,17 @@ nlohmann::json compare_with_view(const RenderResult& r, const io::View& view, co
     out["baseline"] = agreement_json(compare_images(nearest->image, real, use, bits));
     out["baseline"]["photo"] = nearest->name;
     out["baseline"]["centre_distance"] = best;
+  } else if (const auto warped = warped_baseline(scene, sources, target, use, real.channels)) {
+    Image<std::uint8_t> covered = use;
+    for (std::size_t i = 0; i < covered.pixels.size(); ++i)
+      covered.pixels[i] = covered.pixels[i] && warped->image.pixels[i * std::size_t(real.channels)] ==
+                                                   warped->image.pixels[i * std::size_t(real.channels)];
+    out["baseline"] = agreement_json(compare_images(warped->image, real, covered, bits));
+    out["baseline"]["photo"] = warped->source->name;
+    out["baseline"]["resampled_through_model"] = true;
+    out["baseline"]["direction_angle_deg"] = warped->angle_deg;
   } else {
-    out["baseline"] = "none: no source photo of the same size with a central camera";
+    out["baseline"] = "none: no source sees what the render shows";
   }
   nlohmann::json objects = nlohmann::json::object();
   for (const auto& [id, m] : per_object) {

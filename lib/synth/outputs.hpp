@@ -40,9 +40,11 @@ nlohmann::json render_report(const RenderResult& result, const sensor::Sensor& t
 
 // NCC and PSNR of the render against the real image of `view`, on the pixels some source sees (mask without
 // default or no-information bits), overall and per object; and the same for the nearest source photo (camera
-// centres) taken as it is, the baseline a render must beat. Needs the mask and object layers. `srgb`: the render
+// centres) taken as it is, the baseline a render must beat; for a target whose grid no source shares (RPC,
+// pushbroom, another size), the source that sees the surface from the nearest direction carried onto the target's
+// pixels through the model, with no visibility test and no change of light. Needs the mask and object layers. `srgb`: the render
 // is linear light and the real image sRGB-encoded (a photo): the render is encoded before the comparison.
 nlohmann::json compare_with_view(const RenderResult& result, const io::View& view, const SourceSet& sources,
-                                 const sensor::Sensor& target, const mesh::TriangleMesh& mesh, bool srgb = false);
+                                 const sensor::Sensor& target, const raycast::Scene& scene, bool srgb = false);
 
 }  // namespace umbra::synth

@@ -167,7 +167,7 @@ nlohmann::json render_target(const raycast::Scene& scene, const RenderJob& job, 
   const std::string compare_name = leave_one_out ? view.name : single ? job.compare_with : "";
   if (!compare_name.empty()) {
     stages.start("compare");
-    report["compare"] = compare_with_view(result, real_view(job, compare_name), used, target, scene.mesh(), job.outputs.srgb);
+    report["compare"] = compare_with_view(result, real_view(job, compare_name), used, target, scene, job.outputs.srgb);
   }
   if (job.stats && single) report["stats"] = stages.json();
   return report;

@@ -145,7 +145,9 @@ TEST_CASE("views file: round trip and errors with line numbers", "[io]") {
   }
   const auto back = io::read_views((dir / "views.jsonl").string());
   REQUIRE(back.size() == 2);
-  CHECK(io::view_to_json(back[1]) == io::view_to_json(view));
+  io::View beside = view;  // a relative image path is the views file's
+  beside.image = (dir / "images/v.png").lexically_normal().string();
+  CHECK(io::view_to_json(back[1]) == io::view_to_json(beside));
   CHECK(back[0].name == "sub/w.png");
 
   std::ofstream(dir / "bad.jsonl") << io::view_to_json(view).dump() << "\n"

@@ -15,6 +15,22 @@ make -s -C "$source_dir" -f pipelines/giza.mk BIN="$bin" DATA="$data/giza" OUT="
 jq -e 'all(.views[]; .disagreement_px < 0.6 and .edge_residuals_after_translation.creases.strong_within_3px.median_abs_px < 1.0)' \
   "$out/registration.json" > /dev/null || fail "registration: $(jq -c '[.views[] | [.disagreement_px, .edge_residuals_after_translation.creases.strong_within_3px.median_abs_px]]' "$out/registration.json")"
 jq -e -s 'all(.[]; .compare.iou >= 0.9)' "$out/shadows.jsonl" > /dev/null || fail "shadow IoU: $(jq -c '.compare.iou' "$out/shadows.jsonl")"
+# The acquisition times come from the products' metadata; the registration predicts the edges under their sun
+# and says how well the common translation is determined.
+jq -e -s '.[0].utc_time == "2013-02-08T08:36:09.1Z" and .[1].utc_time == "2013-02-08T08:36:01.3Z"' "$out/views.jsonl" > /dev/null \
+  || fail "acquisition times: $(jq -c -s 'map(.utc_time)' "$out/views.jsonl")"
+jq -e 'all(.views[]; .edge_model == "shading" and (.relative_shift_px | length) == 2) and (.translation_sigma | length) == 3
+       and (.absolute_poorly_determined | type) == "boolean"' "$out/registration.json" > /dev/null \
+  || fail "registration report: $(jq -c '[.views[] | .edge_model], .absolute_warnings' "$out/registration.json")"
+"$bin/tools/umbra-import-rpc" "$data/giza/img1.tif" --utc 2013-02-08T09:00:00Z -o "$scratch/late.jsonl" \
+  --report "$scratch/late.json" 2> "$scratch/late.err"
+jq -e '(.warnings | length) == 1 and .images[0].time_source == "--utc"' "$scratch/late.json" > /dev/null \
+  && grep -q "differs from the product's 2013-02-08T08:36:09.1Z" "$scratch/late.err" || fail "a --utc against the metadata: $(cat "$scratch/late.err")"
+# An RPC view's baseline: the other image carried onto its pixels through the model. Under the same sun (8 s apart)
+# a render from one source is that, less what the source does not see: the two agree to the third decimal.
+jq -e '.compare.baseline.resampled_through_model and .compare.baseline.photo == "img1.tif"
+       and ((.compare.render.ncc - .compare.baseline.ncc) | fabs) < 0.003' "$out/render/img2-from-img1.json" > /dev/null \
+  || fail "RPC baseline: $(jq -c '[.compare.render.ncc, .compare.baseline]' "$out/render/img2-from-img1.json")"
 for v in img1 img2; do
   jq -e '((.check.ground_shadow_over_sun_albedo - 1) | fabs) < 0.05 and .check.ground_shadow_over_sun_original < 0.7' \
     "$out/albedo-$v.json" > /dev/null || fail "albedo $v: $(jq -c .check "$out/albedo-$v.json")"

@@ -1,0 +1,151 @@
+// Registration on a terraced surface under a low sun, the case where geometric creases mislead: the foot of each
+// riser turned away from the sun lies inside the riser's own cast shadow, so the image's edge there is where the
+// shadow ends, not the slope break. Edges from the predicted shading put the model's edges where the image has
+// them.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "dsm/grid_mesh.hpp"
+#include "mesh/shapes.hpp"
+#include "register/edges.hpp"
+#include "register/multi_view.hpp"
+#include "register/predicted_edges.hpp"
+#include "register/town_scene.hpp"
+#include "shadow/shadow_buffer.hpp"
+
+using namespace umbra;
+
+namespace {
+
+// A terraced hill: rings 3 m wide and risers 0.4 m high over 0.5 m around a top near the middle, on 40 x 40 m
+// (beyond what the views see, as a DSM fills a satellite image: no outline to hold on to); 0.125 m cells. The
+// rings turn every way, so every direction of a shift shows.
+// `rounding`: passes of a [1 4 6 4 1] blur over the heights, as a stereo DSM rounds every break.
+mesh::TriangleMesh terraces(int rounding = 0) {
+  const double cell = 0.125;
+  const int n = 320;
+  Image<float> heights(n, n, 1);
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const double x = -20 + (i + 0.5) * cell, y = 20 - (j + 0.5) * cell;  // rows run south
+      const double u = 30 - std::hypot(x - 1.3, y - 2.1);                  // rises inwards
+      const double period = 3.0, riser = 0.5, phase = std::fmod(u, period);
+      heights.at(i, j) = float(0.4 * (std::floor(u / period) + std::clamp((phase - (period - riser)) / riser, 0.0, 1.0)));
+    }
+  const auto grid = dsm::triangulate_grid(registration::blur(heights, rounding), INFINITY);
+  mesh::TriangleMesh m;
+  for (const auto& p : grid.points) m.vertices.emplace_back(-20 + p.x() * cell, 20 - p.y() * cell, p.z());
+  m.faces = grid.faces;
+  m.object_ids.assign(m.faces.size(), 0);
+  m.source_faces = grid.face_cells;
+  return m;
+}
+
+// The photo: Lambertian under the sun with cast shadows, a little texture, and the blur of a real sensor's
+// point spread (about 1.4 px), which lets an edge pull a score from a few pixels away.
+Image<float> sunlit_photo(const mesh::TriangleMesh& mesh, const io::View& view, const Eigen::Vector3d& sun) {
+  const raycast::Scene scene(mesh);
+  const auto sb = shadow::render_shadow_buffer(scene, *sensor::make_sensor(view, std::nullopt), sun);
+  Image<float> photo(sb.delta_cos.width, sb.delta_cos.height, 1, 0.05f);
+  std::uint32_t state = 11;
+  for (std::size_t i = 0; i < photo.pixels.size(); ++i) {
+    state = state * 1664525u + 1013904223u;
+    const float texture = 0.97f + 0.06f * float(state >> 8) / float(1u << 24);
+    if (sb.mask.pixels[i] != shadow::kNoModel) photo.pixels[i] = texture * (0.2f + 0.8f * sb.delta_cos.pixels[i]);
+  }
+  return registration::blur(photo, 2);
+}
+
+}  // namespace
+
+TEST_CASE("terraces under a low sun: shading edges register a DSM whose breaks are rounded", "[register]") {
+  const mesh::TriangleMesh surface = terraces();  // what the images show
+  // From the north, 36 degrees up, just below the risers' 38.7: those facing away are in their own shadow, which
+  // reaches a little past their foot.
+  const Eigen::Vector3d sun = Eigen::Vector3d(0.2, 0.784, 0.588).normalized();
+  const std::vector<io::View> views = {testing::pinhole_view("a", {-140, -120, 100}),
+                                       testing::pinhole_view("b", {130, -130, 90}),
+                                       testing::pinhole_view("c", {20, 160, 120})};
+  registration::MultiViewOptions options;
+  options.radius = 8;
+  options.toward_sun = sun;
+  for (const int rounding : {0, 2}) {
+    const mesh::TriangleMesh model = terraces(rounding);  // 2: what a stereo DSM of it gives, the breaks rounded
+    for (const Eigen::Vector3d& truth : {Eigen::Vector3d(0.12, -0.08, 0.1), Eigen::Vector3d(0, 0, 0)}) {
+      if (rounding == 0 && truth.isZero()) continue;  // the exact model once is enough
+      mesh::TriangleMesh moved = surface;
+      for (auto& v : moved.vertices) v += truth;
+      std::vector<Image<float>> photos;
+      for (const auto& v : views) photos.push_back(sunlit_photo(moved, v, sun));
+      options.edges = registration::EdgeModel::Shading;
+      const auto shading = registration::register_views(views, photos, model, std::nullopt, options);
+      const double error = (shading.report.model_translation - truth).norm();
+      INFO("rounding " << rounding << ", truth " << truth.transpose() << ": "
+                       << shading.report.model_translation.transpose() << " (error " << error << ")");
+      CHECK(error < 0.015);  // half a pixel of these views
+      for (const auto& v : shading.report.views) {
+        CHECK(v.edge_model == "shading");
+        CHECK(v.disagreement_px < 0.5);
+      }
+      options.edges = registration::EdgeModel::Geometric;
+      if (rounding > 0 && !truth.isZero()) {
+        // No fold of the rounded surface reaches the crease angle: geometry has nothing to register.
+        CHECK_THROWS_WITH(registration::register_views(views, photos, model, std::nullopt, options),
+                          Catch::Contains("boundary pixels"));
+      } else if (rounding == 0) {
+        const auto geometric = registration::register_views(views, photos, model, std::nullopt, options);
+        CHECK((geometric.report.model_translation - truth).norm() < 0.015);
+      }
+    }
+  }
+}
+
+TEST_CASE("a pyramid under a low sun: a barely distinct peak leaves the absolute shift poorly determined, and the "
+          "report says so", "[register]") {
+  mesh::PyramidShape shape;
+  shape.side = 12;
+  shape.height = 7;
+  shape.slope_deg = 52;
+  shape.ground = 60;
+  const mesh::TriangleMesh model = mesh::make_pyramid(shape).mesh;
+  const Eigen::Vector3d sun = Eigen::Vector3d(0.85, -0.3, 0.45).normalized();  // east-south-east, 26 degrees up
+  const std::vector<io::View> views = {testing::pinhole_view("a", {-140, -120, 100}),
+                                       testing::pinhole_view("b", {130, -130, 90}),
+                                       testing::pinhole_view("c", {20, 160, 120})};
+  std::vector<Image<float>> photos;
+  for (const auto& v : views) photos.push_back(sunlit_photo(model, v, sun));
+  registration::MultiViewOptions options;
+  options.radius = 8;
+  options.toward_sun = sun;
+  options.edges = registration::EdgeModel::Shading;
+  const auto shading = registration::register_views(views, photos, model, std::nullopt, options);
+  options.edges = registration::EdgeModel::Geometric;
+  const auto geometric = registration::register_views(views, photos, model, std::nullopt, options);
+  // One object on flat ground, a few long edges and the shadow's: the score's peak is barely distinct (1.005 to
+  // 1.04 over shifts 3 px away) and the views disagree by most of a pixel. The report must say so.
+  for (const auto* result : {&shading, &geometric}) {
+    INFO("translation " << result->report.model_translation.transpose());
+    CHECK(result->report.model_translation.norm() < 0.05);
+    CHECK(result->report.absolute_poorly_determined);
+    CHECK_FALSE(result->report.absolute_warnings.empty());
+    const auto j = result->report.json();
+    CHECK(j["absolute_poorly_determined"].get<bool>());
+    CHECK(j["views"][0].contains("relative_shift_px"));
+  }
+}
+
+TEST_CASE("predicted edges: the shadow's end is an edge, a break lit alike on both sides is not", "[register]") {
+  const mesh::TriangleMesh model = terraces();
+  const raycast::Scene scene(model);
+  const io::View view = testing::pinhole_view("a", {0, -150, 120});
+  const auto s = sensor::make_sensor(view, std::nullopt);
+  const auto buffer = raycast::render_item_buffer(scene, *s);
+  const Eigen::Vector3d low = Eigen::Vector3d(0.0, 0.85, 0.5).normalized(), high(0, 0, 1);
+  const auto under_low = registration::predicted_edges(scene, model, *s, buffer, low);
+  const auto under_high = registration::predicted_edges(scene, model, *s, buffer, high);
+  CHECK(under_low.shading_edge_pixels > 0);
+  // A high sun lights flats alike and risers a little less: fewer edges than the low sun's shadows make.
+  CHECK(under_high.shading_edge_pixels < under_low.shading_edge_pixels);
+  CHECK(under_low.outline_pixels == under_high.outline_pixels);
+}
