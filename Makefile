@@ -9,7 +9,7 @@ BUILD ?= build
 JOBS ?= $(shell nproc)
 DEMO ?= demo-out
 
-.PHONY: all deps build test demo bench error-vs-time docs sanitize-build sanitize sanitize-quick fuzz clean
+.PHONY: all deps build test demo bench error-vs-time docs sanitize-build sanitize sanitize-quick fuzz-build fuzz clean
 all: build
 
 # Installs the Debian packages that are missing (as root), or prints the one command that does.
@@ -47,15 +47,20 @@ docs: build
 # harnesses (build-sanitize), every unit test run there without the real scenes (those run in `make test`).
 SANITIZE_BUILD ?= build-sanitize
 FUZZ_HARNESSES := fuzz_mesh fuzz_colmap fuzz_json_files fuzz_rpc fuzz_time fuzz_sensor_files
-sanitize-build: deps
-	CXX=clang++-14 cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DUMBRA_FUZZ=ON \
+SANITIZE_CONFIGURE = CXX=clang++-14 cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DUMBRA_FUZZ=ON \
 	  -DUMBRA_PRECOMPILED_HEADERS=ON -DUMBRA_DATA_DIR=$(CURDIR)/$(SANITIZE_BUILD)/no-real-data
+sanitize-build: deps
+	$(SANITIZE_CONFIGURE)
 	cmake --build $(SANITIZE_BUILD) -j $(JOBS) --target umbra_tests $(FUZZ_HARNESSES)
+# The harnesses alone (CI's share: the sanitized libraries and six small mains, not the Catch2 tests).
+fuzz-build: deps
+	$(SANITIZE_CONFIGURE)
+	cmake --build $(SANITIZE_BUILD) -j $(JOBS) --target $(FUZZ_HARNESSES)
 
 sanitize: sanitize-build
 	cd $(SANITIZE_BUILD) && UBSAN_OPTIONS=$(UBSAN_OPTIONS) ctest --output-on-failure -j $(JOBS) -L unit
 
-# CI's share of it: all but the unit tests that take over 40 s each under the sanitizers (Ceres and Eigen loops,
+# The pre-stop share of it (CI has no time left for it since session 13; run before every stop): all but the unit tests that take over 40 s each under the sanitizers (Ceres and Eigen loops,
 # 25 to 50 times slower there: 1,200 of the suite's 1,390 CPU seconds).
 SANITIZE_SLOW := terraces under a low sun|a pyramid under a low sun|RPC view renders back|mesh bundle adjustment|pushbroom fitted to a known one|register_views finds|sun from shading|adaptive supersampling matches|a roll jitter shows|along-track pushbroom pair: rows are
 sanitize-quick: sanitize-build
@@ -66,7 +71,7 @@ sanitize-quick: sanitize-build
 FUZZ_SECONDS ?= 60
 FUZZ_MODE ?= timed
 UBSAN_OPTIONS := halt_on_error=1:print_stacktrace=1:suppressions=$(CURDIR)/tests/fuzz/ubsan-suppressions.txt
-fuzz: sanitize-build
+fuzz: fuzz-build
 	./scripts/fuzz.sh $(SANITIZE_BUILD) $(FUZZ_SECONDS) $(FUZZ_MODE)
 
 clean:
