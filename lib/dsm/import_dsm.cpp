@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 
 #include "core/error.hpp"
 #include "core/progress.hpp"
@@ -162,7 +163,12 @@ nlohmann::json import_dsm(const ImportDsmOptions& options) {
   mesh::TriangleMesh out = mesh_in(in_frame(geodetic, frame), faces, cells);
   out.validate(options.output);
   mesh::write_ply(options.output, out);
-  if (!options.frame_out.empty()) frame.write(options.frame_out);
+  if (!options.frame_out.empty()) try {
+      frame.write(options.frame_out);
+    } catch (...) {
+      std::filesystem::remove(options.output);  // a mesh without its frame is no output
+      throw;
+    }
 
   const auto& g = dsm.grid;
   report["grid"] = {{"crs", g.crs.name()}, {"epsg", g.crs.epsg()}, {"width", g.width}, {"height", g.height},
