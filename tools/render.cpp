@@ -62,7 +62,10 @@ int main(int argc, char** argv) {
   bool sequence = false;
   app.add_flag("--sequence", sequence, "render every view of --new into --out-dir, the sources loaded once (a movie, a dataset)")
       ->needs(new_opt)->needs(dir)->excludes(out_opt)->excludes(loo)->excludes(pair);
-  app.add_option("--bits", job.outputs.bits, "8, 16 or 32 (float); default 8 for .png, 32 for .tif/.exr")->check(CLI::IsMember({8, 16, 32}));
+  auto* bits = app.add_option("--bits", job.outputs.bits, "8, 16 or 32 (float); default 8 for .png, 32 for .tif/.exr")->check(CLI::IsMember({8, 16, 32}));
+  app.add_flag("--source-bits", job.outputs.source_bits,
+               "write the image in the sources' own container (8 or 16 bit codes, as they are stored: a 12-bit count\n"
+               "stays a count; float if a source is float)")->excludes(bits);
   app.add_option("--output-encoding", encoding, "linear (as computed) or srgb (encode 8/16-bit output for display)")
       ->check(CLI::IsMember({"linear", "srgb"}));
   app.add_option("--truth", truth, "ground-truth layers: depth,normal,face,object,shading,albedo,source,mask,samples,ground,\n"

@@ -16,6 +16,7 @@ namespace umbra::synth {
 
 struct OutputOptions {
   int bits = 0;        // 8, 16, 32 (float); 0: 8 for .png, 32 otherwise
+  bool source_bits = false;  // instead: the sources' own container (8 or 16 bits; float sources: float)
   bool srgb = false;   // encode 8/16-bit output with the sRGB transfer function
   bool previews = false;
   std::optional<camera::RpcCoefficients> rpc;  // the new view's RPC, stored in its float TIFFs

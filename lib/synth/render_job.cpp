@@ -9,6 +9,7 @@
 #include "core/progress.hpp"
 #include "core/stage_log.hpp"
 #include "core/statistics.hpp"
+#include "io/image.hpp"
 #include "io/view_files.hpp"
 #include "sensor/rpc_fit.hpp"
 #include "sensor/view_sensor.hpp"
@@ -98,6 +99,19 @@ struct PreparedSources {
   FaceDefaults defaults;
 };
 
+// The widest integer container of the sources a render used (so that their codes survive: a 12-bit count in 16-bit
+// words is written in 16-bit words), 32 (float) when any source is float.
+int container_bits(const RenderJob& job, const SourceSet& used) {
+  int bits = 8;
+  for (const Source* s : used)
+    for (const io::View& v : job.real)
+      if (v.name == s->name) {
+        const int b = io::integer_bits(job.image_of ? job.image_of(v) : v.image);
+        bits = b == 0 ? 32 : std::max(bits, std::min(b, 16));
+      }
+  return bits;
+}
+
 // One render of `view` from the sources that reach it, written and reported.
 nlohmann::json render_target(const raycast::Scene& scene, const RenderJob& job, const io::View& view,
                              const sensor::Sensor& target, const std::vector<Eigen::Vector3d>& points,
@@ -151,6 +165,7 @@ nlohmann::json render_target(const raycast::Scene& scene, const RenderJob& job, 
   }
   stages.start("write");
   OutputOptions out_options = job.outputs;
+  if (out_options.source_bits) out_options.bits = container_bits(job, used);
   if (view.rpc) out_options.rpc = view.rpc->image_coefficients(view.rpc_image_shift);
   std::optional<sensor::RpcFit> rpc_fit;
   if (view.platform_camera && job.frame && job.frame->georeferenced() && job.frame->cartesian()) {

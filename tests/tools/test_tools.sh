@@ -160,6 +160,10 @@ jq -e '.samples_per_pixel > 1 and .samples_per_pixel < 6 and .pixels.refined > 1
   -o "$out/formats/view2.exr" > /dev/null
 oiiotool --info "$out/formats/view2.png" | grep -q "uint16" || fail "16-bit PNG: $(oiiotool --info "$out/formats/view2.png")"
 oiiotool "$out/formats/view2.png" "$out/formats/view2.exr" --fail 0.0001 --diff > /dev/null || fail "16-bit PNG and EXR differ"
+# In the sources' own container: 8-bit photos give an 8-bit TIFF whose codes are the 8-bit PNG's.
+"$bin/tools/umbra-render" --views "$out/views.jsonl" --mesh "$out/mesh.ply" --like view2.png --exclude view2.png \
+  -o "$out/formats/view2-source.tif" --source-bits > /dev/null
+oiiotool --info "$out/formats/view2-source.tif" | grep -q "uint8" || fail "--source-bits: $(oiiotool --info "$out/formats/view2-source.tif")"
 # The item buffer cache: the first run casts and stores the sources' buffers, the second reads them (same
 # image), a damaged entry is named on stderr and cast again (same image), and the user's files are untouched.
 for run in 1 2 3; do
