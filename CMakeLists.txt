@@ -36,8 +36,8 @@ option(UMBRA_PRECOMPILED_HEADERS "Precompile the heaviest headers" ${precompiled
 # reuses it (umbra_use_precompiled). umbra_core has the fewest definitions, and GCC refuses a header made with
 # macros its user lacks; one header per library cost 10-20 s each. Both compilers also refuse a header made
 # with -fPIC in a file compiled without it, so every target that takes it is compiled position-independent.
-# Adding CLI11 to it did not pay: a tool's compile time is CLI11's code generation (about 146 kB of it in each
-# tool's object), not its parsing.
+# CLI11 is not in it: a tool's compile time was CLI11's code generation (about 146 kB of it in each tool's
+# object), not its parsing, so only tools/common/command.cpp compiles CLI11 and the tools see its facade.
 function(umbra_use_precompiled target)
   if(NOT UMBRA_PRECOMPILED_HEADERS)
     return()

@@ -112,8 +112,8 @@ int main(int argc, char** argv) {
   app.add_option("--views", views_path, "views file (default: a built scene)");
   app.add_option("--mesh", mesh_path, "mesh (needed with --views)");
   app.add_option("--view", only_view, "view name (default: the first)");
-  app.add_option("--reference-k", reference_k, "supersampling of the reference item buffer")->check(CLI::Range(2, 16));
-  app.add_option("--repeat", repeat, "timed runs per setting (the fastest is reported)")->check(CLI::Range(1, 20));
+  app.add_option("--reference-k", reference_k, "supersampling of the reference item buffer")->check(cli::Range(2, 16));
+  app.add_option("--repeat", repeat, "timed runs per setting (the fastest is reported)")->check(cli::Range(1, 20));
   return app.run(argc, argv, [&] {
     if (views_path.empty() != mesh_path.empty()) throw UsageError("--views and --mesh go together");
     mesh::TriangleMesh mesh = mesh_path.empty() ? built_scene() : mesh::read_mesh(mesh_path);

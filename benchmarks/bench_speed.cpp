@@ -312,11 +312,11 @@ int main(int argc, char** argv) {
   std::string scenes = "small,large", mesh_path, views_path, stages;
   int repeat = 3, frames = 20;
   bool table = false;
-  app.add_option("--scenes", scenes, "generated scenes: small (~400 triangles), large (~1M), none")->capture_default_str();
+  app.add_option("--scenes", scenes, "generated scenes: small (~400 triangles), large (~1M), none");
   app.add_option("--mesh", mesh_path, "a real scene's mesh (with --views)");
   app.add_option("--views", views_path, "its views: their poses and sizes become pinhole photos");
-  app.add_option("--repeat", repeat, "timed runs per stage (the fastest counts)")->check(CLI::Range(1, 20))->capture_default_str();
-  app.add_option("--frames", frames, "frames of the sequence stage")->check(CLI::Range(1, 1000))->capture_default_str();
+  app.add_option("--repeat", repeat, "timed runs per stage (the fastest counts)")->check(cli::Range(1, 20));
+  app.add_option("--frames", frames, "frames of the sequence stage")->check(cli::Range(1, 1000));
   app.add_option("--stages", stages, "only the stages whose names contain one of these (comma-separated)");
   app.add_flag("--table", table, "print a Markdown table instead of JSON lines");
   return app.run(argc, argv, [&] {

@@ -157,8 +157,8 @@ int main(int argc, char** argv) {
   std::string out_dir;
   int width = 640, height = 480;
   app.add_option("OUT_DIR", out_dir, "folder to write the scene into")->required();
-  app.add_option("--width", width, "photo width")->check(CLI::Range(64, 8192));
-  app.add_option("--height", height, "photo height")->check(CLI::Range(64, 8192));
+  app.add_option("--width", width, "photo width")->check(cli::Range(64, 8192));
+  app.add_option("--height", height, "photo height")->check(cli::Range(64, 8192));
   return app.run(argc, argv, [&] {
     namespace fs = std::filesystem;
     fs::create_directories(fs::path(out_dir) / "images");

@@ -1,7 +1,9 @@
 # One thin main per executable; the work is in lib/. common/ is the command-line side they share.
-add_library(umbra_toolkit STATIC common/tool_app.cpp common/scene_options.cpp common/selection_options.cpp common/camera_options.cpp)
+add_library(umbra_toolkit STATIC common/command.cpp common/tool_app.cpp common/scene_options.cpp common/selection_options.cpp
+  common/camera_options.cpp common/edge_options.cpp)
 target_include_directories(umbra_toolkit PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(umbra_toolkit PUBLIC umbra_raycast umbra_sun umbra_io umbra_synth CLI11::CLI11)
+# CLI11 stays private: only common/ compiles it (common/command.hpp).
+target_link_libraries(umbra_toolkit PUBLIC umbra_raycast umbra_sun umbra_io umbra_synth PRIVATE CLI11::CLI11)
 umbra_use_precompiled(umbra_toolkit)
 
 function(umbra_tool name source)

@@ -47,7 +47,7 @@ int main(int argc, char** argv) {
   int ground = 0, object = 1;
   scene.add_views(app);
   app.add_option("--encoding", encoding, "image values: auto (8-bit files are sRGB), srgb or linear")
-      ->check(CLI::IsMember({"auto", "srgb", "linear"}));
+      ->check(cli::IsMember({"auto", "srgb", "linear"}));
   scene.add_view(app, false, "the view")->required();
   scene.add_mesh(app);
   scene.add_sun(app);

@@ -34,7 +34,7 @@ int main(int argc, char** argv) {
   app.add_flag("--rigid", rigid, "fit a rigid motion (keep the model's scale)");
   auto* check = app.add_flag("--check-only", check_only, "only report how well model and mesh agree; move nothing, write no views");
   check->excludes(out_option)->excludes(model_out_option);
-  app.add_option("--max-iterations", options.alignment.max_iterations, "bound on the re-weighted iterations")->check(CLI::Range(1, 1000));
+  app.add_option("--max-iterations", options.alignment.max_iterations, "bound on the re-weighted iterations")->check(cli::Range(1, 1000));
   auto* adjust = app.add_flag("--adjust", options.adjust,
                               "after the motion, bundle-adjust intrinsics, poses and points with the points held to the\n"
                               "mesh, so that the mesh projects where the photos show it (a mesh made with another calibration)");
@@ -44,7 +44,7 @@ int main(int argc, char** argv) {
                  "or 'none'")
       ->delimiter(',')->needs(adjust);
   app.add_option("--max-rounds", options.bundle.max_rounds, "with --adjust: bound on the association rounds")
-      ->check(CLI::Range(1, 100))->needs(adjust);
+      ->check(cli::Range(1, 100))->needs(adjust);
   app.outputs({"-o", "--report", "--model-out"});
   app.input_folder("MODEL_DIR");
   return app.run(argc, argv, [&] {

@@ -23,11 +23,11 @@ int main(int argc, char** argv) {
   cli::SceneOptions scene;
   scene.add_views(app, true, "views file (central cameras)");
   scene.add_mesh(app);
-  app.add_option("--max-tilt-deg", max_tilt, "faces within this of up count as ground")->check(CLI::Range(1.0, 60.0));
+  app.add_option("--max-tilt-deg", max_tilt, "faces within this of up count as ground")->check(cli::Range(1.0, 60.0));
   app.add_option("--frame-out", frame_out, "local frame file to write, with the up of --frame-up");
   std::string frame_up = "ground";
   app.add_option("--frame-up", frame_up, "which estimate the frame file takes: ground, walls or cameras")
-      ->check(CLI::IsMember({"ground", "walls", "cameras"}));
+      ->check(cli::IsMember({"ground", "walls", "cameras"}));
   app.outputs({"--frame-out"});
   return app.run(argc, argv, [&] {
     std::vector<Rigid3> poses;

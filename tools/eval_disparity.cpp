@@ -23,10 +23,10 @@ int main(int argc, char** argv) {
   app.add_option("--estimate", estimate_path, "the algorithm's disparity map")->required();
   app.add_option("--truth", truth_path, "the truth's disparity layer (NAME.disparity.tif)")->required();
   app.add_option("--visibility", visibility_path, "the truth's visibility layer (NAME.pair-visibility.png)")->required();
-  app.add_option("--thresholds", thresholds, "bad-pixel thresholds (px)")->check(CLI::PositiveNumber);
+  app.add_option("--thresholds", thresholds, "bad-pixel thresholds (px)")->check(cli::PositiveNumber);
   app.add_option("--error-map", error_path, "|estimate - truth| (float TIFF, NaN where either is missing)");
   app.add_option("--preview", preview_path, "the error map to look at (PNG)");
-  app.add_option("--full-scale", full_scale, "preview: error shown at full colour (px)")->check(CLI::PositiveNumber);
+  app.add_option("--full-scale", full_scale, "preview: error shown at full colour (px)")->check(cli::PositiveNumber);
   app.add_option("-o,--output", report_path, "report file (JSON; default stdout)");
   app.outputs({"--error-map", "--preview", "-o"});
   return app.run(argc, argv, [&] {

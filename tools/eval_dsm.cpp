@@ -55,12 +55,12 @@ int main(int argc, char** argv) {
   app.add_option("--estimate", estimate_path, "the estimated DSM on the same grid (GeoTIFF)")->required();
   app.add_option("--objects", objects_path, "the model's objects on the grid (umbra-ortho --objects): scores per object");
   app.add_option("--mesh", mesh_path, "the model, to name its objects");
-  app.add_option("--max-shift", options.max_shift_cells, "horizontal registration radius (cells; 0: none)")->check(CLI::Range(0, 50));
+  app.add_option("--max-shift", options.max_shift_cells, "horizontal registration radius (cells; 0: none)")->check(cli::Range(0, 50));
   app.add_flag("--no-vertical-shift", no_vertical, "no vertical registration");
-  app.add_option("--thresholds", options.thresholds, "completeness thresholds (m)")->check(CLI::PositiveNumber);
+  app.add_option("--thresholds", options.thresholds, "completeness thresholds (m)")->check(cli::PositiveNumber);
   app.add_option("--error-map", error_path, "registered estimate - reference (float32 GeoTIFF)");
   app.add_option("--preview", preview_path, "the error map to look at (PNG)");
-  app.add_option("--full-scale", full_scale, "preview: error shown at full colour (m)")->check(CLI::PositiveNumber);
+  app.add_option("--full-scale", full_scale, "preview: error shown at full colour (m)")->check(cli::PositiveNumber);
   app.add_option("-o,--output", report_path, "report file (JSON; default stdout)");
   app.outputs({"--error-map", "--preview", "-o"});
   return app.run(argc, argv, [&] {

@@ -30,7 +30,7 @@ int main(int argc, char** argv) {
   light::FitOptions options;
   scene.add_views(app);
   app.add_option("--encoding", encoding, "image values: auto (8-bit files are sRGB), srgb or linear")
-      ->check(CLI::IsMember({"auto", "srgb", "linear"}));
+      ->check(cli::IsMember({"auto", "srgb", "linear"}));
   scene.add_view(app, false, "the view to fit")->required();
   scene.add_mesh(app);
   scene.add_sun(app);
@@ -41,10 +41,10 @@ int main(int argc, char** argv) {
   shady_opt->needs(sunlit_opt);
   app.add_option("--saturation", options.saturation, "image values at or above this are left out");
   app.add_option("--block", options.block, "one pair per face and image block of this size (textured surfaces); 0: per face")
-      ->check(CLI::Range(0, 1024));
-  app.add_option("--min-pixels", options.min_pixels, "sunlit and shady pixels a pair needs, each")->check(CLI::Range(1, 1000000));
-  app.add_option("--band", options.band, "sunlit pixels within this many pixels of the shade pair with it")->check(CLI::Range(2, 500));
-  app.add_option("--gap", options.boundary_gap, "pixels left out either side of shadow edges")->check(CLI::Range(0, 32));
+      ->check(cli::Range(0, 1024));
+  app.add_option("--min-pixels", options.min_pixels, "sunlit and shady pixels a pair needs, each")->check(cli::Range(1, 1000000));
+  app.add_option("--band", options.band, "sunlit pixels within this many pixels of the shade pair with it")->check(cli::Range(2, 500));
+  app.add_option("--gap", options.boundary_gap, "pixels left out either side of shadow edges")->check(cli::Range(0, 32));
   app.add_option("-o,--output", output, "light file ('-' for stdout)");
   app.outputs({"-o"});
   return app.run(argc, argv, [&] {

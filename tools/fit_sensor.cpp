@@ -33,14 +33,14 @@ int main(int argc, char** argv) {
   scene.add_frame(app, "the scene's frame file (ENU; RPC cameras)");
   app.add_option("--heights", heights, "RPC cameras: lowest and highest ellipsoidal height of the scene (m)")->expected(2);
   app.add_option("--altitude", options.altitude_m, "the orbit's altitude (m): an RPC over a small scene tells it only weakly")
-      ->check(CLI::Range(1e5, 1e8));
-  app.add_option("--inclination", options.inclination_deg, "the orbit's inclination (degrees)")->check(CLI::Range(0.01, 179.99));
-  app.add_option("--pitch-um", options.pitch_um, "detector pitch (µm); only focal length / pitch is measured")->check(CLI::PositiveNumber);
-  app.add_option("--grid", options.grid, "RPC cameras: fitting points per side of the image")->check(CLI::Range(4, 100));
+      ->check(cli::Range(1e5, 1e8));
+  app.add_option("--inclination", options.inclination_deg, "the orbit's inclination (degrees)")->check(cli::Range(0.01, 179.99));
+  app.add_option("--pitch-um", options.pitch_um, "detector pitch (µm); only focal length / pitch is measured")->check(cli::PositiveNumber);
+  app.add_option("--grid", options.grid, "RPC cameras: fitting points per side of the image")->check(cli::Range(4, 100));
   double frame_pitch_um = 5;
   int nodes = 41;
-  app.add_option("--frame-pitch-um", frame_pitch_um, "central cameras: detector pitch (µm)")->check(CLI::PositiveNumber);
-  app.add_option("--nodes", nodes, "central cameras: lens grid nodes across the detector")->check(CLI::Range(4, 1000));
+  app.add_option("--frame-pitch-um", frame_pitch_um, "central cameras: detector pitch (µm)")->check(cli::PositiveNumber);
+  app.add_option("--nodes", nodes, "central cameras: lens grid nodes across the detector")->check(cli::Range(4, 1000));
   app.add_option("--name", name, "name of the fitted view (default: the view's name with -sensor)");
   app.add_option("-o,--output", output, "views file of the fitted sensor")->required();
   app.add_option("--report", report_path, "the fit's report (JSON); default stdout");

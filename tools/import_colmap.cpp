@@ -55,7 +55,7 @@ int main(int argc, char** argv) {
   app.add_option("--images", image_dir, "folder of the photos; each view's image path is IMAGES/NAME (a name that would leave\n"
                                       "the folder, absolute or with '..', is refused)");
   app.add_option("-o,--output", output, "views file to write ('-' for stdout)");
-  app.add_option("--format", format, "model form: auto, bin or txt")->check(CLI::IsMember({"auto", "bin", "txt"}));
+  app.add_option("--format", format, "model form: auto, bin or txt")->check(cli::IsMember({"auto", "bin", "txt"}));
   auto* check_flag = app.add_flag("--check", check, "reproject every point with umbra's cameras and print the errors as JSON");
   app.add_option("--check-output", check_output, "write the check's JSON here instead of stderr (implies --check)");
   app.add_flag("--per-point", per_point, "include every point's error in the check")->needs(check_flag);

@@ -26,11 +26,15 @@ int main(int argc, char** argv) {
       ->needs(app.get_option("--fill-holes"));
   app.add_option("--wall-step", o.wall_step_m,
                               "height difference (m) between neighbours above which a vertical wall separates them\n"
-                              "(default: two cells' width; 0: every cell a block)")->check(CLI::NonNegativeNumber);
+                              "(default: two cells' width; 0: every cell a block)")->check(cli::NonNegativeNumber);
   app.add_option("--max-height-error", o.max_height_error_m,
                  "simplify (OpenMesh, quadric order) while every removed vertex stays within this\n"
                  "vertical distance (m) of the surface; walls and the open border are kept (0: no simplification)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(cli::NonNegativeNumber);
+  app.add_option("--simplify-tile", o.simplify_tile_cells,
+                 "simplify in tiles of this many cells a side, in parallel, then the whole once more across the\n"
+                 "seams (0: the whole at once)")
+      ->check(cli::Range(0, 1 << 20));
   app.add_option("--geoid-undulation", o.read.geoid_undulation,
                  "heights above a geoid: the geoid's height above the WGS84 ellipsoid (m), added (default: none,\n"
                  "the heights are ellipsoidal)");

@@ -29,7 +29,7 @@ int main(int argc, char** argv) {
   app.add_option("--support", support_model,
                  "COLMAP model (in the mesh's frame) whose 3D points must support each face: faces farther than\n"
                  "--support-factor x the points' median spacing from every point are removed (MVS skins over sky)");
-  app.add_option("--support-factor", support_factor, "support distance in point spacings")->check(CLI::Range(0.5, 1000.0));
+  app.add_option("--support-factor", support_factor, "support distance in point spacings")->check(cli::Range(0.5, 1000.0));
   app.outputs({"-o", "--report"});
   return app.run(argc, argv, [&] {
     umbra::mesh::ImportReport imported;

@@ -2,6 +2,7 @@
 // paper's model check (register/view_score.hpp).
 #include <filesystem>
 
+#include "common/edge_options.hpp"
 #include "common/scene_options.hpp"
 #include "common/tool_app.hpp"
 #include "core/atomic_file.hpp"
@@ -10,6 +11,8 @@
 #include "geo/geotiff.hpp"
 #include "io/image.hpp"
 #include "io/view_files.hpp"
+#include "register/multi_view.hpp"
+#include "register/predicted_edges.hpp"
 #include "register/registration.hpp"
 #include "register/view_score.hpp"
 #include "sensor/view_sensor.hpp"
@@ -39,29 +42,32 @@ int main(int argc, char** argv) {
   app.add_option("--out-dir", out_dir, "folder for NAME.ids.tif and NAME.depth.tif")->required();
   auto* view_option = scene.add_view(app, true);
   scene.add_frame(app);
-  app.add_option("-k,--supersample", buffer_options.supersampling, "k x k samples per pixel")->check(CLI::Range(1, 16));
+  app.add_option("-k,--supersample", buffer_options.supersampling, "k x k samples per pixel")->check(cli::Range(1, 16));
   app.add_flag("--adaptive", buffer_options.adaptive, "one ray a pixel, k x k only where a neighbour shows another face");
-  app.add_option("--depth", depth_kind, "range (along the ray) or z (camera frame)")->check(CLI::IsMember({"range", "z"}));
+  app.add_option("--depth", depth_kind, "range (along the ray) or z (camera frame)")->check(cli::IsMember({"range", "z"}));
   auto* reg = app.add_flag("--register", do_register, "score model boundaries against the photo's gradients");
-  app.add_option("--radius", score_options.radius, "largest shift tried by --register, pixels")->check(CLI::Range(1, 100))->needs(reg);
+  app.add_option("--radius", score_options.radius, "largest shift tried by --register, pixels")->check(cli::Range(1, 100))->needs(reg);
   app.add_option("--score", score, "registration score: oriented (photo gradient across the model's boundaries) or\n"
                                    "ncc (correlation of gradient magnitude and edge strength over the footprint)")
-      ->check(CLI::IsMember({"oriented", "ncc"}))->needs(reg);
-  app.add_option("--boundaries", score_options.kinds,
+      ->check(cli::IsMember({"oriented", "ncc"}))->needs(reg);
+  cli::EdgeOptions edges;
+  edges.add(app);
+  auto* kinds_option = app.add_option("--boundaries", score_options.kinds,
                  "which model boundaries --register uses: all, creases (folds of one object), outlines (silhouettes,\n"
-                 "occlusions, object changes), creases-under (creases next to a face turned down, with --up) or creases-other")
-      ->check(CLI::IsMember({"all", "creases", "outlines", "creases-under", "creases-other"}));
+                 "occlusions, object changes), creases-under (creases next to a face turned down, with --up) or creases-other;\n"
+                 "geometric edges only (with --edges auto, a kind other than all makes them geometric)")
+      ->check(cli::IsMember({"all", "creases", "outlines", "creases-under", "creases-other"}));
   app.add_option("--boundary-box", box,
                  "--register scores only the boundaries in columns X0..X1 and rows Y0..Y1 (X0 Y0 X1 Y1, exclusive):\n"
                  "where in the image an offset comes from (a zoom error flips sign across the principal point)")
       ->expected(4)->needs(reg);
   scene.add_up(app, "the scene's up (x y z) for creases-under / creases-other (umbra-estimate-up)");
-  app.add_option("--crease-deg", boundary.crease_deg, "angle between faces that draws a boundary")->check(CLI::Range(0.0, 180.0));
+  app.add_option("--crease-deg", boundary.crease_deg, "angle between faces that draws a boundary")->check(cli::Range(0.0, 180.0));
   app.add_flag("--mesh-ends", boundary.mesh_ends,
                "also count outlines where the mesh itself ends (its open border): where a reconstruction stopped,\n"
                "not an edge of the scene, so left out by default");
   app.add_option("--overlay", overlay_path, "PNG of the photo with the model's boundaries (needs --view)")->needs(view_option);
-  app.add_flag("--overlays", overlays, "write OUT_DIR/NAME.overlay.png for every view (the --boundaries kinds)");
+  app.add_flag("--overlays", overlays, "write OUT_DIR/NAME.overlay.png for every view (the edges --register scores)");
   app.add_flag("--no-packets", no_packets, "trace one ray at a time (benchmark baseline)");
   app.outputs({"--out-dir", "--overlay"});
   return app.run(argc, argv, [&] {
@@ -79,6 +85,11 @@ int main(int argc, char** argv) {
     if (box.size() == 4) score_options.box = std::array<int, 4>{box[0], box[1], box[2], box[3]};
     const auto scored = registration::boundaries_of_kind(boundary, score_options.kinds, score_options.up);
     const bool wants_overlay = overlays || !overlay_path.empty();
+    const bool geometric_kinds = kinds_option->count() > 0 && score_options.kinds != "all";
+    if (geometric_kinds && edges.model() == registration::EdgeModel::Shading)
+      throw UsageError("--boundaries " + score_options.kinds + " selects geometric boundaries: not with --edges shading");
+    const auto edge_model = geometric_kinds ? registration::EdgeModel::Geometric : edges.model();
+    const auto toward_sun = edges.toward_sun();
     OutputNames names;  // every file of the run claimed before the first is written
     for (const auto& view : views) {
       const io::ViewFiles files(out_dir, view.name);
@@ -89,7 +100,8 @@ int main(int argc, char** argv) {
     create_folders(out_dir);
     Progress progress("item buffers", views.size(), "views");
     for (const auto& view : views) {
-      const raycast::ItemBuffer buffer = raycast::render_item_buffer(*loaded->scene, *sensor::make_sensor(view, frame), buffer_options);
+      const auto sensor = sensor::make_sensor(view, frame);
+      const raycast::ItemBuffer buffer = raycast::render_item_buffer(*loaded->scene, *sensor, buffer_options);
       const io::ViewFiles files(out_dir, view.name);
       files.create_folder();
       std::size_t visible = 0;
@@ -102,10 +114,16 @@ int main(int argc, char** argv) {
                              {"pixels_without_ray", buffer.pixels_without_ray}};
       if ((do_register || wants_overlay) && view.image.empty())
         fail(scene.views_path, view.name, "the view has no image to compare with");
+      // Under a known sun the image's edges are where the model's shading changes (register/predicted_edges.hpp).
+      std::optional<Image<float>> predicted;
+      if (do_register || wants_overlay)
+        if (const auto sun = registration::sun_for_edges(view, frame, edge_model, toward_sun))
+          predicted = registration::predicted_edges(*loaded->scene, mesh, *sensor, buffer, *sun).boundaries;
       if (do_register) {
         const Image<float> photo = io::to_gray(io::read_image_float(view.image));
         try {
-          line["registration"] = registration::score_view(buffer, mesh, photo, boundary, scored, score_options);
+          line["registration"] = predicted ? registration::score_view_on_edges(buffer, photo, *predicted, score_options)
+                                           : registration::score_view(buffer, mesh, photo, boundary, scored, score_options);
           for (const auto& w : line["registration"]["warnings"]) log("warning: " + view.name + ": " + w.get<std::string>());
         } catch (const Error& e) {
           fail(view.image, "", e.what());
@@ -114,7 +132,7 @@ int main(int argc, char** argv) {
       if (wants_overlay) {
         const std::string path = overlay_path.empty() ? files.overlay() : overlay_path;
         io::write_preview_image(path, registration::overlay(io::read_image_preview(view.image),
-                                                    registration::scored_boundary_map(buffer, mesh, scored)));
+                                                            predicted ? *predicted : registration::scored_boundary_map(buffer, mesh, scored)));
         line["overlay"] = path;
       }
       if (view.rpc) {

@@ -23,13 +23,13 @@ int main(int argc, char** argv) {
   app.add_option("--lat", lat, "latitude of the base centre (WGS84 degrees)")->required();
   app.add_option("--lon", lon, "longitude of the base centre (WGS84 degrees)")->required();
   app.add_option("--base-height", base_height, "height of the base above the WGS84 ellipsoid (m)")->required();
-  app.add_option("--side", side, "side of the square base (m)")->required()->check(CLI::PositiveNumber);
-  app.add_option("--height", height, "height of the top (m)")->required()->check(CLI::PositiveNumber);
+  app.add_option("--side", side, "side of the square base (m)")->required()->check(cli::PositiveNumber);
+  app.add_option("--height", height, "height of the top (m)")->required()->check(cli::PositiveNumber);
   app.add_option("--slope-deg", slope_deg, "slope of the faces; when steeper than side and height give, the top is a "
-                                           "platform (0: a pointed pyramid)")->check(CLI::Range(0.0, 89.0));
+                                           "platform (0: a pointed pyramid)")->check(cli::Range(0.0, 89.0));
   app.add_option("--azimuth-deg", azimuth_deg, "turn of the base from the cardinal directions, clockwise");
-  app.add_option("--ground", ground, "side of the ground square around it (m), 0 for none")->check(CLI::NonNegativeNumber);
-  app.add_option("--ground-cells", ground_cells, "ground squares per side")->check(CLI::Range(1, 1000));
+  app.add_option("--ground", ground, "side of the ground square around it (m), 0 for none")->check(cli::NonNegativeNumber);
+  app.add_option("--ground-cells", ground_cells, "ground squares per side")->check(cli::Range(1, 1000));
   app.add_option("-o,--output", output, "mesh (binary PLY)")->required();
   app.add_option("--frame-out", frame_out, "frame file of the mesh's coordinates")->required();
   app.outputs({"-o", "--frame-out"});

@@ -24,13 +24,13 @@ int main(int argc, char** argv) {
   app.add_option("--frame", o.frame_path, "its frame file (ENU)")->required();
   auto* like = app.add_option("--like", o.like_path, "use the grid of this GeoTIFF (CRS, corner, cell, size): products line up\n"
                                                      "cell for cell with it (a DSM to compare, another product)");
-  app.add_option("--crs", o.crs, "utm or geographic")->check(CLI::IsMember({"utm", "geographic"}))->excludes(like);
-  app.add_option("--zone", o.zone, "UTM zone (default: the frame origin's)")->check(CLI::Range(1, 60))->excludes(like);
+  app.add_option("--crs", o.crs, "utm or geographic")->check(cli::IsMember({"utm", "geographic"}))->excludes(like);
+  app.add_option("--zone", o.zone, "UTM zone (default: the frame origin's)")->check(cli::Range(1, 60))->excludes(like);
   app.add_option("--hemisphere", o.hemisphere, "UTM hemisphere with --zone: north or south")
-      ->check(CLI::IsMember({"north", "south"}))->excludes(like);
+      ->check(cli::IsMember({"north", "south"}))->excludes(like);
   app.add_option("--bounds", bounds, "grid over XMIN YMIN XMAX YMAX (units of the CRS) instead of the model's footprint")
       ->expected(4)->excludes(like);
-  app.add_option("--cell", o.cell, "cell size: metres (utm) or degrees (geographic)")->check(CLI::PositiveNumber)->excludes(like);
+  app.add_option("--cell", o.cell, "cell size: metres (utm) or degrees (geographic)")->check(cli::PositiveNumber)->excludes(like);
   app.add_option("--nodata", o.nodata, "value of cells without data");
   app.add_option("--dsm", o.dsm_path, "DSM GeoTIFF to write");
   app.add_option("--objects", o.objects_path, "GeoTIFF of the object seen from above per cell (object id + 1; umbra-eval-dsm)");

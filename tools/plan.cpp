@@ -113,10 +113,10 @@ int main(int argc, char** argv) {
   one->add_option("--target", o.target, "the point it looks at")->expected(3);
   auto* stereo = app.add_subcommand("stereo", "a pair above --target at --distance, base = ratio x distance");
   stereo->add_option("--target", o.target, "the point both look at")->expected(3);
-  stereo->add_option("--distance", o.distance, "from the base's middle to the target, along up")->check(CLI::PositiveNumber);
-  auto* ratio = stereo->add_option("--base-to-height", o.ratio, "base-to-height ratio")->check(CLI::PositiveNumber);
+  stereo->add_option("--distance", o.distance, "from the base's middle to the target, along up")->check(cli::PositiveNumber);
+  auto* ratio = stereo->add_option("--base-to-height", o.ratio, "base-to-height ratio")->check(cli::PositiveNumber);
   stereo->add_option("--convergence-deg", o.convergence_deg, "or the angle between the two lines of sight at the target")
-      ->check(CLI::Range(0.01, 170.0))->excludes(ratio);
+      ->check(cli::Range(0.01, 170.0))->excludes(ratio);
   stereo->add_option("--base-direction", o.base, "direction of the base (made horizontal)")->expected(3);
   stereo->add_flag("--rectified", o.rectified, "parallel optical axes looking down (disparity = column difference)");
   stereo->add_flag("--centred", o.centred, "rectified: principal points shifted so the target is at both images' centre")
@@ -124,36 +124,36 @@ int main(int argc, char** argv) {
   auto* along = app.add_subcommand("along-track", "a pushbroom stereo pair: one pass looking forward, then backward");
   along->add_option("--sensor", o.sensor_path, "sensor file (pushbroom)")->required();
   along->add_option("--platform", o.platform_path, "platform file (its pointing pitch is replaced)")->required();
-  along->add_option("--pitch-deg", o.pitch_deg, "forward and backward look angle")->check(CLI::Range(0.01, 60.0));
-  along->add_option("--lines", o.lines, "lines of each image")->check(CLI::Range(1, 1 << 20));
+  along->add_option("--pitch-deg", o.pitch_deg, "forward and backward look angle")->check(cli::Range(0.01, 60.0));
+  along->add_option("--lines", o.lines, "lines of each image")->check(cli::Range(1, 1 << 20));
   along->add_option("--target", o.target, "the point both images centre on")->expected(3);
   auto* passes = app.add_subcommand("orbit-passes", "pushbroom passes of an orbit over --target, each looking sideways by a roll");
   passes->add_option("--sensor", o.sensor_path, "sensor file (pushbroom)")->required();
   passes->add_option("--platform", o.platform_path, "orbit platform file (its over and roll are set per pass)")->required();
   scene.add_frame(*passes, "the scene's frame file (ENU)")->required();
   passes->add_option("--roll-deg", o.rolls, "the passes' across-track look angles")->expected(1, 64);
-  passes->add_option("--lines", o.lines, "lines of each image")->check(CLI::Range(1, 1 << 20));
+  passes->add_option("--lines", o.lines, "lines of each image")->check(cli::Range(1, 1 << 20));
   passes->add_option("--target", o.target, "the point every pass centres on")->expected(3);
   auto* block = app.add_subcommand("survey", "nadir frame images along parallel flight lines over --area (or the --mesh's bounds)");
   scene.add_mesh(app, false, "the model: the default target is its bounds' centre; a survey's area its bounds");
   block->add_option("--area", o.area, "ground rectangle x0 y0 x1 y1 (scene frame, z up)")->expected(4);
   block->add_option("--ground", o.block.ground_z, "the ground's z with --area (overlaps hold there)");
-  block->add_option("--flying-height", o.block.height, "above the ground")->check(CLI::PositiveNumber)->required();
-  block->add_option("--forward-overlap", o.block.forward_overlap, "along each line (share of the footprint)")->check(CLI::Range(0.0, 0.95));
-  block->add_option("--side-overlap", o.block.side_overlap, "between lines (share of the footprint)")->check(CLI::Range(0.0, 0.95));
+  block->add_option("--flying-height", o.block.height, "above the ground")->check(cli::PositiveNumber)->required();
+  block->add_option("--forward-overlap", o.block.forward_overlap, "along each line (share of the footprint)")->check(cli::Range(0.0, 0.95));
+  block->add_option("--side-overlap", o.block.side_overlap, "between lines (share of the footprint)")->check(cli::Range(0.0, 0.95));
   block->add_option("--heading", o.block.heading_deg, "direction of the first line, degrees clockwise from +y");
   auto* path = app.add_subcommand("path", "a camera path through key frames (smooth positions, slerped rotations)");
   path->add_option("--key", o.keys, "a key frame: eye x y z, target x y z (repeatable, at least 2)")->expected(6)
       ->allow_extra_args(false)->take_all()->required();
-  path->add_option("--frames", o.frames, "number of frames")->check(CLI::Range(2, 1000000));
+  path->add_option("--frames", o.frames, "number of frames")->check(cli::Range(2, 1000000));
   app.outputs({"-o"});
   return app.run(argc, argv, [&] {
     std::optional<Bounds> scene_bounds;  // read once: the default target, and a survey's area
     if (!scene.mesh_path.empty()) scene_bounds = mesh::read_mesh(scene.mesh_path).bounds();
-    const auto chosen = app.get_subcommands();
+    const auto chosen = app.given_subcommands();
     const bool target_given = std::any_of(chosen.begin(), chosen.end(),
-                                          [](const CLI::App* sub) {
-                                            const auto* t = sub->get_option_no_throw("--target");
+                                          [](cli::Command* sub) {
+                                            const auto* t = sub->find_option("--target");
                                             return t && t->count() > 0;
                                           });
     if (!target_given && scene_bounds) {

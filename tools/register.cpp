@@ -1,4 +1,5 @@
 // umbra-register: the correction that best aligns a model with its images (register/multi_view.hpp).
+#include "common/edge_options.hpp"
 #include "common/scene_options.hpp"
 #include "common/tool_app.hpp"
 #include "core/atomic_file.hpp"
@@ -27,34 +28,21 @@ int main(int argc, char** argv) {
   scene.add_views(app);
   scene.add_mesh(app);
   scene.add_frame(app);
-  app.add_option("--radius", options.radius, "largest shift tried, pixels")->check(CLI::Range(1, 200));
-  const std::map<std::string, registration::EdgeModel> edge_models{
-      {"auto", registration::EdgeModel::Auto}, {"geometric", registration::EdgeModel::Geometric},
-      {"shading", registration::EdgeModel::Shading}};
-  std::string edges = "auto";
-  app.add_option("--edges", edges,
-                 "the model's edges: shading (where its predicted shading under the sun changes, cast shadows\n"
-                 "included, and its outlines), geometric (outlines and creases), or auto (shading for views whose\n"
-                 "sun is known: --sun, or the view's utc_time in a georeferenced --frame)")
-      ->check(CLI::IsMember({"auto", "geometric", "shading"}));
+  app.add_option("--radius", options.radius, "largest shift tried, pixels")->check(cli::Range(1, 200));
+  cli::EdgeOptions edges;
+  edges.add(app);
   app.add_option("--crease-deg", options.crease_deg, "geometric edges: faces meeting at a larger angle make a crease")
-      ->check(CLI::Range(0.0, 180.0));
-  std::vector<double> sun;
-  app.add_option("--sun", sun, "direction toward the sun in the scene's frame (x y z), for every view")->expected(3);
+      ->check(cli::Range(0.0, 180.0));
   app.add_option("--weak-peak", options.weak_peak_ratio,
                  "a best score less than this many times any shift 3 px away is weak evidence (a warning)")
-      ->check(CLI::Range(1.0, 10.0));
+      ->check(cli::Range(1.0, 10.0));
   app.add_option("-o,--output", output, "views with each RPC view's image shift set ('-' for stdout)");
   app.add_option("--mesh-out", mesh_out, "the model moved by the common translation");
   app.add_option("--report", report_path, "registration report (JSON; default stderr)");
   app.outputs({"-o", "--mesh-out", "--report"});
   return app.run(argc, argv, [&] {
-    options.edges = edge_models.at(edges);
-    if (!sun.empty()) {
-      const Eigen::Vector3d s(sun[0], sun[1], sun[2]);
-      if (!s.allFinite() || s.norm() < 1e-12) throw UsageError("--sun: expected a non-zero direction x y z");
-      options.toward_sun = s.normalized();
-    }
+    options.edges = edges.model();
+    options.toward_sun = edges.toward_sun();
     const auto views = scene.read_views();
     std::vector<Image<float>> photos;
     for (const auto& view : views) {

@@ -47,10 +47,10 @@ int main(int argc, char** argv) {
       ->needs(new_opt);
   std::string pair_axis = "x";
   app.add_option("--pair-axis", pair_axis, "the pair's disparity: x (column difference) or y (row: an along-track pushbroom pair)")
-      ->check(CLI::IsMember({"x", "y"}))->needs(pair);
-  app.add_option("--noise-sigma", job.noise.read_sigma, "sensor noise: read noise sigma (image units)")->check(CLI::NonNegativeNumber);
+      ->check(cli::IsMember({"x", "y"}))->needs(pair);
+  app.add_option("--noise-sigma", job.noise.read_sigma, "sensor noise: read noise sigma (image units)")->check(cli::NonNegativeNumber);
   app.add_option("--noise-gain", job.noise.shot_gain, "sensor noise: shot noise, variance = gain x value (1/electrons per unit)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(cli::NonNegativeNumber);
   app.add_option("--noise-seed", job.noise.seed, "sensor noise: seed (each view's noise is its own)");
   auto* like_opt = app.add_option("--like", like, "the new view is the camera of this real view")->excludes(new_opt);
   app.add_option("--exclude", job.exclude, "real views not used as sources (repeatable)");
@@ -62,12 +62,12 @@ int main(int argc, char** argv) {
   bool sequence = false;
   app.add_flag("--sequence", sequence, "render every view of --new into --out-dir, the sources loaded once (a movie, a dataset)")
       ->needs(new_opt)->needs(dir)->excludes(out_opt)->excludes(loo)->excludes(pair);
-  auto* bits = app.add_option("--bits", job.outputs.bits, "8, 16 or 32 (float); default 8 for .png, 32 for .tif/.exr")->check(CLI::IsMember({8, 16, 32}));
+  auto* bits = app.add_option("--bits", job.outputs.bits, "8, 16 or 32 (float); default 8 for .png, 32 for .tif/.exr")->check(cli::IsMember({8, 16, 32}));
   app.add_flag("--source-bits", job.outputs.source_bits,
                "write the image in the sources' own container (8 or 16 bit codes, as they are stored: a 12-bit count\n"
                "stays a count; float if a source is float)")->excludes(bits);
   app.add_option("--output-encoding", encoding, "linear (as computed) or srgb (encode 8/16-bit output for display)")
-      ->check(CLI::IsMember({"linear", "srgb"}));
+      ->check(cli::IsMember({"linear", "srgb"}));
   app.add_option("--truth", truth, "ground-truth layers: depth,normal,face,object,shading,albedo,source,mask,samples,ground,\n"
                  "displacement (SENSOR views: against the same sensor without errors) or all (all but displacement)");
   app.add_flag("--previews", job.outputs.previews, "PNG previews of the ground-truth layers");
@@ -79,18 +79,18 @@ int main(int argc, char** argv) {
   scene.sun->needs(light);
   scene.add_up(app, "the scene's up (sky view); default the frame's, else +z");
   app.add_flag("--sky-view", sky_view, "relight: ambient light scaled by the sky a face sees, as umbra-albedo --sky-view")->needs(light);
-  app.add_option("-k,--supersampling", job.render.supersampling, "k: k x k samples per pixel (adaptive: the most)")->check(CLI::Range(1, 16));
+  app.add_option("-k,--supersampling", job.render.supersampling, "k: k x k samples per pixel (adaptive: the most)")->check(cli::Range(1, 16));
   app.add_flag("--adaptive", job.render.adaptive, "corners and centre first, refined where they disagree in face, depth or colour");
   app.add_option("--colour-tolerance", job.render.colour_tolerance, "adaptive: samples disagree beyond this value");
   app.add_option("--source-buffers", job.source_buffers.itembuf_dir, "reuse the real views' item buffers umbra-itembuf wrote in this folder");
   app.add_option("--buffer-cache", job.source_buffers.cache_dir,
                  "folder of the real views' item buffers keyed by mesh, sensor and sampling: read when there\n"
                  "(checked), cast and stored when not");
-  app.add_option("--source-supersampling", job.source_buffers.supersampling, "k x k samples per pixel of the real images' item buffers")->check(CLI::Range(1, 16));
+  app.add_option("--source-supersampling", job.source_buffers.supersampling, "k x k samples per pixel of the real images' item buffers")->check(cli::Range(1, 16));
   app.add_flag("--source-adaptive", job.source_buffers.adaptive, "the real images' item buffers: k x k only where faces meet");
   cli::add_selection_options(app, job.render.selection, visibility);
   app.add_option("--normalise", job.normalisation, "histogram normalisation of the sources: none, gain, affine")
-      ->check(CLI::IsMember({"none", "gain", "affine"}));
+      ->check(cli::IsMember({"none", "gain", "affine"}));
   app.add_option("--transforms", job.transforms_path, "write the normalisation's per-image transforms (JSON)")->excludes(loo);
   app.add_option("--compare", job.compare_with, "compare with this real view's image where other images see the scene")->excludes(loo);
   app.add_flag("--stats", job.stats, "time and memory per stage in the JSON report");

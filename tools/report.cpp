@@ -19,7 +19,7 @@ int main(int argc, char** argv) {
   scene.add_views(app, false, "views file whose images make the contact sheet of inputs");
   scene.add_view(app, true, "only these views' images in the contact sheet (repeatable)");
   app.add_option("--title", options.title, "the page's title");
-  app.add_option("--thumbnail-size", options.thumbnail_size, "longest side of the thumbnails (px)")->check(CLI::Range(64, 4096));
+  app.add_option("--thumbnail-size", options.thumbnail_size, "longest side of the thumbnails (px)")->check(cli::Range(64, 4096));
   return app.run(argc, argv, [&] {
     if (!scene.views_path.empty())
       for (const auto& v : scene.read_views())

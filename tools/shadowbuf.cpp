@@ -36,7 +36,7 @@ int main(int argc, char** argv) {
   app.add_option("--out-dir", out_dir, "folder for NAME.shadow.tif, NAME.cast.png, NAME.attached.png")->required();
   scene.add_view(app, true);
   scene.add_sun(app);
-  app.add_option("--offset", relative_offset, "shadow-ray offset relative to the scene's extent")->check(CLI::Range(1e-9, 1e-2));
+  app.add_option("--offset", relative_offset, "shadow-ray offset relative to the scene's extent")->check(cli::Range(1e-9, 1e-2));
   app.add_option("--compare", compare_object, "object id whose cast shadow is compared with the image's dark region");
   app.outputs({"--out-dir"});
   return app.run(argc, argv, [&] {

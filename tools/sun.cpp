@@ -70,10 +70,10 @@ int main(int argc, char** argv) {
   auto* lon_option = app.add_option("--lon", lon, "longitude, degrees")->needs(lat_option);
   lat_option->needs(lon_option);
   app.add_option("--height", height, "metres above the WGS84 ellipsoid")->needs(lat_option);
-  app.add_option("--pressure", options.pressure_mbar, "mbar")->check(CLI::Range(0.0, 1200.0));
-  app.add_option("--temperature", options.temperature_c, "Celsius")->check(CLI::Range(-90.0, 60.0));
+  app.add_option("--pressure", options.pressure_mbar, "mbar")->check(cli::Range(0.0, 1200.0));
+  app.add_option("--temperature", options.temperature_c, "Celsius")->check(cli::Range(-90.0, 60.0));
   app.add_option("--delta-t", delta_t, "TT - UT1 in seconds (default: from leap seconds and --dut1)");
-  app.add_option("--dut1", options.dut1_s, "UT1 - UTC in seconds")->check(CLI::Range(-1.0, 1.0));
+  app.add_option("--dut1", options.dut1_s, "UT1 - UTC in seconds")->check(cli::Range(-1.0, 1.0));
   scene.add_views(app, false, "views file: the sun at each view's utc_time; with --from-*, the views measured in");
   scene.add_frame(app, "the scene's frame file: the direction in its axes (enu), the place from its origin");
   scene.add_mesh(app, false, "the model, for --from-shadows and --from-shading");
@@ -82,7 +82,7 @@ int main(int argc, char** argv) {
   auto* shading_flag = app.add_flag("--from-shading", shading_mode, "measure the sun from the images' light and shade");
   scene.add_view(app, true, "--from-shading: only this view");
   scene.add_up(app, "--from-shading: the scene's up (x y z; umbra-estimate-up), else the frame's");
-  app.add_option("--step", shading.step, "--from-shading: one sample per step x step pixels")->check(CLI::Range(1, 64));
+  app.add_option("--step", shading.step, "--from-shading: one sample per step x step pixels")->check(cli::Range(1, 64));
   for (auto* mode : {shadows, shading_flag}) mode->needs(scene.views)->needs(scene.mesh)->excludes(time)->excludes(lat_option);
   shadows->excludes(shading_flag);
   scene.mesh->needs(scene.views);

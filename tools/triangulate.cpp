@@ -31,9 +31,9 @@ int main(int argc, char** argv) {
   app.add_option("--right", right_name, "the right view")->required();
   app.add_option("--disparity", disparity_path, "the disparity map (float TIFF, NaN where unmatched)")->required();
   app.add_option("--axis", axis, "x: disparity along rows; y: along columns (an along-track pushbroom pair)")
-      ->check(CLI::IsMember({"x", "y"}));
+      ->check(cli::IsMember({"x", "y"}));
   app.add_option("--max-miss", options.max_miss_pixels, "drop matches whose rays pass farther apart (left pixels)")
-      ->check(CLI::PositiveNumber);
+      ->check(cli::PositiveNumber);
   app.add_flag("--known-errors", known_errors, "triangulate with the errors the views' sensors were rendered with");
   app.add_option("--like", like_path, "GeoTIFF whose grid the DSM takes (the model's DSM)")->required();
   app.add_option("--nodata", nodata, "value of cells without a point");

@@ -57,13 +57,19 @@ nlohmann::json check_heights(const mesh::TriangleMesh& working, const geo::Frame
     for (int i = 0; i < w; ++i) {
       const float h = heights.at(i, j);
       if (!(h == h)) continue;
-      const geo::Geodetic g = geodetic_of(dsm.grid, {i + 0.5, j + 0.5, double(top) + 10});
-      const Eigen::Vector3d origin = frame.local_from_geodetic(g);
-      const Eigen::Vector3d below = frame.local_from_geodetic({g.lat_deg, g.lon_deg, g.h_m - 1});
-      const Eigen::Vector3d down = (below - origin).normalized();
-      const auto hit = scene.intersect(origin, down);
-      errors[std::size_t(j) * std::size_t(w) + std::size_t(i)] =
-          hit ? frame.geodetic_from_local(origin + hit->distance * down).h_m - h : INFINITY;
+      // A cell centre often lies on an edge of the simplified mesh (edges run between cell centres), and a ray
+      // along an edge two faces share can slip between them in float: a miss is cast again a thousandth of a
+      // cell away before it counts.
+      for (const double nudge : {0.0, 1e-3}) {
+        const geo::Geodetic g = geodetic_of(dsm.grid, {i + 0.5 + nudge, j + 0.5 + 0.7 * nudge, double(top) + 10});
+        const Eigen::Vector3d origin = frame.local_from_geodetic(g);
+        const Eigen::Vector3d below = frame.local_from_geodetic({g.lat_deg, g.lon_deg, g.h_m - 1});
+        const Eigen::Vector3d down = (below - origin).normalized();
+        const auto hit = scene.intersect(origin, down);
+        errors[std::size_t(j) * std::size_t(w) + std::size_t(i)] =
+            hit ? frame.geodetic_from_local(origin + hit->distance * down).h_m - h : INFINITY;
+        if (hit) break;
+      }
     }
   });
   std::vector<double> magnitudes;
@@ -142,7 +148,10 @@ nlohmann::json import_dsm(const ImportDsmOptions& options) {
   nlohmann::json report = {{"input", options.dsm_path}};
   if (options.max_height_error_m > 0) {
     SimplifyReport simplified;
-    faces = simplify_heightfield(working, faces, grid_mesh.fixed, options.max_height_error_m, &simplified);
+    const auto tiles = options.simplify_tile_cells > 0
+                           ? tiles_of_grid(grid_mesh.face_cells, dsm.grid.width, options.simplify_tile_cells)
+                           : std::vector<std::uint32_t>{};
+    faces = simplify_heightfield(working, faces, grid_mesh.fixed, options.max_height_error_m, &simplified, tiles);
     summary("simplified to " + std::to_string(faces.size()) + " faces in " + shown(simplified.seconds) + " s");
     report["simplification"] = simplified.to_json();
   }

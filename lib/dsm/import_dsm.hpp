@@ -20,6 +20,7 @@ struct ImportDsmOptions {
   std::size_t fill_max_cells = 0;      // with fill_holes: fill holes up to this many cells (0: all)
   std::optional<double> wall_step_m;   // default: two cells' width
   double max_height_error_m = 0;       // > 0: simplify within this vertical error
+  int simplify_tile_cells = 256;       // simplification in tiles of this many cells a side, in parallel (0: one piece)
 };
 
 // Writes the mesh (and the frame file) and returns the report. Throws umbra::Error on bad input; writes

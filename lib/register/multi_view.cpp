@@ -14,22 +14,21 @@
 
 namespace umbra::registration {
 
+std::optional<Eigen::Vector3d> sun_for_edges(const io::View& view, const std::optional<geo::Frame>& frame, EdgeModel edges,
+                                             const std::optional<Eigen::Vector3d>& toward_sun) {
+  if (edges == EdgeModel::Geometric) return std::nullopt;
+  if (toward_sun) return toward_sun->normalized();
+  const bool known = view.utc_time && frame && frame->georeferenced();
+  if (edges == EdgeModel::Auto && !known) return std::nullopt;
+  return sun::toward_sun_of_view(view.name, view.utc_time, frame);  // Shading: throws, naming what is missing
+}
+
 namespace {
 
 Image<float> boundaries_of(const raycast::ItemBuffer& buffer, const mesh::TriangleMesh& mesh, double crease_deg) {
   BoundaryOptions kinds;
   kinds.crease_deg = crease_deg;
   return model_boundaries(model_edge_strength(buffer.ids, buffer.depth, mesh, kinds));
-}
-
-// The sun a view's edges are predicted under, or none (geometric edges).
-std::optional<Eigen::Vector3d> sun_for(const io::View& view, const std::optional<geo::Frame>& frame,
-                                       const MultiViewOptions& options) {
-  if (options.edges == EdgeModel::Geometric) return std::nullopt;
-  if (options.toward_sun) return options.toward_sun->normalized();
-  const bool known = view.utc_time && frame && frame->georeferenced();
-  if (options.edges == EdgeModel::Auto && !known) return std::nullopt;
-  return sun::toward_sun_of_view(view.name, view.utc_time, frame);  // Shading: throws, naming what is missing
 }
 
 // The model's edges through a sensor whose item buffer is `buffer`.
@@ -105,7 +104,7 @@ ViewShift shift_of_view(const io::View& view, const Image<float>& photo, const r
   out.name = view.name;
   const auto s = sensor::make_sensor(view, frame);
   const auto buffer = raycast::render_item_buffer(scene, *s);  // the search's and the residuals' before it
-  const auto sun = sun_for(view, frame, options);
+  const auto sun = sun_for_edges(view, frame, options.edges, options.toward_sun);
   out.edge_model = sun ? "shading" : "geometric";
   auto alignment = align_edges(photo, edges_of(scene, mesh, *s, buffer, sun, options.crease_deg), options.radius);
   out.residuals_before = residuals_by_kind(buffer, mesh, photo);

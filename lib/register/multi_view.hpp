@@ -68,6 +68,12 @@ struct MultiViewResult {
   mesh::TriangleMesh moved;     // the model moved by the common translation
 };
 
+// The sun a view's edges are predicted under, or none (geometric edges): `toward_sun` for every view where given,
+// else the view's time in a georeferenced frame. Auto without either gives none; Shading without either throws,
+// naming what is missing.
+std::optional<Eigen::Vector3d> sun_for_edges(const io::View& view, const std::optional<geo::Frame>& frame, EdgeModel edges,
+                                             const std::optional<Eigen::Vector3d>& toward_sun);
+
 // photos: grey, one per view, of the view's size. Throws when a view's size differs or the model's centre leaves
 // a view.
 MultiViewResult register_views(const std::vector<io::View>& views, const std::vector<Image<float>>& photos,

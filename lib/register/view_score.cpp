@@ -41,7 +41,8 @@ nlohmann::json with_search_verdict(nlohmann::json j, double dx, double dy, int r
   return j;
 }
 
-nlohmann::json oriented_score(const Image<float>& photo, Image<float> boundaries, const ViewScoreOptions& options) {
+nlohmann::json oriented_score(const Image<float>& photo, Image<float> boundaries, const ViewScoreOptions& options,
+                              const std::string& edges_scored) {
   if (const auto& b = options.box)
     for (int y = 0; y < boundaries.height; ++y)
       for (int x = 0; x < boundaries.width; ++x)
@@ -50,7 +51,7 @@ nlohmann::json oriented_score(const Image<float>& photo, Image<float> boundaries
   return with_search_verdict(
       {{"score", "oriented"}, {"score_at_zero", r.score_at_zero}, {"best_shift_px", {r.best_dx, r.best_dy}},
        {"sigma_px", {r.sigma_dx, r.sigma_dy}}, {"best_score", r.best_score}, {"peak_ratio", r.peak_ratio},
-       {"edge_pixels", r.edge_pixels}, {"boundaries", options.kinds}, {"search_radius_px", r.search_radius}},
+       {"edge_pixels", r.edge_pixels}, {"boundaries", edges_scored}, {"search_radius_px", r.search_radius}},
       r.best_dx, r.best_dy, options.radius);
 }
 
@@ -71,16 +72,32 @@ nlohmann::json ncc_score(const raycast::ItemBuffer& buffer, const Image<float>& 
   return j;
 }
 
+void check_size(const raycast::ItemBuffer& buffer, const Image<float>& photo) {
+  if (photo.width != buffer.ids.width || photo.height != buffer.ids.height)
+    throw Error("image is " + std::to_string(photo.width) + "x" + std::to_string(photo.height) + " but its camera is " +
+                std::to_string(buffer.ids.width) + "x" + std::to_string(buffer.ids.height));
+}
+
 }  // namespace
 
 nlohmann::json score_view(const raycast::ItemBuffer& buffer, const mesh::TriangleMesh& mesh, const Image<float>& photo,
                           const BoundaryOptions& base, const BoundaryOptions& scored, const ViewScoreOptions& options) {
-  if (photo.width != buffer.ids.width || photo.height != buffer.ids.height)
-    throw Error("image is " + std::to_string(photo.width) + "x" + std::to_string(photo.height) + " but its camera is " +
-                std::to_string(buffer.ids.width) + "x" + std::to_string(buffer.ids.height));
-  if (options.score == Score::Ncc)
-    return ncc_score(buffer, photo, model_edge_strength(buffer.ids, buffer.depth, mesh, base), options.radius);
-  return oriented_score(photo, scored_boundary_map(buffer, mesh, scored), options);
+  check_size(buffer, photo);
+  nlohmann::json j = options.score == Score::Ncc
+                         ? ncc_score(buffer, photo, model_edge_strength(buffer.ids, buffer.depth, mesh, base), options.radius)
+                         : oriented_score(photo, scored_boundary_map(buffer, mesh, scored), options, options.kinds);
+  j["edge_model"] = "geometric";
+  return j;
+}
+
+nlohmann::json score_view_on_edges(const raycast::ItemBuffer& buffer, const Image<float>& photo, const Image<float>& edges,
+                                   const ViewScoreOptions& options) {
+  check_size(buffer, photo);
+  if (edges.width != photo.width || edges.height != photo.height) throw Error("predicted edges: not the image's size");
+  nlohmann::json j = options.score == Score::Ncc ? ncc_score(buffer, photo, edges, options.radius)
+                                                 : oriented_score(photo, edges, options, "predicted");
+  j["edge_model"] = "shading";
+  return j;
 }
 
 }  // namespace umbra::registration

@@ -42,4 +42,9 @@ Image<float> scored_boundary_map(const raycast::ItemBuffer& buffer, const mesh::
 nlohmann::json score_view(const raycast::ItemBuffer& buffer, const mesh::TriangleMesh& mesh, const Image<float>& photo,
                           const BoundaryOptions& base, const BoundaryOptions& scored, const ViewScoreOptions& options);
 
+// The same record for edges the caller predicted (register/predicted_edges.hpp: the model's shading under the
+// sun and its outlines) instead of the buffer's geometric boundaries; options.kinds does not apply.
+nlohmann::json score_view_on_edges(const raycast::ItemBuffer& buffer, const Image<float>& photo, const Image<float>& edges,
+                                   const ViewScoreOptions& options);
+
 }  // namespace umbra::registration

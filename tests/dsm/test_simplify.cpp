@@ -44,11 +44,23 @@ TEST_CASE("simplified height field: every vertex within the bound, walls and bor
   // Metres with z up: x east = column, y north = -row.
   std::vector<Eigen::Vector3d> points;
   for (const auto& p : grid_mesh.points) points.emplace_back(p.x(), -p.y(), p.z());
-  for (const double bound : {0.05, 0.3}) {
+  std::size_t whole_faces = 0;
+  // Whole, and in tiles of 16 cells (3 x 3, the tower across a seam), then the seams.
+  for (const auto& [bound, tile] : {std::pair{0.05, 0}, std::pair{0.3, 0}, std::pair{0.3, 16}}) {
     dsm::SimplifyReport report;
-    const auto faces = dsm::simplify_heightfield(points, grid_mesh.faces, grid_mesh.fixed, bound, &report);
-    INFO("bound " << bound << ": " << report.to_json().dump());
+    const auto tiles = tile > 0 ? dsm::tiles_of_grid(grid_mesh.face_cells, w, tile) : std::vector<std::uint32_t>{};
+    const auto faces = dsm::simplify_heightfield(points, grid_mesh.faces, grid_mesh.fixed, bound, &report, tiles);
+    INFO("bound " << bound << ", tile " << tile << ": " << report.to_json().dump());
     CHECK(report.faces_after < report.faces_before / 4);
+    if (tile == 0) {
+      whole_faces = report.faces_after;
+      CHECK(report.tiles == 1);
+    } else {
+      CHECK(report.tiles == 9);
+      // The seams, held in the tiles, simplify afterwards: about as few faces as in one piece.
+      CHECK(report.faces_after < report.faces_after_tiles);
+      CHECK(double(report.faces_after) < 1.25 * double(whole_faces));
+    }
     double worst = 0;
     for (std::size_t v = 0; v < points.size(); ++v) {
       if (grid_mesh.fixed[v]) continue;  // on a wall: two heights over one place
@@ -64,4 +76,13 @@ TEST_CASE("simplified height field: every vertex within the bound, walls and bor
     for (std::size_t v = 0; v < points.size(); ++v)
       if (grid_mesh.fixed[v]) REQUIRE(used[v]);
   }
+}
+
+TEST_CASE("simplification: tiles must be one per face, faces must name vertices", "[dsm]") {
+  const std::vector<Eigen::Vector3d> points = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  const std::vector<std::array<std::uint32_t, 3>> faces = {{0, 1, 2}};
+  const std::vector<bool> fixed(3, false);
+  CHECK_THROWS_WITH(dsm::simplify_heightfield(points, faces, fixed, 0.1, nullptr, {0, 1}), Catch::Contains("one tile per face"));
+  CHECK_THROWS_WITH(dsm::simplify_heightfield(points, {{0, 1, 3}}, fixed, 0.1), Catch::Contains("names no vertex"));
+  CHECK_THROWS(dsm::tiles_of_grid({0}, 0, 16));
 }

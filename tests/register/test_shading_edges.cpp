@@ -12,6 +12,7 @@
 #include "register/multi_view.hpp"
 #include "register/predicted_edges.hpp"
 #include "register/town_scene.hpp"
+#include "register/view_score.hpp"
 #include "shadow/shadow_buffer.hpp"
 
 using namespace umbra;
@@ -148,4 +149,33 @@ TEST_CASE("predicted edges: the shadow's end is an edge, a break lit alike on bo
   // A high sun lights flats alike and risers a little less: fewer edges than the low sun's shadows make.
   CHECK(under_high.shading_edge_pixels < under_low.shading_edge_pixels);
   CHECK(under_low.outline_pixels == under_high.outline_pixels);
+}
+
+TEST_CASE("one view's check (umbra-itembuf --register) on predicted edges finds a known image shift", "[register]") {
+  const mesh::TriangleMesh model = terraces(2);  // breaks rounded: no crease reaches the crease angle
+  const raycast::Scene scene(model);
+  const Eigen::Vector3d sun = Eigen::Vector3d(0.2, 0.784, 0.588).normalized();
+  const io::View view = testing::pinhole_view("a", {-140, -120, 100});
+  const auto s = sensor::make_sensor(view, std::nullopt);
+  const auto buffer = raycast::render_item_buffer(scene, *s);
+  // The photo moved 2 px right and 1 px up against the model's pixels.
+  const Image<float> at_model = sunlit_photo(model, view, sun);
+  Image<float> photo(at_model.width, at_model.height, 1, 0.05f);
+  for (int y = 0; y < photo.height; ++y)
+    for (int x = 0; x < photo.width; ++x)
+      if (x - 2 >= 0 && y + 1 < photo.height) photo.at(x, y) = at_model.at(x - 2, y + 1);
+  const auto edges = registration::predicted_edges(scene, model, *s, buffer, sun).boundaries;
+  for (const auto score : {registration::Score::Oriented, registration::Score::Ncc}) {
+    registration::ViewScoreOptions options;
+    options.score = score;
+    options.radius = 5;
+    const auto j = registration::score_view_on_edges(buffer, photo, edges, options);
+    INFO(j.dump());
+    CHECK(j["edge_model"] == "shading");
+    CHECK(j["best_shift_px"][0].get<double>() == Approx(2).margin(0.35));
+    CHECK(j["best_shift_px"][1].get<double>() == Approx(-1).margin(0.35));
+    CHECK_FALSE(j["at_search_edge"].get<bool>());
+  }
+  Image<float> wrong_size(10, 10, 1, 0.f);
+  CHECK_THROWS(registration::score_view_on_edges(buffer, photo, wrong_size, {}));
 }

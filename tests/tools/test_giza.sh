@@ -22,6 +22,11 @@ jq -e -s '.[0].utc_time == "2013-02-08T08:36:09.1Z" and .[1].utc_time == "2013-0
 jq -e 'all(.views[]; .edge_model == "shading" and (.relative_shift_px | length) == 2) and (.translation_sigma | length) == 3
        and (.absolute_poorly_determined | type) == "boolean"' "$out/registration.json" > /dev/null \
   || fail "registration report: $(jq -c '[.views[] | .edge_model], .absolute_warnings' "$out/registration.json")"
+# umbra-itembuf --register checks the registered views on the same predicted edges: they are where the images'
+# edges are, to within a pixel.
+jq -e -s 'length == 2 and all(.[]; .registration.edge_model == "shading" and .registration.boundaries == "predicted"
+          and (.registration.best_shift_px | map(fabs) | max) <= 1)' "$out/itembuf.jsonl" > /dev/null \
+  || fail "itembuf registration: $(jq -c -s 'map([.registration.edge_model, .registration.best_shift_px])' "$out/itembuf.jsonl")"
 "$bin/tools/umbra-import-rpc" "$data/giza/img1.tif" --utc 2013-02-08T09:00:00Z -o "$scratch/late.jsonl" \
   --report "$scratch/late.json" 2> "$scratch/late.err"
 jq -e '(.warnings | length) == 1 and .images[0].time_source == "--utc"' "$scratch/late.json" > /dev/null \

@@ -236,7 +236,7 @@ set +e
 "$bin/tools/umbra-itembuf" --no-such-option 2> /dev/null; rc=$?
 set -e
 [ $rc -eq 2 ] || fail "wrong command line: exit $rc, expected 2"
-"$bin/tools/umbra-itembuf" --help | grep -q "Example" || fail "--help shows an example"
+"$bin/tools/umbra-itembuf" --help > "$out/help.txt" && grep -q "Example" "$out/help.txt" || fail "--help shows an example"
 # A wrong-typed field names file, line and field; a misspelt key is reported, not silently ignored.
 jq -c '.utc_time = 12' "$out/views.jsonl" > "$out/bad-time.jsonl"
 set +e

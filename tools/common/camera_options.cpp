@@ -4,12 +4,12 @@
 
 namespace umbra::cli {
 
-void CameraOptions::add(CLI::App& app) {
+void CameraOptions::add(Command& app) {
   app.add_option("--like", like, "take the intrinsics of this real view");
   app.add_option("--model", model, "COLMAP camera model")->excludes("--like");
-  app.add_option("--width", width, "image width")->check(CLI::Range(1, 1 << 16));
-  app.add_option("--height", height, "image height")->check(CLI::Range(1, 1 << 16));
-  app.add_option("--focal", focal, "focal length in pixels (SIMPLE_PINHOLE, PINHOLE)")->check(CLI::PositiveNumber);
+  app.add_option("--width", width, "image width")->check(Range(1, 1 << 16));
+  app.add_option("--height", height, "image height")->check(Range(1, 1 << 16));
+  app.add_option("--focal", focal, "focal length in pixels (SIMPLE_PINHOLE, PINHOLE)")->check(PositiveNumber);
   app.add_option("--params", params, "the model's parameters, in COLMAP's order");
 }
 

@@ -1,7 +1,7 @@
 #pragma once
 // A virtual camera's intrinsics from the command line: SIMPLE_PINHOLE from a size and a focal length, another
 // COLMAP model with its parameters, or a real view's camera (--like, with the views file).
-#include <CLI/CLI.hpp>
+#include "common/command.hpp"
 #include <string>
 #include <vector>
 
@@ -17,7 +17,7 @@ struct CameraOptions {
   std::vector<double> params;
   double focal = 1000;
 
-  void add(CLI::App& app);
+  void add(Command& app);
   // Throws UsageError for an unknown model or missing parameters; umbra::Error naming the views file for --like.
   camera::Camera camera(const SceneOptions& scene) const;
 };

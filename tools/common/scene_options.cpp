@@ -9,36 +9,36 @@
 
 namespace umbra::cli {
 
-CLI::Option* SceneOptions::add_views(CLI::App& app, bool required, const std::string& help) {
+Option* SceneOptions::add_views(Command& app, bool required, const std::string& help) {
   views = app.add_option("--views", views_path, help);
   if (required) views->required();
   return views;
 }
 
-CLI::Option* SceneOptions::add_mesh(CLI::App& app, bool required, const std::string& help) {
+Option* SceneOptions::add_mesh(Command& app, bool required, const std::string& help) {
   mesh = app.add_option("--mesh", mesh_path, help);
   if (required) mesh->required();
   return mesh;
 }
 
-CLI::Option* SceneOptions::add_frame(CLI::App& app, const std::string& help) {
+Option* SceneOptions::add_frame(Command& app, const std::string& help) {
   frame = app.add_option("--frame", frame_path, help);
   return frame;
 }
 
-CLI::Option* SceneOptions::add_view(CLI::App& app, bool repeatable, const std::string& help) {
+Option* SceneOptions::add_view(Command& app, bool repeatable, const std::string& help) {
   view = app.add_option("--view", view_names, help + (repeatable ? " (repeatable)" : ""));
   if (!repeatable) view->expected(1);
   if (views) view->needs(views);
   return view;
 }
 
-CLI::Option* SceneOptions::add_up(CLI::App& app, const std::string& help) {
+Option* SceneOptions::add_up(Command& app, const std::string& help) {
   up_option = app.add_option("--up", up, help)->expected(3);
   return up_option;
 }
 
-void SceneOptions::add_sun(CLI::App& app, const std::string& purpose) {
+void SceneOptions::add_sun(Command& app, const std::string& purpose) {
   const std::string lead = purpose.empty() ? "" : purpose + ": ";
   toward = app.add_option("--toward-sun", toward_sun, lead + "direction toward the sun in the frame (x y z); default each view's utc_time")
                ->expected(3);

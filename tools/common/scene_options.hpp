@@ -2,7 +2,7 @@
 // The options most tools share, declared once with one meaning and one help text: the views, the mesh, the
 // frame, which views, the scene's up and the sun. Each tool adds the ones it takes; `load` reads them with errors
 // that name the file.
-#include <CLI/CLI.hpp>
+#include "common/command.hpp"
 #include <Eigen/Core>
 #include <memory>
 #include <optional>
@@ -27,22 +27,22 @@ struct SceneOptions {
   std::vector<std::string> view_names;  // --view: only these (repeatable)
   std::vector<double> up, toward_sun;   // 3 numbers when given
 
-  CLI::Option* views = nullptr;
-  CLI::Option* mesh = nullptr;
-  CLI::Option* frame = nullptr;
-  CLI::Option* view = nullptr;
-  CLI::Option* up_option = nullptr;
-  CLI::Option* toward = nullptr;
-  CLI::Option* sun = nullptr;
+  Option* views = nullptr;
+  Option* mesh = nullptr;
+  Option* frame = nullptr;
+  Option* view = nullptr;
+  Option* up_option = nullptr;
+  Option* toward = nullptr;
+  Option* sun = nullptr;
 
-  CLI::Option* add_views(CLI::App& app, bool required = true, const std::string& help = "views file (JSON Lines; '-' for stdin)");
-  CLI::Option* add_mesh(CLI::App& app, bool required = true, const std::string& help = "the model: a triangle mesh (umbra-import-mesh output or any mesh it reads)");
-  CLI::Option* add_frame(CLI::App& app, const std::string& help = "the scene's frame file (needed by RPC views, and for a sun from a time)");
+  Option* add_views(Command& app, bool required = true, const std::string& help = "views file (JSON Lines; '-' for stdin)");
+  Option* add_mesh(Command& app, bool required = true, const std::string& help = "the model: a triangle mesh (umbra-import-mesh output or any mesh it reads)");
+  Option* add_frame(Command& app, const std::string& help = "the scene's frame file (needed by RPC views, and for a sun from a time)");
   // --view NAME; `repeatable` lets several be named.
-  CLI::Option* add_view(CLI::App& app, bool repeatable, const std::string& help = "only the view with this name");
-  CLI::Option* add_up(CLI::App& app, const std::string& help = "the scene's up (x y z); default the frame's, else +z");
+  Option* add_view(Command& app, bool repeatable, const std::string& help = "only the view with this name");
+  Option* add_up(Command& app, const std::string& help = "the scene's up (x y z); default the frame's, else +z");
   // --toward-sun x y z or --sun FILE (umbra-sun's JSON); neither: each view's utc_time in the frame.
-  void add_sun(CLI::App& app, const std::string& purpose = "");
+  void add_sun(Command& app, const std::string& purpose = "");
 
   std::optional<geo::Frame> read_frame() const;
   // The views file, filtered by --view (each name must exist).

@@ -2,17 +2,17 @@
 
 namespace umbra::cli {
 
-void add_selection_options(CLI::App& app, synth::SelectionOptions& sel, std::string& visibility) {
+void add_selection_options(Command& app, synth::SelectionOptions& sel, std::string& visibility) {
   app.add_flag("--no-priority{false}", sel.priority, "selection: ignore the view direction");
   app.add_option("--priority-weight", sel.priority_weight, "selection: weight of the view direction");
   app.add_flag("--no-orientation{false}", sel.orientation, "selection: ignore how frontal the source sees the surface");
   app.add_option("--orientation-weight", sel.orientation_weight, "selection: weight of the orientation");
   app.add_flag("--no-neighbourhood{false}", sel.neighbourhood, "selection: no neighbourhood test");
   app.add_flag("--no-defaults{false}", sel.defaults, "selection: unseen points stay empty instead of their face's mean");
-  app.add_option("--blend", sel.blend, "1: best source; n: blend the n best (unstructured lumigraph)")->check(CLI::Range(1, 8));
+  app.add_option("--blend", sel.blend, "1: best source; n: blend the n best (unstructured lumigraph)")->check(Range(1, 8));
   app.add_option("--resolution-weight", sel.resolution_weight, "blend: weight of the resolution penalty");
   app.add_option("--visibility", visibility, "face (the paper's test) or depth (same face or same depth)")
-      ->check(CLI::IsMember({"face", "depth"}));
+      ->check(IsMember({"face", "depth"}));
   app.add_option("--depth-tolerance", sel.depth_tolerance, "depth visibility: relative tolerance");
 }
 

@@ -1,6 +1,6 @@
 #pragma once
 // umbra-render's texture-selection options (synth/selection.hpp), declared once.
-#include <CLI/CLI.hpp>
+#include "common/command.hpp"
 #include <string>
 
 #include "synth/selection.hpp"
@@ -8,6 +8,6 @@
 namespace umbra::cli {
 
 // `visibility` receives "face" or "depth".
-void add_selection_options(CLI::App& app, synth::SelectionOptions& selection, std::string& visibility);
+void add_selection_options(Command& app, synth::SelectionOptions& selection, std::string& visibility);
 
 }  // namespace umbra::cli

@@ -1,5 +1,6 @@
 #include "common/tool_app.hpp"
 
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -18,32 +19,43 @@
 
 namespace umbra::cli {
 
-ToolApp::ToolApp(const std::string& name, const std::string& description) : CLI::App(description, name) {
-  option_defaults()->always_capture_default();
-  add_flag_callback("-q,--quiet", [] { set_quiet(true); }, "no progress or summary lines on stderr (warnings and errors still)");
-  add_option_function<double>("--memory-gb", [](double gib) { set_memory_budget_gib(gib); },
-                              "the most memory one allocation may ask for, GiB (default 16)")
+namespace {
+std::unique_ptr<CLI::App> make_app(const std::string& name, const std::string& description) {
+  return std::make_unique<CLI::App>(description, name);
+}
+}  // namespace
+
+ToolApp::ToolApp(const std::string& name, const std::string& description) : ToolApp(make_app(name, description)) {}
+
+ToolApp::~ToolApp() = default;
+
+ToolApp::ToolApp(std::unique_ptr<CLI::App> app) : Command(app.get()), owned_app_(std::move(app)) {
+  CLI::App& cli = *owned_app_;
+  cli.option_defaults()->always_capture_default();
+  cli.add_flag_callback("-q,--quiet", [] { set_quiet(true); }, "no progress or summary lines on stderr (warnings and errors still)");
+  cli.add_option_function<double>("--memory-gb", [](double gib) { set_memory_budget_gib(gib); },
+                                  "the most memory one allocation may ask for, GiB (default 16)")
       ->check(CLI::PositiveNumber);
   // From the environment too, so that a whole pipeline can be run on one thread (the determinism test does).
-  add_option("--threads", threads_, "worker threads (0: all cores); outputs are the same for any number")
+  cli.add_option("--threads", threads_, "worker threads (0: all cores); outputs are the same for any number")
       ->check(CLI::Range(0, 4096))
       ->envname("UMBRA_THREADS");
-  get_formatter()->column_width(34);
+  cli.get_formatter()->column_width(34);
 }
 
 ToolApp& ToolApp::example(const std::string& command) {
   examples_.push_back(command);
   std::string text = "Examples (from the project root after `make demo`):";
   for (const auto& e : examples_) text += "\n  " + e;
-  footer(text);
+  owned_app_->footer(text);
   return *this;
 }
 
 void ToolApp::outputs(std::initializer_list<const char*> names) {
-  for (const char* name : names) outputs_.push_back(get_option(name));
+  for (const char* name : names) outputs_.push_back(owned_app_->get_option(name));
 }
 
-void ToolApp::input_folder(const char* name) { input_folders_.push_back(get_option(name)); }
+void ToolApp::input_folder(const char* name) { input_folders_.push_back(owned_app_->get_option(name)); }
 
 namespace {
 
@@ -74,7 +86,7 @@ void ToolApp::check_outputs() const {
       if (!inserted)
         throw UsageError(option_label(it->second) + " and " + option_label(o) + " both write " + value);
     }
-  for (const CLI::Option* o : get_options()) {
+  for (const CLI::Option* o : owned_app_->get_options()) {
     if (std::find(outputs_.begin(), outputs_.end(), o) != outputs_.end()) continue;
     for (const std::string& value : o->results()) {
       std::error_code ec;
@@ -98,15 +110,17 @@ void ToolApp::check_outputs() const {
 }
 
 int ToolApp::run(int argc, char** argv, const std::function<void()>& body) {
-  set_program_name(get_name());
+  CLI::App& cli = *owned_app_;
+  const std::string name = cli.get_name();
+  set_program_name(name);
   try {
-    parse(argc, argv);
+    cli.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
-    return exit(e);
+    return cli.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
-    return exit(e);
+    return cli.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::cerr << get_name() << ": " << e.what() << "\n(run " << get_name() << " --help for usage)\n";
+    std::cerr << name << ": " << e.what() << "\n(run " << name << " --help for usage)\n";
     return 2;
   }
   remove_temporaries_on_signals();
@@ -114,7 +128,7 @@ int ToolApp::run(int argc, char** argv, const std::function<void()>& body) {
   if (threads_ > 0)
     thread_limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, std::size_t(threads_));
   try {
-    refuse_non_finite_numbers(*this);
+    refuse_non_finite_numbers(cli);
     check_outputs();
     body();
     // A report on a full disk or a closed descriptor is lost: that is an error, not a success.
@@ -122,13 +136,13 @@ int ToolApp::run(int argc, char** argv, const std::function<void()>& body) {
     if (!std::cout) throw Error("cannot write the results to standard output" + system_reason());
     return 0;
   } catch (const UsageError& e) {
-    std::cerr << get_name() << ": " << e.what() << "\n(run " << get_name() << " --help for usage)\n";
+    std::cerr << name << ": " << e.what() << "\n(run " << name << " --help for usage)\n";
     return 2;
   } catch (const std::bad_alloc&) {
-    std::cerr << get_name() << ": error: out of memory (a size in the input may be absurd; --memory-gb bounds what is asked for)\n";
+    std::cerr << name << ": error: out of memory (a size in the input may be absurd; --memory-gb bounds what is asked for)\n";
     return 1;
   } catch (const std::exception& e) {
-    std::cerr << get_name() << ": error: " << e.what() << '\n';
+    std::cerr << name << ": error: " << e.what() << '\n';
     return 1;
   }
 }

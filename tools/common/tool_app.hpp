@@ -2,17 +2,19 @@
 // What every umbra executable shares (the GDAL apps' _bin side): CLI11 parsing in which every command-line
 // mistake exits 2, defaults shown in --help, --threads, temporaries removed on SIGTERM/SIGINT, examples under --help that a test runs, --quiet, and a catch-all
 // that turns an error into "umbra-x: error: ..." and exit 1. The work itself is one library call.
-#include <CLI/CLI.hpp>
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
+#include "common/command.hpp"
+
 namespace umbra::cli {
 
-class ToolApp : public CLI::App {
+class ToolApp : public Command {
  public:
   ToolApp(const std::string& name, const std::string& description);
+  ~ToolApp() override;
 
   // A command shown under "Examples" in --help. Examples run from the project root after `make demo`
   // (tests/tools/test_examples.sh runs every one).
@@ -29,8 +31,10 @@ class ToolApp : public CLI::App {
   int run(int argc, char** argv, const std::function<void()>& body);
 
  private:
+  explicit ToolApp(std::unique_ptr<CLI::App> app);
   void check_outputs() const;
 
+  std::unique_ptr<CLI::App> owned_app_;  // what Command refers to
   std::vector<std::string> examples_;
   std::vector<const CLI::Option*> outputs_;
   std::vector<const CLI::Option*> input_folders_;
