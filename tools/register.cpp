@@ -36,12 +36,23 @@ int main(int argc, char** argv) {
   app.add_option("--weak-peak", options.weak_peak_ratio,
                  "a best score less than this many times any shift 3 px away is weak evidence (a warning)")
       ->check(cli::Range(1.0, 10.0));
+  std::string bias_prior = "when-weak";
+  app.add_option("--bias-prior", bias_prior,
+                 "hold the translation's horizontal part to the RPCs' stated bias (ERR_BIAS, or --bias-sigma):\n"
+                 "when-weak (when the absolute shift is poorly determined), always or never")
+      ->check(cli::IsMember({"when-weak", "always", "never"}));
+  app.add_option("--bias-sigma", options.bias_sigma_m, "the prior's sigma per horizontal axis (frame units), for views\n"
+                 "whose RPCs state none")
+      ->check(cli::PositiveNumber);
   app.add_option("-o,--output", output, "views with each RPC view's image shift set ('-' for stdout)");
   app.add_option("--mesh-out", mesh_out, "the model moved by the common translation");
   app.add_option("--report", report_path, "registration report (JSON; default stderr)");
   app.outputs({"-o", "--mesh-out", "--report"});
   return app.run(argc, argv, [&] {
     options.edges = edges.model();
+    options.bias_prior = bias_prior == "always"  ? registration::BiasPrior::Always
+                         : bias_prior == "never" ? registration::BiasPrior::Never
+                                                 : registration::BiasPrior::WhenWeak;
     options.toward_sun = edges.toward_sun();
     const auto views = scene.read_views();
     std::vector<Image<float>> photos;

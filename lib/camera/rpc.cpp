@@ -49,6 +49,8 @@ void check_rpc(const RpcCoefficients& rpc, const std::string& where) {
   within("height_off", rpc.height_off, 1e5, false);
   within("height_scale", rpc.height_scale, 1e5, true);
   within("line_off", rpc.line_off, 1e7, false);
+  within("err_bias", rpc.err_bias_m, 1e5, false);  // stated errors beyond 100 km are no statement
+  within("err_rand", rpc.err_rand_m, 1e5, false);
   within("line_scale", rpc.line_scale, 1e7, true);
   within("samp_off", rpc.samp_off, 1e7, false);
   within("samp_scale", rpc.samp_scale, 1e7, true);
@@ -121,6 +123,8 @@ RpcCoefficients read_ossim_geom(const std::string& path) {
   rpc.lon_scale = number_of("long_scale");
   rpc.height_off = number_of("height_off");
   rpc.height_scale = number_of("height_scale");
+  if (keys.count("bias_error")) rpc.err_bias_m = number_of("bias_error");
+  if (keys.count("rand_error")) rpc.err_rand_m = number_of("rand_error");
   check_rpc(rpc, path);
   return rpc;
 }

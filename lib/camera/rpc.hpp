@@ -14,6 +14,10 @@ struct RpcCoefficients {
   std::array<double, 20> line_num{}, line_den{}, samp_num{}, samp_den{};
   double line_off = 0, line_scale = 1, samp_off = 0, samp_scale = 1;
   double lat_off = 0, lat_scale = 1, lon_off = 0, lon_scale = 1, height_off = 0, height_scale = 1;
+  // RPC00B's stated RMS errors per horizontal axis on the ground (m): the bias common to the image and the random
+  // error of each point. 0 or negative: not stated (GDAL writes -1, OSSIM 0).
+  double err_bias_m = -1, err_rand_m = -1;
+  bool bias_stated() const { return err_bias_m > 0; }
 };
 
 // The 20 cubic terms of RPC00B at normalised longitude l, latitude p and height h:

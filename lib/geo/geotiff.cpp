@@ -128,7 +128,7 @@ void write_geotiff(const std::string& path, const Image<float>& image, const Map
 void write_rpc_tiff(const std::string& path, const Image<float>& image, const camera::RpcCoefficients& rpc,
                     double nodata) {
   write_float_tiff(path, image, nodata, [&](TIFF* tif) {
-    double v[92] = {-1, -1, rpc.line_off, rpc.samp_off, rpc.lat_off, rpc.lon_off, rpc.height_off, rpc.line_scale,
+    double v[92] = {rpc.bias_stated() ? rpc.err_bias_m : -1, rpc.err_rand_m > 0 ? rpc.err_rand_m : -1, rpc.line_off, rpc.samp_off, rpc.lat_off, rpc.lon_off, rpc.height_off, rpc.line_scale,
                     rpc.samp_scale, rpc.lat_scale, rpc.lon_scale, rpc.height_scale};
     for (int i = 0; i < 20; ++i) {
       v[12 + i] = rpc.line_num[std::size_t(i)];
@@ -173,6 +173,8 @@ std::optional<camera::RpcCoefficients> read_tiff_rpc(const std::string& path) {
   for (std::uint32_t i = 0; i < count; ++i)
     if (!std::isfinite(v[i])) fail(path, "RPCCoefficientTag", "value " + std::to_string(i) + " is not finite");
   camera::RpcCoefficients rpc;
+  rpc.err_bias_m = v[0];
+  rpc.err_rand_m = v[1];
   rpc.line_off = v[2];
   rpc.samp_off = v[3];
   rpc.lat_off = v[4];

@@ -67,7 +67,7 @@ camera::Camera camera_from_json(const json& j, const std::string& where) {
 
 json rpc_to_json(const camera::RpcCamera& camera, const Eigen::Vector2d& image_shift) {
   const auto& c = camera.coefficients();
-  return {{"model", "RPC"},
+  json j = {{"model", "RPC"},
           {"width", camera.width()},
           {"height", camera.height()},
           {"crop_offset", {camera.crop_offset().x(), camera.crop_offset().y()}},
@@ -78,6 +78,9 @@ json rpc_to_json(const camera::RpcCamera& camera, const Eigen::Vector2d& image_s
             {"lat_off", c.lat_off}, {"lat_scale", c.lat_scale}, {"lon_off", c.lon_off}, {"lon_scale", c.lon_scale},
             {"height_off", c.height_off}, {"height_scale", c.height_scale}, {"line_num", c.line_num},
             {"line_den", c.line_den}, {"samp_num", c.samp_num}, {"samp_den", c.samp_den}}}};
+  if (c.bias_stated()) j["rpc"]["err_bias_m"] = c.err_bias_m;
+  if (c.err_rand_m > 0) j["rpc"]["err_rand_m"] = c.err_rand_m;
+  return j;
 }
 
 namespace {
@@ -119,6 +122,8 @@ camera::RpcCamera rpc_from_json(const json& j, const std::string& where, Eigen::
   polynomial("line_den", c.line_den);
   polynomial("samp_num", c.samp_num);
   polynomial("samp_den", c.samp_den);
+  if (r.contains("err_bias_m")) c.err_bias_m = scalar("err_bias_m");
+  if (r.contains("err_rand_m")) c.err_rand_m = scalar("err_rand_m");
   camera::check_rpc(c, where + " camera.rpc");
   return camera::RpcCamera(c, width, height, {offset[0], offset[1]}, centre == "integer");
 }

@@ -138,15 +138,20 @@ ViewShift shift_of_view(const io::View& view, const Image<float>& photo, const r
 
 // The translation that explains the shifts best (weighted by their sigmas, floored at 0.1 px). One view
 // constrains two directions only: the translation is then the minimum-norm one (horizontal for a nadir view).
+// A weak view's peak curvature says nothing of a shift 3 px away that scores nearly as well, nor does a peak on
+// the search window's edge of the shifts beyond it: their sigmas are floored at 3 px, so that a prior in metres
+// (the RPCs' stated bias) can weigh against them.
 struct Translation {
   Eigen::Vector3d value, sigma;
   double condition;
 };
-Translation common_translation(const std::vector<ViewShift>& shifts) {
-  Eigen::Matrix3d normal = Eigen::Matrix3d::Zero();
+// prior: the information (inverse covariance) of a zero-mean prior on the translation, added to the shifts'.
+Translation common_translation(const std::vector<ViewShift>& shifts, const Eigen::Matrix3d& prior = Eigen::Matrix3d::Zero()) {
+  Eigen::Matrix3d normal = prior;
   Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
   for (const auto& v : shifts) {
-    const Eigen::Vector2d sigma(std::max(v.sigma_px.x(), 0.1), std::max(v.sigma_px.y(), 0.1));
+    const double floor = v.weak_peak || v.at_search_edge ? 3.0 : 0.1;
+    const Eigen::Vector2d sigma(std::max(v.sigma_px.x(), floor), std::max(v.sigma_px.y(), floor));
     for (int r = 0; r < 2; ++r) {
       const Eigen::RowVector3d row = v.jacobian.row(r) / sigma[r];
       normal += row.transpose() * row;
@@ -165,6 +170,45 @@ Translation common_translation(const std::vector<ViewShift>& shifts) {
   return {translation, covariance.diagonal().cwiseMax(0).cwiseSqrt(), largest / std::max(svd.singularValues()(2), 1e-300)};
 }
 
+// The prior's sigma: the option, else the mean stated bias of the RPC views (none unless every one states it).
+std::optional<double> stated_bias(const std::vector<io::View>& views, const MultiViewOptions& options, std::string& source) {
+  if (options.bias_sigma_m) {
+    source = "given";
+    return options.bias_sigma_m;
+  }
+  double sum = 0;
+  int count = 0;
+  for (const auto& v : views) {
+    if (!v.rpc) continue;
+    if (!v.rpc->coefficients().bias_stated()) return std::nullopt;
+    sum += v.rpc->coefficients().err_bias_m;
+    ++count;
+  }
+  if (count == 0) return std::nullopt;
+  source = "ERR_BIAS of the RPCs";
+  return sum / count;
+}
+
+// With weak evidence (or always, as asked), holds the horizontal part of the translation to the stated bias:
+// a zero-mean prior of that sigma per horizontal axis (the frame's up is left to the shifts).
+void hold_to_stated_bias(const std::vector<io::View>& views, const std::optional<geo::Frame>& frame,
+                         const MultiViewOptions& options, Translation& translation, MultiViewReport& report) {
+  if (options.bias_prior == BiasPrior::Never) return;
+  if (options.bias_prior == BiasPrior::WhenWeak && !report.absolute_poorly_determined) return;
+  report.bias_sigma = stated_bias(views, options, report.bias_source);
+  if (!report.bias_sigma) {
+    if (report.absolute_poorly_determined)
+      report.absolute_warnings.push_back("no stated bias (ERR_BIAS) to hold the translation to");
+    return;
+  }
+  const Eigen::Vector3d up = frame ? frame->up() : Eigen::Vector3d::UnitZ();
+  const Eigen::Matrix3d horizontal = Eigen::Matrix3d::Identity() - up * up.transpose();
+  translation = common_translation(report.views, horizontal / (*report.bias_sigma * *report.bias_sigma));
+  report.bias_prior_applied = true;
+  report.absolute_warnings.push_back("the translation is held to the stated bias (sigma " + shown(*report.bias_sigma) +
+                                     " per horizontal axis): without it " + shown(report.translation_without_prior.norm()));
+}
+
 }  // namespace
 
 MultiViewResult register_views(const std::vector<io::View>& views, const std::vector<Image<float>>& photos,
@@ -181,15 +225,17 @@ MultiViewResult register_views(const std::vector<io::View>& views, const std::ve
     if (views[i].rpc) result.views[i].rpc_image_shift += result.report.views.back().shift_px;
     progress.advance();
   }
-  const Translation translation = common_translation(result.report.views);
+  Translation translation = common_translation(result.report.views);
+  result.report.translation_without_prior = translation.value;
+  for (const auto& v : result.report.views) {
+    if (v.weak_peak) result.report.absolute_warnings.push_back(v.name + ": weak peak (ratio " + shown(v.peak_ratio) + ")");
+    if (v.at_search_edge) result.report.absolute_warnings.push_back(v.name + ": best shift on the search window's edge");
+    if (v.weak_peak || v.at_search_edge) result.report.absolute_poorly_determined = true;
+  }
+  hold_to_stated_bias(views, frame, options, translation, result.report);
   result.report.model_translation = translation.value;
   result.report.translation_sigma = translation.sigma;
   result.report.condition = translation.condition;
-  for (const auto& v : result.report.views)
-    if (v.weak_peak) {
-      result.report.absolute_poorly_determined = true;
-      result.report.absolute_warnings.push_back(v.name + ": weak peak (ratio " + shown(v.peak_ratio) + ")");
-    }
   result.moved = mesh;
   for (auto& v : result.moved.vertices) v += result.report.model_translation;
   const raycast::Scene moved_scene(result.moved);
@@ -237,6 +283,11 @@ nlohmann::json MultiViewReport::json() const {
           {"translation_sigma", {translation_sigma.x(), translation_sigma.y(), translation_sigma.z()}},
           {"absolute_poorly_determined", absolute_poorly_determined},
           {"absolute_warnings", absolute_warnings},
+          {"bias_prior", {{"applied", bias_prior_applied},
+                          {"sigma", bias_sigma ? nlohmann::json(*bias_sigma) : nlohmann::json(nullptr)},
+                          {"source", bias_source},
+                          {"translation_without_prior",
+                           {translation_without_prior.x(), translation_without_prior.y(), translation_without_prior.z()}}}},
           {"condition", condition},
           {"views", per_view}};
 }

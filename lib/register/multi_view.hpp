@@ -20,6 +20,10 @@ namespace umbra::registration {
 // whose sun is known (options.toward_sun, or the view's time in a georeferenced frame), geometry otherwise.
 enum class EdgeModel { Auto, Geometric, Shading };
 
+// When the common translation is held to the RPCs' stated bias (RPC00B's ERR_BIAS, or bias_sigma_m): a prior
+// that the model's horizontal offset from where the RPCs put it is 0 with that standard deviation per axis.
+enum class BiasPrior { WhenWeak, Always, Never };
+
 struct MultiViewOptions {
   int radius = 20;                        // largest shift tried, pixels
   int max_refinements = 8;                // re-renderings of an RPC view's sub-pixel shift
@@ -28,6 +32,8 @@ struct MultiViewOptions {
   double crease_deg = 25;  // geometric edges: faces meeting at a larger angle make a crease
   std::optional<Eigen::Vector3d> toward_sun;  // unit, in the scene's frame, for every view; else each view's time
   double weak_peak_ratio = 1.05;  // a best score less distinct than this from any shift 3 px away is weak evidence
+  BiasPrior bias_prior = BiasPrior::WhenWeak;
+  std::optional<double> bias_sigma_m;  // the prior's sigma (frame units); else the mean ERR_BIAS of the RPC views
 };
 
 struct ViewShift {
@@ -58,6 +64,12 @@ struct MultiViewReport {
   // are geometric creases although the sun could be known. `absolute_warnings` says which.
   bool absolute_poorly_determined = false;
   std::vector<std::string> absolute_warnings;
+  // The prior on the translation: applied or not, its sigma and where it came from, and the translation the
+  // shifts alone give.
+  bool bias_prior_applied = false;
+  std::optional<double> bias_sigma;
+  std::string bias_source;
+  Eigen::Vector3d translation_without_prior{0, 0, 0};
   std::vector<ViewShift> views;
   nlohmann::json json() const;
 };

@@ -4,6 +4,7 @@
 
 #include "camera/rpc.hpp"
 #include "core/error.hpp"
+#include "io/views.hpp"
 #include "test_data.hpp"
 
 using namespace umbra;
@@ -160,6 +161,23 @@ TEST_CASE("RPC: bad keyword lists", "[camera][rpc]") {
   CHECK_THROWS_WITH(camera::read_ossim_geom(write("format", "polynomial_format:  A\n" + synthetic_geom())),
                     Catch::Contains("polynomial_format"));
   CHECK_THROWS_WITH(camera::read_ossim_geom("/nonexistent/x.geom"), Catch::Contains("x.geom"));
+}
+
+TEST_CASE("RPC: the stated errors (bias_error, rand_error) are read and kept in views files", "[camera][rpc]") {
+  const auto stated = camera::read_ossim_geom(write("stated", synthetic_geom("bias_error:  2.5\nrand_error:  0.3\n")));
+  CHECK(stated.err_bias_m == 2.5);
+  CHECK(stated.err_rand_m == 0.3);
+  // OSSIM writes 0 where nothing is stated, GDAL -1: neither is a statement.
+  CHECK_FALSE(camera::read_ossim_geom(write("unstated", synthetic_geom("bias_error:  0\n"))).bias_stated());
+  CHECK_FALSE(camera::read_ossim_geom(write("absent", synthetic_geom())).bias_stated());
+  CHECK_THROWS_WITH(camera::read_ossim_geom(write("absurd", synthetic_geom("bias_error:  1e9\n"))), Catch::Contains("err_bias"));
+  io::View view;
+  view.name = "a";
+  view.rpc = RpcCamera(stated, 1200, 1000);
+  const io::View back = io::view_from_json(io::view_to_json(view), "views.jsonl");
+  REQUIRE(back.rpc);
+  CHECK(back.rpc->coefficients().err_bias_m == 2.5);
+  CHECK(back.rpc->coefficients().err_rand_m == 0.3);
 }
 
 TEST_CASE("RPC: Giza crops round trip over the image and the height range", "[camera][rpc][data]") {

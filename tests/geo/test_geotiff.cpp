@@ -118,6 +118,8 @@ TEST_CASE("RPC TIFF output keeps the RPC for GIS tools and for umbra", "[geo]") 
   rpc.lat_scale = 0.05;
   rpc.lon_scale = 0.12;
   rpc.height_scale = 130;
+  rpc.err_bias_m = 3.5;  // the stated errors GDAL calls ERR_BIAS and ERR_RAND
+  rpc.err_rand_m = 0.25;
   for (int i = 0; i < 20; ++i) {
     rpc.line_num[std::size_t(i)] = 0.01 * i - 0.1;
     rpc.samp_num[std::size_t(i)] = -0.02 * i + 0.3;
@@ -136,6 +138,14 @@ TEST_CASE("RPC TIFF output keeps the RPC for GIS tools and for umbra", "[geo]") 
   REQUIRE(info["metadata"].contains("RPC"));
   CHECK(std::stod(info["metadata"]["RPC"]["LINE_OFF"].get<std::string>()) == Approx(400));
   CHECK(std::stod(info["metadata"]["RPC"]["HEIGHT_SCALE"].get<std::string>()) == Approx(130));
+  CHECK(back->err_bias_m == 3.5);
+  CHECK(back->err_rand_m == 0.25);
+  CHECK(std::stod(info["metadata"]["RPC"]["ERR_BIAS"].get<std::string>()) == Approx(3.5));
+  // Unknown stays unknown: GDAL's -1.
+  rpc.err_bias_m = 0;
+  geo::write_rpc_tiff(path, Image<float>(16, 8, 1, 1.f), rpc, -9999);
+  CHECK_FALSE(geo::read_tiff_rpc(path)->bias_stated());
+  CHECK(std::stod(gdalinfo(path)["metadata"]["RPC"]["ERR_BIAS"].get<std::string>()) == Approx(-1));
 }
 
 #include <tiffio.h>

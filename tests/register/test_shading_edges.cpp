@@ -133,7 +133,33 @@ TEST_CASE("a pyramid under a low sun: a barely distinct peak leaves the absolute
     const auto j = result->report.json();
     CHECK(j["absolute_poorly_determined"].get<bool>());
     CHECK(j["views"][0].contains("relative_shift_px"));
+    // Pinhole views state no bias: nothing to hold the translation to, and the report says so.
+    CHECK_FALSE(j["bias_prior"]["applied"].get<bool>());
+    CHECK(j["absolute_warnings"].dump().find("no stated bias") != std::string::npos);
   }
+  // With a stated bias the translation is held to it: its horizontal part shrinks by the prior's weight, and the
+  // shifts' own translation is kept in the report.
+  options.edges = registration::EdgeModel::Shading;
+  mesh::TriangleMesh moved = model;
+  const Eigen::Vector3d truth(0.1, -0.07, 0.02);  // 2-3 px: inside the search window
+  for (auto& v : moved.vertices) v += truth;
+  std::vector<Image<float>> moved_photos;
+  for (const auto& v : views) moved_photos.push_back(sunlit_photo(moved, v, sun));
+  const auto free = registration::register_views(views, moved_photos, model, std::nullopt, options);
+  // A weak view weighs as a 3 px sigma (about 0.12 m here): a prior of 0.03 m holds the translation near 0.
+  options.bias_sigma_m = 0.03;
+  options.bias_prior = registration::BiasPrior::Always;
+  const auto held = registration::register_views(views, moved_photos, model, std::nullopt, options);
+  options.bias_prior = registration::BiasPrior::Never;
+  const auto never = registration::register_views(views, moved_photos, model, std::nullopt, options);
+  INFO("free " << free.report.model_translation.transpose() << ", held " << held.report.model_translation.transpose());
+  CHECK((free.report.model_translation - truth).head<2>().norm() < 0.05);
+  REQUIRE(held.report.bias_prior_applied);
+  CHECK(held.report.model_translation.head<2>().norm() < 0.3 * free.report.model_translation.head<2>().norm());
+  CHECK(held.report.translation_without_prior.isApprox(free.report.model_translation, 1e-9));
+  CHECK_FALSE(never.report.bias_prior_applied);
+  CHECK(never.report.model_translation.isApprox(free.report.model_translation, 1e-9));
+  CHECK(held.report.json()["bias_prior"]["source"] == "given");
 }
 
 TEST_CASE("predicted edges: the shadow's end is an edge, a break lit alike on both sides is not", "[register]") {
