@@ -31,15 +31,21 @@ Image<float> boundaries_of(const raycast::ItemBuffer& buffer, const mesh::Triang
   return model_boundaries(model_edge_strength(buffer.ids, buffer.depth, mesh, kinds));
 }
 
-// The model's edges through a sensor whose item buffer is `buffer`.
-Image<float> edges_of(const raycast::Scene& scene, const mesh::TriangleMesh& mesh, const sensor::Sensor& s,
-                      const raycast::ItemBuffer& buffer, const std::optional<Eigen::Vector3d>& sun, double crease_deg) {
-  if (!sun) return boundaries_of(buffer, mesh, crease_deg);
-  return predicted_edges(scene, mesh, s, buffer, *sun).boundaries;
-}
-Image<float> edges_of(const raycast::Scene& scene, const mesh::TriangleMesh& mesh, const sensor::Sensor& s,
-                      const std::optional<Eigen::Vector3d>& sun, double crease_deg) {
-  return edges_of(scene, mesh, s, raycast::render_item_buffer(scene, s), sun, crease_deg);
+// The model's edges through a sensor and its item buffer. Under a sun one shadow buffer gives both: the sensor's
+// rays (an RPC view's, most of a render's cost) are cast once.
+struct ModelEdges {
+  raycast::ItemBuffer buffer;
+  Image<float> edges;
+};
+ModelEdges edges_of(const raycast::Scene& scene, const mesh::TriangleMesh& mesh, const sensor::Sensor& s,
+                    const std::optional<Eigen::Vector3d>& sun, double crease_deg) {
+  if (!sun) {
+    ModelEdges out{raycast::render_item_buffer(scene, s), {}};
+    out.edges = boundaries_of(out.buffer, mesh, crease_deg);
+    return out;
+  }
+  const shadow::ShadowBuffer shadows = shadow::render_shadow_buffer(scene, s, *sun);
+  return {shadow::item_buffer_of(shadows), predicted_edges(mesh, shadows).boundaries};
 }
 
 // Edge residuals over all boundaries, and separately over creases (an object's own folds) and outlines.
@@ -78,7 +84,7 @@ void refine_rpc_shift(const io::View& view, const Image<float>& photo, const ray
   Eigen::Vector2d total(alignment.best_dx, alignment.best_dy);
   for (; out.refinements < options.max_refinements; ++out.refinements) {
     trial.rpc_image_shift = view.rpc_image_shift + total;
-    const auto refined = align_edges(photo, edges_of(scene, mesh, *sensor::make_sensor(trial, frame), sun, options.crease_deg), 3);
+    const auto refined = align_edges(photo, edges_of(scene, mesh, *sensor::make_sensor(trial, frame), sun, options.crease_deg).edges, 3);
     const Eigen::Vector2d update(refined.best_dx, refined.best_dy);
     out.last_refinement_px = update.norm();
     total += update;
@@ -103,11 +109,11 @@ ViewShift shift_of_view(const io::View& view, const Image<float>& photo, const r
   ViewShift out;
   out.name = view.name;
   const auto s = sensor::make_sensor(view, frame);
-  const auto buffer = raycast::render_item_buffer(scene, *s);  // the search's and the residuals' before it
   const auto sun = sun_for_edges(view, frame, options.edges, options.toward_sun);
   out.edge_model = sun ? "shading" : "geometric";
-  auto alignment = align_edges(photo, edges_of(scene, mesh, *s, buffer, sun, options.crease_deg), options.radius);
-  out.residuals_before = residuals_by_kind(buffer, mesh, photo);
+  const ModelEdges model = edges_of(scene, mesh, *s, sun, options.crease_deg);  // the search's and the residuals' before it
+  auto alignment = align_edges(photo, model.edges, options.radius);
+  out.residuals_before = residuals_by_kind(model.buffer, mesh, photo);
   if (const auto edge = search_edge_warning(alignment.best_dx, alignment.best_dy, options.radius)) {
     out.at_search_edge = true;
     warn(out, *edge);

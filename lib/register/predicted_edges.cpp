@@ -8,15 +8,15 @@
 
 namespace umbra::registration {
 
-PredictedEdges predicted_edges(const raycast::Scene& scene, const mesh::TriangleMesh& mesh, const sensor::Sensor& sensor,
-                               const raycast::ItemBuffer& buffer, const Eigen::Vector3d& toward_sun,
-                               const PredictedEdgeOptions& options) {
+namespace {
+
+PredictedEdges edges_from(const mesh::TriangleMesh& mesh, const raycast::ItemBuffer& buffer,
+                          const shadow::ShadowBuffer& shadows, const PredictedEdgeOptions& options) {
   BoundaryOptions outlines;
   outlines.creases = false;
   PredictedEdges out;
   out.boundaries = model_boundaries(model_edge_strength(buffer.ids, buffer.depth, mesh, outlines));
   for (const float b : out.boundaries.pixels) out.outline_pixels += b > 0;
-  const shadow::ShadowBuffer shadows = shadow::render_shadow_buffer(scene, sensor, toward_sun);
   const int w = shadows.delta_cos.width, h = shadows.delta_cos.height;
   out.shading = Image<float>(w, h, 1, NAN);
   for (std::size_t i = 0; i < out.shading.pixels.size(); ++i)
@@ -63,6 +63,19 @@ PredictedEdges predicted_edges(const raycast::Scene& scene, const mesh::Triangle
       out.boundaries.at(x, y) = 1;
     }
   return out;
+}
+
+}  // namespace
+
+PredictedEdges predicted_edges(const raycast::Scene& scene, const mesh::TriangleMesh& mesh, const sensor::Sensor& sensor,
+                               const raycast::ItemBuffer& buffer, const Eigen::Vector3d& toward_sun,
+                               const PredictedEdgeOptions& options) {
+  return edges_from(mesh, buffer, shadow::render_shadow_buffer(scene, sensor, toward_sun), options);
+}
+
+PredictedEdges predicted_edges(const mesh::TriangleMesh& mesh, const shadow::ShadowBuffer& shadows,
+                               const PredictedEdgeOptions& options) {
+  return edges_from(mesh, shadow::item_buffer_of(shadows), shadows, options);
 }
 
 }  // namespace umbra::registration

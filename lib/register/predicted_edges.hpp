@@ -11,6 +11,7 @@
 #include "mesh/mesh.hpp"
 #include "raycast/item_buffer.hpp"
 #include "raycast/scene.hpp"
+#include "shadow/shadow_buffer.hpp"
 #include "sensor/sensor.hpp"
 
 namespace umbra::registration {
@@ -29,6 +30,9 @@ struct PredictedEdges {
 // `buffer`: the item buffer of `sensor` (for the outlines); toward_sun: unit, in the scene's frame.
 PredictedEdges predicted_edges(const raycast::Scene& scene, const mesh::TriangleMesh& mesh, const sensor::Sensor& sensor,
                                const raycast::ItemBuffer& buffer, const Eigen::Vector3d& toward_sun,
+                               const PredictedEdgeOptions& options = {});
+// From a shadow buffer already cast (its own item buffer gives the outlines).
+PredictedEdges predicted_edges(const mesh::TriangleMesh& mesh, const shadow::ShadowBuffer& shadows,
                                const PredictedEdgeOptions& options = {});
 
 }  // namespace umbra::registration

@@ -29,6 +29,7 @@ ShadowBuffer render_shadow_buffer(const raycast::Scene& scene, const sensor::Sen
   out.mask = Image<std::uint8_t>(w, h, 1, kNoModel);
   out.cos_up = Image<float>(w, h, 1, NAN);
   out.ids = Image<std::uint32_t>(w, h, 1, 0);
+  out.depth = Image<float>(w, h, 1, NAN);
   const Eigen::Vector3d up = options.up.normalized();
   out.offset = shadow_ray_offset(scene.mesh(), options.relative_offset);
   std::atomic<std::size_t> rays{0};
@@ -50,6 +51,7 @@ ShadowBuffer render_shadow_buffer(const raycast::Scene& scene, const sensor::Sen
         if (!hits[l]) continue;
         const int x = x0 + l;
         out.ids.at(x, y) = hits[l]->face + 1;
+        out.depth.at(x, y) = float(hits[l]->distance);
         // The normal that faces the viewer: a face seen from behind is lit from the side the viewer sees.
         normals[l] = hits[l]->geometric_normal;
         if (normals[l].dot(directions[l]) > 0) normals[l] = -normals[l];
@@ -78,6 +80,14 @@ ShadowBuffer render_shadow_buffer(const raycast::Scene& scene, const sensor::Sen
   out.shadow_rays = rays;
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
+}
+
+raycast::ItemBuffer item_buffer_of(const ShadowBuffer& shadows) {
+  raycast::ItemBuffer buffer;
+  buffer.ids = shadows.ids;
+  buffer.depth = shadows.depth;
+  buffer.rays = shadows.ids.pixels.size();
+  return buffer;
 }
 
 }  // namespace umbra::shadow

@@ -22,6 +22,7 @@ struct ShadowBuffer {
   Image<float> cos_up;           // cosine between the seen face's normal and up (NaN without model)
   Image<std::uint8_t> mask;      // Mask per pixel
   Image<std::uint32_t> ids;      // the item buffer of the same rays (face + 1, 0 = no model)
+  Image<float> depth;            // and its depth along the ray (NaN = no model)
   std::size_t shadow_rays = 0;
   double offset = 0;                 // how far shadow rays start off the surface (scene units)
   double seconds = 0;
@@ -58,5 +59,9 @@ inline void blocked_toward_sun16(const raycast::Scene& scene, const std::array<E
 // toward_sun: unit direction toward the sun in the scene's frame.
 ShadowBuffer render_shadow_buffer(const raycast::Scene& scene, const sensor::Sensor& sensor,
                                   const Eigen::Vector3d& toward_sun, const ShadowOptions& options = {});
+
+// The item buffer (one ray a pixel, range depth) the shadow buffer's primary rays make: a caller that needs both
+// casts the sensor's rays once (an RPC view's rays are most of a render's cost).
+raycast::ItemBuffer item_buffer_of(const ShadowBuffer& shadows);
 
 }  // namespace umbra::shadow
