@@ -67,8 +67,8 @@ class Command {
   Command& operator=(const Command&) = delete;
   virtual ~Command();
 
-  // T: bool, int, unsigned, std::size_t (uint64), double, std::string, their std::optional, std::vector of int,
-  // double or std::string, std::array<double, 3>... as instantiated in command.cpp.
+  // T: int, unsigned, std::size_t, float, double, std::string, std::optional of int, double or std::string, and
+  // std::vector of int, double or std::string (instantiated in command.cpp; another type is a link error there).
   template <class T>
   Option* add_option(const std::string& name, T& value, const std::string& help = "");
   Option* add_flag(const std::string& name, bool& value, const std::string& help = "");
