@@ -63,16 +63,7 @@ Option* Option::allow_extra_args(bool value) {
   option_->allow_extra_args(value);
   return this;
 }
-Option* Option::envname(const std::string& variable) {
-  option_->envname(variable);
-  return this;
-}
 std::size_t Option::count() const { return option_->count(); }
-std::vector<std::string> Option::results() const { return option_->results(); }
-std::string Option::label() const {
-  const std::string name = option_->get_name(false, true);
-  return name.empty() ? option_->get_name() : name;
-}
 
 Command::~Command() = default;
 
@@ -124,7 +115,6 @@ std::vector<Command*> Command::given_subcommands() {
   return given;
 }
 
-std::string Command::name() const { return app_->get_name(); }
 Command::operator bool() const { return bool(*app_); }
 
 }  // namespace umbra::cli

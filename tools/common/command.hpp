@@ -50,10 +50,7 @@ class Option {
   Option* delimiter(char separator);
   Option* take_all();
   Option* allow_extra_args(bool value);
-  Option* envname(const std::string& variable);
   std::size_t count() const;  // times given on the command line
-  std::vector<std::string> results() const;
-  std::string label() const;  // the long name ("--views"), else the first
   CLI::Option* raw() const { return option_; }
 
  private:
@@ -79,11 +76,7 @@ class Command {
   Option* find_option(const std::string& name);  // nullptr when there is none
   // The subcommands given on the command line.
   std::vector<Command*> given_subcommands();
-  std::string name() const;
   explicit operator bool() const;  // a subcommand: it was given
-
-  CLI::App& raw() { return *app_; }
-  const CLI::App& raw() const { return *app_; }
 
  protected:
   explicit Command(CLI::App* app) : app_(app) {}

@@ -7,11 +7,11 @@
 namespace umbra::cli {
 
 void EdgeOptions::add(Command& app) {
-  edges_option = app.add_option("--edges", edges,
-                                "the model's edges: shading (where its predicted shading under the sun changes, cast shadows\n"
-                                "included, and its outlines), geometric (outlines and creases), or auto (shading for views whose\n"
-                                "sun is known: --sun, or the view's utc_time in a georeferenced --frame)")
-                     ->check(IsMember({"auto", "geometric", "shading"}));
+  app.add_option("--edges", edges,
+                 "the model's edges: shading (where its predicted shading under the sun changes, cast shadows\n"
+                 "included, and its outlines), geometric (outlines and creases), or auto (shading for views whose\n"
+                 "sun is known: --sun, or the view's utc_time in a georeferenced --frame)")
+      ->check(IsMember({"auto", "geometric", "shading"}));
   app.add_option("--sun", sun, "direction toward the sun in the scene's frame (x y z), for every view")->expected(3);
 }
 

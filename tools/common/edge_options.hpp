@@ -14,7 +14,6 @@ namespace umbra::cli {
 struct EdgeOptions {
   std::string edges = "auto";
   std::vector<double> sun;
-  Option* edges_option = nullptr;
 
   void add(Command& app);
   registration::EdgeModel model() const;
