@@ -9,7 +9,7 @@ function(umbra_library name)
 endfunction()
 
 umbra_library(core
-  SOURCES core/error.cpp core/atomic_file.cpp core/output_names.cpp core/memory_budget.cpp core/progress.cpp core/json_reader.cpp
+  SOURCES core/error.cpp core/atomic_file.cpp core/output_names.cpp core/memory_budget.cpp core/progress.cpp core/json_reader.cpp core/mask.cpp
   DEPS Eigen3::Eigen nlohmann_json::nlohmann_json TBB::tbb)
 umbra_library(geo
   SOURCES geo/frame.cpp geo/crs.cpp geo/geotiff.cpp geo/up_estimate.cpp
@@ -55,7 +55,7 @@ umbra_library(shadow
   SOURCES shadow/shadow_buffer.cpp shadow/shadow_check.cpp shadow/sun_from_shadows.cpp shadow/sun_from_shading.cpp shadow/shadow_pairs.cpp
   DEPS umbra_raycast)
 umbra_library(light
-  SOURCES light/light.cpp
+  SOURCES light/light.cpp light/fit.cpp light/surface_grid.cpp light/sky_field.cpp light/interreflection.cpp light/environment.cpp light/scene_fit.cpp light/scene_albedo.cpp
   DEPS umbra_shadow)
 umbra_library(synth
   SOURCES synth/sources.cpp synth/selection.cpp synth/render.cpp synth/compare.cpp synth/outputs.cpp synth/render_job.cpp synth/ground_truth_points.cpp synth/pair_truth.cpp synth/sensor_noise.cpp
@@ -64,7 +64,7 @@ umbra_library(triangulate
   SOURCES triangulate/disparity_points.cpp
   DEPS umbra_sensor TBB::tbb)
 umbra_library(eval
-  SOURCES eval/disparity_score.cpp eval/dsm_score.cpp eval/shadow_score.cpp eval/error_map.cpp
+  SOURCES eval/disparity_score.cpp eval/dsm_score.cpp eval/shadow_score.cpp eval/error_map.cpp eval/light_score.cpp
   DEPS umbra_core umbra_shadow)
 umbra_library(dataset
   SOURCES dataset/settings.cpp dataset/layout.cpp

@@ -10,7 +10,7 @@ SCENE := $(OUT)/scene
 # With every output of the rules that write several (make looks only at the targets something needs).
 all: $(OUT)/itembuf.jsonl $(OUT)/shadows.jsonl $(OUT)/albedo.jsonl $(OUT)/relit/relit.json $(OUT)/stereo/report.html \
      $(OUT)/relit/shadow-score.json $(OUT)/colmap-check.json $(OUT)/mesh-report.json $(OUT)/stereo/summary.json \
-     $(SCENE)/sun.json
+     $(SCENE)/sun.json $(OUT)/light/summary.md
 
 $(SCENE)/sparse/points3D.txt $(SCENE)/mesh.obj $(SCENE)/sun.json &:
 	$(BIN)/samples/umbra-make-sample $(SCENE)
@@ -73,3 +73,10 @@ $(OUT)/relit/shadow-score.json: $(OUT)/relit/relit.json
 	$(BIN)/tools/umbra-eval-shadow --detected $(OUT)/relit/relit-shadow-detected.png --truth $(OUT)/relit/relit.shadow.png \
 	  --objects $(OUT)/relit/relit.object.tif --map $(OUT)/relit/shadow-score.png -o $@
 	@echo "demo: shadow detector $$(jq -c '{iou, precision, recall}' $@)"
+
+# The light model against a path tracer (pipelines/light-reference.mk on Blender's renders in
+# tests/data/light-reference): the paper's model and the one with sky visibility and three bounces, each fitted on
+# five photos under each of three suns and relit under the others; the table is light/summary.md.
+$(OUT)/light/summary.md:
+	$(MAKE) -f pipelines/light-reference.mk BIN=$(BIN) OUT=$(OUT)/light MODELS="paper bounces3"
+	@echo "demo: the light model against Cycles in $(OUT)/light/summary.md"

@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "core/error.hpp"
+#include "box_scene.hpp"
 #include "common/tool_app.hpp"
 #include "core/atomic_file.hpp"
 #include "core/progress.hpp"
@@ -19,6 +20,9 @@ namespace {
 
 using namespace umbra;
 using Eigen::Vector3d;
+using samples::add_box;
+using samples::add_quad;
+using samples::write_obj;
 
 struct Box {
   Vector3d lo, hi;
@@ -31,15 +35,6 @@ const std::vector<Box> kBoxes = {
     {{2, 2, 0}, {5, 6, 4.5}, "house"},
 };
 
-void add_quad(mesh::TriangleMesh& m, const std::array<Vector3d, 4>& corners, std::uint32_t object) {
-  const auto base = std::uint32_t(m.vertices.size());
-  for (const auto& c : corners) m.vertices.push_back(c);
-  for (const std::array<std::uint32_t, 3> t : {std::array<std::uint32_t, 3>{0, 1, 2}, {0, 2, 3}}) {
-    m.faces.push_back({base + t[0], base + t[1], base + t[2]});
-    m.object_ids.push_back(object);
-    m.source_faces.push_back(std::uint32_t(m.source_faces.size()));
-  }
-}
 
 mesh::TriangleMesh build_scene() {
   mesh::TriangleMesh m;
@@ -49,30 +44,11 @@ mesh::TriangleMesh build_scene() {
     const auto& [lo, hi, name] = kBoxes[b];
     const auto id = std::uint32_t(b + 1);
     m.object_names.push_back(name);
-    const double x0 = lo.x(), y0 = lo.y(), x1 = hi.x(), y1 = hi.y(), z1 = hi.z();
-    add_quad(m, {Vector3d(x0, y0, z1), {x1, y0, z1}, {x1, y1, z1}, {x0, y1, z1}}, id);  // roof, facing +z
-    add_quad(m, {Vector3d(x0, y0, 0), {x1, y0, 0}, {x1, y0, z1}, {x0, y0, z1}}, id);    // -y
-    add_quad(m, {Vector3d(x1, y0, 0), {x1, y1, 0}, {x1, y1, z1}, {x1, y0, z1}}, id);    // +x
-    add_quad(m, {Vector3d(x1, y1, 0), {x0, y1, 0}, {x0, y1, z1}, {x1, y1, z1}}, id);    // +y
-    add_quad(m, {Vector3d(x0, y1, 0), {x0, y0, 0}, {x0, y0, z1}, {x0, y1, z1}}, id);    // -x
+    add_box(m, lo, hi, id);
   }
   return m;
 }
 
-void write_obj(const std::string& path, const mesh::TriangleMesh& m) {
-  std::ofstream out(path);
-  out.precision(17);
-  for (const auto& v : m.vertices) out << "v " << v.x() << ' ' << v.y() << ' ' << v.z() << '\n';
-  std::uint32_t current = ~0u;
-  for (std::size_t f = 0; f < m.faces.size(); ++f) {
-    if (m.object_ids[f] != current) {
-      current = m.object_ids[f];
-      out << "g " << m.object_names[current] << '\n';
-    }
-    out << "f " << m.faces[f][0] + 1 << ' ' << m.faces[f][1] + 1 << ' ' << m.faces[f][2] + 1 << '\n';
-  }
-  if (!out) fail(path, "", "write failed");
-}
 
 Rigid3 look_at(const Vector3d& eye, const Vector3d& target) {
   const Vector3d forward = (target - eye).normalized();

@@ -6,7 +6,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build}
 mkdir -p docs/tools
-for exe in "$build"/tools/umbra-* "$build"/samples/umbra-make-sample "$build"/benchmarks/umbra-bench "$build"/benchmarks/umbra-bench-speed \
+for exe in "$build"/tools/umbra-* "$build"/samples/umbra-make-sample "$build"/samples/umbra-make-light-scene "$build"/benchmarks/umbra-bench "$build"/benchmarks/umbra-bench-speed \
            "$build"/algorithms/sgbm-disparity "$build"/algorithms/shadow-threshold; do
   tool=$(basename "$exe")
   page=docs/tools/$tool.md

@@ -8,6 +8,7 @@
 #include "common/tool_app.hpp"
 #include "io/view_files.hpp"
 #include "io/views.hpp"
+#include "light/scene_albedo.hpp"
 #include "light/light.hpp"
 #include "sensor/view_sensor.hpp"
 #include "sun/sun.hpp"
@@ -29,6 +30,54 @@ Image<std::uint8_t> preview(const Image<float>& image, double lo, double hi, boo
   return out;
 }
 
+// The files of one view's albedo, the filtered albedo last: umbra-render and the pipelines take it as the sign
+// that the set is whole. Returns the view's report line.
+nlohmann::json write_albedo(const std::string& out_dir, const std::string& name, const Image<float>& image, bool linearized,
+                            const light::AlbedoResult& result, const light::PixelTerms& terms, const light::LightModel& model) {
+  const io::ViewFiles files(out_dir, name);
+  files.create_folder();
+  std::vector<double> values(image.pixels.begin(), image.pixels.end());
+  std::sort(values.begin(), values.end());
+  // Photos keep their 0..1 range; radiances are stretched over their 0.5-99.5 percentiles.
+  const double lo = linearized ? 0.0 : values[values.size() / 200];
+  const double hi = linearized ? 1.0 : values[values.size() - 1 - values.size() / 200];
+  io::write_image(files.albedo(), result.albedo);
+  io::write_image(files.out_of_range(), result.out_of_range);
+  if (!terms.visibility.pixels.empty()) io::write_image(files.sky_visibility(), terms.visibility);
+  if (!terms.from_sky.pixels.empty()) {
+    Image<float> bounced(image.width, image.height, terms.from_sky.channels, 0.0f);
+    for (int y = 0; y < image.height; ++y)
+      for (int x = 0; x < image.width; ++x)
+        for (int c = 0; c < bounced.channels; ++c)
+          bounced.at(x, y, c) = float(terms.bounce_at(x, y, c, model.channels[model.channels.size() == 1 ? 0 : std::size_t(c)]));
+    io::write_image(files.bounced(), bounced);
+  }
+  // A reflectance previews on 0..1 whatever the image's range.
+  const bool reflectance = !model.terms.white.empty();
+  io::write_image(files.original_preview(), preview(image, lo, hi, linearized));
+  io::write_image(files.albedo_preview(), reflectance ? preview(result.filtered, 0, 1, true) : preview(result.filtered, lo, hi, linearized));
+  io::write_image(files.albedo_filtered(), result.filtered);
+  std::size_t rejected = 0;
+  for (const auto m : result.out_of_range.pixels) rejected += m != 0;
+  return {{"name", name}, {"reflectance", reflectance}, {"linearized_srgb", linearized},
+          {"normal_range", {result.low, result.high}}, {"out_of_range_px", rejected}, {"albedo", files.albedo()}};
+}
+
+nlohmann::json check_json(const Image<float>& image, const light::AlbedoResult& result, const mesh::TriangleMesh& mesh,
+                          const shadow::ShadowBuffer& shadow, int ground, int object) {
+  const auto grey = io::to_gray(image);
+  const auto c = light::check_albedo(grey, io::to_gray(result.albedo), mesh, shadow, std::uint32_t(ground), std::uint32_t(object));
+  return {{"ground_shadow_over_sun_original", c.ground_shadow_original / c.ground_sun_original},
+          {"ground_shadow_over_sun_albedo", c.ground_shadow_albedo / c.ground_sun_albedo},
+          {"faces_shaded_over_sunlit_original", c.faces_shaded_original / c.faces_sunlit_original},
+          {"faces_shaded_over_sunlit_albedo", c.faces_shaded_albedo / c.faces_sunlit_albedo},
+          {"medians", {{"ground_shadow", {c.ground_shadow_original, c.ground_shadow_albedo}},
+                       {"ground_sun", {c.ground_sun_original, c.ground_sun_albedo}},
+                       {"faces_shaded", {c.faces_shaded_original, c.faces_shaded_albedo}},
+                       {"faces_sunlit", {c.faces_sunlit_original, c.faces_sunlit_albedo}}}},
+          {"pixels", {c.ground_shadow_px, c.ground_sun_px, c.faces_shaded_px, c.faces_sunlit_px}}};
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -36,7 +85,8 @@ int main(int argc, char** argv) {
                    "Removes the real shadows: A = I / (a + b·δ·cosθ) where lit, (I - u) / v in shade, per channel, from the\n"
                    "light file of umbra-fit-light and the view's shadow buffer; values outside the histogram's normal range\n"
                    "(model errors) are masked and filtered. Writes NAME.albedo.tif, NAME.albedo-filtered.tif,\n"
-                   "NAME.out-of-range.png and previews NAME.original.png / NAME.albedo.png on one stretch. --check prints the\n"
+                   "NAME.out-of-range.png and previews NAME.original.png / NAME.albedo.png on one stretch; with the light's terms\n"
+                   "beyond the paper's, NAME.sky.tif (sky visibility V) and NAME.bounced.tif (bounced light B). --check prints the\n"
                    "medians of shaded and sunlit ground and faces before and after.");
   app.example("umbra-albedo --views demo-out/views.jsonl --view view2.png --mesh demo-out/mesh.ply --sun demo-out/scene/sun.json \\\n"
               "      --light demo-out/light.json --out-dir demo-out/albedo");
@@ -48,64 +98,55 @@ int main(int argc, char** argv) {
   scene.add_views(app);
   app.add_option("--encoding", encoding, "image values: auto (8-bit files are sRGB), srgb or linear")
       ->check(cli::IsMember({"auto", "srgb", "linear"}));
-  scene.add_view(app, false, "the view")->required();
+  scene.add_view(app, true, "a view; several: one albedo of the scene, each wall's reflectance from every view that\n"
+                 "sees it (one sun)")->required();
   scene.add_mesh(app);
   scene.add_sun(app);
   scene.add_frame(app);
   app.add_option("--light", light_path, "light file (umbra-fit-light)")->required();
   app.add_option("--out-dir", out_dir, "output folder")->required();
   app.add_flag("--check", check, "report shaded against sunlit medians (JSON on stdout)");
-  app.add_flag("--sky-view", sky_view, "scale the ambient light by the sky a tilted face sees, (1 + n·up) / 2");
+  app.add_flag("--sky-view", sky_view, "scale the ambient light by the sky a tilted face sees, (1 + n·up) / 2 (the light\n"
+               "file's sky term \"up\"; a light file fitted with another sky term keeps its own)");
+  int rounds = 2;
+  app.add_option("--rounds", rounds, "bounced light: the albedo and the light bounced off it, alternated this many times")
+      ->check(cli::Range(1, 20));
   app.add_option("--ground", ground, "object id of the ground for --check");
   app.add_option("--object", object, "object id whose shaded and sunlit faces --check compares");
   app.outputs({"--out-dir"});
   return app.run(argc, argv, [&] {
     const auto frame = scene.read_frame();
-    const light::LightModel model = light::LightModel::read(light_path);
-    const std::optional<io::View> view = scene.read_view();
+    light::LightModel model = light::LightModel::read(light_path);
+    if (sky_view && model.terms.sky == "none") model.terms.sky = "up";
+    const std::vector<io::View> views = scene.read_views();
     // The model is linear in light: undo a photo's sRGB encoding (8-bit files), leave radiances as they are.
-    bool linearize = false;
-    const Image<float> image = io::read_image_linear(view->image, encoding, &linearize);
-    const auto loaded = scene.read_mesh();
-    const mesh::TriangleMesh& mesh = loaded->mesh;
-    const auto sensor = sensor::make_sensor(*view, frame);
-    shadow::ShadowOptions shadow_options;
-    if (frame) shadow_options.up = frame->up();
-    const auto shadow =
-        shadow::render_shadow_buffer(*loaded->scene, *sensor, scene.toward_sun_for(*view, frame), shadow_options);
-    const auto result = light::pseudo_albedo(image, shadow, model, sky_view);
-    create_folders(out_dir);
-    const io::ViewFiles files(out_dir, view->name);
-    files.create_folder();
-    std::vector<double> values(image.pixels.begin(), image.pixels.end());
-    std::sort(values.begin(), values.end());
-    // Photos keep their 0..1 range; radiances are stretched over their 0.5-99.5 percentiles.
-    const double lo = linearize ? 0.0 : values[values.size() / 200];
-    const double hi = linearize ? 1.0 : values[values.size() - 1 - values.size() / 200];
-    io::write_image(files.albedo(), result.albedo);
-    io::write_image(files.out_of_range(), result.out_of_range);
-    io::write_image(files.original_preview(), preview(image, lo, hi, linearize));
-    io::write_image(files.albedo_preview(), preview(result.filtered, lo, hi, linearize));
-    // The filtered albedo last: umbra-render and the pipelines take it as the sign that the set is whole.
-    io::write_image(files.albedo_filtered(), result.filtered);
-    std::size_t rejected = 0;
-    for (const auto m : result.out_of_range.pixels) rejected += m != 0;
-    nlohmann::json line = {{"name", view->name}, {"sky_view", sky_view}, {"linearized_srgb", linearize}, {"normal_range", {result.low, result.high}},
-                           {"out_of_range_px", rejected}, {"albedo", files.albedo()}};
-    if (check) {
-      const auto grey = io::to_gray(image);
-      const auto c = light::check_albedo(grey, io::to_gray(result.albedo), mesh, shadow, std::uint32_t(ground), std::uint32_t(object));
-      line["check"] = {
-          {"ground_shadow_over_sun_original", c.ground_shadow_original / c.ground_sun_original},
-          {"ground_shadow_over_sun_albedo", c.ground_shadow_albedo / c.ground_sun_albedo},
-          {"faces_shaded_over_sunlit_original", c.faces_shaded_original / c.faces_sunlit_original},
-          {"faces_shaded_over_sunlit_albedo", c.faces_shaded_albedo / c.faces_sunlit_albedo},
-          {"medians", {{"ground_shadow", {c.ground_shadow_original, c.ground_shadow_albedo}},
-                       {"ground_sun", {c.ground_sun_original, c.ground_sun_albedo}},
-                       {"faces_shaded", {c.faces_shaded_original, c.faces_shaded_albedo}},
-                       {"faces_sunlit", {c.faces_sunlit_original, c.faces_sunlit_albedo}}}},
-          {"pixels", {c.ground_shadow_px, c.ground_sun_px, c.faces_shaded_px, c.faces_sunlit_px}}};
+    std::vector<Image<float>> images;
+    std::vector<std::uint8_t> linearized;
+    std::vector<std::unique_ptr<sensor::Sensor>> sensors;
+    const Eigen::Vector3d toward_sun = scene.toward_sun_for(views.front(), frame);
+    for (const auto& view : views) {
+      if (view.image.empty()) fail(scene.views_path, view.name, "the view has no image");
+      bool linearize = false;
+      images.push_back(io::read_image_linear(view.image, encoding, &linearize));
+      linearized.push_back(linearize);
+      sensors.push_back(sensor::make_sensor(view, frame));
+      if (scene.toward_sun_for(view, frame).dot(toward_sun) < std::cos(M_PI / 180))
+        fail(scene.views_path, view.name, "its sun is more than 1 degree from " + views.front().name +
+                                              "'s: run the views under different suns apart");
     }
-    std::cout << line.dump() << std::endl;
+    const auto loaded = scene.read_mesh();
+    std::vector<light::AlbedoImage> inputs;
+    for (std::size_t k = 0; k < views.size(); ++k) inputs.push_back({&images[k], sensors[k].get()});
+    const Eigen::Vector3d up = frame ? frame->up() : Eigen::Vector3d::UnitZ();
+    const auto done = light::albedo_in_scene(*loaded->scene, inputs, toward_sun, up, model, rounds);
+    create_folders(out_dir);
+    for (std::size_t k = 0; k < views.size(); ++k) {
+      nlohmann::json line = write_albedo(out_dir, views[k].name, images[k], linearized[k], done.results[k], done.terms[k], model);
+      line["sky_view"] = sky_view;
+      line["terms"] = done.environment;
+      line["rounds"] = done.round_change;
+      if (check) line["check"] = check_json(images[k], done.results[k], loaded->mesh, done.shadows[k], ground, object);
+      std::cout << line.dump() << std::endl;
+    }
   });
 }

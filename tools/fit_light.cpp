@@ -8,6 +8,7 @@
 #include "common/tool_app.hpp"
 #include "io/views.hpp"
 #include "light/light.hpp"
+#include "light/scene_fit.hpp"
 #include "sensor/view_sensor.hpp"
 #include "sun/sun.hpp"
 #include "io/image.hpp"
@@ -31,7 +32,7 @@ int main(int argc, char** argv) {
   scene.add_views(app);
   app.add_option("--encoding", encoding, "image values: auto (8-bit files are sRGB), srgb or linear")
       ->check(cli::IsMember({"auto", "srgb", "linear"}));
-  scene.add_view(app, false, "the view to fit")->required();
+  scene.add_view(app, true, "a view to fit; several: one fit over all their pairs (one scene, one sun)")->required();
   scene.add_mesh(app);
   scene.add_sun(app);
   scene.add_frame(app, "the scene's frame file (the sun comes from the view's time there)");
@@ -43,44 +44,90 @@ int main(int argc, char** argv) {
   app.add_option("--block", options.block, "one pair per face and image block of this size (textured surfaces); 0: per face")
       ->check(cli::Range(0, 1024));
   app.add_option("--min-pixels", options.min_pixels, "sunlit and shady pixels a pair needs, each")->check(cli::Range(1, 1000000));
-  app.add_option("--band", options.band, "sunlit pixels within this many pixels of the shade pair with it")->check(cli::Range(2, 500));
+  std::string pairing = "region";
+  app.add_option("--pairs", pairing, "region (a face's shady pixels against its sunlit pixels near them: one albedo per\n"
+                 "surface) or edge (each shady pixel against the sunlit one nearest across the shadow's edge: textured ground)")
+      ->check(cli::IsMember({"region", "edge"}));
+  app.add_option("--band", options.band, "region: sunlit pixels this near the shade pair with it (0: 20); edge: the farthest\n"
+                 "a shady pixel's sunlit partner may be (0: 2 x gap + 3)")->check(cli::Range(0, 500));
   app.add_option("--gap", options.boundary_gap, "pixels left out either side of shadow edges")->check(cli::Range(0, 32));
+  light::SceneFitOptions scene_fit;
+  auto& terms = scene_fit.terms;
+  app.add_option("--sky", terms.sky, "the sky a point sees: none (the paper), up ((1 + n·up)/2) or rays (ray cast)")
+      ->check(cli::IsMember({"none", "up", "rays"}));
+  auto* bounces = app.add_option("--bounces", terms.bounces, "bounces of light off the model (0: none); needs --white")
+      ->check(cli::Range(0, 64));
+  app.add_option("--sky-rays", terms.rays, "rays per surface sample where the sky is partly hidden")->check(cli::Range(1, 65536));
+  app.add_option("--sky-spacing", terms.spacing, "surface samples this far apart (scene units; 0: about --sky-samples of them)")
+      ->check(cli::NonNegativeNumber);
+  app.add_option("--sky-samples", terms.target_samples, "surface samples over the model when --sky-spacing is 0")
+      ->check(cli::Range(1, 100000000));
+  auto* white = app.add_option("--white", terms.white,
+                               "image value of a white surface lit as sunlit open flat ground, one or per channel:\n"
+                               "(E_sun·cosθ1 + E_sky)/π times the camera's gain; the albedo is then a reflectance");
+  bounces->needs(white);
+  app.add_option("--rounds", scene_fit.rounds, "bounces: fits with bounced light after the first")->check(cli::Range(0, 20));
   app.add_option("-o,--output", output, "light file ('-' for stdout)");
   app.outputs({"-o"});
   return app.run(argc, argv, [&] {
     if (sunlit.size() != shady.size()) throw UsageError("give one --shady region for each --sunlit region");
+    options.pairing = pairing == "edge" ? light::Pairing::Edge : light::Pairing::Region;
+    if (terms.bounces > 0 && terms.sky == "none") terms.sky = "rays";  // bounced light without a sky would count it twice
     const auto frame = scene.read_frame();
-    const std::optional<io::View> view = scene.read_view();
-    if (view->image.empty()) fail(scene.views_path, view->name, "the view has no image");
+    const std::vector<io::View> views = scene.read_views();
+    if (!sunlit.empty() && views.size() != 1) throw UsageError("--sunlit/--shady regions are of one view: name one --view");
+    const auto loaded = scene.read_mesh();
     // The model is linear in light: undo a photo's sRGB encoding (8-bit files), leave radiances as they are.
     bool linearize = false;
-    const Image<float> image = io::read_image_linear(view->image, encoding, &linearize);
-    const auto loaded = scene.read_mesh();
-    const auto sensor = sensor::make_sensor(*view, frame);
-    const Eigen::Vector3d toward_sun = scene.toward_sun_for(*view, frame);
-    const Eigen::Vector3d up = frame ? frame->up() : Eigen::Vector3d::UnitZ();
-    const double cos_theta1 = up.dot(toward_sun);
-    std::vector<light::SamplePair> pairs;
-    std::string source = "regions";
-    if (!sunlit.empty()) {
-      for (std::size_t i = 0; i < sunlit.size(); ++i)
-        pairs.push_back(light::pair_from_regions(image, sunlit[i], shady[i]));
-    } else {
-      source = "item and shadow buffers";
-      const auto shadow = shadow::render_shadow_buffer(*loaded->scene, *sensor, toward_sun);
-      pairs = light::sample_pairs(image, loaded->mesh, shadow, up, options);
+    std::vector<Image<float>> images;
+    std::vector<std::unique_ptr<sensor::Sensor>> sensors;
+    const Eigen::Vector3d toward_sun = scene.toward_sun_for(views.front(), frame);
+    for (const auto& view : views) {
+      if (view.image.empty()) fail(scene.views_path, view.name, "the view has no image");
+      images.push_back(io::read_image_linear(view.image, encoding, &linearize));
+      sensors.push_back(sensor::make_sensor(view, frame));
+      if (scene.toward_sun_for(view, frame).dot(toward_sun) < std::cos(M_PI / 180))
+        fail(scene.views_path, view.name, "its sun is more than 1 degree from " + views.front().name +
+                                              "'s: fit views under different suns apart");
     }
-    const auto model = light::fit_light(pairs, cos_theta1, options);
-    nlohmann::json j = model.to_json();
-    j["view"] = view->name;
+    const Eigen::Vector3d up = frame ? frame->up() : Eigen::Vector3d::UnitZ();
+    nlohmann::json j;
+    std::vector<light::SamplePair> pairs;
+    if (!sunlit.empty()) {
+      for (std::size_t i = 0; i < sunlit.size(); ++i) pairs.push_back(light::pair_from_regions(images[0], sunlit[i], shady[i]));
+      auto model = light::fit_light(pairs, up.dot(toward_sun), options);
+      model.terms = terms;
+      j = model.to_json();
+      j["pairs_from"] = "regions";
+    } else {
+      std::vector<light::FitImage> fit_images;
+      for (std::size_t k = 0; k < images.size(); ++k) fit_images.push_back({&images[k], sensors[k].get()});
+      scene_fit.fit = options;
+      const auto fit = light::fit_light_in_scene(*loaded->scene, fit_images, toward_sun, up, scene_fit);
+      pairs = fit.pairs;
+      j = fit.model.to_json();
+      j["pairs_from"] = "item and shadow buffers";
+      j["rounds"] = fit.rounds;
+      j["environment"] = fit.environment;
+    }
+    j["view"] = views.front().name;
+    nlohmann::json names = nlohmann::json::array();
+    for (const auto& v : views) names.push_back(v.name);
+    j["views"] = names;
     j["linearized_srgb"] = linearize;
-    j["pairs_from"] = source;
     j["toward_sun"] = {toward_sun.x(), toward_sun.y(), toward_sun.z()};
     nlohmann::json samples = nlohmann::json::array();
-    for (const auto& p : pairs) samples.push_back({{"x", p.x}, {"y", p.y}, {"sun", p.sun}, {"shade", p.shade}});
+    for (const auto& p : pairs) {
+      nlohmann::json sample = {{"x", p.x}, {"y", p.y}, {"sun", p.sun}, {"shade", p.shade}};
+      if (terms.sky != "none") sample["visibility"] = {p.sun_visibility, p.shade_visibility};
+      if (!p.shade_from_sky.empty())
+        sample["bounced_per_unit_a_b"] = {{"sun", {p.sun_from_sky, p.sun_from_sun}}, {"shade", {p.shade_from_sky, p.shade_from_sun}}};
+      samples.push_back(sample);
+    }
     j["samples"] = samples;
-    for (const auto& c : model.channels)
-      if (c.a > 0.95) log("a = " + std::to_string(c.a) + ": overcast or no real shadow; b is small and the albedo is I / a");
+    for (const auto& c : j["channels"])
+      if (c["a"].get<double>() > 0.95) log("a = " + c["a"].dump() + ": overcast or no real shadow; b is small and the albedo is I / a");
+    for (const auto& note : j["notes"]) log("light fit: " + note.get<std::string>());
     TextOutput out(output);
     out.stream() << j.dump(2) << '\n';
     out.commit();

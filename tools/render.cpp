@@ -34,7 +34,7 @@ int main(int argc, char** argv) {
               "      --out-dir demo-out/movie");
   cli::SceneOptions scene;
   synth::RenderJob job;
-  std::string new_path, new_view, like, albedo_dir, light_path, truth, encoding = "linear", visibility = "depth";
+  std::string new_path, new_view, like, albedo_dir, light_path, truth, visibility = "depth";
   std::vector<double> ab;
   bool leave_one_out = false, sky_view = false;
   scene.add_views(app, true, "views file of the real images");
@@ -66,14 +66,19 @@ int main(int argc, char** argv) {
   app.add_flag("--source-bits", job.outputs.source_bits,
                "write the image in the sources' own container (8 or 16 bit codes, as they are stored: a 12-bit count\n"
                "stays a count; float if a source is float)")->excludes(bits);
-  app.add_option("--output-encoding", encoding, "linear (as computed) or srgb (encode 8/16-bit output for display)")
-      ->check(cli::IsMember({"linear", "srgb"}));
+  app.add_option("--output-encoding", job.output_encoding,
+                 "auto (a relit render of 8-bit photos is sRGB-encoded like them; otherwise the values as computed),\n"
+                 "linear (as computed) or srgb (encode 8/16-bit output for display)")
+      ->check(cli::IsMember({"auto", "linear", "srgb"}));
   app.add_option("--truth", truth, "ground-truth layers: depth,normal,face,object,shading,albedo,source,mask,samples,ground,\n"
                  "displacement (SENSOR views: against the same sensor without errors) or all (all but displacement)");
   app.add_flag("--previews", job.outputs.previews, "PNG previews of the ground-truth layers");
+  std::string depth_kind = "range";
+  app.add_option("--depth", depth_kind, "the depth layer: range (along each pixel's ray) or z (along the optical axis)")
+      ->check(cli::IsMember({"range", "z"}));
   app.add_option("--albedo-dir", albedo_dir, "relight: sources are DIR/NAME.albedo-filtered.tif (umbra-albedo)");
   auto* light = app.add_option("--light", light_path, "relight: light file (umbra-fit-light)");
-  app.add_option("--ab", ab, "relight: new a and b for every channel (u, v kept)")->expected(2)->needs(light);
+  app.add_option("--ab", ab, "relight: new a and b for every channel (the shade's v scaled with a, u kept)")->expected(2)->needs(light);
   scene.add_sun(app, "relight");
   scene.toward->needs(light);
   scene.sun->needs(light);
@@ -116,19 +121,25 @@ int main(int argc, char** argv) {
         job.pair_rows = pair_axis == "y";
       }
     }
-    job.outputs.srgb = encoding == "srgb";
     job.render.layers = synth::Layers::parse(truth);
+    job.render.layers.depth_along_axis = depth_kind == "z";
+    if (depth_kind == "z" && !job.render.layers.depth) throw UsageError("--depth z is the depth layer's kind: ask for it with --truth depth");
     if (!job.compare_with.empty() || leave_one_out) job.render.layers.mask = job.render.layers.object = true;
     job.render.selection.visibility = visibility == "face" ? synth::Visibility::Face : synth::Visibility::FaceOrDepth;
     if (albedo_dir.empty() != light_path.empty()) throw UsageError("relighting needs both --albedo-dir and --light");
     if (!light_path.empty()) {
       synth::Relight r;
       r.light = light::LightModel::read(light_path);
+      // New a and b: the shade's ambient slope v changes with a (u, the light that does not depend on the albedo,
+      // is kept), so that shade and sun stay one light.
       if (!ab.empty())
-        for (auto& c : r.light.channels) c.a = ab[0], c.b = ab[1];
+        for (auto& c : r.light.channels) {
+          c.v = c.a > 0 ? c.v * ab[0] / c.a : ab[0];
+          c.a = ab[0], c.b = ab[1];
+        }
       const io::View& lit = job.target ? *job.target : sequence ? job.sequence.front() : job.real.front();
       r.toward_sun = scene.toward_sun_for(lit, job.frame);
-      r.sky_view = sky_view;
+      if (sky_view && r.light.terms.sky == "none") r.light.terms.sky = "up";
       r.up = scene.up_or_default(job.frame);
       job.render.relight = r;
       job.image_of = [albedo_dir](const io::View& v) { return io::ViewFiles(albedo_dir, v.name).albedo_filtered(); };

@@ -48,7 +48,7 @@ Image<T> read_as(const std::string& path, OIIO::TypeDesc type) {
 
 template <typename T>
 void write_as(const std::string& path, const Image<T>& image, OIIO::TypeDesc type, OIIO::TypeDesc stored,
-              int png_compression = 6) {
+              int png_compression = 6, const std::string& description = "") {
   if (image.width <= 0 || image.height <= 0) fail(path, "", "refusing to write an empty image");
   AtomicFile file(path);
   auto out = OIIO::ImageOutput::create(path);
@@ -58,6 +58,7 @@ void write_as(const std::string& path, const Image<T>& image, OIIO::TypeDesc typ
   spec.attribute("png:compressionLevel", png_compression);
   // OIIO stamps TIFFs with the current time unless told otherwise; the same command must give the same bytes.
   spec.attribute("DateTime", reproducible_timestamp());
+  if (!description.empty()) spec.attribute("ImageDescription", description);
   // The image libraries' messages leave out the system's reason (a full disk, a size limit): errno keeps it.
   errno = 0;
   auto reason = [&] { return out->geterror() + system_reason(); };
@@ -199,6 +200,12 @@ Image<float> to_gray(const Image<float>& image) {
 
 void write_image(const std::string& path, const Image<float>& image) {
   write_as(path, image, OIIO::TypeDesc::FLOAT, OIIO::TypeDesc::FLOAT);
+}
+void write_image(const std::string& path, const Image<float>& image, const std::string& description) {
+  write_as(path, image, OIIO::TypeDesc::FLOAT, OIIO::TypeDesc::FLOAT, 6, description);
+}
+void write_image(const std::string& path, const Image<std::uint32_t>& image, const std::string& description) {
+  write_as(path, image, OIIO::TypeDesc::UINT32, OIIO::TypeDesc::UINT32, 6, description);
 }
 void write_image(const std::string& path, const Image<std::uint32_t>& image) {
   write_as(path, image, OIIO::TypeDesc::UINT32, OIIO::TypeDesc::UINT32);

@@ -39,6 +39,9 @@ Image<float> to_gray(const Image<float>& image);
 void write_image(const std::string& path, const Image<float>& image);
 void write_image(const std::string& path, const Image<std::uint32_t>& image);
 void write_image(const std::string& path, const Image<double>& image);  // float64 TIFF: coordinates
+// With what the values mean in the file's own metadata (TIFF ImageDescription): ground-truth layers.
+void write_image(const std::string& path, const Image<float>& image, const std::string& description);
+void write_image(const std::string& path, const Image<std::uint32_t>& image, const std::string& description);
 void write_image(const std::string& path, const Image<std::uint8_t>& image);
 // A picture for eyes only (overlays): PNG at zlib level 1, which writes a 6 Mpixel photo in half the time for
 // files 8% larger.

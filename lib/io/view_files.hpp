@@ -38,6 +38,8 @@ class ViewFiles {
   std::string out_of_range() const { return base_ + ".out-of-range.png"; }
   std::string original_preview() const { return base_ + ".original.png"; }
   std::string albedo_preview() const { return base_ + ".albedo.png"; }
+  std::string sky_visibility() const { return base_ + ".sky.tif"; }   // the light's terms: V per pixel
+  std::string bounced() const { return base_ + ".bounced.tif"; }      // and B = a·from_sky + b·from_sun
   // umbra-render --leave-one-out
   std::string render() const { return base_ + ".png"; }
 

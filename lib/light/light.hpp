@@ -22,23 +22,68 @@ struct ChannelLight {
   bool single_albedo = false;   // the pairs span too little albedo to separate u from v: u fixed at 0
 };
 
+// Which terms the model has beyond the paper's, so that the albedo and the render use the light as it was fitted.
+struct LightTerms {
+  // The share of the sky a point sees, which scales the ambient terms: "none" (1, the paper), "up" ((1 + n·up)/2,
+  // an open tilted plane), "rays" (ray cast over the hemisphere: sky_field.hpp).
+  std::string sky = "none";
+  int bounces = 0;              // of light off the model (interreflection.hpp); needs `white`
+  int rays = 64;                // per surface sample, where the sky is partly hidden
+  double spacing = 0;           // of the surface samples (scene units); 0: about target_samples over the model
+  std::size_t target_samples = 200000;
+  // The image value of a white Lambertian surface lit as sunlit open horizontal ground, per channel (or one for
+  // all): (E_sun·cosθ1 + E_sky) / π times the camera's gain. With it the albedo is a reflectance in [0, 1], and
+  // the light bounced off a surface can be had from its albedo. Empty: unknown (albedo relative to sunlit ground).
+  std::vector<double> white;
+  bool needs_field() const { return sky == "rays" || bounces > 0; }
+  double white_of(std::size_t c) const { return white.empty() ? 1.0 : white[white.size() == 1 ? 0 : c]; }
+  nlohmann::json to_json() const;
+  static LightTerms from_json(const nlohmann::json& j, const std::string& where);
+};
+
 struct LightModel {
   double cos_theta1 = 0;  // cosine of the sun's incidence on horizontal surfaces
   std::vector<ChannelLight> channels;
+  LightTerms terms;
+  std::vector<std::string> notes;  // what the fit fell back to, and why
   nlohmann::json to_json() const;
   static LightModel from_json(const nlohmann::json& j, const std::string& where);
   static LightModel read(const std::string& path);
 };
 
-// One pair: median intensity of sunlit and of shady pixels of one surface close together (same albedo).
+// What the terms beyond the paper's give at each pixel of an image (environment.hpp): the sky visibility V, and the
+// bounced light per unit a and unit b (channels), B = a·from_sky + b·from_sun. Empty images: the term is off.
+struct PixelTerms {
+  Image<float> visibility;
+  Image<float> from_sky, from_sun;
+  double visibility_at(int x, int y) const { return visibility.pixels.empty() ? 1.0 : double(visibility.at(x, y)); }
+  double bounce_at(int x, int y, int c, const ChannelLight& l) const {
+    return from_sky.pixels.empty() ? 0.0 : l.a * from_sky.at(x, y, c) + l.b * from_sun.at(x, y, c);
+  }
+};
+
+// One pair: median intensity of sunlit and of shady pixels of one surface close together (same albedo), and the
+// medians of the extra terms on each side (1 and 0 without them).
 struct SamplePair {
   std::vector<double> sun, shade;  // per channel
   int x = 0, y = 0;                // where (centre of the shady pixels)
+  double sun_visibility = 1, shade_visibility = 1;
+  double sun_cos = NAN;            // the sunlit side's cosθ; NaN: cosθ1 (horizontal)
+  std::vector<double> sun_from_sky, sun_from_sun, shade_from_sky, shade_from_sun;  // per channel; empty: none
 };
 
+// How sunlit and shady pixels of one surface are paired: Region, the paper's (a face's shady pixels against its
+// sunlit pixels near them: for surfaces of one albedo, and blurred images whose shade brightens near its edge),
+// or Edge (each shady pixel against the sunlit pixel nearest across the shadow's edge: textured ground).
+enum class Pairing { Region, Edge };
+
 struct FitOptions {
+  Pairing pairing = Pairing::Region;
   double horizontal_deg = 10;  // faces within this of horizontal count as horizontal
-  int band = 20;               // sunlit pixels within this many pixels of the shade pair with it
+  // Region: sunlit pixels within this many pixels of the shade pair with it (0: 20). Edge: a shady pixel pairs
+  // with the nearest clean sunlit pixel across the edge within this many pixels (0: 2·boundary_gap + 3, the
+  // nearest that clean pixels of both kinds can be, and 2 more).
+  int band = 0;
   int block = 0;               // 0: one pair per face; else one per face and image block of this size
   int min_pixels = 50;         // of each kind on a face
   int boundary_gap = 4;        // pixels dropped either side of a shadow edge (penumbra: 0.5 deg of sun over 200 m)
@@ -53,16 +98,21 @@ struct FitOptions {
 // sunlit pixels next to them, away from shadow edges.
 std::vector<SamplePair> sample_pairs(const Image<float>& image, const mesh::TriangleMesh& mesh,
                                      const shadow::ShadowBuffer& shadow,
-                                     const Eigen::Vector3d& up, const FitOptions& options);
+                                     const Eigen::Vector3d& up, const FitOptions& options,
+                                     const PixelTerms* terms = nullptr);
 
-// a and b from the pairs' overall ratio; u and v from a robust line through them. Throws umbra::Error on a
-// grazing sun (cosθ1 < 0.02), without pairs, or where a shady surface is as bright as a sunlit one.
+// a and b from the pairs' ratios (each solved with its own sky visibility and bounced light); u and v from a
+// robust line through them, which falls back to u = 0, v = a (noted in the model) where the line is not
+// determined or its slope is not positive. Throws umbra::Error on a grazing sun (cosθ1 < 0.02), without pairs, or
+// where a shady surface is as bright as a sunlit one.
 LightModel fit_light(const std::vector<SamplePair>& pairs, double cos_theta1, const FitOptions& options);
 
 // The model forward, the inverse of pseudo_albedo for one pixel and channel: the intensity of albedo A lit
-// (δ·cosθ > 0) or in shade, with `sky_view` the share of the sky the face sees (1 without the sky-view term).
-inline double intensity_of(const ChannelLight& l, double albedo, bool in_shade, double delta_cos, double sky_view) {
-  return in_shade ? l.u + l.v * sky_view * albedo : albedo * (l.a * sky_view + l.b * delta_cos);
+// (δ·cosθ > 0) or in shade, with `sky_view` the share of the sky the face sees (1 without the sky term) and
+// `bounced` the light bounced onto it (0 without interreflection).
+inline double intensity_of(const ChannelLight& l, double albedo, bool in_shade, double delta_cos, double sky_view,
+                           double bounced = 0) {
+  return in_shade ? l.u + albedo * (l.v * sky_view + bounced) : albedo * (l.a * sky_view + l.b * delta_cos + bounced);
 }
 
 struct AlbedoResult {
@@ -72,11 +122,11 @@ struct AlbedoResult {
   double low = 0, high = 0;           // the normal range (per all channels)
 };
 
-// A = I / (a + b·δ·cosθ) where lit or without model, (I - u) / v in shade (attached or cast). With sky_view, the
-// ambient terms are scaled by the share of the sky a tilted face sees, V = (1 + n·up) / 2 (isotropic sky; 1 on
-// the horizontal surfaces the coefficients were fitted on), which the paper's model leaves out.
+// A = I / (a·V + b·δ·cosθ + B) where lit or without model, (I - u) / (v·V + B) in shade (attached or cast), over
+// the white level where the light has one (a reflectance). V and B are the terms' (1 and 0 without): `terms`
+// where the light's terms need a sky field, else V = (1 + n·up)/2 for the sky term "up".
 AlbedoResult pseudo_albedo(const Image<float>& image, const shadow::ShadowBuffer& shadow, const LightModel& light,
-                           bool sky_view = false);
+                           const PixelTerms* terms = nullptr);
 
 // The real check of a pseudo-albedo image: medians of one object's cast-shadow pixels against its sunlit pixels
 // next to them (inside the window around the predicted shadow, away from shadow edges), in the original and in

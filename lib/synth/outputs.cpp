@@ -1,5 +1,7 @@
 #include "synth/outputs.hpp"
 
+#include <functional>
+
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -137,7 +139,8 @@ void write_geometry_layers(LayerWriter& w, const RenderResult& r, const Layers& 
   if (L.depth) {
     const std::string p = w.layer("depth");
     if (o.rpc) geo::write_rpc_tiff(p, r.depth, *o.rpc, NAN);
-    else io::write_image(p, r.depth);
+    else io::write_image(p, r.depth, L.depth_along_axis ? "umbra depth: z along the camera's optical axis (scene units), NaN: no model"
+                                                        : "umbra depth: range along each pixel's ray from the sensor (scene units), NaN: no model");
     w.preview("depth", stretched(r.depth));
   }
   if (L.normal) {
@@ -148,11 +151,11 @@ void write_geometry_layers(LayerWriter& w, const RenderResult& r, const Layers& 
     w.preview("normal", n);
   }
   if (L.face) {
-    io::write_image(w.layer("face"), r.face);
+    io::write_image(w.layer("face"), r.face, "umbra face: face index + 1 of the mesh (0: no model)");
     w.preview("face", coloured(r.face));
   }
   if (L.object) {
-    io::write_image(w.layer("object"), r.object);
+    io::write_image(w.layer("object"), r.object, "umbra object: object id + 1 of the mesh (0: no model)");
     w.preview("object", coloured(r.object));
   }
   if (!r.ground.pixels.empty()) io::write_image(w.layer("ground"), r.ground);
@@ -170,7 +173,7 @@ void write_geometry_layers(LayerWriter& w, const RenderResult& r, const Layers& 
   }
 }
 
-void write_light_layers(LayerWriter& w, const RenderResult& r, const Layers& L) {
+void write_light_layers(LayerWriter& w, const RenderResult& r, const Layers& L, bool relit) {
   if (L.shading) {
     io::write_image(w.layer("cos_incidence"), r.cos_incidence);
     io::write_image(w.layer("shadow_mask"), r.shadow_mask);
@@ -180,7 +183,9 @@ void write_light_layers(LayerWriter& w, const RenderResult& r, const Layers& L) 
     w.preview("shadow", s);
   }
   if (L.albedo) {
-    io::write_image(w.layer("albedo"), r.albedo);
+    io::write_image(w.layer("albedo"), r.albedo,
+                    relit ? "umbra albedo: the pseudo-albedo mapped onto the model, before the new light"
+                          : "umbra albedo: the sources' values mapped onto the model (the photos' own light, not an albedo)");
     w.preview("albedo", stretched(r.albedo));
   }
   if (L.source) {
@@ -222,7 +227,7 @@ nlohmann::json write_outputs(const std::string& path, const RenderResult& r, con
   nlohmann::json out = {{"image", path}, {"layers", nlohmann::json::object()}, {"previews", nlohmann::json::object()}};
   LayerWriter writer(path, o, out);
   write_geometry_layers(writer, r, L, o);
-  write_light_layers(writer, r, L);
+  write_light_layers(writer, r, L, o.relit);
   // The image last: a run killed before the end leaves no image, so make (whose target it is) renders again.
   Image<float> image = r.image;
   if (o.srgb && bits != 32) io::linear_to_srgb(image);
@@ -293,7 +298,8 @@ struct WarpedBaseline {
 // surface from the nearest direction, its pixels carried to the target's through the model (each target pixel's
 // surface point projected into it), with no visibility test and no change of light: the source as it is.
 std::optional<WarpedBaseline> warped_baseline(const raycast::Scene& scene, const SourceSet& sources,
-                                              const sensor::Sensor& target, const Image<std::uint8_t>& use, int channels) {
+                                              const sensor::Sensor& target, const Image<std::uint8_t>& use, int channels,
+                                              const std::function<Image<float>(const Source&)>& photo_of) {
   const int w = use.width, h = use.height;
   auto surface_point = [&](int x, int y) -> std::optional<std::pair<Eigen::Vector3d, Eigen::Vector3d>> {
     const auto ray = target.ray({x + 0.5, y + 0.5});
@@ -323,13 +329,14 @@ std::optional<WarpedBaseline> warped_baseline(const raycast::Scene& scene, const
   if (!best.source) return std::nullopt;
   best.angle_deg = std::acos(std::clamp(best_cos, -1.0, 1.0)) * 180 / M_PI;
   best.image = Image<float>(w, h, channels, NAN);
+  const Image<float> photo = photo_of(*best.source);
   tbb::parallel_for(0, h, [&](int y) {
     for (int x = 0; x < w; ++x) {
       if (!use.at(x, y)) continue;
       const auto p = surface_point(x, y);
       const auto pixel = p ? best.source->sensor->project(p->first) : std::nullopt;
       if (!pixel) continue;
-      for (int c = 0; c < channels; ++c) best.image.at(x, y, c) = raw_bilinear(best.source->image, *pixel, c);
+      for (int c = 0; c < channels; ++c) best.image.at(x, y, c) = raw_bilinear(photo, *pixel, c);
     }
   });
   return best;
@@ -338,7 +345,13 @@ std::optional<WarpedBaseline> warped_baseline(const raycast::Scene& scene, const
 }  // namespace
 
 nlohmann::json compare_with_view(const RenderResult& r, const io::View& view, const SourceSet& sources,
-                                 const sensor::Sensor& target, const raycast::Scene& scene, bool srgb) {
+                                 const sensor::Sensor& target, const raycast::Scene& scene, bool srgb,
+                                 const std::function<std::string(const std::string&)>& photo_path) {
+  // The baseline is a photo as it is: a relit render's sources hold pseudo-albedo, so its photo is read again.
+  auto photo_of = [&](const Source& s) {
+    const std::string path = photo_path ? photo_path(s.name) : "";
+    return path.empty() ? s.image : io::read_image_float(path);
+  };
   const mesh::TriangleMesh& mesh = scene.mesh();
   if (view.image.empty()) fail(view.name, "", "--compare needs a view with an image");
   if (r.mask.pixels.empty() || r.object.pixels.empty()) throw Error("compare: the render has no mask or object layer");
@@ -367,16 +380,16 @@ nlohmann::json compare_with_view(const RenderResult& r, const io::View& view, co
   for (const Source* s : sources) {
     const auto* c = dynamic_cast<const sensor::CentralSensor*>(s->sensor.get());
     if (!central || !c || s->image.width != real.width || s->image.height != real.height ||
-        s->image.channels != real.channels)
+        s->image.channels != real.channels || (photo_path && photo_path(s->name).empty()))
       continue;
     const double d = (c->centre() - central->centre()).norm();
     if (d < best) best = d, nearest = s;
   }
   if (nearest) {
-    out["baseline"] = agreement_json(compare_images(nearest->image, real, use, bits));
+    out["baseline"] = agreement_json(compare_images(photo_of(*nearest), real, use, bits));
     out["baseline"]["photo"] = nearest->name;
     out["baseline"]["centre_distance"] = best;
-  } else if (const auto warped = warped_baseline(scene, sources, target, use, real.channels)) {
+  } else if (const auto warped = warped_baseline(scene, sources, target, use, real.channels, photo_of)) {
     Image<std::uint8_t> covered = use;
     for (std::size_t i = 0; i < covered.pixels.size(); ++i)
       covered.pixels[i] = covered.pixels[i] && warped->image.pixels[i * std::size_t(real.channels)] ==

@@ -2,6 +2,7 @@
 // What umbra-render writes and checks: the image (8/16-bit or float, sRGB-encoded on request, a GeoTIFF with
 // RPC for an RPC camera), the ground-truth layers beside it with PNG previews, and the comparison of a render
 // with a real image against the baseline of the nearest real photo as it is.
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -20,6 +21,7 @@ struct OutputOptions {
   bool srgb = false;   // encode 8/16-bit output with the sRGB transfer function
   bool previews = false;
   std::optional<camera::RpcCoefficients> rpc;  // the new view's RPC, stored in its float TIFFs
+  bool relit = false;  // the render has a new light (its albedo layer is a pseudo-albedo)
 };
 
 // `path`'s extension picks the format; layers go to the same name with .depth.tif, .normal.tif, .face.tif,
@@ -45,7 +47,10 @@ nlohmann::json render_report(const RenderResult& result, const sensor::Sensor& t
 // pushbroom, another size), the source that sees the surface from the nearest direction carried onto the target's
 // pixels through the model, with no visibility test and no change of light. Needs the mask and object layers. `srgb`: the render
 // is linear light and the real image sRGB-encoded (a photo): the render is encoded before the comparison.
+// `photo_path`: a source's photo by name, where the sources' pixels are not the photos (relighting maps
+// pseudo-albedo): the baseline is always a photo as it is.
 nlohmann::json compare_with_view(const RenderResult& result, const io::View& view, const SourceSet& sources,
-                                 const sensor::Sensor& target, const raycast::Scene& scene, bool srgb = false);
+                                 const sensor::Sensor& target, const raycast::Scene& scene, bool srgb = false,
+                                 const std::function<std::string(const std::string&)>& photo_path = {});
 
 }  // namespace umbra::synth

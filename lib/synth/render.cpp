@@ -50,7 +50,7 @@ struct Sample {
   bool hit = false;
   std::uint32_t face = 0;
   double range = NAN;
-  Eigen::Vector3d normal = Eigen::Vector3d::Zero();
+  Eigen::Vector3d normal = Eigen::Vector3d::Zero(), point = Eigen::Vector3d::Zero();
   std::array<float, kMaxChannels> colour{}, albedo{};
   int source = -1;
   Eigen::Vector2d source_pixel{NAN, NAN};
@@ -119,6 +119,7 @@ class Evaluator {
     s.hit = true;
     s.face = hit.face;
     s.range = hit.distance;
+    s.point = x;
     s.normal = hit.geometric_normal.dot(direction) > 0 ? -hit.geometric_normal : hit.geometric_normal;
     s.mask = 0;
     const auto& sel = options_.selection;
@@ -170,10 +171,22 @@ class Evaluator {
     }
     const bool in_shade = s.shade != shadow::kLit;
     const double cosine = s.normal.dot(r.toward_sun);
-    const double view = r.sky_view ? (1 + s.normal.dot(r.up.normalized())) / 2 : 1.0;
+    const auto& terms = r.light.terms;
+    double view = 1.0;
+    std::array<float, kMaxChannels> from_sky{}, from_sun{};
+    if (r.environment) {
+      view = r.environment->visibility(s.face, s.point, s.normal);
+      if (r.environment->bounce()) r.environment->bounced(s.face, s.point, from_sky.data(), from_sun.data());
+    } else if (terms.sky == "up") {
+      view = (1 + s.normal.dot(r.up.normalized())) / 2;
+    }
     for (int c = 0; c < channels_; ++c) {
       const auto& l = r.light.channels[r.light.channels.size() == 1 ? 0 : std::size_t(c)];
-      s.colour[c] = float(light::intensity_of(l, s.albedo[c], in_shade, in_shade ? 0 : cosine, view));
+      const int b = r.environment && r.environment->channels() > c ? c : 0;
+      const double bounced = l.a * from_sky[std::size_t(b)] + l.b * from_sun[std::size_t(b)];
+      // The sources hold reflectance where the light has a white level: back to image values.
+      const double albedo = s.albedo[c] * terms.white_of(std::size_t(c));
+      s.colour[c] = float(light::intensity_of(l, albedo, in_shade, in_shade ? 0 : cosine, view, bounced));
     }
   }
 
@@ -215,6 +228,9 @@ void check_options(const FaceDefaults& defaults, const RenderOptions& options) {
     if (n != 1 && int(n) != defaults.channels)
       throw Error("render: the light has " + std::to_string(n) + " channels, the sources " +
                   std::to_string(defaults.channels));
+    if (options.relight->light.terms.needs_field() && !options.relight->environment)
+      throw Error("render: the light's terms (sky " + options.relight->light.terms.sky + ", " +
+                  std::to_string(options.relight->light.terms.bounces) + " bounces) need their sky field");
     const Eigen::Vector3d& sun = options.relight->toward_sun;
     if (!sun.allFinite() || std::abs(sun.norm() - 1) > 1e-9)
       throw Error("render: the direction toward the sun must be a finite unit vector");

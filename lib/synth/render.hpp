@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/image.hpp"
+#include "light/environment.hpp"
 #include "light/light.hpp"
 #include "raycast/scene.hpp"
 #include "sensor/sensor.hpp"
@@ -19,17 +20,20 @@ namespace umbra::synth {
 
 struct Relight {
   Eigen::Vector3d toward_sun;  // unit, scene frame
-  light::LightModel light;     // a, b, u, v per channel (or one for all)
-  bool sky_view = false;       // the ambient terms scaled by (1 + n·up)/2, as umbra-albedo --sky-view
+  light::LightModel light;     // a, b, u, v per channel (or one for all), and the terms beyond the paper's
+  // The sky visibility and bounced light under this sun, where the light's terms need a sky field (its albedo
+  // from the sources, set_sun() with toward_sun); the sky term "up" needs only `up`.
+  const light::Environment* environment = nullptr;
   Eigen::Vector3d up{0, 0, 1};
   double relative_offset = 1e-5;  // of the shadow rays (shadow_buffer.hpp)
 };
 
 // Ground-truth layers; only those asked for are computed and kept. All come from the pixel-centre ray.
 struct Layers {
-  bool depth = false;    // range along the ray (float, NaN where no model)
+  bool depth = false;    // range along the ray (float, NaN where no model), or z with depth_along_axis
+  bool depth_along_axis = false;  // the depth layer holds z (along the optical axis) instead of the range
   bool normal = false;   // unit normal facing the viewer (3 floats)
-  bool face = false;     // face index + 1 (0 = no model)
+  bool face = false;     // face index + 1 (0 = no model): 0 stays "nothing" in integer images
   bool object = false;   // object id + 1 (0 = no model)
   bool shading = false;  // cosθ of the new sun (float) and shadow mask (shadow::Mask)
   bool albedo = false;   // the mapped value before the light (channels of the image)

@@ -1,6 +1,9 @@
 #include "synth/render_job.hpp"
 
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
+#include <filesystem>
 #include <chrono>
 
 #include "core/atomic_file.hpp"
@@ -112,11 +115,54 @@ int container_bits(const RenderJob& job, const SourceSet& used) {
   return bits;
 }
 
+// Whether the image is written sRGB-encoded (RenderJob::output_encoding).
+bool output_srgb(const RenderJob& job, const std::string& path, int bits) {
+  const std::string ext = std::filesystem::path(path).extension().string();
+  const bool integer = bits ? bits != 32 : ext == ".png";
+  if (job.output_encoding == "srgb") return integer;
+  if (job.output_encoding != "auto" || !job.render.relight || !integer) return false;
+  for (const io::View& v : job.real)
+    if (!v.image.empty() && io::integer_bits(v.image) != 8) return false;
+  return true;
+}
+
+// The depth layer as z along the optical axis (after the truth that needs the range has been had from it);
+// NaN for sensors without an axis.
+void depth_to_axial(const sensor::Sensor& target, Image<float>& depth) {
+  tbb::parallel_for(0, depth.height, [&](int y) {
+    for (int x = 0; x < depth.width; ++x) {
+      float& d = depth.at(x, y);
+      if (!std::isfinite(d)) continue;
+      const auto ray = target.ray({x + 0.5, y + 0.5});
+      const auto z = ray ? target.axial_depth(*ray, d) : std::nullopt;
+      d = z ? float(*z) : NAN;
+    }
+  });
+}
+
+// The sky field and the light bounced under the new sun, where the relight's terms need them: the reflectance on
+// the model from the sources (pseudo-albedo images, reflectances when the light has a white level).
+std::optional<light::Environment> relight_environment(const raycast::Scene& scene, const RenderJob& job,
+                                                      const std::vector<Source>& sources, StageLog& stages) {
+  if (!job.render.relight || !job.render.relight->light.terms.needs_field()) return std::nullopt;
+  const Relight& r = *job.render.relight;
+  stages.start("sky field and bounced light");
+  std::optional<light::Environment> environment;
+  environment.emplace(scene, r.light.terms, r.up);
+  if (environment->wants_bounce()) {
+    std::vector<light::AlbedoView> views;
+    for (const Source& s : sources) views.push_back({s.sensor.get(), &s.image, &s.buffer.ids, 1.0});
+    environment->set_albedo(views, sources.front().image.channels);
+    environment->set_sun(r.toward_sun);
+  }
+  return environment;
+}
+
 // One render of `view` from the sources that reach it, written and reported.
 nlohmann::json render_target(const raycast::Scene& scene, const RenderJob& job, const io::View& view,
                              const sensor::Sensor& target, const std::vector<Eigen::Vector3d>& points,
                              std::vector<Source>& sources, const std::vector<std::string>& left_out, StageLog& stages,
-                             std::optional<PreparedSources>& prepared) {
+                             std::optional<PreparedSources>& prepared, const light::Environment* environment) {
   const bool leave_one_out = !job.target && job.sequence.empty();
   const bool single = job.target.has_value();
   std::vector<std::string> unused = left_out;
@@ -137,6 +183,7 @@ nlohmann::json render_target(const raycast::Scene& scene, const RenderJob& job, 
   if (!job.transforms_path.empty() && single) write_transforms(job.transforms_path, transforms);
   stages.start("render");
   RenderOptions options = job.render;
+  if (options.relight) options.relight->environment = environment;
   const bool points_wanted = options.layers.ground || options.layers.displacement;
   options.layers.depth |= points_wanted || job.pair.has_value();  // the ground points and the pair truth come from it
   auto result = render_view(scene, target, used, defaults, options);
@@ -163,9 +210,12 @@ nlohmann::json render_target(const raycast::Scene& scene, const RenderJob& job, 
     stages.start("sensor noise");
     add_sensor_noise(result.image, job.noise, view.name);
   }
+  if (options.layers.depth_along_axis && !result.depth.pixels.empty()) depth_to_axial(target, result.depth);
   stages.start("write");
   OutputOptions out_options = job.outputs;
+  out_options.relit = job.render.relight.has_value();
   if (out_options.source_bits) out_options.bits = container_bits(job, used);
+  out_options.srgb = output_srgb(job, output_path_of(job, view), out_options.bits);
   if (view.rpc) out_options.rpc = view.rpc->image_coefficients(view.rpc_image_shift);
   std::optional<sensor::RpcFit> rpc_fit;
   if (view.platform_camera && job.frame && job.frame->georeferenced() && job.frame->cartesian()) {
@@ -175,6 +225,8 @@ nlohmann::json render_target(const raycast::Scene& scene, const RenderJob& job, 
   }
   const auto written = write_outputs(output_path_of(job, view), result, job.render.layers, out_options);
   nlohmann::json report = render_report(result, target, view, used, unused, job.render.relight.has_value(), written);
+  if (environment) report["light_terms"] = environment->report();
+  report["output_encoding"] = out_options.srgb ? "srgb" : "as computed";
   if (rpc_fit) report["rpc_fit"] = rpc_fit->json();
   if (pair)
     report["pair"] = {{"with", job.pair->name}, {"visible", pair->visible}, {"hidden", pair->hidden},
@@ -182,7 +234,9 @@ nlohmann::json render_target(const raycast::Scene& scene, const RenderJob& job, 
   const std::string compare_name = leave_one_out ? view.name : single ? job.compare_with : "";
   if (!compare_name.empty()) {
     stages.start("compare");
-    report["compare"] = compare_with_view(result, real_view(job, compare_name), used, target, scene, job.outputs.srgb);
+    std::function<std::string(const std::string&)> photo_path;
+    if (job.render.relight) photo_path = [&job](const std::string& name) { return real_view(job, name).image; };
+    report["compare"] = compare_with_view(result, real_view(job, compare_name), used, target, scene, out_options.srgb, photo_path);
   }
   if (job.stats && single) report["stats"] = stages.json();
   return report;
@@ -218,6 +272,7 @@ nlohmann::json run_render_job(const raycast::Scene& scene, RenderJob job, const 
   const auto image_of = job.image_of ? job.image_of : [](const io::View& v) { return v.image; };
   std::vector<Source> sources = load_sources(scene, candidates, job.frame, image_of, points, job.source_buffers, left_out);
   if (sources.empty()) fail(job.real_views_path, "", "no real image can see what the new view sees");
+  const std::optional<light::Environment> environment = relight_environment(scene, job, sources, stages);
   nlohmann::json summary = {{"leave_one_out", nlohmann::json::array()}};
   std::vector<double> nccs, baselines;
   Progress progress(leave_one_out ? "leave-one-out renders" : sequence ? "sequence" : "render", targets.size(), "views");
@@ -225,7 +280,8 @@ nlohmann::json run_render_job(const raycast::Scene& scene, RenderJob job, const 
   std::optional<PreparedSources> prepared;
   for (std::size_t t = 0; t < targets.size(); ++t) {
     const nlohmann::json report =
-        render_target(scene, job, targets[t], *target_sensors[t], target_points[t], sources, left_out, stages, prepared);
+        render_target(scene, job, targets[t], *target_sensors[t], target_points[t], sources, left_out, stages, prepared,
+                      environment ? &*environment : nullptr);
     if (report.contains("compare")) {
       nccs.push_back(report["compare"]["render"]["ncc"]);
       if (report["compare"]["baseline"].is_object()) baselines.push_back(report["compare"]["baseline"]["ncc"]);

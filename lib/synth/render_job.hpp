@@ -38,6 +38,10 @@ struct RenderJob {
   std::string normalisation = "affine";
   std::string transforms_path;        // where the normalisation's transforms go (one target)
   bool stats = false;
+  // "auto": a relit render of photos (8-bit sources, which umbra-albedo decoded from sRGB) is sRGB-encoded again
+  // in 8/16-bit outputs, like its photos; a render under the sources' own light keeps their values as they are.
+  // "linear": as computed. "srgb": encoded (8/16-bit outputs).
+  std::string output_encoding = "auto";
   OutputOptions outputs;
   RenderOptions render;
 };

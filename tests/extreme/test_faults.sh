@@ -11,13 +11,14 @@ cd "$src"  # the pipelines name each other relative to the project's root
 fail() { echo "FAILED: $*" >&2; exit 1; }
 demo() { local dir=$1; shift; make -s -f pipelines/sample.mk BIN="$bin" OUT="$dir" "$@"; }
 
-# A file as it can be compared across runs: JSON without timings, memory and the run's own folder; HTML only
-# whole or not (its timings differ); anything else byte for byte.
+# A file as it can be compared across runs: JSON without timings, memory and the run's own folder; HTML and
+# tables of timings only whole or not (their timings differ); anything else byte for byte.
 comparable() {  # FILE RUN_DIR
   case $1 in
     *.json | *.jsonl)
       sed "s|$2|RUN|g" "$1" | jq -S 'walk(if type == "object" then with_entries(select(.key | test("seconds|rss|mib|time|timing") | not)) else . end)' ;;
     *.html) tail -c 200 "$1" | grep -c '</html>' ;;
+    */cost.md) grep -c '^| ' "$1" ;;  # a table of timings: whole, its numbers differ
     *) md5sum < "$1" ;;
   esac
 }

@@ -10,6 +10,7 @@ fail() { echo "FAILED: $*" >&2; exit 1; }
 rm -rf "$scratch"; mkdir -p "$scratch/root"
 root=$scratch/root
 ln -s "$src/samples" "$root/samples"
+ln -s "$src/tests" "$root/tests"  # the light reference's renders (tests/data/light-reference)
 have_data=0
 if [ -d "$data" ]; then have_data=1; ln -s "$(cd "$data/.." && pwd)" "$scratch/shared"; fi
 export PATH="$bin/tools:$bin/samples:$bin/benchmarks:$bin/algorithms:$PATH"
@@ -37,10 +38,10 @@ run_example() {
   ran=$((ran + 1))
 }
 
-tools="umbra-make-sample umbra-import-colmap umbra-import-mesh umbra-align umbra-estimate-up umbra-sun umbra-fit-light
+tools="umbra-make-sample umbra-make-light-scene umbra-import-colmap umbra-import-mesh umbra-align umbra-estimate-up umbra-sun umbra-fit-light
        umbra-albedo umbra-make-pyramid umbra-plan umbra-georef umbra-import-rpc umbra-register umbra-fit-sensor umbra-ortho
        umbra-import-dsm
-       umbra-render sgbm-disparity umbra-triangulate umbra-eval-disparity umbra-eval-dsm shadow-threshold umbra-eval-shadow
+       umbra-render sgbm-disparity umbra-triangulate umbra-eval-disparity umbra-eval-dsm shadow-threshold umbra-eval-shadow umbra-eval-light
        umbra-dataset umbra-report
        umbra-itembuf umbra-shadowbuf umbra-bench umbra-bench-speed"
 for tool in $tools; do

@@ -1,0 +1,105 @@
+# umbra's light model against a path tracer's (issue 14): the scene umbra-make-light-scene writes, rendered by
+# Blender's Cycles (scripts/blender/render_light_reference.py; its outputs are REF), is taken as real photos.
+# For every light model (MODELS), every sun the sources were rendered under and every new sun: the light fitted
+# on the five source views, their pseudo-albedo scored against Cycles' albedo pass, and the two new views relit
+# and scored against Cycles' render of them under the new sun (eval/light_score.hpp), with the time of each step.
+#   make -f pipelines/light-reference.mk BIN=build OUT=light-out           # every model
+#   make -f pipelines/light-reference.mk BIN=build OUT=light-out MODELS="paper bounces3"
+# Re-render the reference after a change of the scene (Blender 3.4, about 5 min on 2 cores):
+#   make -f pipelines/light-reference.mk BIN=build reference
+include $(dir $(lastword $(MAKEFILE_LIST)))common.mk
+
+BIN ?= build
+OUT ?= light-out
+REF ?= tests/data/light-reference
+MODELS ?= paper sky bounce1 bounces3
+SUNS := sun60 sun30 sun8
+NOVEL := new-n new-ssw
+SOURCES := src-ne src-se src-sw src-nw src-top
+FIT_ARGS ?= --pairs edge --block 12 --min-pixels 8 --gap 2
+# The terms of each model beyond the paper's; every model knows the white level, so that every albedo is a
+# reflectance and compares with Cycles' albedo pass.
+TERMS_paper :=
+TERMS_sky := --sky rays
+TERMS_bounce1 := --sky rays --bounces 1
+TERMS_bounces3 := --sky rays --bounces 3
+# For the error against the number of bounces (not in the default MODELS):
+TERMS_bounces2 := --sky rays --bounces 2
+TERMS_bounces4 := --sky rays --bounces 4
+TERMS_bounces6 := --sky rays --bounces 6
+SCENE := $(OUT)/scene
+BLENDER_SCRIPT := $(dir $(lastword $(MAKEFILE_LIST)))../scripts/blender/render_light_reference.py
+SUMMARY_JQ := $(dir $(lastword $(MAKEFILE_LIST)))light-reference-summary.jq
+
+.PHONY: all reference
+all: $(OUT)/summary.md
+
+# The scene, its views files naming REF's renders. A reference rendered from another scene is refused.
+$(SCENE)/scene.json:
+	$(BIN)/samples/umbra-make-light-scene $(SCENE) --renders $(abspath $(REF))
+	@cmp -s $@ $(REF)/scene.json || { echo "$(REF) was rendered from another scene: make -f $(firstword $(MAKEFILE_LIST)) reference" >&2; rm -f $@; exit 1; }
+
+reference:
+	$(BIN)/samples/umbra-make-light-scene $(OUT)/reference-scene --renders $(abspath $(REF))
+	blender -b --factory-startup -noaudio --python $(BLENDER_SCRIPT) -- $(OUT)/reference-scene $(REF)
+
+# The white level of a sun: a white horizontal surface in the open, (E·sin(elevation) + π·L) / π per channel.
+white = $$(jq -r --arg s $(1) '.sun_irradiance as $$e | (.suns[] | select(.name == $$s) | .elevation_deg) as $$h \
+  | [.sky_radiance[] | ($$e * ($$h * 3.141592653589793 / 180 | sin) + 3.141592653589793 * .) / 3.141592653589793] | map(tostring) | join(" ")' $(SCENE)/scene.json)
+
+# MODEL/SUN/light.json and the pseudo-albedo of the five sources, each scored against the albedo pass.
+$(OUT)/%/light.json $(OUT)/%/albedo.jsonl: $(SCENE)/scene.json
+	mkdir -p $(OUT)/$*
+	model=$(word 1,$(subst /, ,$*)); sun=$(word 2,$(subst /, ,$*)); views="$(SOURCES:%=--view %)"; \
+	t0=$$(date +%s.%N); \
+	$(BIN)/tools/umbra-fit-light --views $(SCENE)/sources.$$sun.jsonl $$views --mesh $(SCENE)/mesh.obj \
+	  --sun $(SCENE)/$$sun.sun.json $(FIT_ARGS) $(TERMS_$(word 1,$(subst /, ,$*))) --white $(call white,$(word 2,$(subst /, ,$*))) \
+	  -o $(OUT)/$*/light.json.tmp -q; \
+	t1=$$(date +%s.%N); \
+	$(BIN)/tools/umbra-albedo --views $(SCENE)/sources.$$sun.jsonl $$views --mesh $(SCENE)/mesh.obj --sun $(SCENE)/$$sun.sun.json \
+	  --light $(OUT)/$*/light.json.tmp --out-dir $(OUT)/$*/albedo -q > /dev/null; \
+	t2=$$(date +%s.%N); \
+	for v in $(SOURCES); do \
+	  $(BIN)/tools/umbra-eval-light --views $(SCENE)/sources.$$sun.jsonl --view $$v --mesh $(SCENE)/mesh.obj \
+	    --sun $(SCENE)/$$sun.sun.json --image $(OUT)/$*/albedo/$$v.albedo.tif --reference $(REF)/$$v.albedo.exr -q \
+	  | jq -c --arg m $$model --arg s $$sun --argjson fit "$$(awk -v a=$$t0 -v b=$$t1 'BEGIN{print b-a}')" \
+	      --argjson albedo "$$(awk -v a=$$t1 -v b=$$t2 'BEGIN{print b-a}')" \
+	      '{kind: "albedo", model: $$m, source_sun: $$s, view, sunlit, shade, fit_seconds: $$fit, albedo_seconds: $$albedo}'; \
+	done > $(OUT)/$*/albedo.jsonl.tmp
+	mv $(OUT)/$*/light.json.tmp $(OUT)/$*/light.json
+	mv $(OUT)/$*/albedo.jsonl.tmp $(OUT)/$*/albedo.jsonl
+
+# MODEL/SUN/relight.jsonl: both new views under every sun, from the sources under SUN, scored.
+$(OUT)/%/relight.jsonl: $(OUT)/%/light.json
+	model=$(word 1,$(subst /, ,$*)); sun=$(word 2,$(subst /, ,$*)); \
+	for new in $(SUNS); do for v in $(NOVEL); do \
+	  t0=$$(date +%s.%N); \
+	  $(BIN)/tools/umbra-render --views $(SCENE)/sources.$$sun.jsonl --mesh $(SCENE)/mesh.obj --new $(SCENE)/novel.jsonl \
+	    --new-view $$v --albedo-dir $(OUT)/$*/albedo --light $(OUT)/$*/light.json --sun $(SCENE)/$$new.sun.json \
+	    -o $(OUT)/$*/$$v.$$new.exr --truth mask -q > /dev/null; \
+	  t1=$$(date +%s.%N); \
+	  $(BIN)/tools/umbra-eval-light --views $(SCENE)/novel.jsonl --view $$v --mesh $(SCENE)/mesh.obj --sun $(SCENE)/$$new.sun.json \
+	    --source-sun $(SCENE)/$$sun.sun.json --image $(OUT)/$*/$$v.$$new.exr --mask $(OUT)/$*/$$v.$$new.mask.png \
+	    --reference $(REF)/$$v.$$new.exr -q \
+	  | jq -c --arg m $$model --arg s $$sun --arg n $$new --argjson t "$$(awk -v a=$$t0 -v b=$$t1 'BEGIN{print b-a}')" \
+	      '{kind: "relight", model: $$m, source_sun: $$s, new_sun: $$n, view, sunlit, shade, sunlit_was_shade, shade_was_sunlit, unmapped_pixels, render_seconds: $$t}'; \
+	done; done > $@.tmp
+	mv $@.tmp $@
+
+RESULTS := $(foreach m,$(MODELS),$(foreach s,$(SUNS),$(OUT)/$(m)/$(s)/albedo.jsonl $(OUT)/$(m)/$(s)/relight.jsonl))
+
+$(OUT)/summary.jsonl: $(RESULTS)
+	cat $^ > $@.tmp
+	mv $@.tmp $@
+
+# Per model (light-reference-summary.jq): the worst relit view and sun pair and the worst pseudo-albedo
+# (summary.md), and the time of each step (cost.md: apart, since times differ from run to run).
+$(OUT)/summary.md $(OUT)/cost.md &: $(OUT)/summary.jsonl $(SUMMARY_JQ)
+	{ echo "| model | relit sunlit PSNR, worst (dB) | relit was-shade-now-sunlit PSNR, worst (dB) | relit shade PSNR, worst (dB) | albedo MAE sunlit, worst | albedo MAE shade, worst |"; \
+	  echo "|---|---|---|---|---|---|"; \
+	  for m in $(MODELS); do jq -rs --arg m $$m --arg table errors -f $(SUMMARY_JQ) $<; done; } > $(OUT)/summary.md.tmp
+	{ echo "| model | fit, 5 views (s) | albedo, 5 views (s) | render, 320x240 (s) |"; echo "|---|---|---|---|"; \
+	  for m in $(MODELS); do jq -rs --arg m $$m --arg table cost -f $(SUMMARY_JQ) $<; done; } > $(OUT)/cost.md.tmp
+	mv $(OUT)/cost.md.tmp $(OUT)/cost.md
+	mv $(OUT)/summary.md.tmp $(OUT)/summary.md
+	@cat $(OUT)/summary.md $(OUT)/cost.md

@@ -1,0 +1,75 @@
+// umbra-eval-light: a relit view or a pseudo-albedo scored against a reference of known light
+// (eval/light_score.hpp), by class of pixel.
+#include "common/scene_options.hpp"
+#include "common/tool_app.hpp"
+#include "core/error.hpp"
+#include "eval/light_score.hpp"
+#include "io/image.hpp"
+#include "io/views.hpp"
+#include "sensor/view_sensor.hpp"
+#include "synth/selection.hpp"
+
+using namespace umbra;
+
+int main(int argc, char** argv) {
+  cli::ToolApp app("umbra-eval-light",
+                   "Scores a relit view (umbra-render --light) or a pseudo-albedo (umbra-albedo) against a reference of\n"
+                   "known light: a path tracer's render of the same camera and sun, or its albedo pass. Errors (RMSE, PSNR\n"
+                   "against a peak of 1, MAE, median ratio per channel) by class of pixel: sunlit or in shade under the\n"
+                   "image's sun and, for a relit view, under the sources' sun (--source-sun), so that surfaces that were in\n"
+                   "shadow in the sources are scored apart. Pixels next to a change of surface or shadow are left out.\n"
+                   "Report on stdout (JSON).");
+  app.example("umbra-eval-light --views demo-out/light/scene/novel.jsonl --view new-n --mesh demo-out/light/scene/mesh.obj \\\n"
+              "      --sun demo-out/light/scene/sun30.sun.json --source-sun demo-out/light/scene/sun60.sun.json \\\n"
+              "      --image demo-out/light/bounces3/sun60/new-n.sun30.exr --mask demo-out/light/bounces3/sun60/new-n.sun30.mask.png \\\n"
+              "      --reference tests/data/light-reference/new-n.sun30.exr");
+  app.example("umbra-eval-light --views demo-out/light/scene/sources.sun60.jsonl --view src-ne --mesh demo-out/light/scene/mesh.obj \\\n"
+              "      --sun demo-out/light/scene/sun60.sun.json --image demo-out/light/bounces3/sun60/albedo/src-ne.albedo.tif \\\n"
+              "      --reference tests/data/light-reference/src-ne.albedo.exr");
+  cli::SceneOptions scene;
+  std::string image_path, reference_path, old_sun_path, report_path;
+  int edge_radius = 1;
+  scene.add_views(app, true, "views file holding the scored view's camera");
+  scene.add_view(app, false, "the scored view (default: the file's only one)");
+  scene.add_mesh(app);
+  scene.add_frame(app);
+  scene.add_sun(app, "the image's");
+  app.add_option("--image", image_path, "the relit view or the pseudo-albedo (linear values)")->required();
+  app.add_option("--reference", reference_path, "the reference render or albedo pass (linear values)")->required();
+  auto* old_sun_opt = app.add_option("--source-sun", old_sun_path, "a relit view: the sun file of the sources (omit for a pseudo-albedo)");
+  std::string mask_path;
+  app.add_option("--mask", mask_path, "a relit view: the render's mask layer (NAME.mask.png); pixels no source sees are left out")
+      ->needs(old_sun_opt);
+  app.add_option("--edge-radius", edge_radius, "pixels left out around surface and shadow changes")->check(cli::Range(0, 16));
+  app.add_option("-o,--output", report_path, "report file (JSON; default stdout)");
+  app.outputs({"-o"});
+  return app.run(argc, argv, [&] {
+    const auto frame = scene.read_frame();
+    const auto views = io::read_views(scene.views_path);
+    const io::View& view = io::pick_view(views, scene.views_path, scene.view_names.empty() ? "" : scene.view_names[0], "--view");
+    const Image<float> image = io::read_image_float(image_path);
+    const Image<float> reference = io::read_image_float(reference_path);
+    const auto loaded = scene.read_mesh();
+    const auto sensor = sensor::make_sensor(view, frame);
+    std::optional<Eigen::Vector3d> old_sun;
+    if (!old_sun_path.empty()) {
+      cli::SceneOptions old = scene;
+      old.sun_path = old_sun_path;
+      old.toward_sun.clear();
+      old_sun = old.toward_sun_for(view, frame);
+    }
+    auto classes = eval::view_classes(*loaded->scene, *sensor, scene.toward_sun_for(view, frame), old_sun);
+    if (!mask_path.empty()) {
+      // The render's MaskBit layer: default-filled or without information (synth/selection.hpp).
+      classes.unmapped = io::read_image_u8(mask_path);
+      for (auto& m : classes.unmapped.pixels) m = (m & (synth::kDefaultFilled | synth::kNoInformation)) != 0;
+    }
+    nlohmann::json report = old_sun ? eval::score_relight(image, reference, classes, edge_radius).to_json()
+                                    : eval::score_albedo(image, reference, classes, edge_radius).to_json();
+    report["view"] = view.name;
+    report["image"] = image_path;
+    report["reference"] = reference_path;
+    if (report_path.empty()) cli::print_line(report);
+    else cli::write_report(report_path, report);
+  });
+}
