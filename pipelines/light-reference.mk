@@ -4,7 +4,7 @@
 # on the five source views, their pseudo-albedo scored against Cycles' albedo pass, and the two new views relit
 # and scored against Cycles' render of them under the new sun (eval/light_score.hpp), with the time of each step.
 #   make -f pipelines/light-reference.mk BIN=build OUT=light-out           # every model
-#   make -f pipelines/light-reference.mk BIN=build OUT=light-out MODELS="paper bounces3"
+#   make -f pipelines/light-reference.mk BIN=build OUT=light-out MODELS="paper bounces2"
 # Re-render the reference after a change of the scene (Blender 3.4, about 5 min on 2 cores):
 #   make -f pipelines/light-reference.mk BIN=build reference
 include $(dir $(lastword $(MAKEFILE_LIST)))common.mk
@@ -12,7 +12,7 @@ include $(dir $(lastword $(MAKEFILE_LIST)))common.mk
 BIN ?= build
 OUT ?= light-out
 REF ?= tests/data/light-reference
-MODELS ?= paper sky bounce1 bounces3
+MODELS ?= paper sky bounce1 bounces2 bounces3 bounces4 bounces6
 SUNS := sun60 sun30 sun8
 NOVEL := new-n new-ssw
 SOURCES := src-ne src-se src-sw src-nw src-top
@@ -22,9 +22,8 @@ FIT_ARGS ?= --pairs edge --block 12 --min-pixels 8 --gap 2
 TERMS_paper :=
 TERMS_sky := --sky rays
 TERMS_bounce1 := --sky rays --bounces 1
-TERMS_bounces3 := --sky rays --bounces 3
-# For the error against the number of bounces (not in the default MODELS):
 TERMS_bounces2 := --sky rays --bounces 2
+TERMS_bounces3 := --sky rays --bounces 3
 TERMS_bounces4 := --sky rays --bounces 4
 TERMS_bounces6 := --sky rays --bounces 6
 SCENE := $(OUT)/scene

@@ -21,10 +21,10 @@ int main(int argc, char** argv) {
                    "Report on stdout (JSON).");
   app.example("umbra-eval-light --views demo-out/light/scene/novel.jsonl --view new-n --mesh demo-out/light/scene/mesh.obj \\\n"
               "      --sun demo-out/light/scene/sun30.sun.json --source-sun demo-out/light/scene/sun60.sun.json \\\n"
-              "      --image demo-out/light/bounces3/sun60/new-n.sun30.exr --mask demo-out/light/bounces3/sun60/new-n.sun30.mask.png \\\n"
+              "      --image demo-out/light/bounces2/sun60/new-n.sun30.exr --mask demo-out/light/bounces2/sun60/new-n.sun30.mask.png \\\n"
               "      --reference tests/data/light-reference/new-n.sun30.exr");
   app.example("umbra-eval-light --views demo-out/light/scene/sources.sun60.jsonl --view src-ne --mesh demo-out/light/scene/mesh.obj \\\n"
-              "      --sun demo-out/light/scene/sun60.sun.json --image demo-out/light/bounces3/sun60/albedo/src-ne.albedo.tif \\\n"
+              "      --sun demo-out/light/scene/sun60.sun.json --image demo-out/light/bounces2/sun60/albedo/src-ne.albedo.tif \\\n"
               "      --reference tests/data/light-reference/src-ne.albedo.exr");
   cli::SceneOptions scene;
   std::string image_path, reference_path, old_sun_path, report_path;

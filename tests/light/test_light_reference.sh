@@ -1,29 +1,29 @@
 #!/usr/bin/env bash
 # The light model against Blender's path tracer (pipelines/light-reference.mk on tests/data/light-reference): the
-# paper's model and the one with sky visibility and three bounces, fitted on the five source renders under each
+# paper's model and the one with sky visibility and two bounces, fitted on the five source renders under each
 # sun and relit under every sun. Checks what the issue asks of the model (issue 14) where it is met, and that
 # the terms beyond the paper's improve on it where it is not yet: numbers in docs/light.md.
 set -euo pipefail
 bin=$1; scratch=$2; src=$3
 fail() { echo "FAILED: $*" >&2; exit 1; }
 rm -rf "$scratch"; mkdir -p "$scratch"
-make -s -C "$src" -f pipelines/light-reference.mk BIN="$bin" OUT="$scratch" MODELS="paper bounces3" > "$scratch/make.log" 2>&1 \
+make -s -C "$src" -f pipelines/light-reference.mk BIN="$bin" OUT="$scratch" MODELS="paper bounces2" > "$scratch/make.log" 2>&1 \
   || { tail -20 "$scratch/make.log"; fail "the light reference pipeline"; }
 s=$scratch/summary.jsonl
 # jq over the lines of one model and kind: the worst (min or max) of a class's number, classes of 200 pixels or more.
 worst() { jq -s --arg m "$1" --arg k "$2" "map(select(.model == \$m and .kind == \$k) | $3 | select(.pixels >= 200) | $4) | $5" "$s"; }
 cat "$scratch/summary.md" "$scratch/cost.md"
-relit_sunlit=$(worst bounces3 relight .sunlit .psnr_db min)
-relit_was_shade=$(worst bounces3 relight .sunlit_was_shade .psnr_db min)
+relit_sunlit=$(worst bounces2 relight .sunlit .psnr_db min)
+relit_was_shade=$(worst bounces2 relight .sunlit_was_shade .psnr_db min)
 paper_was_shade=$(worst paper relight .sunlit_was_shade .psnr_db min)
-relit_shade=$(worst bounces3 relight .shade .psnr_db min)
+relit_shade=$(worst bounces2 relight .shade .psnr_db min)
 paper_shade=$(worst paper relight .shade .psnr_db min)
-albedo_sun=$(worst bounces3 albedo .sunlit .mae max)
-albedo_shade=$(worst bounces3 albedo .shade .mae max)
+albedo_sun=$(worst bounces2 albedo .sunlit .mae max)
+albedo_shade=$(worst bounces2 albedo .shade .mae max)
 paper_albedo_shade=$(worst paper albedo .shade .mae max)
-albedo_shade_median=$(jq -s 'map(select(.model == "bounces3" and .kind == "albedo" and .shade.pixels >= 200) | .shade.mae) | sort | .[length / 2 | floor]' "$s")
-echo "bounces3: relit sunlit >= $relit_sunlit dB, was in shade >= $relit_was_shade dB (paper $paper_was_shade), shade >= $relit_shade dB (paper $paper_shade)"
-echo "bounces3: albedo MAE sunlit <= $albedo_sun, shade <= $albedo_shade (median $albedo_shade_median; paper $paper_albedo_shade)"
+albedo_shade_median=$(jq -s 'map(select(.model == "bounces2" and .kind == "albedo" and .shade.pixels >= 200) | .shade.mae) | sort | .[length / 2 | floor]' "$s")
+echo "bounces2: relit sunlit >= $relit_sunlit dB, was in shade >= $relit_was_shade dB (paper $paper_was_shade), shade >= $relit_shade dB (paper $paper_shade)"
+echo "bounces2: albedo MAE sunlit <= $albedo_sun, shade <= $albedo_shade (median $albedo_shade_median; paper $paper_albedo_shade)"
 awk -v v="$relit_sunlit" 'BEGIN { exit !(v >= 32) }' || fail "relit sunlit pixels: worst $relit_sunlit dB < 32"
 awk -v v="$relit_was_shade" -v p="$paper_was_shade" 'BEGIN { exit !(v >= 26 && v >= p + 5) }' \
   || fail "relit surfaces that were in shade: worst $relit_was_shade dB (paper $paper_was_shade): expected >= 26 and 5 dB over the paper's"
@@ -37,7 +37,7 @@ for sun in sun60 sun30 sun8; do
   jq -e --slurpfile scene "$scratch/scene/scene.json" --arg s "$sun" '
     ($scene[0]) as $d | ($d.suns[] | select(.name == $s) | .elevation_deg * 3.141592653589793 / 180 | sin) as $h
     | [range(0; 3) as $c | (3.141592653589793 * $d.sky_radiance[$c]) / ($d.sun_irradiance * $h + 3.141592653589793 * $d.sky_radiance[$c])] as $truth
-    | [range(0; 3) as $c | (.channels[$c].a - $truth[$c]) / $truth[$c] | fabs] | max < 0.04' "$scratch/bounces3/$sun/light.json" > /dev/null \
-    || fail "the fit under $sun: a = $(jq -c '[.channels[].a]' "$scratch/bounces3/$sun/light.json"), more than 4% from the reference's"
+    | [range(0; 3) as $c | (.channels[$c].a - $truth[$c]) / $truth[$c] | fabs] | max < 0.04' "$scratch/bounces2/$sun/light.json" > /dev/null \
+    || fail "the fit under $sun: a = $(jq -c '[.channels[].a]' "$scratch/bounces2/$sun/light.json"), more than 4% from the reference's"
 done
 echo "light reference: passed"
