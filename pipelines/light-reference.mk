@@ -5,6 +5,7 @@
 # and scored against Cycles' render of them under the new sun (eval/light_score.hpp), with the time of each step.
 #   make -f pipelines/light-reference.mk BIN=build OUT=light-out           # every model
 #   make -f pipelines/light-reference.mk BIN=build OUT=light-out MODELS="paper bounces2"
+#   make -f pipelines/light-reference.mk BIN=build OUT=light-out error-vs-time   # bounces and rays swept, plotted
 # Re-render the reference after a change of the scene (Blender 3.4, about 5 min on 2 cores):
 #   make -f pipelines/light-reference.mk BIN=build reference
 include $(dir $(lastword $(MAKEFILE_LIST)))common.mk
@@ -26,11 +27,15 @@ TERMS_bounces2 := --sky rays --bounces 2
 TERMS_bounces3 := --sky rays --bounces 3
 TERMS_bounces4 := --sky rays --bounces 4
 TERMS_bounces6 := --sky rays --bounces 6
+TERMS_rays16 := --sky rays --bounces 2 --sky-rays 16
+TERMS_rays256 := --sky rays --bounces 2 --sky-rays 256
+# Bounces and sky rays of each model, for the error against run time.
+SWEEP := sky:0:64 bounce1:1:64 bounces2:2:64 bounces3:3:64 bounces4:4:64 bounces6:6:64 rays16:2:16 rays256:2:256
 SCENE := $(OUT)/scene
 BLENDER_SCRIPT := $(dir $(lastword $(MAKEFILE_LIST)))../scripts/blender/render_light_reference.py
 SUMMARY_JQ := $(dir $(lastword $(MAKEFILE_LIST)))light-reference-summary.jq
 
-.PHONY: all reference
+.PHONY: all reference error-vs-time
 all: $(OUT)/summary.md
 
 # The scene, its views files naming REF's renders. A reference rendered from another scene is refused.
@@ -102,3 +107,18 @@ $(OUT)/summary.md $(OUT)/cost.md &: $(OUT)/summary.jsonl $(SUMMARY_JQ)
 	mv $(OUT)/cost.md.tmp $(OUT)/cost.md
 	mv $(OUT)/summary.md.tmp $(OUT)/summary.md
 	@cat $(OUT)/summary.md $(OUT)/cost.md
+
+# The error against run time as bounces and sky rays per sample grow (every model of SWEEP): a CSV and a plot.
+SWEEP_MODELS := $(foreach s,$(SWEEP),$(word 1,$(subst :, ,$(s))))
+error-vs-time: $(OUT)/light-error-vs-time.png
+$(OUT)/light-error-vs-time.csv: $(foreach m,$(SWEEP_MODELS),$(foreach s,$(SUNS),$(OUT)/$(m)/$(s)/albedo.jsonl $(OUT)/$(m)/$(s)/relight.jsonl)) \
+                                $(dir $(lastword $(MAKEFILE_LIST)))light-error-vs-time.jq
+	{ echo "model,bounces,rays,seconds,albedo_shade_mae,relit_shade_rmse,relit_was_shade_rmse"; \
+	  for s in $(SWEEP); do IFS=: read -r m b r <<< "$$s"; \
+	    cat $(OUT)/$$m/*/albedo.jsonl $(OUT)/$$m/*/relight.jsonl \
+	    | jq -rs --arg m $$m --argjson bounces $$b --argjson rays $$r -f $(dir $(lastword $(MAKEFILE_LIST)))light-error-vs-time.jq; \
+	  done; } > $@.tmp
+	mv $@.tmp $@
+$(OUT)/light-error-vs-time.png: $(OUT)/light-error-vs-time.csv $(dir $(lastword $(MAKEFILE_LIST)))light-error-vs-time.gnuplot
+	gnuplot -e "csv='$<'; output='$@.tmp'" $(dir $(lastword $(MAKEFILE_LIST)))light-error-vs-time.gnuplot
+	mv $@.tmp $@
