@@ -40,4 +40,30 @@ for sun in sun60 sun30 sun8; do
     | [range(0; 3) as $c | (.channels[$c].a - $truth[$c]) / $truth[$c] | fabs] | max < 0.04' "$scratch/bounces2/$sun/light.json" > /dev/null \
     || fail "the fit under $sun: a = $(jq -c '[.channels[].a]' "$scratch/bounces2/$sun/light.json"), more than 4% from the reference's"
 done
+# Extreme cases through the tools, on the same scene: clear errors (exit 1 for bad input, 2 for a command line
+# that cannot be; the reason named, no output) or finite outputs.
+sc=$scratch/scene; views="--view src-ne --view src-top"
+expect_error() {  # WHAT EXIT PATTERN COMMAND...
+  local what=$1 expected=$2 pattern=$3; shift 3
+  set +e; "$@" > "$scratch/err.out" 2> "$scratch/err.txt"; local rc=$?; set -e
+  [ $rc -eq "$expected" ] && grep -q "$pattern" "$scratch/err.txt" || fail "$what: exit $rc, $(head -3 "$scratch/err.txt")"
+}
+expect_error "bounces without a white level" 2 "white" "$bin/tools/umbra-fit-light" --views "$sc/sources.sun60.jsonl" $views \
+  --mesh "$sc/mesh.obj" --sun "$sc/sun60.sun.json" --sky rays --bounces 2 -o "$scratch/no-white.json"
+[ ! -e "$scratch/no-white.json" ] || fail "a refused fit left a light file"
+jq 'del(.terms.white)' "$scratch/bounces2/sun60/light.json" > "$scratch/light-no-white.json"
+expect_error "a light file with bounces and no white level" 1 "terms.white" "$bin/tools/umbra-albedo" --views "$sc/sources.sun60.jsonl" \
+  $views --mesh "$sc/mesh.obj" --sun "$sc/sun60.sun.json" --light "$scratch/light-no-white.json" --out-dir "$scratch/refused-albedo"
+[ ! -e "$scratch/refused-albedo" ] || fail "a refused albedo left its folder"
+expect_error "a sun 1 degree up" 1 "grazing sun" "$bin/tools/umbra-fit-light" --views "$sc/sources.sun60.jsonl" $views --mesh "$sc/mesh.obj" \
+  --toward-sun 0.9998 0 0.01745 -o "$scratch/grazing.json"
+expect_error "a sun below the horizon" 1 "below the horizon" "$bin/tools/umbra-albedo" --views "$sc/sources.sun60.jsonl" $views \
+  --mesh "$sc/mesh.obj" --toward-sun 0.3 0.3 -0.9055 --light "$scratch/bounces2/sun60/light.json" --out-dir "$scratch/below"
+[ ! -e "$scratch/below" ] || fail "a refused albedo left its folder"
+# A sun 2 degrees up with the bounces: every albedo finite (black and saturated pixels are in the images too).
+"$bin/tools/umbra-albedo" --views "$sc/sources.sun60.jsonl" $views --mesh "$sc/mesh.obj" --toward-sun 0.9994 0 0.0349 \
+  --light "$scratch/bounces2/sun60/light.json" --out-dir "$scratch/low" -q > /dev/null || fail "albedo under a sun 2 degrees up"
+for v in src-ne src-top; do
+  oiiotool --stats "$scratch/low/$v.albedo.tif" | grep -q "InfCount: 0 0 0" || fail "$v: infinite albedo under a sun 2 degrees up"
+done
 echo "light reference: passed"
