@@ -23,11 +23,11 @@ std::vector<float> albedo_on_grid(const SurfaceGrid& grid, const mesh::TriangleM
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, grid.faces(), 256), [&](const tbb::blocked_range<std::size_t>& range) {
     for (std::size_t f = range.begin(); f != range.end(); ++f) {
       const int res = grid.resolution[f];
+      const auto& t = mesh.faces[f];
+      const Eigen::Vector3d centre = (mesh.vertices[t[0]] + mesh.vertices[t[1]] + mesh.vertices[t[2]]) / 3;
       for (int j = 0; j <= res; ++j)
         for (int i = 0; i + j <= res; ++i) {
           // A little inside the face, so that a corner sample is looked up on its own face.
-          const Eigen::Vector3d centre = grid.position(mesh, f, res, 0) / 3 + grid.position(mesh, f, 0, res) / 3 +
-                                         grid.position(mesh, f, 0, 0) / 3;
           const Eigen::Vector3d p = grid.position(mesh, f, i, j) * 0.98 + centre * 0.02;
           const std::size_t s = grid.index(f, i, j);
           for (const auto& v : views) {

@@ -31,13 +31,18 @@ SceneFit fit_light_in_scene(const raycast::Scene& scene, const std::vector<FitIm
   for (const auto& i : images) shadows.push_back(shadow::render_shadow_buffer(scene, *i.sensor, toward_sun, shadow_options));
   Environment environment(scene, options.terms, unit_up);
   SceneFit out;
-  // Pairs of every image under the environment as it stands (terms per pixel where it has a field).
+  // Each image's terms per pixel under the environment as it stands (refreshed after each change of the bounce
+  // field), and the pairs of every image under them.
+  const bool with_terms = options.terms.needs_field() || options.terms.sky == "up";
+  std::vector<PixelTerms> terms(images.size());
+  auto refresh_terms = [&] {
+    if (with_terms)
+      for (std::size_t k = 0; k < images.size(); ++k) terms[k] = environment.pixel_terms(*images[k].sensor, shadows[k]);
+  };
   auto pooled_pairs = [&] {
     std::vector<SamplePair> pairs;
     for (std::size_t k = 0; k < images.size(); ++k) {
-      std::optional<PixelTerms> terms;
-      if (options.terms.needs_field() || options.terms.sky == "up") terms = environment.pixel_terms(*images[k].sensor, shadows[k]);
-      auto p = sample_pairs(*images[k].image, scene.mesh(), shadows[k], unit_up, options.fit, terms ? &*terms : nullptr);
+      auto p = sample_pairs(*images[k].image, scene.mesh(), shadows[k], unit_up, options.fit, with_terms ? &terms[k] : nullptr);
       pairs.insert(pairs.end(), p.begin(), p.end());
     }
     return pairs;
@@ -47,6 +52,7 @@ SceneFit fit_light_in_scene(const raycast::Scene& scene, const std::vector<FitIm
     m.terms = options.terms;
     return m;
   };
+  refresh_terms();
   out.pairs = pooled_pairs();
   out.model = fit(out.pairs);
   out.rounds.push_back(round_summary(out.model, out.pairs.size()));
@@ -55,13 +61,12 @@ SceneFit fit_light_in_scene(const raycast::Scene& scene, const std::vector<FitIm
     for (int round = 0; round < options.rounds; ++round) {
       std::vector<Image<float>> albedos;
       std::vector<AlbedoView> views;
-      for (std::size_t k = 0; k < images.size(); ++k) {
-        const auto terms = environment.pixel_terms(*images[k].sensor, shadows[k]);
-        albedos.push_back(pseudo_albedo(*images[k].image, shadows[k], out.model, &terms).filtered);
-      }
+      for (std::size_t k = 0; k < images.size(); ++k)
+        albedos.push_back(pseudo_albedo(*images[k].image, shadows[k], out.model, &terms[k]).filtered);
       for (std::size_t k = 0; k < images.size(); ++k) views.push_back({images[k].sensor, &albedos[k], &shadows[k].ids, 1.0});
       environment.set_albedo(views, images.front().image->channels);
       environment.set_sun(toward_sun);
+      refresh_terms();
       const LightModel previous = out.model;
       out.pairs = pooled_pairs();
       out.model = fit(out.pairs);
