@@ -6,11 +6,13 @@ BIN ?= build
 OUT ?= demo-out
 SCENE := $(OUT)/scene
 
-.PHONY: all
+.PHONY: all sample
 # With every output of the rules that write several (make looks only at the targets something needs).
-all: $(OUT)/itembuf.jsonl $(OUT)/shadows.jsonl $(OUT)/albedo.jsonl $(OUT)/relit/relit.json $(OUT)/stereo/report.html \
+all: sample $(OUT)/light/summary.md
+# The sample scene's own outputs, without the light model's check against Cycles (which reads test data instead).
+sample: $(OUT)/itembuf.jsonl $(OUT)/shadows.jsonl $(OUT)/albedo.jsonl $(OUT)/relit/relit.json $(OUT)/stereo/report.html \
      $(OUT)/relit/shadow-score.json $(OUT)/colmap-check.json $(OUT)/mesh-report.json $(OUT)/stereo/summary.json \
-     $(SCENE)/sun.json $(OUT)/light/summary.md
+     $(SCENE)/sun.json
 
 $(SCENE)/sparse/points3D.txt $(SCENE)/mesh.obj $(SCENE)/sun.json &:
 	$(BIN)/samples/umbra-make-sample $(SCENE)

@@ -9,7 +9,9 @@ set -euo pipefail
 bin=$(realpath "$1"); mkdir -p "$2"; out=$(realpath "$2"); src=$(realpath "$3")
 cd "$src"  # the pipelines name each other relative to the project's root
 fail() { echo "FAILED: $*" >&2; exit 1; }
-demo() { local dir=$1; shift; make -s -f pipelines/sample.mk BIN="$bin" OUT="$dir" "$@"; }
+# The sample's own outputs: the light model's check against Cycles runs the same tools (fit-light, albedo, render)
+# on test data for a minute more, and would only repeat what the kills below find.
+demo() { local dir=$1; shift; make -s -f pipelines/sample.mk BIN="$bin" OUT="$dir" sample "$@"; }
 
 # A file as it can be compared across runs: JSON without timings, memory and the run's own folder; HTML and
 # tables of timings only whole or not (their timings differ); anything else byte for byte.
@@ -54,7 +56,7 @@ inputs_before=$(checksums "$ref")  # the read-only runs read the reference as th
 run=$out/killed kills=0 in_tools=""
 mkdir -p "$run"; cp -a "$ref/scene" "$run/scene"
 for d in 0.2 0.3 0.45 0.7 1 1.5 2.2 3.3 5 7.5 11 16; do
-  setsid make -s -f pipelines/sample.mk BIN="$bin" OUT="$run" > "$out/killed.log" 2>&1 &
+  setsid make -s -f pipelines/sample.mk BIN="$bin" OUT="$run" sample > "$out/killed.log" 2>&1 &
   pid=$!
   sleep "$d"
   kill -0 "$pid" 2> /dev/null || { wait "$pid" || fail "the resumed demo failed: $(tail -5 "$out/killed.log")"; break; }
