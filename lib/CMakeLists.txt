@@ -52,7 +52,7 @@ umbra_library(sun
   SOURCES sun/sun.cpp sun/acquisition_time.cpp
   DEPS umbra_geo erfa)
 umbra_library(shadow
-  SOURCES shadow/shadow_buffer.cpp shadow/shadow_check.cpp shadow/sun_from_shadows.cpp shadow/sun_from_shading.cpp shadow/shadow_pairs.cpp
+  SOURCES shadow/shadow_buffer.cpp shadow/sun_disc.cpp shadow/shadow_check.cpp shadow/sun_from_shadows.cpp shadow/sun_from_shading.cpp shadow/shadow_pairs.cpp
   DEPS umbra_raycast)
 umbra_library(light
   SOURCES light/light.cpp light/fit.cpp light/surface_grid.cpp light/sky_field.cpp light/interreflection.cpp light/environment.cpp light/scene_fit.cpp light/scene_albedo.cpp

@@ -3,6 +3,7 @@
 # For every light model (MODELS), every sun the sources were rendered under and every new sun: the light fitted
 # on the five source views, their pseudo-albedo scored against Cycles' albedo pass, and the two new views relit
 # and scored against Cycles' render of them under the new sun (eval/light_score.hpp), with the time of each step.
+# summary.md and cost.md are the tables, relit.png one new view relit by the first and the last model.
 #   make -f pipelines/light-reference.mk BIN=build OUT=light-out           # every model
 #   make -f pipelines/light-reference.mk BIN=build OUT=light-out MODELS="paper bounces2"
 #   make -f pipelines/light-reference.mk BIN=build OUT=light-out error-vs-time   # bounces and rays swept, plotted
@@ -17,7 +18,8 @@ MODELS ?= paper sky bounce1 bounces2 bounces3 bounces4 bounces6
 SUNS := sun60 sun30 sun8
 NOVEL := new-n new-ssw
 SOURCES := src-ne src-se src-sw src-nw src-top
-FIT_ARGS ?= --pairs edge --block 12 --min-pixels 8 --gap 2
+# The sun's disc as Cycles renders it (scene.json's sun_angle_deg): soft shadow edges in the fit, albedo and renders.
+FIT_ARGS ?= --pairs edge --block 12 --min-pixels 8 --gap 2 --sun-disc $$(jq .sun_angle_deg $(SCENE)/scene.json)
 # The terms of each model beyond the paper's; every model knows the white level, so that every albedo is a
 # reflectance and compares with Cycles' albedo pass.
 TERMS_paper :=
@@ -36,7 +38,7 @@ BLENDER_SCRIPT := $(dir $(lastword $(MAKEFILE_LIST)))../scripts/blender/render_l
 SUMMARY_JQ := $(dir $(lastword $(MAKEFILE_LIST)))light-reference-summary.jq
 
 .PHONY: all reference error-vs-time
-all: $(OUT)/summary.md
+all: $(OUT)/summary.md $(OUT)/relit.png
 
 # The scene, its views files naming REF's renders. A reference rendered from another scene is refused.
 $(SCENE)/scene.json:
@@ -73,20 +75,21 @@ $(OUT)/%/light.json $(OUT)/%/albedo.jsonl: $(SCENE)/scene.json
 	mv $(OUT)/$*/light.json.tmp $(OUT)/$*/light.json
 	mv $(OUT)/$*/albedo.jsonl.tmp $(OUT)/$*/albedo.jsonl
 
-# MODEL/SUN/relight.jsonl: both new views under every sun, from the sources under SUN, scored.
+# MODEL/SUN/relight.jsonl: both new views under every sun, from the sources under SUN, scored; and the error split
+# between the light (umbra's light on Cycles' albedo) and the albedo (umbra's mapped albedo under Cycles' light).
 $(OUT)/%/relight.jsonl: $(OUT)/%/light.json
 	model=$(word 1,$(subst /, ,$*)); sun=$(word 2,$(subst /, ,$*)); \
 	for new in $(SUNS); do for v in $(NOVEL); do \
 	  t0=$$(date +%s.%N); \
 	  $(BIN)/tools/umbra-render --views $(SCENE)/sources.$$sun.jsonl --mesh $(SCENE)/mesh.obj --new $(SCENE)/novel.jsonl \
 	    --new-view $$v --albedo-dir $(OUT)/$*/albedo --light $(OUT)/$*/light.json --sun $(SCENE)/$$new.sun.json \
-	    -o $(OUT)/$*/$$v.$$new.exr --truth mask -q > /dev/null; \
+	    -o $(OUT)/$*/$$v.$$new.exr --truth mask,albedo -q > /dev/null; \
 	  t1=$$(date +%s.%N); \
 	  $(BIN)/tools/umbra-eval-light --views $(SCENE)/novel.jsonl --view $$v --mesh $(SCENE)/mesh.obj --sun $(SCENE)/$$new.sun.json \
 	    --source-sun $(SCENE)/$$sun.sun.json --image $(OUT)/$*/$$v.$$new.exr --mask $(OUT)/$*/$$v.$$new.mask.png \
-	    --reference $(REF)/$$v.$$new.exr -q \
+	    --reference $(REF)/$$v.$$new.exr --albedo-layer $(OUT)/$*/$$v.$$new.albedo.tif --reference-albedo $(REF)/$$v.albedo.exr -q \
 	  | jq -c --arg m $$model --arg s $$sun --arg n $$new --argjson t "$$(awk -v a=$$t0 -v b=$$t1 'BEGIN{print b-a}')" \
-	      '{kind: "relight", model: $$m, source_sun: $$s, new_sun: $$n, view, sunlit, shade, sunlit_was_shade, shade_was_sunlit, unmapped_pixels, render_seconds: $$t}'; \
+	      '{kind: "relight", model: $$m, source_sun: $$s, new_sun: $$n, view, sunlit, shade, sunlit_was_shade, shade_was_sunlit, unmapped_pixels, light_only: (.light_only | {sunlit, sunlit_was_shade, shade}), albedo_only: (.albedo_only | {sunlit, sunlit_was_shade, shade}), render_seconds: $$t}'; \
 	done; done > $@.tmp
 	mv $@.tmp $@
 
@@ -102,11 +105,28 @@ $(OUT)/summary.md $(OUT)/cost.md &: $(OUT)/summary.jsonl $(SUMMARY_JQ)
 	{ echo "| model | relit sunlit PSNR, worst (dB) | relit was-shade-now-sunlit PSNR, worst (dB) | relit shade PSNR, worst (dB) | albedo MAE sunlit, worst | albedo MAE shade, worst |"; \
 	  echo "|---|---|---|---|---|---|"; \
 	  for m in $(MODELS); do jq -rs --arg m $$m --arg table errors -f $(SUMMARY_JQ) $<; done; } > $(OUT)/summary.md.tmp
+	{ echo; echo "The relit error split: umbra's light on Cycles' albedo, and umbra's albedo under Cycles' light (worst PSNR, dB)."; echo; \
+	  echo "| model | light only: sunlit | light only: was in shade | light only: shade | albedo only: sunlit | albedo only: was in shade | albedo only: shade |"; \
+	  echo "|---|---|---|---|---|---|---|"; \
+	  for m in $(MODELS); do jq -rs --arg m $$m --arg table parts -f $(SUMMARY_JQ) $<; done; } >> $(OUT)/summary.md.tmp
 	{ echo "| model | fit, 5 views (s) | albedo, 5 views (s) | render, 320x240 (s) |"; echo "|---|---|---|---|"; \
 	  for m in $(MODELS); do jq -rs --arg m $$m --arg table cost -f $(SUMMARY_JQ) $<; done; } > $(OUT)/cost.md.tmp
 	mv $(OUT)/cost.md.tmp $(OUT)/cost.md
 	mv $(OUT)/summary.md.tmp $(OUT)/summary.md
 	@cat $(OUT)/summary.md $(OUT)/cost.md
+
+# One new view relit by the first and the last of MODELS, between Cycles under the sources' sun and under the new
+# one (sRGB previews side by side): where the sources were in shade the paper's model leaves the old shadows.
+FIGURE_VIEW ?= new-ssw
+FIGURE_FROM ?= sun30
+FIGURE_TO ?= sun60
+preview = --ch R,G,B --colorconvert linear sRGB
+$(OUT)/relit.png: $(OUT)/$(firstword $(MODELS))/$(FIGURE_FROM)/relight.jsonl $(OUT)/$(lastword $(MODELS))/$(FIGURE_FROM)/relight.jsonl
+	oiiotool $(REF)/$(FIGURE_VIEW).$(FIGURE_FROM).exr $(preview) \
+	  $(OUT)/$(firstword $(MODELS))/$(FIGURE_FROM)/$(FIGURE_VIEW).$(FIGURE_TO).exr $(preview) \
+	  $(OUT)/$(lastword $(MODELS))/$(FIGURE_FROM)/$(FIGURE_VIEW).$(FIGURE_TO).exr $(preview) \
+	  $(REF)/$(FIGURE_VIEW).$(FIGURE_TO).exr $(preview) --mosaic:pad=4 4x1 -d uint8 -o $@.tmp.png
+	mv $@.tmp.png $@
 
 # The error against run time as bounces and sky rays per sample grow (every model of SWEEP): a CSV and a plot.
 SWEEP_MODELS := $(foreach s,$(SWEEP),$(word 1,$(subst :, ,$(s))))

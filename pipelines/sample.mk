@@ -77,8 +77,8 @@ $(OUT)/relit/shadow-score.json: $(OUT)/relit/relit.json
 	@echo "demo: shadow detector $$(jq -c '{iou, precision, recall}' $@)"
 
 # The light model against a path tracer (pipelines/light-reference.mk on Blender's renders in
-# tests/data/light-reference): the paper's model and the one with sky visibility and two bounces, each fitted on
+# tests/data/light-reference): the paper's model and the one with sky visibility and four bounces (as Cycles), each fitted on
 # five photos under each of three suns and relit under the others; the table is light/summary.md.
 $(OUT)/light/summary.md:
-	$(MAKE) -f pipelines/light-reference.mk BIN=$(BIN) OUT=$(OUT)/light MODELS="paper bounces2"
+	$(MAKE) -f pipelines/light-reference.mk BIN=$(BIN) OUT=$(OUT)/light MODELS="paper bounces4"
 	@echo "demo: the light model against Cycles in $(OUT)/light/summary.md"

@@ -4,6 +4,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/progress.hpp"
 #include "common/scene_options.hpp"
 #include "common/tool_app.hpp"
 #include "io/view_files.hpp"
@@ -108,8 +109,9 @@ int main(int argc, char** argv) {
   app.add_flag("--check", check, "report shaded against sunlit medians (JSON on stdout)");
   app.add_flag("--sky-view", sky_view, "scale the ambient light by the sky a tilted face sees, (1 + n·up) / 2 (the light\n"
                "file's sky term \"up\"; a light file fitted with another sky term keeps its own)");
-  int rounds = 2;
-  app.add_option("--rounds", rounds, "bounced light: the albedo and the light bounced off it, alternated this many times")
+  light::AlbedoRounds rounds;
+  app.add_option("--rounds", rounds.most, "bounced light: the albedo and the light bounced off it alternate (damped) until\n"
+                 "a round changes the albedo by at most 0.1% (90th percentile), this many times at most")
       ->check(cli::Range(1, 20));
   app.add_option("--ground", ground, "object id of the ground for --check");
   app.add_option("--object", object, "object id whose shaded and sunlit faces --check compares");
@@ -139,12 +141,16 @@ int main(int argc, char** argv) {
     for (std::size_t k = 0; k < views.size(); ++k) inputs.push_back({&images[k], sensors[k].get()});
     const Eigen::Vector3d up = frame ? frame->up() : Eigen::Vector3d::UnitZ();
     const auto done = light::albedo_in_scene(*loaded->scene, inputs, toward_sun, up, model, rounds);
+    if (!done.converged)
+      umbra::log("warning: the albedo and its bounced light had not settled after " + std::to_string(rounds.most) +
+          " rounds (the last changed the albedo by " + std::to_string(done.round_change.back()) + "): more --rounds");
     create_folders(out_dir);
     for (std::size_t k = 0; k < views.size(); ++k) {
       nlohmann::json line = write_albedo(out_dir, views[k].name, images[k], linearized[k], done.results[k], done.terms[k], model);
       line["sky_view"] = sky_view;
       line["terms"] = done.environment;
       line["rounds"] = done.round_change;
+      line["rounds_converged"] = done.converged;
       if (check) line["check"] = check_json(images[k], done.results[k], loaded->mesh, done.shadows[k], ground, object);
       std::cout << line.dump() << std::endl;
     }

@@ -21,10 +21,11 @@ int main(int argc, char** argv) {
                    "Report on stdout (JSON).");
   app.example("umbra-eval-light --views demo-out/light/scene/novel.jsonl --view new-n --mesh demo-out/light/scene/mesh.obj \\\n"
               "      --sun demo-out/light/scene/sun30.sun.json --source-sun demo-out/light/scene/sun60.sun.json \\\n"
-              "      --image demo-out/light/bounces2/sun60/new-n.sun30.exr --mask demo-out/light/bounces2/sun60/new-n.sun30.mask.png \\\n"
-              "      --reference tests/data/light-reference/new-n.sun30.exr");
+              "      --image demo-out/light/bounces4/sun60/new-n.sun30.exr --mask demo-out/light/bounces4/sun60/new-n.sun30.mask.png \\\n"
+              "      --reference tests/data/light-reference/new-n.sun30.exr \\\n"
+              "      --albedo-layer demo-out/light/bounces4/sun60/new-n.sun30.albedo.tif --reference-albedo tests/data/light-reference/new-n.albedo.exr");
   app.example("umbra-eval-light --views demo-out/light/scene/sources.sun60.jsonl --view src-ne --mesh demo-out/light/scene/mesh.obj \\\n"
-              "      --sun demo-out/light/scene/sun60.sun.json --image demo-out/light/bounces2/sun60/albedo/src-ne.albedo.tif \\\n"
+              "      --sun demo-out/light/scene/sun60.sun.json --image demo-out/light/bounces4/sun60/albedo/src-ne.albedo.tif \\\n"
               "      --reference tests/data/light-reference/src-ne.albedo.exr");
   cli::SceneOptions scene;
   std::string image_path, reference_path, old_sun_path, report_path;
@@ -40,6 +41,13 @@ int main(int argc, char** argv) {
   std::string mask_path;
   app.add_option("--mask", mask_path, "a relit view: the render's mask layer (NAME.mask.png); pixels no source sees are left out")
       ->needs(old_sun_opt);
+  std::string albedo_layer_path, reference_albedo_path;
+  auto* albedo_layer = app.add_option("--albedo-layer", albedo_layer_path,
+                                      "a relit view: the render's albedo layer (NAME.albedo.tif), to split the error between\n"
+                                      "the light and the albedo (needs --reference-albedo)")->needs(old_sun_opt);
+  auto* reference_albedo = app.add_option("--reference-albedo", reference_albedo_path,
+                                          "a relit view: the reference's albedo pass of the same camera")->needs(albedo_layer);
+  albedo_layer->needs(reference_albedo);
   app.add_option("--edge-radius", edge_radius, "pixels left out around surface and shadow changes")->check(cli::Range(0, 16));
   app.add_option("-o,--output", report_path, "report file (JSON; default stdout)");
   app.outputs({"-o"});
@@ -66,6 +74,12 @@ int main(int argc, char** argv) {
     }
     nlohmann::json report = old_sun ? eval::score_relight(image, reference, classes, edge_radius).to_json()
                                     : eval::score_albedo(image, reference, classes, edge_radius).to_json();
+    if (!albedo_layer_path.empty()) {
+      const auto parts = eval::split_relight(image, io::read_image_float(albedo_layer_path), reference,
+                                             io::read_image_float(reference_albedo_path));
+      report["light_only"] = eval::score_relight(parts.light_only, reference, classes, edge_radius).to_json();
+      report["albedo_only"] = eval::score_relight(parts.albedo_only, reference, classes, edge_radius).to_json();
+    }
     report["view"] = view.name;
     report["image"] = image_path;
     report["reference"] = reference_path;

@@ -66,6 +66,7 @@ int main(int argc, char** argv) {
                                "image value of a white surface lit as sunlit open flat ground, one or per channel:\n"
                                "(E_sun·cosθ1 + E_sky)/π times the camera's gain; the albedo is then a reflectance");
   bounces->needs(white);
+  cli::add_sun_disc(app, terms.sun_disc);
   app.add_option("--rounds", scene_fit.rounds, "bounces: fits with bounced light after the first")->check(cli::Range(0, 20));
   app.add_option("-o,--output", output, "light file ('-' for stdout)");
   app.outputs({"-o"});

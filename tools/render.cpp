@@ -83,6 +83,8 @@ int main(int argc, char** argv) {
   scene.toward->needs(light);
   scene.sun->needs(light);
   scene.add_up(app, "the scene's up (sky view); default the frame's, else +z");
+  shadow::SunDisc sun_disc;
+  auto* sun_disc_option = cli::add_sun_disc(app, sun_disc, "relight (default the light file's)")->needs(light);
   app.add_flag("--sky-view", sky_view, "relight: ambient light scaled by the sky a face sees, as umbra-albedo --sky-view")->needs(light);
   app.add_option("-k,--supersampling", job.render.supersampling, "k: k x k samples per pixel (adaptive: the most)")->check(cli::Range(1, 16));
   app.add_flag("--adaptive", job.render.adaptive, "corners and centre first, refined where they disagree in face, depth or colour");
@@ -96,6 +98,10 @@ int main(int argc, char** argv) {
   cli::add_selection_options(app, job.render.selection, visibility);
   app.add_option("--normalise", job.normalisation, "histogram normalisation of the sources: none, gain, affine")
       ->check(cli::IsMember({"none", "gain", "affine"}));
+  app.add_option("--interpolation", job.interpolation,
+                 "how the sources are read between their pixels: bicubic (Catmull-Rom within the nearest four\n"
+                 "pixels' range: sharper texture) or bilinear")
+      ->check(cli::IsMember({"bicubic", "bilinear"}));
   app.add_option("--transforms", job.transforms_path, "write the normalisation's per-image transforms (JSON)")->excludes(loo);
   app.add_option("--compare", job.compare_with, "compare with this real view's image where other images see the scene")->excludes(loo);
   app.add_flag("--stats", job.stats, "time and memory per stage in the JSON report");
@@ -140,6 +146,7 @@ int main(int argc, char** argv) {
       const io::View& lit = job.target ? *job.target : sequence ? job.sequence.front() : job.real.front();
       r.toward_sun = scene.toward_sun_for(lit, job.frame);
       if (sky_view && r.light.terms.sky == "none") r.light.terms.sky = "up";
+      if (sun_disc_option->count()) r.light.terms.sun_disc = sun_disc;
       r.up = scene.up_or_default(job.frame);
       job.render.relight = r;
       job.image_of = [albedo_dir](const io::View& v) { return io::ViewFiles(albedo_dir, v.name).albedo_filtered(); };

@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
   std::string out_dir;
   cli::SceneOptions scene;
   double relative_offset = 1e-5;
+  shadow::SunDisc sun_disc;
   int compare_object = -1;
   scene.add_views(app);
   scene.add_mesh(app);
@@ -37,6 +38,7 @@ int main(int argc, char** argv) {
   scene.add_view(app, true);
   scene.add_sun(app);
   app.add_option("--offset", relative_offset, "shadow-ray offset relative to the scene's extent")->check(cli::Range(1e-9, 1e-2));
+  cli::add_sun_disc(app, sun_disc);
   app.add_option("--compare", compare_object, "object id whose cast shadow is compared with the image's dark region");
   app.outputs({"--out-dir"});
   return app.run(argc, argv, [&] {
@@ -61,6 +63,7 @@ int main(int argc, char** argv) {
       const auto sensor = sensor::make_sensor(view, frame);
       shadow::ShadowOptions options;
       options.relative_offset = relative_offset;
+      options.sun_disc = sun_disc;
       const auto buffer = shadow::render_shadow_buffer(*loaded->scene, *sensor, sun_direction, options);
       const io::ViewFiles files(out_dir, view.name);
       files.create_folder();
@@ -76,6 +79,11 @@ int main(int argc, char** argv) {
       line["attached"] = counts[shadow::kAttached];
       line["cast"] = counts[shadow::kCast];
       line["no_model"] = counts[shadow::kNoModel];
+      std::size_t penumbra = 0;
+      for (std::size_t i = 0; i < buffer.mask.pixels.size(); ++i)
+        penumbra += buffer.mask.pixels[i] == shadow::kLit &&
+                    buffer.delta_cos.pixels[i] < 0.999f * buffer.cos_incidence.pixels[i];
+      line["penumbra"] = penumbra;
       line["shadow_rays"] = buffer.shadow_rays;
       line["offset"] = buffer.offset;
       line["seconds"] = buffer.seconds;

@@ -187,4 +187,22 @@ AlbedoScore score_albedo(const Image<float>& albedo, const Image<float>& referen
   return out;
 }
 
+RelightParts split_relight(const Image<float>& relit, const Image<float>& albedo_layer, const Image<float>& reference,
+                           const Image<float>& reference_albedo) {
+  for (const auto* other : {&albedo_layer, &reference, &reference_albedo})
+    if (other->width != relit.width || other->height != relit.height || other->channels != relit.channels)
+      throw Error("light score: the albedo layer, the reference and its albedo pass must have the relit view's size and "
+                  "channels (" + std::to_string(relit.width) + " x " + std::to_string(relit.height) + ", " +
+                  std::to_string(relit.channels) + ")");
+  RelightParts out{Image<float>(relit.width, relit.height, relit.channels, NAN),
+                   Image<float>(relit.width, relit.height, relit.channels, NAN)};
+  for (std::size_t i = 0; i < relit.pixels.size(); ++i) {
+    const float mapped = albedo_layer.pixels[i], truth = reference_albedo.pixels[i];
+    if (!(mapped >= 1e-3f && truth >= 1e-3f)) continue;
+    out.light_only.pixels[i] = relit.pixels[i] / mapped * truth;
+    out.albedo_only.pixels[i] = mapped * reference.pixels[i] / truth;
+  }
+  return out;
+}
+
 }  // namespace umbra::eval

@@ -57,6 +57,18 @@ ViewClasses view_classes(const raycast::Scene& scene, const sensor::Sensor& sens
 // Throws umbra::Error when sizes or channels differ.
 RelightScore score_relight(const Image<float>& relit, const Image<float>& reference, const ViewClasses& classes,
                            int edge_radius = 1);
+// A relit view's error split in two, where the reference has an albedo pass of the same camera and the render
+// its albedo layer (the pseudo-albedo it mapped): `light_only` is umbra's light on the reference's albedo
+// (relit / albedo layer x reference albedo), `albedo_only` umbra's mapped albedo under the reference's light
+// (albedo layer x reference / reference albedo). Scored like the relit view, they say whether the light model or
+// the albedo (its estimate in the sources, and their mapping into the view) limits a class. NaN where either
+// albedo is below 1e-3. Throws umbra::Error when sizes or channels differ.
+struct RelightParts {
+  Image<float> light_only, albedo_only;
+};
+RelightParts split_relight(const Image<float>& relit, const Image<float>& albedo_layer, const Image<float>& reference,
+                           const Image<float>& reference_albedo);
+
 AlbedoScore score_albedo(const Image<float>& albedo, const Image<float>& reference, const ViewClasses& classes,
                          int edge_radius = 1);
 

@@ -37,7 +37,7 @@ void Environment::set_albedo(std::vector<float> albedo, int channels) {
 void Environment::set_sun(const Eigen::Vector3d& toward_sun) {
   if (!wants_bounce() || !sky_) return;
   if (albedo_.empty()) throw Error("light: the bounced light needs the albedo on the model first");
-  bounce_ = compute_bounce(scene_, *sky_, albedo_, channels_, toward_sun.normalized(), terms_.bounces);
+  bounce_ = compute_bounce(scene_, *sky_, albedo_, channels_, toward_sun.normalized(), terms_.bounces, terms_.sun_disc);
 }
 
 double Environment::visibility(std::uint32_t face, const Eigen::Vector3d& point, const Eigen::Vector3d& normal) const {

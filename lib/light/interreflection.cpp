@@ -130,7 +130,8 @@ std::vector<float> gather(const SkyField& sky, const std::vector<float>& outgoin
 }  // namespace
 
 BounceField compute_bounce(const raycast::Scene& scene, const SkyField& sky, const std::vector<float>& albedo,
-                           int channels, const Eigen::Vector3d& toward_sun, int bounces, double relative_offset) {
+                           int channels, const Eigen::Vector3d& toward_sun, int bounces,
+                           const shadow::SunDisc& sun_disc, double relative_offset) {
   if (bounces < 1 || bounces > 64) throw Error("interreflection: bounces must be in [1, 64]");
   const auto k = std::size_t(channels);
   if (albedo.size() != sky.grid.size() * k) throw Error("interreflection: the albedo is not one value per sample and channel");
@@ -156,9 +157,11 @@ BounceField compute_bounce(const raycast::Scene& scene, const SkyField& sky, con
           const std::size_t s = sky.grid.index(f, i, j);
           const Eigen::Vector3d p = sky.grid.position_inside(mesh, f, i, j, 4 * offset);
           ++cast;
-          if (shadow::blocked_toward_sun(scene, p, normals[f], toward_sun, offset)) continue;
+          const bool centre_blocked = shadow::blocked_toward_sun(scene, p, normals[f], toward_sun, offset);
+          const double share = shadow::visible_share(scene, p, normals[f], toward_sun, offset, sun_disc, centre_blocked, cast);
+          if (!(share > 0)) continue;
           field.sunlit[s] = 1;
-          sun_direct[s] = float(cosine);
+          sun_direct[s] = float(share * cosine);
         }
     }
     rays += cast;

@@ -11,6 +11,7 @@
 #include "light/sky_field.hpp"
 #include "raycast/scene.hpp"
 #include "sensor/sensor.hpp"
+#include "shadow/sun_disc.hpp"
 
 namespace umbra::light {
 
@@ -45,7 +46,9 @@ struct BounceField {
 };
 
 // `bounces` >= 1 gathers; each samples the gather hits' outgoing light ρ·(direct + bounced so far).
+// A sun disc makes each sample's direct sunlight its visible share of the disc (shadow/sun_disc.hpp).
 BounceField compute_bounce(const raycast::Scene& scene, const SkyField& sky, const std::vector<float>& albedo,
-                           int channels, const Eigen::Vector3d& toward_sun, int bounces, double relative_offset = 1e-5);
+                           int channels, const Eigen::Vector3d& toward_sun, int bounces,
+                           const shadow::SunDisc& sun_disc = {}, double relative_offset = 1e-5);
 
 }  // namespace umbra::light

@@ -17,7 +17,7 @@ namespace umbra::light {
 
 nlohmann::json LightTerms::to_json() const {
   return {{"sky", sky}, {"bounces", bounces}, {"rays", rays}, {"spacing", spacing}, {"target_samples", target_samples},
-          {"white", white}};
+          {"white", white}, {"sun_disc_deg", sun_disc.diameter_deg}, {"sun_rays", sun_disc.rays}};
 }
 
 LightTerms LightTerms::from_json(const nlohmann::json& j, const std::string& where) {
@@ -53,6 +53,13 @@ LightTerms LightTerms::from_json(const nlohmann::json& j, const std::string& whe
   }
   if (t.bounces > 0 && t.white.empty())
     throw Error(located(where, "", "terms.bounces: bounced light needs terms.white (a white surface's image value)"));
+  if (j.contains("sun_disc_deg")) {
+    const auto& d = j["sun_disc_deg"];
+    if (!d.is_number() || !(d.get<double>() >= 0 && d.get<double>() <= 5))
+      throw Error(located(where, "", "terms.sun_disc_deg: expected the sun's angular diameter in [0, 5] degrees (0: a point)"));
+    t.sun_disc.diameter_deg = d.get<double>();
+  }
+  t.sun_disc.rays = integer("sun_rays", 4, 1024, 32);
   return t;
 }
 

@@ -35,6 +35,7 @@ struct LightTerms {
   // all): (E_sun·cosθ1 + E_sky) / π times the camera's gain. With it the albedo is a reflectance in [0, 1], and
   // the light bounced off a surface can be had from its albedo. Empty: unknown (albedo relative to sunlit ground).
   std::vector<double> white;
+  shadow::SunDisc sun_disc;  // the sun's disc for the shadow rays (a point: the paper's)
   bool needs_field() const { return sky == "rays" || bounces > 0; }
   double white_of(std::size_t c) const { return white.empty() ? 1.0 : white[white.size() == 1 ? 0 : c]; }
   nlohmann::json to_json() const;

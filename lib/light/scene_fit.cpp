@@ -27,6 +27,7 @@ SceneFit fit_light_in_scene(const raycast::Scene& scene, const std::vector<FitIm
   const double cos_theta1 = unit_up.dot(toward_sun.normalized());
   shadow::ShadowOptions shadow_options;
   shadow_options.up = unit_up;
+  shadow_options.sun_disc = options.terms.sun_disc;
   std::vector<shadow::ShadowBuffer> shadows;
   for (const auto& i : images) shadows.push_back(shadow::render_shadow_buffer(scene, *i.sensor, toward_sun, shadow_options));
   Environment environment(scene, options.terms, unit_up);

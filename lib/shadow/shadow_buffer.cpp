@@ -21,6 +21,7 @@ double shadow_ray_offset(const mesh::TriangleMesh& mesh, double relative_offset)
 ShadowBuffer render_shadow_buffer(const raycast::Scene& scene, const sensor::Sensor& sensor,
                                   const Eigen::Vector3d& toward_sun, const ShadowOptions& options) {
   if (!(std::abs(toward_sun.norm() - 1) < 1e-6)) throw Error("shadow buffer: the sun direction must be a unit vector");
+  check_sun_disc(options.sun_disc);
   const auto start = std::chrono::steady_clock::now();
   const int w = sensor.width(), h = sensor.height();
   ShadowBuffer out;
@@ -71,8 +72,10 @@ ShadowBuffer render_shadow_buffer(const raycast::Scene& scene, const sensor::Sen
       for (int l = 0; l < 16; ++l) {
         if (!lit_side[l]) continue;
         const int x = x0 + l;
-        out.delta_cos.at(x, y) = blocked[l] ? 0.f : out.cos_incidence.at(x, y);
-        out.mask.at(x, y) = blocked[l] ? kCast : kLit;
+        const double share = visible_share(scene, points[l], normals[l], toward_sun, out.offset, options.sun_disc,
+                                           blocked[l], local_rays);
+        out.delta_cos.at(x, y) = float(share * out.cos_incidence.at(x, y));
+        out.mask.at(x, y) = share > 0 ? kLit : kCast;
       }
     }
     rays += local_rays;

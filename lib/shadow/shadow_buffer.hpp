@@ -1,6 +1,7 @@
 #pragma once
 // The paper's shadow buffer (section 3.1): per pixel of an image, δ·cosθ (0 in shade, 1 where there is no model,
-// the cosine of the sun's incidence otherwise), from one ray toward the sun per visible point. Faces turned
+// the cosine of the sun's incidence otherwise), from one ray toward the sun per visible point; with a sun disc
+// (sun_disc.hpp) δ is the share of the disc the point sees, and the mask says lit where any of it is seen. Faces turned
 // away from the sun are in their own (attached) shadow without a ray; cast shadow needs the ray.
 #include <algorithm>
 #include <array>
@@ -11,6 +12,7 @@
 #include "raycast/item_buffer.hpp"
 #include "raycast/scene.hpp"
 #include "sensor/sensor.hpp"
+#include "shadow/sun_disc.hpp"
 
 namespace umbra::shadow {
 
@@ -34,6 +36,7 @@ struct ShadowOptions {
   // shadow (acne), near enough that thin gaps still let light through (leaks).
   double relative_offset = 1e-5;
   Eigen::Vector3d up{0, 0, 1};  // the scene's up, for cos_up
+  SunDisc sun_disc;             // a point by default
 };
 
 // How far shadow rays start off the surface: relative_offset times the extent of the mesh's bounds.

@@ -135,7 +135,7 @@ class Evaluator {
         double v = 0;
         for (int k = 0; k < choice.count; ++k) {
           const auto& cand = scratch[choice.candidate[k]];
-          v += choice.weight[k] * sources_[cand.source]->bilinear(cand.pixel, c);
+          v += choice.weight[k] * sources_[cand.source]->sample(cand.pixel, c, options_.interpolation);
         }
         s.albedo[c] = float(v);
       }
@@ -165,13 +165,16 @@ class Evaluator {
   // what the ray met.
   void light(Sample& s, bool cast, bool blocked, std::size_t& shadow_rays) const {
     const Relight& r = *options_.relight;
+    const auto& terms = r.light.terms;
+    double share = 1;  // of the sun's disc the point sees
     if (cast) {
       ++shadow_rays;
-      s.shade = blocked ? shadow::kCast : shadow::kLit;
+      share = shadow::visible_share(scene_, s.point, s.normal, r.toward_sun, shadow_offset_, terms.sun_disc, blocked,
+                                    shadow_rays);
+      s.shade = share > 0 ? shadow::kLit : shadow::kCast;
     }
     const bool in_shade = s.shade != shadow::kLit;
     const double cosine = s.normal.dot(r.toward_sun);
-    const auto& terms = r.light.terms;
     double view = 1.0;
     std::array<float, kMaxChannels> from_sky{}, from_sun{};
     if (r.environment) {
@@ -186,7 +189,7 @@ class Evaluator {
       const double bounced = l.a * from_sky[std::size_t(b)] + l.b * from_sun[std::size_t(b)];
       // The sources hold reflectance where the light has a white level: back to image values.
       const double albedo = s.albedo[c] * terms.white_of(std::size_t(c));
-      s.colour[c] = float(light::intensity_of(l, albedo, in_shade, in_shade ? 0 : cosine, view, bounced));
+      s.colour[c] = float(light::intensity_of(l, albedo, in_shade, in_shade ? 0 : share * cosine, view, bounced));
     }
   }
 

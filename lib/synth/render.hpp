@@ -58,6 +58,7 @@ struct RenderOptions {
   bool adaptive = false;
   double colour_tolerance = 0.02;  // samples disagree beyond this (any channel) ...
   double depth_tolerance = 0.01;   // ... or beyond this relative depth, or on different faces
+  Interpolation interpolation = Interpolation::Bicubic;  // how the sources are read between their pixels
   Layers layers;
   float background = 0;            // value where no model is seen
 };

@@ -183,6 +183,7 @@ nlohmann::json render_target(const raycast::Scene& scene, const RenderJob& job, 
   if (!job.transforms_path.empty() && single) write_transforms(job.transforms_path, transforms);
   stages.start("render");
   RenderOptions options = job.render;
+  options.interpolation = parse_interpolation(job.interpolation);
   if (options.relight) options.relight->environment = environment;
   const bool points_wanted = options.layers.ground || options.layers.displacement;
   options.layers.depth |= points_wanted || job.pair.has_value();  // the ground points and the pair truth come from it
@@ -225,6 +226,7 @@ nlohmann::json render_target(const raycast::Scene& scene, const RenderJob& job, 
   }
   const auto written = write_outputs(output_path_of(job, view), result, job.render.layers, out_options);
   nlohmann::json report = render_report(result, target, view, used, unused, job.render.relight.has_value(), written);
+  report["interpolation"] = job.interpolation;
   if (environment) report["light_terms"] = environment->report();
   report["output_encoding"] = out_options.srgb ? "srgb" : "as computed";
   if (rpc_fit) report["rpc_fit"] = rpc_fit->json();

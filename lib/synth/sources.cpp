@@ -31,6 +31,45 @@ float Source::bilinear(const Eigen::Vector2d& pixel, int c) const {
   return float(gain[c] * ((1 - ty) * top + ty * bottom) + offset[c]);
 }
 
+namespace {
+// Catmull-Rom's weights of the four pixels around a position t in [0, 1) past the second.
+void catmull_rom_weights(double t, double w[4]) {
+  const double t2 = t * t, t3 = t2 * t;
+  w[0] = 0.5 * (-t3 + 2 * t2 - t);
+  w[1] = 0.5 * (3 * t3 - 5 * t2 + 2);
+  w[2] = 0.5 * (-3 * t3 + 4 * t2 + t);
+  w[3] = 0.5 * (t3 - t2);
+}
+}  // namespace
+
+float Source::bicubic(const Eigen::Vector2d& pixel, int c) const {
+  const double fx = std::clamp(pixel.x() - 0.5, 0.0, double(image.width - 1));
+  const double fy = std::clamp(pixel.y() - 0.5, 0.0, double(image.height - 1));
+  const int x0 = int(fx), y0 = int(fy);
+  double wx[4], wy[4];
+  catmull_rom_weights(fx - x0, wx);
+  catmull_rom_weights(fy - y0, wy);
+  int xs[4];
+  for (int i = 0; i < 4; ++i) xs[i] = std::clamp(x0 - 1 + i, 0, image.width - 1);
+  double v = 0;
+  for (int j = 0; j < 4; ++j) {
+    const int y = std::clamp(y0 - 1 + j, 0, image.height - 1);
+    double row = 0;
+    for (int i = 0; i < 4; ++i) row += wx[i] * image.at(xs[i], y, c);
+    v += wy[j] * row;
+  }
+  const int y1 = std::min(y0 + 1, image.height - 1);
+  const double a = image.at(xs[1], y0, c), b = image.at(xs[2], y0, c), d = image.at(xs[1], y1, c), e = image.at(xs[2], y1, c);
+  v = std::clamp(v, std::min({a, b, d, e}), std::max({a, b, d, e}));
+  return float(gain[c] * v + offset[c]);
+}
+
+Interpolation parse_interpolation(const std::string& name) {
+  if (name == "bilinear") return Interpolation::Bilinear;
+  if (name == "bicubic") return Interpolation::Bicubic;
+  throw Error("unknown interpolation '" + name + "' (expected bilinear or bicubic)");
+}
+
 SourceSet all_of(const std::vector<Source>& sources) {
   SourceSet out;
   for (const auto& s : sources) out.push_back(&s);

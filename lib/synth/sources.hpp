@@ -20,6 +20,12 @@
 
 namespace umbra::synth {
 
+// How a source's pixels are read between their centres. Bicubic (Catmull-Rom, kept within the four nearest
+// pixels' range so that it never rings) keeps more of a texture's detail: bilinear blurs it once more on top of
+// the camera's own pixel footprint, which costs 1-2 dB on textured ground against a path tracer (docs/light.md).
+enum class Interpolation { Bilinear, Bicubic };
+Interpolation parse_interpolation(const std::string& name);  // "bilinear", "bicubic"; throws umbra::Error
+
 struct Source {
   std::string name;
   std::unique_ptr<sensor::Sensor> sensor;
@@ -34,6 +40,11 @@ struct Source {
   // Bilinear interpolation at a pixel position (umbra's convention: the upper-left pixel's centre is 0.5, 0.5),
   // clamped at the image border.
   float bilinear(const Eigen::Vector2d& pixel, int c) const;
+  // Catmull-Rom over the 4 x 4 pixels around the position, clamped to the range of the 2 x 2 nearest.
+  float bicubic(const Eigen::Vector2d& pixel, int c) const;
+  float sample(const Eigen::Vector2d& pixel, int c, Interpolation how) const {
+    return how == Interpolation::Bicubic ? bicubic(pixel, c) : bilinear(pixel, c);
+  }
 };
 
 // The sources one render uses (a leave-one-out run renders each source's view from the others).

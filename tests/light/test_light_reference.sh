@@ -1,44 +1,56 @@
 #!/usr/bin/env bash
 # The light model against Blender's path tracer (pipelines/light-reference.mk on tests/data/light-reference): the
-# paper's model and the one with sky visibility and two bounces, fitted on the five source renders under each
+# paper's model and the one with sky visibility and four bounces (as Cycles), fitted on the five source renders under each
 # sun and relit under every sun. Checks what the issue asks of the model (issue 14) where it is met, and that
 # the terms beyond the paper's improve on it where it is not yet: numbers in docs/light.md.
 set -euo pipefail
 bin=$1; scratch=$2; src=$3
 fail() { echo "FAILED: $*" >&2; exit 1; }
 rm -rf "$scratch"; mkdir -p "$scratch"
-make -s -C "$src" -f pipelines/light-reference.mk BIN="$bin" OUT="$scratch" MODELS="paper bounces2" > "$scratch/make.log" 2>&1 \
+make -s -C "$src" -f pipelines/light-reference.mk BIN="$bin" OUT="$scratch" MODELS="paper bounces4" > "$scratch/make.log" 2>&1 \
   || { tail -20 "$scratch/make.log"; fail "the light reference pipeline"; }
 s=$scratch/summary.jsonl
 # jq over the lines of one model and kind: the worst (min or max) of a class's number, classes of 200 pixels or more.
 worst() { jq -s --arg m "$1" --arg k "$2" "map(select(.model == \$m and .kind == \$k) | $3 | select(.pixels >= 200) | $4) | $5" "$s"; }
 cat "$scratch/summary.md" "$scratch/cost.md"
-relit_sunlit=$(worst bounces2 relight .sunlit .psnr_db min)
-relit_was_shade=$(worst bounces2 relight .sunlit_was_shade .psnr_db min)
+relit_sunlit=$(worst bounces4 relight .sunlit .psnr_db min)
+relit_was_shade=$(worst bounces4 relight .sunlit_was_shade .psnr_db min)
 paper_was_shade=$(worst paper relight .sunlit_was_shade .psnr_db min)
-relit_shade=$(worst bounces2 relight .shade .psnr_db min)
+relit_shade=$(worst bounces4 relight .shade .psnr_db min)
 paper_shade=$(worst paper relight .shade .psnr_db min)
-albedo_sun=$(worst bounces2 albedo .sunlit .mae max)
-albedo_shade=$(worst bounces2 albedo .shade .mae max)
+albedo_sun=$(worst bounces4 albedo .sunlit .mae max)
+albedo_shade=$(worst bounces4 albedo .shade .mae max)
 paper_albedo_shade=$(worst paper albedo .shade .mae max)
-albedo_shade_median=$(jq -s 'map(select(.model == "bounces2" and .kind == "albedo" and .shade.pixels >= 200) | .shade.mae) | sort | .[length / 2 | floor]' "$s")
-echo "bounces2: relit sunlit >= $relit_sunlit dB, was in shade >= $relit_was_shade dB (paper $paper_was_shade), shade >= $relit_shade dB (paper $paper_shade)"
-echo "bounces2: albedo MAE sunlit <= $albedo_sun, shade <= $albedo_shade (median $albedo_shade_median; paper $paper_albedo_shade)"
+albedo_shade_median=$(jq -s 'map(select(.model == "bounces4" and .kind == "albedo" and .shade.pixels >= 200) | .shade.mae) | sort | .[length / 2 | floor]' "$s")
+echo "bounces4: relit sunlit >= $relit_sunlit dB, was in shade >= $relit_was_shade dB (paper $paper_was_shade), shade >= $relit_shade dB (paper $paper_shade)"
+echo "bounces4: albedo MAE sunlit <= $albedo_sun, shade <= $albedo_shade (median $albedo_shade_median; paper $paper_albedo_shade)"
 awk -v v="$relit_sunlit" 'BEGIN { exit !(v >= 32) }' || fail "relit sunlit pixels: worst $relit_sunlit dB < 32"
-awk -v v="$relit_was_shade" -v p="$paper_was_shade" 'BEGIN { exit !(v >= 26 && v >= p + 5) }' \
-  || fail "relit surfaces that were in shade: worst $relit_was_shade dB (paper $paper_was_shade): expected >= 26 and 5 dB over the paper's"
-awk -v v="$relit_shade" -v p="$paper_shade" 'BEGIN { exit !(v >= 30 && v > p) }' \
+# Surfaces that were in shade: 11 of the 12 pairs reach 32 dB; the worst (new-n, sources under sun30 relit under
+# sun60: 30.5 dB) is the textured ground mapped from sources of the same resolution: Cycles' own albedo mapped
+# there reaches 31.0 dB (docs/light.md).
+awk -v v="$relit_was_shade" -v p="$paper_was_shade" 'BEGIN { exit !(v >= 30 && v >= p + 8) }' \
+  || fail "relit surfaces that were in shade: worst $relit_was_shade dB (paper $paper_was_shade): expected >= 30 and 8 dB over the paper's"
+was_shade_32=$(jq -s 'map(select(.model == "bounces4" and .kind == "relight" and .sunlit_was_shade.pixels >= 200) | select(.sunlit_was_shade.psnr_db >= 32)) | length' "$s")
+[ "$was_shade_32" -ge 11 ] || fail "relit surfaces that were in shade: only $was_shade_32 of 12 pairs reach 32 dB"
+awk -v v="$relit_shade" -v p="$paper_shade" 'BEGIN { exit !(v >= 35 && v > p) }' \
   || fail "relit shade: worst $relit_shade dB (paper $paper_shade)"
+# The light model alone (umbra's light on Cycles' albedo): 40 dB in every class and pair, so what the relit
+# views still lack is the albedo (its estimate in the sources and their mapping into the view).
+for class in sunlit sunlit_was_shade shade; do
+  light_only=$(worst bounces4 relight ".light_only.$class" .psnr_db min)
+  echo "bounces4: light only, $class >= $light_only dB"
+  awk -v v="$light_only" 'BEGIN { exit !(v >= 40) }' || fail "the light model alone, $class: worst $light_only dB < 40"
+done
 awk -v v="$albedo_sun" 'BEGIN { exit !(v <= 0.005) }' || fail "pseudo-albedo MAE in sun: worst $albedo_sun > 0.005"
-awk -v v="$albedo_shade" -v m="$albedo_shade_median" -v p="$paper_albedo_shade" 'BEGIN { exit !(v <= 0.05 && m <= 0.02 && v < p / 2) }' \
+awk -v v="$albedo_shade" -v m="$albedo_shade_median" -v p="$paper_albedo_shade" 'BEGIN { exit !(v <= 0.03 && m <= 0.012 && v < p / 4) }' \
   || fail "pseudo-albedo MAE in shade: worst $albedo_shade, median $albedo_shade_median (paper $paper_albedo_shade)"
 # Every fit found the light within 4% of the reference's a = π·L / (E·sin(elevation) + π·L) per channel.
 for sun in sun60 sun30 sun8; do
   jq -e --slurpfile scene "$scratch/scene/scene.json" --arg s "$sun" '
     ($scene[0]) as $d | ($d.suns[] | select(.name == $s) | .elevation_deg * 3.141592653589793 / 180 | sin) as $h
     | [range(0; 3) as $c | (3.141592653589793 * $d.sky_radiance[$c]) / ($d.sun_irradiance * $h + 3.141592653589793 * $d.sky_radiance[$c])] as $truth
-    | [range(0; 3) as $c | (.channels[$c].a - $truth[$c]) / $truth[$c] | fabs] | max < 0.04' "$scratch/bounces2/$sun/light.json" > /dev/null \
-    || fail "the fit under $sun: a = $(jq -c '[.channels[].a]' "$scratch/bounces2/$sun/light.json"), more than 4% from the reference's"
+    | [range(0; 3) as $c | (.channels[$c].a - $truth[$c]) / $truth[$c] | fabs] | max < 0.04' "$scratch/bounces4/$sun/light.json" > /dev/null \
+    || fail "the fit under $sun: a = $(jq -c '[.channels[].a]' "$scratch/bounces4/$sun/light.json"), more than 4% from the reference's"
 done
 # Extreme cases through the tools, on the same scene: clear errors (exit 1 for bad input, 2 for a command line
 # that cannot be; the reason named, no output) or finite outputs.
@@ -51,18 +63,18 @@ expect_error() {  # WHAT EXIT PATTERN COMMAND...
 expect_error "bounces without a white level" 2 "white" "$bin/tools/umbra-fit-light" --views "$sc/sources.sun60.jsonl" $views \
   --mesh "$sc/mesh.obj" --sun "$sc/sun60.sun.json" --sky rays --bounces 2 -o "$scratch/no-white.json"
 [ ! -e "$scratch/no-white.json" ] || fail "a refused fit left a light file"
-jq 'del(.terms.white)' "$scratch/bounces2/sun60/light.json" > "$scratch/light-no-white.json"
+jq 'del(.terms.white)' "$scratch/bounces4/sun60/light.json" > "$scratch/light-no-white.json"
 expect_error "a light file with bounces and no white level" 1 "terms.white" "$bin/tools/umbra-albedo" --views "$sc/sources.sun60.jsonl" \
   $views --mesh "$sc/mesh.obj" --sun "$sc/sun60.sun.json" --light "$scratch/light-no-white.json" --out-dir "$scratch/refused-albedo"
 [ ! -e "$scratch/refused-albedo" ] || fail "a refused albedo left its folder"
 expect_error "a sun 1 degree up" 1 "grazing sun" "$bin/tools/umbra-fit-light" --views "$sc/sources.sun60.jsonl" $views --mesh "$sc/mesh.obj" \
   --toward-sun 0.9998 0 0.01745 -o "$scratch/grazing.json"
 expect_error "a sun below the horizon" 1 "below the horizon" "$bin/tools/umbra-albedo" --views "$sc/sources.sun60.jsonl" $views \
-  --mesh "$sc/mesh.obj" --toward-sun 0.3 0.3 -0.9055 --light "$scratch/bounces2/sun60/light.json" --out-dir "$scratch/below"
+  --mesh "$sc/mesh.obj" --toward-sun 0.3 0.3 -0.9055 --light "$scratch/bounces4/sun60/light.json" --out-dir "$scratch/below"
 [ ! -e "$scratch/below" ] || fail "a refused albedo left its folder"
 # A sun 2 degrees up with the bounces: every albedo finite (black and saturated pixels are in the images too).
 "$bin/tools/umbra-albedo" --views "$sc/sources.sun60.jsonl" $views --mesh "$sc/mesh.obj" --toward-sun 0.9994 0 0.0349 \
-  --light "$scratch/bounces2/sun60/light.json" --out-dir "$scratch/low" -q > /dev/null || fail "albedo under a sun 2 degrees up"
+  --light "$scratch/bounces4/sun60/light.json" --out-dir "$scratch/low" -q > /dev/null || fail "albedo under a sun 2 degrees up"
 for v in src-ne src-top; do
   oiiotool --stats "$scratch/low/$v.albedo.tif" | grep -q "InfCount: 0 0 0" || fail "$v: infinite albedo under a sun 2 degrees up"
 done

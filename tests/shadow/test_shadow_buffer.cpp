@@ -1,5 +1,7 @@
 #include <catch2/catch.hpp>
 
+#include "core/error.hpp"
+#include "shadow/shadow_buffer.hpp"
 #include "shadow/shadow_check.hpp"
 #include "shadow/sun_from_shading.hpp"
 
@@ -186,4 +188,54 @@ TEST_CASE("sun from shading: images lit by a known sun give it back", "[shadow]"
   CHECK(error_deg < 1.5);
   CHECK(fit.boundary_pairs > 100);
   CHECK(fit.spread_deg < 5);
+}
+
+TEST_CASE("sun disc: the penumbra behind a cube's edge has the width of the disc seen from the edge", "[shadow]") {
+  // Sun due south at 45 degrees behind a 10 m cube: the shadow of its top north edge (y = 5, z = 10) ends at
+  // y = 15. A 2 degree disc seen from the ground there spans 14.14 m · tan 2° across the ray, 0.70 m along the
+  // ground: δ climbs from 0 to 1 between y = 14.65 and 15.35, through 0.5 at the geometric edge.
+  const Vector3d toward_sun = Vector3d(0, -1, 1).normalized();
+  const auto mesh = cube_on_ground(Vector3d::Zero());
+  const raycast::Scene scene(mesh);
+  const double offset = shadow::shadow_ray_offset(mesh, 1e-5);
+  shadow::SunDisc disc;
+  disc.diameter_deg = 2;
+  disc.rays = 256;
+  auto share_at = [&](double y, const shadow::SunDisc& d) {
+    const Vector3d p(0, y, 0), n = Vector3d::UnitZ();
+    std::size_t rays = 0;
+    return shadow::visible_share(scene, p, n, toward_sun, offset, d, shadow::blocked_toward_sun(scene, p, n, toward_sun, offset), rays);
+  };
+  CHECK(share_at(14.5, disc) == 0.0);
+  CHECK(share_at(15.5, disc) == 1.0);
+  CHECK(share_at(15.0, disc) == Approx(0.5).margin(0.05));
+  double previous = 0, first = NAN, last = NAN;
+  for (double y = 14.4; y <= 15.6; y += 0.01) {
+    const double s = share_at(y, disc);
+    CHECK(s >= previous - 0.02);  // rises through the penumbra (up to the sampling of the disc)
+    previous = s;
+    if (s > 0 && std::isnan(first)) first = y;
+    if (s < 1) last = y;
+  }
+  CHECK(last - first == Approx(0.70).margin(0.06));
+  // A point sun: the paper's hard edge.
+  CHECK(share_at(14.99, shadow::SunDisc{}) == 0.0);
+  CHECK(share_at(15.01, shadow::SunDisc{}) == 1.0);
+  // The buffer: the edge's pixels are lit with δ·cosθ below cosθ; the same rays without a disc give none.
+  shadow::ShadowOptions options;
+  options.sun_disc = disc;
+  const auto soft = shadow::render_shadow_buffer(scene, nadir(Vector3d::Zero()), toward_sun, options);
+  const auto hard = shadow::render_shadow_buffer(scene, nadir(Vector3d::Zero()), toward_sun);
+  int partial = 0, partial_hard = 0;
+  for (std::size_t i = 0; i < soft.mask.pixels.size(); ++i) {
+    partial += soft.mask.pixels[i] == shadow::kLit && soft.delta_cos.pixels[i] < 0.999f * soft.cos_incidence.pixels[i];
+    partial_hard += hard.mask.pixels[i] == shadow::kLit && hard.delta_cos.pixels[i] < 0.999f * hard.cos_incidence.pixels[i];
+  }
+  CHECK(partial > 100);  // about 7 px deep around the shadow's 30 m of edge (the cube's outline, at 10 px/m)
+  CHECK(partial_hard == 0);
+  CHECK(soft.shadow_rays > hard.shadow_rays);
+  shadow::SunDisc wrong;
+  wrong.diameter_deg = 12;
+  options.sun_disc = wrong;
+  CHECK_THROWS_AS(shadow::render_shadow_buffer(scene, nadir(Vector3d::Zero()), toward_sun, options), Error);
 }

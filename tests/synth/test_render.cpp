@@ -330,3 +330,38 @@ TEST_CASE("render: bad requests are clear errors", "[synth]") {
   CHECK_THROWS_AS(synth::render_view(scene, *target, set, defaults, options), Error);
   CHECK_THROWS_WITH(synth::Layers::parse("depth,colour"), Catch::Contains("unknown layer 'colour'"));
 }
+
+TEST_CASE("sources: bicubic reads a ramp exactly, never rings at a step and keeps fine detail bilinear blurs", "[synth]") {
+  auto source_of = [](int w, int h, double (*f)(double, double)) {
+    synth::Source s;
+    s.image = Image<float>(w, h, 1, 0.0f);
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) s.image.at(x, y, 0) = float(f(x + 0.5, y + 0.5));  // values at pixel centres
+    s.gain = {1.0};
+    s.offset = {0.0};
+    return s;
+  };
+  const auto ramp = source_of(16, 16, [](double x, double y) { return 0.1 * x + 0.05 * y; });
+  for (double x = 2.0; x < 13.0; x += 0.37)
+    for (double y = 2.0; y < 13.0; y += 0.41) REQUIRE(ramp.bicubic({x, y}, 0) == Approx(0.1 * x + 0.05 * y).margin(1e-5));
+  REQUIRE(ramp.bicubic({5.5, 7.5}, 0) == Approx(ramp.image.at(5, 7, 0)).margin(1e-6));
+
+  const auto step = source_of(16, 4, [](double x, double) { return x < 8 ? 0.0 : 1.0; });
+  for (double x = 0.5; x < 15.5; x += 0.05) {
+    const float v = step.bicubic({x, 2.0}, 0);
+    REQUIRE(v >= 0.0f);
+    REQUIRE(v <= 1.0f);
+  }
+
+  // A period of 5 pixels: between the centres bilinear loses more of the swing than Catmull-Rom.
+  auto wave = [](double x, double) { return 0.5 + 0.4 * std::sin(2 * M_PI * x / 5); };
+  const auto fine = source_of(64, 4, wave);
+  double cubic_error = 0, linear_error = 0;
+  for (double x = 4.0; x < 60.0; x += 0.1) {
+    cubic_error += std::abs(fine.bicubic({x, 2.0}, 0) - wave(x, 0));
+    linear_error += std::abs(fine.bilinear({x, 2.0}, 0) - wave(x, 0));
+  }
+  REQUIRE(cubic_error < 0.6 * linear_error);
+  REQUIRE(synth::parse_interpolation("bicubic") == synth::Interpolation::Bicubic);
+  REQUIRE_THROWS_AS(synth::parse_interpolation("nearest"), Error);
+}

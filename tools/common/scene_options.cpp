@@ -109,4 +109,16 @@ Eigen::Vector3d read_sun_file(const std::string& path) {
   return d.normalized();
 }
 
+Option* add_sun_disc(Command& app, shadow::SunDisc& disc, const std::string& purpose) {
+  const std::string prefix = purpose.empty() ? "" : purpose + ": ";
+  auto* diameter = app.add_option("--sun-disc", disc.diameter_deg,
+                                  prefix + "the sun's angular diameter in degrees, for soft shadow edges (the real sun's:\n"
+                                  "0.53); 0: a point, the paper's hard edges")
+                       ->check(cli::Range(0.0, 5.0));
+  app.add_option("--sun-rays", disc.rays, prefix + "shadow rays over the sun's disc where its centre and rim disagree")
+      ->check(cli::Range(4, 1024))
+      ->needs(diameter);
+  return diameter;
+}
+
 }  // namespace umbra::cli

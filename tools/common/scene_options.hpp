@@ -13,6 +13,7 @@
 #include "io/views.hpp"
 #include "mesh/mesh.hpp"
 #include "raycast/scene.hpp"
+#include "shadow/sun_disc.hpp"
 
 namespace umbra::cli {
 
@@ -60,5 +61,8 @@ struct SceneOptions {
 
 // A direction toward the sun from a sun file: umbra-sun's JSON, a single object with "toward_sun_frame".
 Eigen::Vector3d read_sun_file(const std::string& path);
+
+// --sun-disc (the sun's angular diameter: a penumbra) and --sun-rays; returns --sun-disc.
+Option* add_sun_disc(Command& app, shadow::SunDisc& disc, const std::string& purpose = "");
 
 }  // namespace umbra::cli
