@@ -10,7 +10,8 @@ endfunction()
 
 umbra_library(core
   SOURCES core/error.cpp core/atomic_file.cpp core/output_names.cpp core/memory_budget.cpp core/progress.cpp core/json_reader.cpp core/mask.cpp
-  DEPS Eigen3::Eigen nlohmann_json::nlohmann_json TBB::tbb)
+          core/binary_file.cpp
+  DEPS Eigen3::Eigen nlohmann_json::nlohmann_json TBB::tbb PkgConfig::XXHASH)
 umbra_library(geo
   SOURCES geo/frame.cpp geo/crs.cpp geo/geotiff.cpp geo/up_estimate.cpp
   DEPS umbra_core umbra_camera umbra_mesh ${GeographicLib_LIBRARIES} geotiff TIFF::TIFF)
@@ -55,7 +56,8 @@ umbra_library(shadow
   SOURCES shadow/shadow_buffer.cpp shadow/sun_disc.cpp shadow/shadow_check.cpp shadow/sun_from_shadows.cpp shadow/sun_from_shading.cpp shadow/shadow_pairs.cpp
   DEPS umbra_raycast)
 umbra_library(light
-  SOURCES light/light.cpp light/fit.cpp light/surface_grid.cpp light/sky_field.cpp light/interreflection.cpp light/environment.cpp light/scene_fit.cpp light/scene_albedo.cpp
+  SOURCES light/light.cpp light/fit.cpp light/surface_grid.cpp light/sky_field.cpp light/sky_field_cache.cpp light/interreflection.cpp
+          light/environment.cpp light/scene_fit.cpp light/scene_albedo.cpp
   DEPS umbra_shadow)
 umbra_library(synth
   SOURCES synth/sources.cpp synth/selection.cpp synth/render.cpp synth/compare.cpp synth/outputs.cpp synth/render_job.cpp synth/ground_truth_points.cpp synth/pair_truth.cpp synth/sensor_noise.cpp

@@ -18,6 +18,9 @@ MODELS ?= paper sky bounce1 bounces2 bounces3 bounces4 bounces6
 SUNS := sun60 sun30 sun8
 NOVEL := new-n new-ssw
 SOURCES := src-ne src-se src-sw src-nw src-top
+# The renders blend the two best sources: on the textured ground their different pixel grids average out (the
+# worst was-in-shade pair 30.5 -> 34.2 dB against the best source alone; docs/light.md).
+RENDER_ARGS ?= --blend 2
 # The sun's disc as Cycles renders it (scene.json's sun_angle_deg): soft shadow edges in the fit, albedo and renders.
 FIT_ARGS ?= --pairs edge --block 12 --min-pixels 8 --gap 2 --sun-disc $$(jq .sun_angle_deg $(SCENE)/scene.json)
 # The terms of each model beyond the paper's; every model knows the white level, so that every albedo is a
@@ -34,6 +37,8 @@ TERMS_rays256 := --sky rays --bounces 2 --sky-rays 256
 # Bounces and sky rays of each model, for the error against run time.
 SWEEP := sky:0:64 bounce1:1:64 bounces2:2:64 bounces3:3:64 bounces4:4:64 bounces6:6:64 rays16:2:16 rays256:2:256
 SCENE := $(OUT)/scene
+# The sky fields, cast once for every fit, albedo and render that shares a model's sky terms (checked when read).
+SKY_CACHE := --sky-cache $(OUT)/sky-cache
 BLENDER_SCRIPT := $(dir $(lastword $(MAKEFILE_LIST)))../scripts/blender/render_light_reference.py
 SUMMARY_JQ := $(dir $(lastword $(MAKEFILE_LIST)))light-reference-summary.jq
 
@@ -59,11 +64,11 @@ $(OUT)/%/light.json $(OUT)/%/albedo.jsonl: $(SCENE)/scene.json
 	model=$(word 1,$(subst /, ,$*)); sun=$(word 2,$(subst /, ,$*)); views="$(SOURCES:%=--view %)"; \
 	t0=$$(date +%s.%N); \
 	$(BIN)/tools/umbra-fit-light --views $(SCENE)/sources.$$sun.jsonl $$views --mesh $(SCENE)/mesh.obj \
-	  --sun $(SCENE)/$$sun.sun.json $(FIT_ARGS) $(TERMS_$(word 1,$(subst /, ,$*))) --white $(call white,$(word 2,$(subst /, ,$*))) \
+	  --sun $(SCENE)/$$sun.sun.json $(FIT_ARGS) $(SKY_CACHE) $(TERMS_$(word 1,$(subst /, ,$*))) --white $(call white,$(word 2,$(subst /, ,$*))) \
 	  -o $(OUT)/$*/light.json.tmp -q; \
 	t1=$$(date +%s.%N); \
 	$(BIN)/tools/umbra-albedo --views $(SCENE)/sources.$$sun.jsonl $$views --mesh $(SCENE)/mesh.obj --sun $(SCENE)/$$sun.sun.json \
-	  --light $(OUT)/$*/light.json.tmp --out-dir $(OUT)/$*/albedo -q > /dev/null; \
+	  --light $(OUT)/$*/light.json.tmp --out-dir $(OUT)/$*/albedo $(SKY_CACHE) -q > /dev/null; \
 	t2=$$(date +%s.%N); \
 	for v in $(SOURCES); do \
 	  $(BIN)/tools/umbra-eval-light --views $(SCENE)/sources.$$sun.jsonl --view $$v --mesh $(SCENE)/mesh.obj \
@@ -83,7 +88,7 @@ $(OUT)/%/relight.jsonl: $(OUT)/%/light.json
 	  t0=$$(date +%s.%N); \
 	  $(BIN)/tools/umbra-render --views $(SCENE)/sources.$$sun.jsonl --mesh $(SCENE)/mesh.obj --new $(SCENE)/novel.jsonl \
 	    --new-view $$v --albedo-dir $(OUT)/$*/albedo --light $(OUT)/$*/light.json --sun $(SCENE)/$$new.sun.json \
-	    -o $(OUT)/$*/$$v.$$new.exr --truth mask,albedo -q > /dev/null; \
+	    $(RENDER_ARGS) $(SKY_CACHE) -o $(OUT)/$*/$$v.$$new.exr --truth mask,albedo -q > /dev/null; \
 	  t1=$$(date +%s.%N); \
 	  $(BIN)/tools/umbra-eval-light --views $(SCENE)/novel.jsonl --view $$v --mesh $(SCENE)/mesh.obj --sun $(SCENE)/$$new.sun.json \
 	    --source-sun $(SCENE)/$$sun.sun.json --image $(OUT)/$*/$$v.$$new.exr --mask $(OUT)/$*/$$v.$$new.mask.png \

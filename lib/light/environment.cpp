@@ -5,10 +5,13 @@
 #include <map>
 
 #include "core/error.hpp"
+#include "core/progress.hpp"
+#include "light/sky_field_cache.hpp"
 
 namespace umbra::light {
 
-Environment::Environment(const raycast::Scene& scene, const LightTerms& terms, const Eigen::Vector3d& up)
+Environment::Environment(const raycast::Scene& scene, const LightTerms& terms, const Eigen::Vector3d& up,
+                         const std::string& cache_dir)
     : scene_(scene), terms_(terms), up_(up.normalized()) {
   if (terms.bounces > 0 && terms.white.empty())
     throw Error("light: bounced light needs the white level (a white surface's image value: --white)");
@@ -18,7 +21,14 @@ Environment::Environment(const raycast::Scene& scene, const LightTerms& terms, c
   options.first_rays = std::min(16, terms.rays);
   options.spacing = terms.spacing;
   options.target_samples = terms.target_samples;
-  sky_ = compute_sky_field(scene, options);
+  if (cache_dir.empty()) {
+    sky_ = compute_sky_field(scene, options);
+    return;
+  }
+  auto cached = cached_sky_field(scene, options, cache_dir);
+  if (!cached.note.empty()) log("warning: " + cached.note);
+  sky_ = std::move(cached.field);
+  sky_origin_ = cached.from_cache ? "cache" : cached.stored ? "cast and cached" : "cast";
 }
 
 void Environment::set_albedo(const std::vector<AlbedoView>& views, int channels) {
@@ -99,7 +109,7 @@ nlohmann::json Environment::report() const {
     for (const float v : sky_->visibility) mean += v;
     j["sky_field"] = {{"samples", sky_->grid.size()}, {"spacing", sky_->grid.spacing}, {"rays", sky_->rays_cast},
                       {"gather_hits", sky_->hits.size()}, {"mean_visibility", sky_->grid.size() ? mean / double(sky_->grid.size()) : 1.0},
-                      {"seconds", sky_->seconds}};
+                      {"seconds", sky_->seconds}, {"origin", sky_origin_}};
   }
   if (!albedo_.empty()) {
     // The reflectance the bounced light used, per object (means over its samples): a check on the albedo.

@@ -18,8 +18,10 @@ namespace umbra::light {
 
 class Environment {
  public:
-  // Casts the sky field when the terms need one (sky "rays", or bounces).
-  Environment(const raycast::Scene& scene, const LightTerms& terms, const Eigen::Vector3d& up);
+  // Casts the sky field when the terms need one (sky "rays", or bounces); with `cache_dir`, reads it from there
+  // when an entry is there and holds (sky_field_cache.hpp), else casts and stores it.
+  Environment(const raycast::Scene& scene, const LightTerms& terms, const Eigen::Vector3d& up,
+              const std::string& cache_dir = "");
 
   const LightTerms& terms() const { return terms_; }
   const SkyField* sky() const { return sky_ ? &*sky_ : nullptr; }
@@ -49,6 +51,7 @@ class Environment {
   LightTerms terms_;
   Eigen::Vector3d up_;
   std::optional<SkyField> sky_;
+  std::string sky_origin_ = "cast";  // "cast", "cache" or "cast and cached"
   std::vector<float> albedo_;
   int channels_ = 0;
   std::optional<BounceField> bounce_;

@@ -41,7 +41,7 @@ SceneAlbedo albedo_in_scene(const raycast::Scene& scene, const std::vector<Albed
   for (const auto& i : images) out.shadows.push_back(shadow::render_shadow_buffer(scene, *i.sensor, toward_sun, shadow_options));
   const bool extra = light.terms.sky != "none" || light.terms.bounces > 0;
   std::optional<Environment> environment;
-  if (extra) environment.emplace(scene, light.terms, shadow_options.up);
+  if (extra) environment.emplace(scene, light.terms, shadow_options.up, rounds.sky_cache);
   auto pass = [&] {
     out.results.clear();
     out.terms.clear();

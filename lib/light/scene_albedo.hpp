@@ -35,6 +35,7 @@ struct SceneAlbedo {
 struct AlbedoRounds {
   int most = 12;            // rounds at most, in [1, 20]
   double converged = 1e-3;  // settled when a round changes A by at most this (relative, 90th percentile)
+  std::string sky_cache;    // folder of sky fields (sky_field_cache.hpp); "" casts the field
 };
 
 // Throws umbra::Error where the light does not fit the images (channels) or rounds.most is outside [1, 20].

@@ -30,7 +30,7 @@ SceneFit fit_light_in_scene(const raycast::Scene& scene, const std::vector<FitIm
   shadow_options.sun_disc = options.terms.sun_disc;
   std::vector<shadow::ShadowBuffer> shadows;
   for (const auto& i : images) shadows.push_back(shadow::render_shadow_buffer(scene, *i.sensor, toward_sun, shadow_options));
-  Environment environment(scene, options.terms, unit_up);
+  Environment environment(scene, options.terms, unit_up, options.sky_cache);
   SceneFit out;
   // Each image's terms per pixel under the environment as it stands (refreshed after each change of the bounce
   // field), and the pairs of every image under them.

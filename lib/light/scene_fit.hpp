@@ -24,6 +24,7 @@ struct SceneFitOptions {
   LightTerms terms;
   int rounds = 8;            // fits with bounced light after the first (which has none)
   double converged = 1e-3;   // rounds stop once a moves less than this in every channel
+  std::string sky_cache;     // folder of sky fields (sky_field_cache.hpp); "" casts the field
 };
 
 struct SceneFit {

@@ -72,6 +72,46 @@ Eigen::Vector3d cosine_direction(const Eigen::Vector3d& normal, int i, int count
   return (r * std::cos(phi) * t + r * std::sin(phi) * s + std::sqrt(std::max(0.0, 1 - u1)) * normal).normalized();
 }
 
+namespace {
+
+// One face's samples (in the grid's order): what their rays found. A face depends on itself alone, so that a
+// stored field can be checked face by face.
+std::vector<SampleRays> face_rays(const raycast::Scene& scene, const SurfaceGrid& grid, const Eigen::Vector3d& normal,
+                                  std::size_t f, const SkyOptions& options, double offset) {
+  const auto& mesh = scene.mesh();
+  const int first = std::clamp(options.first_rays, 1, options.rays);
+  const int res = grid.resolution[f];
+  // First pass everywhere; the full count where the first rays disagree among themselves or with a
+  // neighbour's (the sky is partly hidden there, or next to it).
+  const std::size_t base = grid.first[f], count = grid.first[f + 1] - base;
+  std::vector<SampleRays> rays(count);
+  std::vector<Eigen::Vector3d> origins(count);
+  for (int j = 0; j <= res; ++j)
+    for (int i = 0; i + j <= res; ++i) {
+      const std::size_t k = grid.index(f, i, j) - base;
+      origins[k] = grid.position_inside(mesh, f, i, j, 4 * offset) + offset * normal;
+      cast_rays(scene, std::uint32_t(f), origins[k], normal, 0, first, base + k, offset, rays[k]);
+    }
+  std::vector<int> first_pass(count);  // 1: all rays left, 0: all hit, -1: some of each
+  for (std::size_t k = 0; k < count; ++k)
+    first_pass[k] = rays[k].escaped == rays[k].cast ? 1 : rays[k].escaped == 0 ? 0 : -1;
+  auto open = [&](int i, int j) { return first_pass[grid.index(f, i, j) - base]; };
+  for (int j = 0; j <= res; ++j)
+    for (int i = 0; i + j <= res; ++i) {
+      const int own = open(i, j);
+      bool refine = own < 0;
+      for (const auto& [di, dj] : {std::pair{1, 0}, {-1, 0}, {0, 1}, {0, -1}, {1, -1}, {-1, 1}}) {
+        const int ii = i + di, jj = j + dj;
+        if (!refine && ii >= 0 && jj >= 0 && ii + jj <= res) refine = open(ii, jj) != own;
+      }
+      const std::size_t k = grid.index(f, i, j) - base;
+      if (refine) cast_rays(scene, std::uint32_t(f), origins[k], normal, first, options.rays, base + k, offset, rays[k]);
+    }
+  return rays;
+}
+
+}  // namespace
+
 SkyField compute_sky_field(const raycast::Scene& scene, const SkyOptions& options) {
   if (options.rays < 1 || options.rays > 65536) throw Error("sky field: rays per sample must be in [1, 65536]");
   const auto start = std::chrono::steady_clock::now();
@@ -85,41 +125,16 @@ SkyField compute_sky_field(const raycast::Scene& scene, const SkyOptions& option
   const double offset = shadow::shadow_ray_offset(mesh, options.relative_offset);
   const auto normals = mesh.face_normals();
   std::vector<std::vector<GatherHit>> per_sample(n);
-  const int first = std::clamp(options.first_rays, 1, options.rays);
   Progress progress("sky visibility", mesh.faces.size(), "faces");
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, mesh.faces.size(), 64), [&](const tbb::blocked_range<std::size_t>& range) {
     for (std::size_t f = range.begin(); f != range.end(); ++f) {
-      const int res = field.grid.resolution[f];
-      const Eigen::Vector3d& normal = normals[f];
-      // First pass everywhere; the full count where the first rays disagree among themselves or with a
-      // neighbour's (the sky is partly hidden there, or next to it).
-      const std::size_t base = field.grid.first[f], count = field.grid.first[f + 1] - base;
-      std::vector<SampleRays> rays(count);
-      std::vector<Eigen::Vector3d> origins(count);
-      for (int j = 0; j <= res; ++j)
-        for (int i = 0; i + j <= res; ++i) {
-          const std::size_t k = field.grid.index(f, i, j) - base;
-          origins[k] = field.grid.position_inside(mesh, f, i, j, 4 * offset) + offset * normal;
-          cast_rays(scene, std::uint32_t(f), origins[k], normal, 0, first, base + k, offset, rays[k]);
-        }
-      std::vector<int> first_pass(count);  // 1: all rays left, 0: all hit, -1: some of each
-      for (std::size_t k = 0; k < count; ++k)
-        first_pass[k] = rays[k].escaped == rays[k].cast ? 1 : rays[k].escaped == 0 ? 0 : -1;
-      auto open = [&](int i, int j) { return first_pass[field.grid.index(f, i, j) - base]; };
-      for (int j = 0; j <= res; ++j)
-        for (int i = 0; i + j <= res; ++i) {
-          const int own = open(i, j);
-          bool refine = own < 0;
-          for (const auto& [di, dj] : {std::pair{1, 0}, {-1, 0}, {0, 1}, {0, -1}, {1, -1}, {-1, 1}}) {
-            const int ii = i + di, jj = j + dj;
-            if (!refine && ii >= 0 && jj >= 0 && ii + jj <= res) refine = open(ii, jj) != own;
-          }
-          const std::size_t k = field.grid.index(f, i, j) - base;
-          if (refine) cast_rays(scene, std::uint32_t(f), origins[k], normal, first, options.rays, base + k, offset, rays[k]);
-          field.visibility[base + k] = float(rays[k].escaped) / float(rays[k].cast);
-          field.rays[base + k] = std::uint32_t(rays[k].cast);
-          per_sample[base + k] = std::move(rays[k].hits);
-        }
+      auto rays = face_rays(scene, field.grid, normals[f], f, options, offset);
+      const std::size_t base = field.grid.first[f];
+      for (std::size_t k = 0; k < rays.size(); ++k) {
+        field.visibility[base + k] = float(rays[k].escaped) / float(rays[k].cast);
+        field.rays[base + k] = std::uint32_t(rays[k].cast);
+        per_sample[base + k] = std::move(rays[k].hits);
+      }
     }
     progress.advance(range.size());
   });
@@ -135,6 +150,27 @@ SkyField compute_sky_field(const raycast::Scene& scene, const SkyOptions& option
   for (auto& h : per_sample) field.hits.insert(field.hits.end(), h.begin(), h.end());
   field.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return field;
+}
+
+bool face_agrees(const raycast::Scene& scene, const SkyField& field, std::size_t face) {
+  const auto& mesh = scene.mesh();
+  if (face >= field.grid.faces()) return false;
+  const double offset = shadow::shadow_ray_offset(mesh, field.options.relative_offset);
+  const auto rays = face_rays(scene, field.grid, mesh.face_normal(face), face, field.options, offset);
+  const std::size_t base = field.grid.first[face];
+  for (std::size_t k = 0; k < rays.size(); ++k) {
+    const std::size_t s = base + k;
+    if (field.rays[s] != std::uint32_t(rays[k].cast) ||
+        field.visibility[s] != float(rays[k].escaped) / float(rays[k].cast) ||
+        field.hits_first[s + 1] - field.hits_first[s] != rays[k].hits.size())
+      return false;
+    for (std::size_t h = 0; h < rays[k].hits.size(); ++h) {
+      const auto& a = field.hits[field.hits_first[s] + h];
+      const auto& b = rays[k].hits[h];
+      if (a.face != b.face || a.b1 != b.b1 || a.b2 != b.b2) return false;
+    }
+  }
+  return true;
 }
 
 }  // namespace umbra::light

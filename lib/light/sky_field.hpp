@@ -39,6 +39,10 @@ struct SkyField {
 
 SkyField compute_sky_field(const raycast::Scene& scene, const SkyOptions& options);
 
+// Whether one face's samples in `field` are what compute_sky_field() casts for them (to the bit: the rays are
+// fixed by the sample's index): a stored field is checked this way on a few faces before it is used.
+bool face_agrees(const raycast::Scene& scene, const SkyField& field, std::size_t face);
+
 // The i-th of `count` cosine-weighted directions over the hemisphere about `normal`, stratified on a square grid
 // of about √count per side, jittered and turned by `seed` (the sample): unbiased for (1/π)∫ f cos dω.
 Eigen::Vector3d cosine_direction(const Eigen::Vector3d& normal, int i, int count, std::uint64_t seed);

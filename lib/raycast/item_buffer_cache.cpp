@@ -14,6 +14,8 @@
 #include <system_error>
 
 #include "core/atomic_file.hpp"
+#include "core/binary_file.hpp"
+#include "core/cache_entry.hpp"
 #include "core/error.hpp"
 
 namespace umbra::raycast {
@@ -51,37 +53,15 @@ struct HashState {
 };
 
 std::uint64_t payload_checksum(const ItemBuffer& b) {
-  XXH3_state_t* state = XXH3_createState();
-  if (!state) throw Error("item buffer cache: cannot start a hash");
-  XXH3_64bits_reset(state);
-  XXH3_64bits_update(state, b.ids.pixels.data(), b.ids.pixels.size() * sizeof(std::uint32_t));
-  XXH3_64bits_update(state, b.depth.pixels.data(), b.depth.pixels.size() * sizeof(float));
-  const std::uint64_t sum = XXH3_64bits_digest(state);
-  XXH3_freeState(state);
-  return sum;
+  return Checksum64().add(b.ids.pixels.data(), b.ids.pixels.size()).add(b.depth.pixels.data(), b.depth.pixels.size()).digest();
 }
-
-struct FileCloser {
-  void operator()(std::FILE* f) const { std::fclose(f); }
-};
-using File = std::unique_ptr<std::FILE, FileCloser>;
-
-bool read_exactly(std::FILE* f, void* data, std::size_t bytes) { return std::fread(data, 1, bytes, f) == bytes; }
 
 // The entry at `path` when it holds `key` for a width x height buffer; otherwise none, and `why` says why.
 std::optional<ItemBuffer> read_entry(const std::string& path, const ItemBufferKey& key, int width, int height,
                                      DepthKind kind, std::string& why) {
-  File f(std::fopen(path.c_str(), "rb"));
-  if (!f) {
-    why = std::strerror(errno);
-    return std::nullopt;
-  }
   Header h{};
-  if (!read_exactly(f.get(), &h, sizeof h) || std::memcmp(h.magic, kMagic, sizeof kMagic) != 0 ||
-      h.version != kFormatVersion) {
-    why = "not an item buffer entry of this version";
-    return std::nullopt;
-  }
+  BinaryFile f = open_entry(path, kMagic, kFormatVersion, h, "an item buffer", why);
+  if (!f) return std::nullopt;
   if (h.key_high != key.high || h.key_low != key.low || int(h.width) != width || int(h.height) != height ||
       h.depth_kind != std::uint32_t(kind)) {
     why = "its header is another buffer's (key, size or depth kind)";
@@ -107,20 +87,12 @@ std::optional<ItemBuffer> read_entry(const std::string& path, const ItemBufferKe
   return b;
 }
 
-void write_to(std::FILE* f, const void* data, std::size_t bytes, const std::string& path) {
-  if (std::fwrite(data, 1, bytes, f) != bytes) throw Error(path + ": cannot write: " + std::strerror(errno));
-}
-
 // Written under a temporary name and renamed: a reader sees a whole entry or none. One writer at a time in
 // this process (two views with the same sensor would share the temporary's name).
 void write_entry(const std::string& path, const ItemBufferKey& key, const ItemBuffer& b, DepthKind kind) {
   static std::mutex writing;
   const std::lock_guard<std::mutex> lock(writing);
-  create_folders(std::filesystem::path(path).parent_path());
-  AtomicFile file(path);
-  {
-    File f(std::fopen(file.temp_path().c_str(), "wb"));
-    if (!f) throw Error(file.temp_path().string() + ": cannot create: " + std::strerror(errno));
+  write_entry_atomically(path, [&](std::FILE* f) {
     Header h{};
     std::memcpy(h.magic, kMagic, sizeof kMagic);
     h.version = kFormatVersion;
@@ -129,13 +101,11 @@ void write_entry(const std::string& path, const ItemBufferKey& key, const ItemBu
     h.key_high = key.high, h.key_low = key.low;
     h.rays = b.rays, h.pixels_without_ray = b.pixels_without_ray, h.pixels_refined = b.pixels_refined;
     const std::uint64_t sum = payload_checksum(b);
-    write_to(f.get(), &h, sizeof h, path);
-    write_to(f.get(), b.ids.pixels.data(), b.ids.pixels.size() * sizeof(std::uint32_t), path);
-    write_to(f.get(), b.depth.pixels.data(), b.depth.pixels.size() * sizeof(float), path);
-    write_to(f.get(), &sum, sizeof sum, path);
-    if (std::fclose(f.release()) != 0) throw Error(path + ": cannot write: " + std::strerror(errno));
-  }
-  file.commit();
+    write_exactly(f, &h, sizeof h, path);
+    write_exactly(f, b.ids.pixels.data(), b.ids.pixels.size() * sizeof(std::uint32_t), path);
+    write_exactly(f, b.depth.pixels.data(), b.depth.pixels.size() * sizeof(float), path);
+    write_exactly(f, &sum, sizeof sum, path);
+  });
 }
 
 }  // namespace
@@ -210,28 +180,21 @@ CachedItemBuffer cached_item_buffer(const Scene& scene, const sensor::Sensor& se
   CachedItemBuffer out;
   const ItemBufferKey key = item_buffer_key(scene, sensor, options);
   out.path = (std::filesystem::path(dir) / (key.hex() + ".ibuf")).string();
-  std::error_code ec;
-  if (std::filesystem::exists(out.path, ec)) {
-    std::string why;
-    if (auto b = read_entry(out.path, key, sensor.width(), sensor.height(), options.depth, why)) {
-      try {
-        check_item_buffer(scene, sensor, *b, options.depth, out.path);
-        out.buffer = std::move(*b);
-        out.from_cache = true;
-        return out;
-      } catch (const Error& e) {
-        why = e.what();
-      }
-    }
-    out.note = out.path + ": cache entry not used (" + why + "); cast again";
-  }
-  out.buffer = render_item_buffer(scene, sensor, options);
-  try {
-    write_entry(out.path, key, out.buffer, options.depth);
-    out.stored = true;
-  } catch (const Error& e) {
-    out.note += (out.note.empty() ? "" : "; ") + std::string("not stored in the cache: ") + e.what();
-  }
+  out.buffer = fetch_or_make<ItemBuffer>(
+      out, "cast again",
+      [&](std::string& why) -> std::optional<ItemBuffer> {
+        auto b = read_entry(out.path, key, sensor.width(), sensor.height(), options.depth, why);
+        if (!b) return std::nullopt;
+        try {
+          check_item_buffer(scene, sensor, *b, options.depth, out.path);
+        } catch (const Error& e) {
+          why = e.what();
+          return std::nullopt;
+        }
+        return b;
+      },
+      [&] { return render_item_buffer(scene, sensor, options); },
+      [&](const ItemBuffer& b) { write_entry(out.path, key, b, options.depth); });
   return out;
 }
 

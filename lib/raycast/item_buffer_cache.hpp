@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <string>
 
+#include "core/cache_entry.hpp"
 #include "raycast/item_buffer.hpp"
 #include "raycast/scene.hpp"
 #include "sensor/sensor.hpp"
@@ -30,12 +31,8 @@ ItemBufferKey item_buffer_key(const Scene& scene, const sensor::Sensor& sensor, 
 void check_item_buffer(const Scene& scene, const sensor::Sensor& sensor, const ItemBuffer& buffer, DepthKind kind,
                        const std::string& where);
 
-struct CachedItemBuffer {
+struct CachedItemBuffer : CacheOutcome {  // path: DIR/KEY.ibuf
   ItemBuffer buffer;
-  std::string path;       // the entry: DIR/KEY.ibuf
-  bool from_cache = false;  // read (and checked), or cast
-  bool stored = false;      // cast and written to the cache
-  std::string note;         // why an entry there was not used, or could not be written ("" when all went well)
 };
 
 // The item buffer of `sensor` from the cache folder `dir` (created when missing), or cast and stored there. An

@@ -148,7 +148,7 @@ std::optional<light::Environment> relight_environment(const raycast::Scene& scen
   const Relight& r = *job.render.relight;
   stages.start("sky field and bounced light");
   std::optional<light::Environment> environment;
-  environment.emplace(scene, r.light.terms, r.up);
+  environment.emplace(scene, r.light.terms, r.up, job.sky_cache);
   if (environment->wants_bounce()) {
     std::vector<light::AlbedoView> views;
     for (const Source& s : sources) views.push_back({s.sensor.get(), &s.image, &s.buffer.ids, 1.0});

@@ -36,7 +36,8 @@ struct RenderJob {
   SourceBufferOptions source_buffers;  // how the sources' item buffers are cast, read or cached
   int footprint_step = 8;
   std::string normalisation = "affine";
-  std::string interpolation = "bicubic";  // how the sources are read between pixels (sources.hpp)
+  std::string interpolation = "bicubic";
+  std::string sky_cache;  // folder of sky fields keyed by mesh and terms (light/sky_field_cache.hpp); "" none  // how the sources are read between pixels (sources.hpp)
   std::string transforms_path;        // where the normalisation's transforms go (one target)
   bool stats = false;
   // "auto": a relit render of photos (8-bit sources, which umbra-albedo decoded from sRGB) is sRGB-encoded again

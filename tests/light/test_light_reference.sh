@@ -24,16 +24,14 @@ paper_albedo_shade=$(worst paper albedo .shade .mae max)
 albedo_shade_median=$(jq -s 'map(select(.model == "bounces4" and .kind == "albedo" and .shade.pixels >= 200) | .shade.mae) | sort | .[length / 2 | floor]' "$s")
 echo "bounces4: relit sunlit >= $relit_sunlit dB, was in shade >= $relit_was_shade dB (paper $paper_was_shade), shade >= $relit_shade dB (paper $paper_shade)"
 echo "bounces4: albedo MAE sunlit <= $albedo_sun, shade <= $albedo_shade (median $albedo_shade_median; paper $paper_albedo_shade)"
-awk -v v="$relit_sunlit" 'BEGIN { exit !(v >= 32) }' || fail "relit sunlit pixels: worst $relit_sunlit dB < 32"
-# Surfaces that were in shade: 11 of the 12 pairs reach 32 dB; the worst (new-n, sources under sun30 relit under
-# sun60: 30.5 dB) is the textured ground mapped from sources of the same resolution: Cycles' own albedo mapped
-# there reaches 31.0 dB (docs/light.md).
-awk -v v="$relit_was_shade" -v p="$paper_was_shade" 'BEGIN { exit !(v >= 30 && v >= p + 8) }' \
-  || fail "relit surfaces that were in shade: worst $relit_was_shade dB (paper $paper_was_shade): expected >= 30 and 8 dB over the paper's"
-was_shade_32=$(jq -s 'map(select(.model == "bounces4" and .kind == "relight" and .sunlit_was_shade.pixels >= 200) | select(.sunlit_was_shade.psnr_db >= 32)) | length' "$s")
-[ "$was_shade_32" -ge 11 ] || fail "relit surfaces that were in shade: only $was_shade_32 of 12 pairs reach 32 dB"
-awk -v v="$relit_shade" -v p="$paper_shade" 'BEGIN { exit !(v >= 35 && v > p) }' \
+awk -v v="$relit_sunlit" 'BEGIN { exit !(v >= 38) }' || fail "relit sunlit pixels: worst $relit_sunlit dB < 38"
+awk -v v="$relit_was_shade" -v p="$paper_was_shade" 'BEGIN { exit !(v >= 32 && v >= p + 10) }' \
+  || fail "relit surfaces that were in shade: worst $relit_was_shade dB (paper $paper_was_shade): expected >= 32 and 10 dB over the paper's"
+awk -v v="$relit_shade" -v p="$paper_shade" 'BEGIN { exit !(v >= 36 && v > p) }' \
   || fail "relit shade: worst $relit_shade dB (paper $paper_shade)"
+awk -v v="$albedo_sun" 'BEGIN { exit !(v <= 0.003) }' || fail "pseudo-albedo MAE in sun: worst $albedo_sun > 0.003"
+awk -v v="$albedo_shade" -v m="$albedo_shade_median" -v p="$paper_albedo_shade" 'BEGIN { exit !(v <= 0.03 && m <= 0.012 && v < p / 4) }' \
+  || fail "pseudo-albedo MAE in shade: worst $albedo_shade, median $albedo_shade_median (paper $paper_albedo_shade)"
 # The light model alone (umbra's light on Cycles' albedo): 40 dB in every class and pair, so what the relit
 # views still lack is the albedo (its estimate in the sources and their mapping into the view).
 for class in sunlit sunlit_was_shade shade; do
@@ -41,9 +39,6 @@ for class in sunlit sunlit_was_shade shade; do
   echo "bounces4: light only, $class >= $light_only dB"
   awk -v v="$light_only" 'BEGIN { exit !(v >= 40) }' || fail "the light model alone, $class: worst $light_only dB < 40"
 done
-awk -v v="$albedo_sun" 'BEGIN { exit !(v <= 0.005) }' || fail "pseudo-albedo MAE in sun: worst $albedo_sun > 0.005"
-awk -v v="$albedo_shade" -v m="$albedo_shade_median" -v p="$paper_albedo_shade" 'BEGIN { exit !(v <= 0.03 && m <= 0.012 && v < p / 4) }' \
-  || fail "pseudo-albedo MAE in shade: worst $albedo_shade, median $albedo_shade_median (paper $paper_albedo_shade)"
 # Every fit found the light within 4% of the reference's a = π·L / (E·sin(elevation) + π·L) per channel.
 for sun in sun60 sun30 sun8; do
   jq -e --slurpfile scene "$scratch/scene/scene.json" --arg s "$sun" '

@@ -3,11 +3,18 @@
 // half the sky and gets half of the ground's outgoing light.
 #include <catch2/catch.hpp>
 
+#include <unistd.h>
+#include <xxhash.h>
+
 #include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
 
 #include "light/environment.hpp"
 #include "light/interreflection.hpp"
 #include "light/sky_field.hpp"
+#include "light/sky_field_cache.hpp"
 #include "light/surface_grid.hpp"
 #include "raycast/item_buffer.hpp"
 #include "raycast/scene.hpp"
@@ -234,4 +241,75 @@ TEST_CASE("pseudo-albedo with terms: no light in shade leaves no albedo, never a
   CHECK(std::isnan(result.albedo.at(3, 2)));
   // The terms a light file names must come with their field.
   CHECK_THROWS_WITH(light::pseudo_albedo(image, buffer, model, nullptr), Catch::Contains("sky field"));
+}
+
+TEST_CASE("sky field cache: stored once, read back to the bit, damaged or forged entries cast again", "[light]") {
+  const auto mesh = ground_and_wall(40, 10);
+  const raycast::Scene scene(mesh);
+  light::SkyOptions options;
+  options.spacing = 2;
+  const std::string dir = std::filesystem::temp_directory_path() / ("umbra-sky-cache-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  const auto first = light::cached_sky_field(scene, options, dir);
+  CHECK(!first.from_cache);
+  CHECK(first.stored);
+  CHECK(first.note.empty());
+  const auto again = light::cached_sky_field(scene, options, dir);
+  REQUIRE(again.from_cache);
+  CHECK(again.field.visibility == first.field.visibility);
+  CHECK(again.field.rays == first.field.rays);
+  CHECK(again.field.hits_first == first.field.hits_first);
+  REQUIRE(again.field.hits.size() == first.field.hits.size());
+  CHECK(std::memcmp(again.field.hits.data(), first.field.hits.data(), first.field.hits.size() * sizeof(light::GatherHit)) == 0);
+  CHECK(light::face_agrees(scene, again.field, 2));
+
+  // Other options, another entry.
+  light::SkyOptions more = options;
+  more.rays = 32;
+  CHECK(light::cached_sky_field(scene, more, dir).path != first.path);
+
+  auto bytes_of = [](const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  auto write_bytes = [](const std::string& path, const std::string& bytes) {
+    std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+  };
+  const std::string good = bytes_of(first.path);
+  // A flipped byte in the visibility: the checksum fails.
+  std::string damaged = good;
+  damaged[56 + 10] ^= 0x40;
+  write_bytes(first.path, damaged);
+  auto read = light::cached_sky_field(scene, options, dir);
+  CHECK(!read.from_cache);
+  CHECK_THAT(read.note, Catch::Contains("checksum"));
+  CHECK(bytes_of(first.path) == good);  // cast again and stored over it
+  // Truncated.
+  write_bytes(first.path, good.substr(0, good.size() / 2));
+  read = light::cached_sky_field(scene, options, dir);
+  CHECK(!read.from_cache);
+  CHECK_THAT(read.note, Catch::Contains("truncated"));
+  // Forged: every visibility halved and the checksum made again: the faces cast again disagree.
+  std::string forged = good;
+  std::uint64_t samples = 0;
+  std::memcpy(&samples, forged.data() + 32, sizeof samples);
+  std::vector<float> v(samples);
+  std::memcpy(v.data(), forged.data() + 56, samples * sizeof(float));
+  for (auto& x : v) x *= 0.5f;
+  std::memcpy(forged.data() + 56, v.data(), samples * sizeof(float));
+  const std::uint64_t sum = XXH3_64bits(forged.data() + 56, forged.size() - 56 - sizeof(std::uint64_t));
+  std::memcpy(forged.data() + forged.size() - sizeof sum, &sum, sizeof sum);
+  write_bytes(first.path, forged);
+  read = light::cached_sky_field(scene, options, dir);
+  CHECK(!read.from_cache);
+  CHECK_THAT(read.note, Catch::Contains("disagree"));
+  CHECK(read.field.visibility == first.field.visibility);
+  // A folder that cannot be written: the field is cast all the same, and the note says so.
+  const std::string blocked = dir + "/a-file";
+  write_bytes(blocked, "not a folder");
+  read = light::cached_sky_field(scene, options, blocked + "/inside");
+  CHECK(!read.stored);
+  CHECK_THAT(read.note, Catch::Contains("not stored"));
+  CHECK(read.field.visibility == first.field.visibility);
+  std::filesystem::remove_all(dir);
 }
