@@ -3,7 +3,7 @@
 //   supersampling: k x k against a dense reference (pixels whose face differs) and time;
 //   adaptive item buffers: k x k only where faces meet, against the same reference;
 //   cameras: ray() cost, Newton iterations and round-trip error per model;
-//   renderer: k x k and adaptive supersampling against a 16x16 reference (bench_render.cpp, built scene only);
+//   renderer: k x k and adaptive supersampling against a 32x32 reference (bench_render.cpp, built scene only);
 //   pushbroom sensors and RPC fits (bench_sensor.cpp); lens undistortion and RPC localization against their
 //   tolerance (bench_solvers.cpp).
 // Without --views/--mesh it runs on a scene it builds (boxes on a subdivided ground), so it always runs.

@@ -1,4 +1,4 @@
-// The renderer's supersampling: error against a 16x16 reference, samples per pixel and time, for k x k and for
+// The renderer's supersampling: error against a 32x32 reference, samples per pixel and time, for k x k and for
 // adaptive sampling, on the benchmark scene textured from two views (sharp two-tone texture: boxes bright, ground
 // dark, so that silhouettes alias).
 #include <chrono>
@@ -36,26 +36,26 @@ void bench_render_supersampling(const raycast::Scene& scene) {
   const auto defaults = synth::face_defaults(set, scene.mesh().num_faces());
   const auto target = looking_at({-5, -30, 12}, 320, 240, 300);
   synth::RenderOptions options;
-  options.supersampling = 16;
+  options.supersampling = 32;
   const auto reference = synth::render_view(scene, *target, set, defaults, options);
   const double pixels = double(target->width()) * target->height();
   auto report = [&](const std::string& mode, int k, const synth::RenderResult& r) {
     double sum = 0;
     for (std::size_t i = 0; i < r.image.pixels.size(); ++i) sum += std::abs(r.image.pixels[i] - reference.image.pixels[i]);
     std::cout << nlohmann::json{{"bench", "render_supersampling"}, {"mode", mode}, {"k", k},
-                                {"mean_abs_error_vs_16x16", sum / r.image.pixels.size()},
+                                {"mean_abs_error_vs_32x32", sum / r.image.pixels.size()},
                                 {"samples_per_pixel", r.rays / pixels}, {"seconds", r.seconds},
                                 {"time_ratio_to_reference", r.seconds / reference.seconds},
                                 {"pixels_refined", r.pixels_refined}}
                      .dump()
               << std::endl;
   };
-  for (const int k : {1, 2, 4, 8}) {
+  for (const int k : {1, 2, 3, 4, 8, 16}) {
     options.supersampling = k;
     report("uniform", k, synth::render_view(scene, *target, set, defaults, options));
   }
   options.adaptive = true;
-  for (const int k : {4, 8, 16}) {
+  for (const int k : {4, 8, 16, 32}) {
     options.supersampling = k;
     report("adaptive", k, synth::render_view(scene, *target, set, defaults, options));
   }

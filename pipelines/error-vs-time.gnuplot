@@ -23,7 +23,7 @@ plot only("item-buffer-supersampling.csv", "uniform") using 3:($4 > 0 ? $4 : 1/0
 
 set key bottom left
 set title "renderer supersampling (320 x 240, two-tone texture)"
-set ylabel "mean absolute error against 16 x 16"
+set ylabel "mean absolute error against 32 x 32"
 plot only("render-supersampling.csv", "uniform") using 4:5 with linespoints lw 2 pt 7 title "k x k", \
      "" using 4:5:(sprintf("k=%d", $2)) with labels offset 1.5,0.8 notitle, \
      only("render-supersampling.csv", "adaptive") using 4:5 with linespoints lw 2 pt 5 title "adaptive, most k", \

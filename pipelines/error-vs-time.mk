@@ -1,6 +1,6 @@
 # Error against run time of umbra's approximate stages, each a CSV and one log-log plot (error up, time across):
 # item-buffer supersampling (k x k and adaptive, against a k = REFERENCE_K reference: the share of pixels whose
-# face differs), renderer supersampling (k x k and adaptive, against 16 x 16: the mean absolute error), RPC
+# face differs), renderer supersampling (k x k and adaptive, against 32 x 32: the mean absolute error), RPC
 # fitting (grid density and height layers, against the exact sensor: the RMS check error in pixels), and the
 # iterative inverses against their tolerance: lens undistortion per model (ray error in pixels) and RPC
 # localization from the RPC's centre or a start grid (ground error in metres), against converged answers.
@@ -29,7 +29,7 @@ $(OUT)/item-buffer-supersampling.csv: $(OUT)/bench.jsonl
 
 $(OUT)/render-supersampling.csv: $(OUT)/bench.jsonl
 	{ echo "mode,k,samples_per_pixel,seconds,mean_abs_error"; \
-	  jq -r 'select(.bench == "render_supersampling") | [.mode, .k, .samples_per_pixel, .seconds, .mean_abs_error_vs_16x16] | @csv' $<; \
+	  jq -r 'select(.bench == "render_supersampling") | [.mode, .k, .samples_per_pixel, .seconds, .mean_abs_error_vs_32x32] | @csv' $<; \
 	} | tr -d '"' > $@.tmp
 	mv $@.tmp $@
 

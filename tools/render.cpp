@@ -86,7 +86,7 @@ int main(int argc, char** argv) {
   shadow::SunDisc sun_disc;
   auto* sun_disc_option = cli::add_sun_disc(app, sun_disc, "relight (default the light file's)")->needs(light);
   app.add_flag("--sky-view", sky_view, "relight: ambient light scaled by the sky a face sees, as umbra-albedo --sky-view")->needs(light);
-  app.add_option("-k,--supersampling", job.render.supersampling, "k: k x k samples per pixel (adaptive: the most)")->check(cli::Range(1, 16));
+  app.add_option("-k,--supersampling", job.render.supersampling, "k: k x k samples per pixel (adaptive: the most)")->check(cli::Range(1, 32));
   app.add_flag("--adaptive", job.render.adaptive, "corners and centre first, refined where they disagree in face, depth or colour");
   app.add_option("--colour-tolerance", job.render.colour_tolerance, "adaptive: samples disagree beyond this value");
   app.add_option("--source-buffers", job.source_buffers.itembuf_dir, "reuse the real views' item buffers umbra-itembuf wrote in this folder");

@@ -219,7 +219,7 @@ bool disagree(const std::vector<Sample>& samples, int channels, const RenderOpti
 
 void check_options(const FaceDefaults& defaults, const RenderOptions& options) {
   const int k = options.supersampling;
-  if (k < 1 || k > 16) throw Error("render: supersampling must be 1..16, got " + std::to_string(k));
+  if (k < 1 || k > 32) throw Error("render: supersampling must be 1..32, got " + std::to_string(k));
   if (options.adaptive && k < 2) throw Error("render: adaptive supersampling needs a most of 2 or more samples per side");
   if (defaults.channels < 1 || defaults.channels > kMaxChannels)
     throw Error("render: the sources have " + std::to_string(defaults.channels) + " channels (1 to 4 supported)");

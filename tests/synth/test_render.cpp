@@ -328,6 +328,11 @@ TEST_CASE("render: bad requests are clear errors", "[synth]") {
   options = with_layers("");
   options.adaptive = true;
   CHECK_THROWS_AS(synth::render_view(scene, *target, set, defaults, options), Error);
+  options = with_layers("");
+  options.supersampling = 33;
+  CHECK_THROWS_WITH(synth::render_view(scene, *target, set, defaults, options), Catch::Contains("1..32"));
+  options.supersampling = 32;  // the error-against-time reference (benchmarks/bench_render.cpp)
+  CHECK(synth::render_view(scene, *target, set, defaults, options).rays >= std::size_t(32 * 32) * 32 * 24);
   CHECK_THROWS_WITH(synth::Layers::parse("depth,colour"), Catch::Contains("unknown layer 'colour'"));
 }
 
