@@ -70,13 +70,12 @@ $(OUT)/%/light.json $(OUT)/%/albedo.jsonl: $(SCENE)/scene.json
 	$(BIN)/tools/umbra-albedo --views $(SCENE)/sources.$$sun.jsonl $$views --mesh $(SCENE)/mesh.obj --sun $(SCENE)/$$sun.sun.json \
 	  --light $(OUT)/$*/light.json.tmp --out-dir $(OUT)/$*/albedo $(SKY_CACHE) -q > /dev/null; \
 	t2=$$(date +%s.%N); \
-	for v in $(SOURCES); do \
-	  $(BIN)/tools/umbra-eval-light --views $(SCENE)/sources.$$sun.jsonl --view $$v --mesh $(SCENE)/mesh.obj \
-	    --sun $(SCENE)/$$sun.sun.json --image $(OUT)/$*/albedo/$$v.albedo.tif --reference $(REF)/$$v.albedo.exr -q \
-	  | jq -c --arg m $$model --arg s $$sun --argjson fit "$$(awk -v a=$$t0 -v b=$$t1 'BEGIN{print b-a}')" \
-	      --argjson albedo "$$(awk -v a=$$t1 -v b=$$t2 'BEGIN{print b-a}')" \
-	      '{kind: "albedo", model: $$m, source_sun: $$s, view, sunlit, shade, fit_seconds: $$fit, albedo_seconds: $$albedo}'; \
-	done > $(OUT)/$*/albedo.jsonl.tmp
+	$(BIN)/tools/umbra-eval-light --views $(SCENE)/sources.$$sun.jsonl --mesh $(SCENE)/mesh.obj --sun $(SCENE)/$$sun.sun.json \
+	  $(foreach v,$(SOURCES),--view $(v) --image $(OUT)/$*/albedo/$(v).albedo.tif --reference $(REF)/$(v).albedo.exr) -q \
+	| jq -c --arg m $$model --arg s $$sun --argjson fit "$$(awk -v a=$$t0 -v b=$$t1 'BEGIN{print b-a}')" \
+	    --argjson albedo "$$(awk -v a=$$t1 -v b=$$t2 'BEGIN{print b-a}')" \
+	    '{kind: "albedo", model: $$m, source_sun: $$s, view, sunlit, shade, fit_seconds: $$fit, albedo_seconds: $$albedo}' \
+	  > $(OUT)/$*/albedo.jsonl.tmp
 	mv $(OUT)/$*/light.json.tmp $(OUT)/$*/light.json
 	mv $(OUT)/$*/albedo.jsonl.tmp $(OUT)/$*/albedo.jsonl
 
@@ -84,18 +83,23 @@ $(OUT)/%/light.json $(OUT)/%/albedo.jsonl: $(SCENE)/scene.json
 # between the light (umbra's light on Cycles' albedo) and the albedo (umbra's mapped albedo under Cycles' light).
 $(OUT)/%/relight.jsonl: $(OUT)/%/light.json
 	model=$(word 1,$(subst /, ,$*)); sun=$(word 2,$(subst /, ,$*)); \
-	for new in $(SUNS); do for v in $(NOVEL); do \
-	  t0=$$(date +%s.%N); \
-	  $(BIN)/tools/umbra-render --views $(SCENE)/sources.$$sun.jsonl --mesh $(SCENE)/mesh.obj --new $(SCENE)/novel.jsonl \
-	    --new-view $$v --albedo-dir $(OUT)/$*/albedo --light $(OUT)/$*/light.json --sun $(SCENE)/$$new.sun.json \
-	    $(RENDER_ARGS) $(SKY_CACHE) -o $(OUT)/$*/$$v.$$new.exr --truth mask,albedo -q > /dev/null; \
-	  t1=$$(date +%s.%N); \
-	  $(BIN)/tools/umbra-eval-light --views $(SCENE)/novel.jsonl --view $$v --mesh $(SCENE)/mesh.obj --sun $(SCENE)/$$new.sun.json \
-	    --source-sun $(SCENE)/$$sun.sun.json --image $(OUT)/$*/$$v.$$new.exr --mask $(OUT)/$*/$$v.$$new.mask.png \
-	    --reference $(REF)/$$v.$$new.exr --albedo-layer $(OUT)/$*/$$v.$$new.albedo.tif --reference-albedo $(REF)/$$v.albedo.exr -q \
-	  | jq -c --arg m $$model --arg s $$sun --arg n $$new --argjson t "$$(awk -v a=$$t0 -v b=$$t1 'BEGIN{print b-a}')" \
-	      '{kind: "relight", model: $$m, source_sun: $$s, new_sun: $$n, view, sunlit, shade, sunlit_was_shade, shade_was_sunlit, unmapped_pixels, light_only: (.light_only | {sunlit, sunlit_was_shade, shade}), albedo_only: (.albedo_only | {sunlit, sunlit_was_shade, shade}), render_seconds: $$t}'; \
-	done; done > $@.tmp
+	for new in $(SUNS); do \
+	  times='{}'; \
+	  for v in $(NOVEL); do \
+	    t0=$$(date +%s.%N); \
+	    $(BIN)/tools/umbra-render --views $(SCENE)/sources.$$sun.jsonl --mesh $(SCENE)/mesh.obj --new $(SCENE)/novel.jsonl \
+	      --new-view $$v --albedo-dir $(OUT)/$*/albedo --light $(OUT)/$*/light.json --sun $(SCENE)/$$new.sun.json \
+	      $(RENDER_ARGS) $(SKY_CACHE) -o $(OUT)/$*/$$v.$$new.exr --truth mask,albedo -q > /dev/null; \
+	    t1=$$(date +%s.%N); \
+	    times=$$(jq -c --arg v $$v --argjson t "$$(awk -v a=$$t0 -v b=$$t1 'BEGIN{print b-a}')" '.[$$v] = $$t' <<< "$$times"); \
+	  done; \
+	  $(BIN)/tools/umbra-eval-light --views $(SCENE)/novel.jsonl --mesh $(SCENE)/mesh.obj --sun $(SCENE)/$$new.sun.json \
+	    --source-sun $(SCENE)/$$sun.sun.json \
+	    $(foreach v,$(NOVEL),--view $(v) --image $(OUT)/$*/$(v).$$new.exr --mask $(OUT)/$*/$(v).$$new.mask.png \
+	      --reference $(REF)/$(v).$$new.exr --albedo-layer $(OUT)/$*/$(v).$$new.albedo.tif --reference-albedo $(REF)/$(v).albedo.exr) -q \
+	  | jq -c --arg m $$model --arg s $$sun --arg n $$new --argjson t "$$times" \
+	      '{kind: "relight", model: $$m, source_sun: $$s, new_sun: $$n, view, sunlit, shade, sunlit_was_shade, shade_was_sunlit, unmapped_pixels, light_only: (.light_only | {sunlit, sunlit_was_shade, shade}), albedo_only: (.albedo_only | {sunlit, sunlit_was_shade, shade}), render_seconds: $$t[.view]}'; \
+	done > $@.tmp
 	mv $@.tmp $@
 
 RESULTS := $(foreach m,$(MODELS),$(foreach s,$(SUNS),$(OUT)/$(m)/$(s)/albedo.jsonl $(OUT)/$(m)/$(s)/relight.jsonl))

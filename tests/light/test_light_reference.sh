@@ -73,4 +73,8 @@ expect_error "a sun below the horizon" 1 "below the horizon" "$bin/tools/umbra-a
 for v in src-ne src-top; do
   oiiotool --stats "$scratch/low/$v.albedo.tif" | grep -q "InfCount: 0 0 0" || fail "$v: infinite albedo under a sun 2 degrees up"
 done
+# Several views scored in one run need one image and one reference each.
+expect_error "two views, one image" 2 "one for each --view" "$bin/tools/umbra-eval-light" --views "$sc/sources.sun60.jsonl" \
+  --mesh "$sc/mesh.obj" --sun "$sc/sun60.sun.json" --view src-ne --view src-top --image "$scratch/low/src-ne.albedo.tif" \
+  --reference "$src/tests/data/light-reference/src-ne.albedo.exr" --reference "$src/tests/data/light-reference/src-top.albedo.exr"
 echo "light reference: passed"
