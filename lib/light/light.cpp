@@ -279,7 +279,10 @@ std::vector<double> region_median(const Image<float>& image, const Box& b) {
 }  // namespace
 
 SamplePair pair_from_regions(const Image<float>& image, const std::string& sunlit, const std::string& shady) {
-  return {region_median(image, parse_box(sunlit)), region_median(image, parse_box(shady)), 0, 0};
+  SamplePair pair;
+  pair.sun = region_median(image, parse_box(sunlit));
+  pair.shade = region_median(image, parse_box(shady));
+  return pair;
 }
 
 }  // namespace umbra::light

@@ -7,7 +7,12 @@ using namespace umbra;
 
 namespace {
 
-light::SamplePair pair(double sun, double shade) { return {{sun}, {shade}, 0, 0}; }
+light::SamplePair pair(double sun, double shade) {
+  light::SamplePair p;
+  p.sun = {sun};
+  p.shade = {shade};
+  return p;
+}
 
 // A shadow buffer and an image made from a known light: lit pixels A·(a + b·cos), shady u + v·A.
 struct Scene {
