@@ -113,8 +113,7 @@ int main(int argc, char** argv) {
   app.add_option("--rounds", rounds.most, "bounced light: the albedo and the light bounced off it alternate (damped) until\n"
                  "a round changes the albedo by at most 0.1% (90th percentile), this many times at most")
       ->check(cli::Range(1, 20));
-  app.add_option("--sky-cache", rounds.sky_cache, "folder of sky fields keyed by mesh and sky terms (umbra-fit-light's):\n"
-                 "read when there (checked), cast and stored when not");
+  cli::add_sky_cache(app, rounds.sky_cache);
   app.add_option("--ground", ground, "object id of the ground for --check");
   app.add_option("--object", object, "object id whose shaded and sunlit faces --check compares");
   app.outputs({"--out-dir"});

@@ -67,8 +67,7 @@ int main(int argc, char** argv) {
                                "(E_sun·cosθ1 + E_sky)/π times the camera's gain; the albedo is then a reflectance");
   bounces->needs(white);
   cli::add_sun_disc(app, terms.sun_disc);
-  app.add_option("--sky-cache", scene_fit.sky_cache, "folder of sky fields keyed by mesh and sky terms, shared with umbra-albedo\n"
-                 "and umbra-render: read when there (checked), cast and stored when not");
+  cli::add_sky_cache(app, scene_fit.sky_cache);
   app.add_option("--rounds", scene_fit.rounds, "bounces: fits with bounced light after the first")->check(cli::Range(0, 20));
   app.add_option("-o,--output", output, "light file ('-' for stdout)");
   app.outputs({"-o"});

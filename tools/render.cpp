@@ -98,8 +98,7 @@ int main(int argc, char** argv) {
   cli::add_selection_options(app, job.render.selection, visibility);
   app.add_option("--normalise", job.normalisation, "histogram normalisation of the sources: none, gain, affine")
       ->check(cli::IsMember({"none", "gain", "affine"}));
-  app.add_option("--sky-cache", job.sky_cache, "relight: folder of sky fields keyed by mesh and sky terms (umbra-fit-light's):\n"
-                 "read when there (checked), cast and stored when not")->needs(light);
+  cli::add_sky_cache(app, job.sky_cache, "relight")->needs(light);
   app.add_option("--interpolation", job.interpolation,
                  "how the sources are read between their pixels: bicubic (Catmull-Rom within the nearest four\n"
                  "pixels' range: sharper texture) or bilinear")

@@ -61,11 +61,12 @@ SceneAlbedo albedo_in_scene(const raycast::Scene& scene, const std::vector<Albed
     for (std::size_t k = 0; k < images.size(); ++k) views.push_back({images[k].sensor, &fed[k], &out.shadows[k].ids, 1.0});
     environment->set_albedo(views, images.front().image->channels);
     environment->set_sun(toward_sun);
-    const auto previous = out.results;
+    std::vector<Image<float>> previous;  // the albedo before this round (the rest of the results is made anew)
+    for (auto& r : out.results) previous.push_back(std::move(r.albedo));
     pass();
     double change = 0;
     for (std::size_t k = 0; k < images.size(); ++k)
-      change = std::max(change, round_change(previous[k].albedo, out.results[k].albedo));
+      change = std::max(change, round_change(previous[k], out.results[k].albedo));
     out.round_change.push_back(change);
     out.converged = change <= rounds.converged;
     if (out.converged) break;

@@ -121,4 +121,11 @@ Option* add_sun_disc(Command& app, shadow::SunDisc& disc, const std::string& pur
   return diameter;
 }
 
+Option* add_sky_cache(Command& app, std::string& dir, const std::string& purpose) {
+  return app.add_option("--sky-cache", dir,
+                        (purpose.empty() ? "" : purpose + ": ") +
+                            "folder of sky fields keyed by mesh and sky terms, shared by umbra-fit-light,\n"
+                            "umbra-albedo and umbra-render: read when there (checked), cast and stored when not");
+}
+
 }  // namespace umbra::cli

@@ -65,4 +65,7 @@ Eigen::Vector3d read_sun_file(const std::string& path);
 // --sun-disc (the sun's angular diameter: a penumbra) and --sun-rays; returns --sun-disc.
 Option* add_sun_disc(Command& app, shadow::SunDisc& disc, const std::string& purpose = "");
 
+// --sky-cache: the folder of sky fields umbra-fit-light, umbra-albedo and umbra-render share.
+Option* add_sky_cache(Command& app, std::string& dir, const std::string& purpose = "");
+
 }  // namespace umbra::cli
