@@ -82,9 +82,10 @@ $(MODEL_DSM) $(OUT)/model-objects.tif $(OUT)/model-dsm.json &: $(MESH) $(FRAME)
 # The algorithm writes to a scratch name; only a finished, non-empty output takes the real one.
 $(OUT)/algorithm-output.tif: $(LEFT_IMAGE) $(RIGHT_IMAGE) $(MODEL_DSM)
 	rm -f $(ALGORITHM_OUTPUT)
-	$(call timed,$(OUT)/timings/algorithm.json,$(ALGORITHM) > $(OUT)/algorithm.log 2>&1 || \
-	  { cat $(OUT)/algorithm.log >&2; rm -f $(ALGORITHM_OUTPUT); echo "stereo.mk: the algorithm failed (log above)" >&2; exit 1; })
+	$(call timed,$(OUT)/timings/algorithm.json,$(ALGORITHM) > $(OUT)/algorithm.log.tmp 2>&1 || \
+	  { cat $(OUT)/algorithm.log.tmp >&2; rm -f $(ALGORITHM_OUTPUT); echo "stereo.mk: the algorithm failed (log above)" >&2; exit 1; })
 	@test -s $(ALGORITHM_OUTPUT) || { echo "stereo.mk: the algorithm wrote nothing to $(ALGORITHM_OUTPUT)" >&2; exit 1; }
+	mv $(OUT)/algorithm.log.tmp $(OUT)/algorithm.log
 	mv $(ALGORITHM_OUTPUT) $@
 
 $(OUT)/disparity-score.json: $(OUT)/algorithm-output.tif $(OUT)/left.disparity.tif
