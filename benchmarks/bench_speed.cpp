@@ -119,7 +119,7 @@ class SpeedRun {
     for (std::size_t i = 0; i < s_.photos.size(); ++i) {
       bench::reference::Photo photo;
       photo.camera = bench::reference_camera(s_.photos[i], scene_->local_origin());
-      photo.pixels = sources_[i].image.pixels.data();
+      photo.pixels = sources_[i].image.floats.pixels.data();
       loop_->item_buffer(photo.camera, photo.ids, photo.range);
       photos_.push_back(std::move(photo));
     }

@@ -10,7 +10,7 @@ endfunction()
 
 umbra_library(core
   SOURCES core/error.cpp core/atomic_file.cpp core/output_names.cpp core/memory_budget.cpp core/progress.cpp core/json_reader.cpp core/mask.cpp
-          core/binary_file.cpp
+          core/binary_file.cpp core/pixel_allocator.cpp
   DEPS Eigen3::Eigen nlohmann_json::nlohmann_json TBB::tbb PkgConfig::XXHASH)
 umbra_library(geo
   SOURCES geo/frame.cpp geo/crs.cpp geo/geotiff.cpp geo/up_estimate.cpp
@@ -60,7 +60,7 @@ umbra_library(light
           light/environment.cpp light/scene_fit.cpp light/scene_albedo.cpp
   DEPS umbra_shadow)
 umbra_library(synth
-  SOURCES synth/sources.cpp synth/selection.cpp synth/render.cpp synth/compare.cpp synth/outputs.cpp synth/render_job.cpp synth/ground_truth_points.cpp synth/pair_truth.cpp synth/sensor_noise.cpp
+  SOURCES synth/sources.cpp synth/source_image.cpp synth/selection.cpp synth/render.cpp synth/compare.cpp synth/outputs.cpp synth/render_job.cpp synth/ground_truth_points.cpp synth/pair_truth.cpp synth/sensor_noise.cpp
   DEPS umbra_light umbra_shadow umbra_raycast umbra_geo)
 umbra_library(triangulate
   SOURCES triangulate/disparity_points.cpp

@@ -45,14 +45,14 @@ add_test(NAME sceaux_registration
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_sceaux.sh ${CMAKE_BINARY_DIR} ${UMBRA_DATA_DIR}
                  ${CMAKE_BINARY_DIR}/test-scratch/sceaux ${CMAKE_SOURCE_DIR})
 set_tests_properties(sceaux_registration PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:")
-umbra_test(test_render SOURCES synth/test_render.cpp DEPS umbra_synth)
+umbra_test(test_render SOURCES synth/test_render.cpp synth/test_source_image.cpp DEPS umbra_synth)
 umbra_test(test_compare SOURCES synth/test_compare.cpp DEPS umbra_synth)
 umbra_test(test_selection SOURCES synth/test_selection.cpp DEPS umbra_synth)
 umbra_test(test_edges SOURCES register/test_edges.cpp DEPS umbra_register)
 umbra_test(test_multi_view SOURCES register/test_multi_view.cpp register/test_shading_edges.cpp DEPS umbra_register umbra_dsm umbra_shadow)
 umbra_test(test_view_score SOURCES register/test_view_score.cpp DEPS umbra_register)
 umbra_test(test_shadow_pairs SOURCES shadow/test_shadow_pairs.cpp DEPS umbra_shadow)
-umbra_test(test_json_reader SOURCES core/test_json_reader.cpp DEPS umbra_core)
+umbra_test(test_json_reader SOURCES core/test_json_reader.cpp core/test_pixel_allocator.cpp DEPS umbra_core)
 add_test(NAME tool_examples
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_examples.sh ${CMAKE_BINARY_DIR} ${CMAKE_BINARY_DIR}/test-scratch/examples
                  ${CMAKE_SOURCE_DIR} ${UMBRA_DATA_DIR})

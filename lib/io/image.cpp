@@ -39,7 +39,7 @@ Image<T> read_as(const std::string& path, OIIO::TypeDesc type) {
   if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0) fail(path, "", "the image has no pixels");
   check_memory(double(spec.width) * spec.height * spec.nchannels * sizeof(T),
                path + ": " + std::to_string(spec.width) + " x " + std::to_string(spec.height) + " pixels");
-  Image<T> image(spec.width, spec.height, spec.nchannels);
+  auto image = Image<T>::unfilled(spec.width, spec.height, spec.nchannels);
   if (!in->read_image(0, 0, 0, spec.nchannels, type, image.pixels.data()))
     fail(path, "", "cannot read image pixels: " + in->geterror());
   in->close();

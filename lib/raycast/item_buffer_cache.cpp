@@ -68,8 +68,8 @@ std::optional<ItemBuffer> read_entry(const std::string& path, const ItemBufferKe
     return std::nullopt;
   }
   ItemBuffer b;
-  b.ids = Image<std::uint32_t>(width, height, 1);
-  b.depth = Image<float>(width, height, 1);
+  b.ids = Image<std::uint32_t>::unfilled(width, height, 1);
+  b.depth = Image<float>::unfilled(width, height, 1);
   std::uint64_t stored_sum = 0;
   if (!read_exactly(f.get(), b.ids.pixels.data(), b.ids.pixels.size() * sizeof(std::uint32_t)) ||
       !read_exactly(f.get(), b.depth.pixels.data(), b.depth.pixels.size() * sizeof(float)) ||

@@ -350,7 +350,7 @@ nlohmann::json compare_with_view(const RenderResult& r, const io::View& view, co
   // The baseline is a photo as it is: a relit render's sources hold pseudo-albedo, so its photo is read again.
   auto photo_of = [&](const Source& s) {
     const std::string path = photo_path ? photo_path(s.name) : "";
-    return path.empty() ? s.image : io::read_image_float(path);
+    return path.empty() ? s.image.to_float() : io::read_image_float(path);
   };
   const mesh::TriangleMesh& mesh = scene.mesh();
   if (view.image.empty()) fail(view.name, "", "--compare needs a view with an image");

@@ -151,7 +151,13 @@ std::optional<light::Environment> relight_environment(const raycast::Scene& scen
   environment.emplace(scene, r.light.terms, r.up, job.sky_cache);
   if (environment->wants_bounce()) {
     std::vector<light::AlbedoView> views;
-    for (const Source& s : sources) views.push_back({s.sensor.get(), &s.image, &s.buffer.ids, 1.0});
+    std::vector<Image<float>> as_float;  // 8-bit sources, converted for the light's surface grid
+    as_float.reserve(sources.size());
+    for (const Source& s : sources) {
+      const Image<float>* albedo = &s.image.floats;
+      if (s.image.holds_bytes()) albedo = &as_float.emplace_back(s.image.to_float());
+      views.push_back({s.sensor.get(), albedo, &s.buffer.ids, 1.0});
+    }
     environment->set_albedo(views, sources.front().image.channels);
     environment->set_sun(r.toward_sun);
   }

@@ -20,18 +20,21 @@
 
 namespace umbra::synth {
 
-float Source::bilinear(const Eigen::Vector2d& pixel, int c) const {
-  const double fx = std::clamp(pixel.x() - 0.5, 0.0, double(image.width - 1));
-  const double fy = std::clamp(pixel.y() - 0.5, 0.0, double(image.height - 1));
+namespace {
+
+// Bilinear interpolation of read(x, y) (one channel) at a pixel position, clamped at the border.
+template <typename Read>
+double bilinear_of(int width, int height, const Eigen::Vector2d& pixel, const Read& read) {
+  const double fx = std::clamp(pixel.x() - 0.5, 0.0, double(width - 1));
+  const double fy = std::clamp(pixel.y() - 0.5, 0.0, double(height - 1));
   const int x0 = int(fx), y0 = int(fy);
-  const int x1 = std::min(x0 + 1, image.width - 1), y1 = std::min(y0 + 1, image.height - 1);
+  const int x1 = std::min(x0 + 1, width - 1), y1 = std::min(y0 + 1, height - 1);
   const double tx = fx - x0, ty = fy - y0;
-  const double top = (1 - tx) * image.at(x0, y0, c) + tx * image.at(x1, y0, c);
-  const double bottom = (1 - tx) * image.at(x0, y1, c) + tx * image.at(x1, y1, c);
-  return float(gain[c] * ((1 - ty) * top + ty * bottom) + offset[c]);
+  const double top = (1 - tx) * read(x0, y0) + tx * read(x1, y0);
+  const double bottom = (1 - tx) * read(x0, y1) + tx * read(x1, y1);
+  return (1 - ty) * top + ty * bottom;
 }
 
-namespace {
 // Catmull-Rom's weights of the four pixels around a position t in [0, 1) past the second.
 void catmull_rom_weights(double t, double w[4]) {
   const double t2 = t * t, t3 = t2 * t;
@@ -40,27 +43,48 @@ void catmull_rom_weights(double t, double w[4]) {
   w[2] = 0.5 * (-3 * t3 + 4 * t2 + t);
   w[3] = 0.5 * (t3 - t2);
 }
-}  // namespace
 
-float Source::bicubic(const Eigen::Vector2d& pixel, int c) const {
-  const double fx = std::clamp(pixel.x() - 0.5, 0.0, double(image.width - 1));
-  const double fy = std::clamp(pixel.y() - 0.5, 0.0, double(image.height - 1));
+template <typename Read>
+double bicubic_of(int width, int height, const Eigen::Vector2d& pixel, const Read& read) {
+  const double fx = std::clamp(pixel.x() - 0.5, 0.0, double(width - 1));
+  const double fy = std::clamp(pixel.y() - 0.5, 0.0, double(height - 1));
   const int x0 = int(fx), y0 = int(fy);
   double wx[4], wy[4];
   catmull_rom_weights(fx - x0, wx);
   catmull_rom_weights(fy - y0, wy);
   int xs[4];
-  for (int i = 0; i < 4; ++i) xs[i] = std::clamp(x0 - 1 + i, 0, image.width - 1);
+  for (int i = 0; i < 4; ++i) xs[i] = std::clamp(x0 - 1 + i, 0, width - 1);
   double v = 0;
   for (int j = 0; j < 4; ++j) {
-    const int y = std::clamp(y0 - 1 + j, 0, image.height - 1);
+    const int y = std::clamp(y0 - 1 + j, 0, height - 1);
     double row = 0;
-    for (int i = 0; i < 4; ++i) row += wx[i] * image.at(xs[i], y, c);
+    for (int i = 0; i < 4; ++i) row += wx[i] * read(xs[i], y);
     v += wy[j] * row;
   }
-  const int y1 = std::min(y0 + 1, image.height - 1);
-  const double a = image.at(xs[1], y0, c), b = image.at(xs[2], y0, c), d = image.at(xs[1], y1, c), e = image.at(xs[2], y1, c);
-  v = std::clamp(v, std::min({a, b, d, e}), std::max({a, b, d, e}));
+  const int y1 = std::min(y0 + 1, height - 1);
+  const double a = read(xs[1], y0), b = read(xs[2], y0), d = read(xs[1], y1), e = read(xs[2], y1);
+  return std::clamp(v, std::min({a, b, d, e}), std::max({a, b, d, e}));
+}
+
+// Calls sample(read) with a reader of channel c in the type the image holds: one test per lookup, not per pixel.
+template <typename Sample>
+double in_stored_type(const SourceImage& image, int c, const Sample& sample) {
+  if (image.holds_bytes()) {
+    const auto& table = kByteValues;
+    return sample([&](int x, int y) { return table[image.bytes.at(x, y, c)]; });
+  }
+  return sample([&](int x, int y) { return image.floats.at(x, y, c); });
+}
+
+}  // namespace
+
+float Source::bilinear(const Eigen::Vector2d& pixel, int c) const {
+  const double v = in_stored_type(image, c, [&](const auto& read) { return bilinear_of(image.width, image.height, pixel, read); });
+  return float(gain[c] * v + offset[c]);
+}
+
+float Source::bicubic(const Eigen::Vector2d& pixel, int c) const {
+  const double v = in_stored_type(image, c, [&](const auto& read) { return bicubic_of(image.width, image.height, pixel, read); });
   return float(gain[c] * v + offset[c]);
 }
 
@@ -165,6 +189,8 @@ Normalisation parse_normalisation(const std::string& name) {
 
 namespace {
 
+constexpr std::size_t kFewestSharedFaces = 10;  // a source sharing fewer is left as it is
+
 struct LineFit {
   double gain = 1, offset = 0;
 };
@@ -199,14 +225,28 @@ LineFit fit_line(const std::vector<double>& m, const std::vector<double>& ref, b
   return fit;
 }
 
-// Each face's centre as each source shows it (faces x sources x channels, NaN where not shown), where the
-// source's item buffer shows that face at the pixel and all around it: the same scene point in every image,
-// so the values differ by the images' transforms alone.
+// The faces the normalisation reads: every face of a small model, an even spread of at most about
+// kNormalisationFaces of a large one (every k-th in the mesh's order). Two parameters per source and channel
+// need far fewer than Sceaux's 175k faces: from a quarter of them the gains move by at most 0.4% and the
+// offsets by 0.002, and the render by at most one grey level on 5% of its pixels, for a third of the time
+// (docs/speed.md).
+constexpr std::size_t kNormalisationFaces = 50000;
+std::vector<std::uint32_t> normalisation_faces(std::size_t faces) {
+  const std::size_t stride = (faces + kNormalisationFaces - 1) / kNormalisationFaces;
+  std::vector<std::uint32_t> out;
+  for (std::size_t f = 0; f < faces; f += std::max<std::size_t>(stride, 1)) out.push_back(std::uint32_t(f));
+  return out;
+}
+
+// Each chosen face's centre as each source shows it (chosen faces x sources x channels, NaN where not shown),
+// where the source's item buffer shows that face at the pixel and all around it: the same scene point in every
+// image, so the values differ by the images' transforms alone.
 std::vector<float> face_centre_values(const std::vector<Source*>& sources, const mesh::TriangleMesh& mesh,
-                                      int channels) {
-  const std::size_t faces = mesh.num_faces(), n = sources.size();
-  std::vector<float> values(faces * n * channels, NAN);
-  tbb::parallel_for(std::size_t(0), faces, [&](std::size_t f) {
+                                      const std::vector<std::uint32_t>& chosen, int channels) {
+  const std::size_t n = sources.size();
+  std::vector<float> values(chosen.size() * n * channels, NAN);
+  tbb::parallel_for(std::size_t(0), chosen.size(), [&](std::size_t k) {
+    const std::uint32_t f = chosen[k];
     const auto& t = mesh.faces[f];
     const Eigen::Vector3d centre = (mesh.vertices[t[0]] + mesh.vertices[t[1]] + mesh.vertices[t[2]]) / 3;
     for (std::size_t i = 0; i < n; ++i) {
@@ -219,7 +259,7 @@ std::vector<float> face_centre_values(const std::vector<Source*>& sources, const
       for (int dy = -1; dy <= 1 && all; ++dy)
         for (int dx = -1; dx <= 1 && all; ++dx) all = s.buffer.ids.at(px + dx, py + dy) == f + 1;
       if (!all) continue;
-      for (int c = 0; c < channels; ++c) values[(f * n + i) * channels + c] = s.bilinear(*p, c);  // gain 1 here
+      for (int c = 0; c < channels; ++c) values[(k * n + i) * channels + c] = s.bilinear(*p, c);  // gain 1 here
     }
   });
   return values;
@@ -280,7 +320,7 @@ void normalisation_round(const SharedFaces& shared, const std::vector<Source*>& 
   tbb::parallel_for(std::size_t(0), sources.size(), [&](std::size_t i) {
     const auto& mine = shared.by_source[i];
     used[i] = mine.size();
-    if (mine.size() < 10) return;  // too few shared faces: left as it is, and the report says so
+    if (mine.size() < kFewestSharedFaces) return;  // too few shared faces: left as it is, and the report says so
     std::vector<double> m, r;
     m.reserve(mine.size()), r.reserve(mine.size());
     for (const auto& [k, v] : mine) m.push_back(v), r.push_back(ref[k]);
@@ -290,14 +330,18 @@ void normalisation_round(const SharedFaces& shared, const std::vector<Source*>& 
   });
 }
 
-// After each round the source of median gain is made the identity: the scale of the whole set is free.
-void fix_gauge(const std::vector<Source*>& sources, int c) {
-  const std::size_t n = sources.size();
-  std::vector<std::pair<double, std::size_t>> gains;
-  for (std::size_t i = 0; i < n; ++i) gains.emplace_back(sources[i]->gain[c], i);
-  std::nth_element(gains.begin(), gains.begin() + n / 2, gains.end());
-  const Source& middle = *sources[gains[n / 2].second];
-  const double alpha = 1 / middle.gain[c], beta = -middle.offset[c] / middle.gain[c];
+// After each round the mean of the fitted sources' transforms is made the identity: the scale of the whole set
+// is free, and fixing it by the mean is continuous in the data. (Making the source of median gain the identity
+// was not: a small change in the values could hand that role to another source and move every render's
+// colours by a step.)
+void fix_gauge(const std::vector<Source*>& sources, const std::vector<std::size_t>& used, int c) {
+  double gain = 0, offset = 0;
+  int fitted = 0;
+  for (std::size_t i = 0; i < sources.size(); ++i)
+    if (used[i] >= kFewestSharedFaces) gain += sources[i]->gain[c], offset += sources[i]->offset[c], ++fitted;
+  if (fitted == 0 || !(gain > 0)) return;
+  gain /= fitted, offset /= fitted;
+  const double alpha = 1 / gain, beta = -offset / gain;
   for (Source* src : sources) {
     src->gain[c] *= alpha;
     src->offset[c] = alpha * src->offset[c] + beta;
@@ -319,8 +363,9 @@ nlohmann::json normalise(const std::vector<Source*>& sources, const mesh::Triang
       out.push_back({{"name", s->name}, {"gain", s->gain}, {"offset", s->offset}, {"faces", 0}});
     return out;
   }
-  const std::size_t faces = mesh.num_faces(), n = sources.size();
-  const std::vector<float> values = face_centre_values(sources, mesh, channels);
+  const std::vector<std::uint32_t> chosen = normalisation_faces(mesh.num_faces());
+  const std::size_t faces = chosen.size(), n = sources.size();
+  const std::vector<float> values = face_centre_values(sources, mesh, chosen, channels);
   // The values' scale per channel (median magnitude), for a convergence test that radiances and photos share.
   std::vector<double> scale(channels, 1.0);
   std::vector<SharedFaces> shared;
@@ -344,7 +389,7 @@ nlohmann::json normalise(const std::vector<Source*>& sources, const mesh::Triang
       std::vector<double> before_gain, before_offset;
       for (const Source* src : sources) before_gain.push_back(src->gain[c]), before_offset.push_back(src->offset[c]);
       normalisation_round(shared[c], sources, c, mode == Normalisation::Affine, used);
-      fix_gauge(sources, c);
+      fix_gauge(sources, used, c);
       for (std::size_t i = 0; i < n; ++i)
         change = std::max({change, std::abs(sources[i]->gain[c] - before_gain[i]),
                            std::abs(sources[i]->offset[c] - before_offset[i]) / scale[c]});
@@ -365,7 +410,7 @@ Source load_source(const raycast::Scene& scene, const io::View& view, std::uniqu
   Source s;
   s.name = view.name;
   s.sensor = std::move(sensor);
-  s.image = io::read_image_float(path);
+  s.image = read_source_image(path);
   if (s.image.width != s.sensor->width() || s.image.height != s.sensor->height())
     throw Error(path + ": " + std::to_string(s.image.width) + "x" + std::to_string(s.image.height) +
                 " pixels, but view " + s.name + "'s camera has " + std::to_string(s.sensor->width()) + "x" +
@@ -447,15 +492,16 @@ Source textured_source(const raycast::Scene& scene, std::unique_ptr<sensor::Sens
                        const std::function<double(const Eigen::Vector3d&)>& texture) {
   Source s;
   s.name = name;
-  s.image = Image<float>(sensor->width(), sensor->height(), 1, 0.f);
-  tbb::parallel_for(0, s.image.height, [&](int y) {
-    for (int x = 0; x < s.image.width; ++x) {
+  Image<float> image(sensor->width(), sensor->height(), 1, 0.f);
+  tbb::parallel_for(0, image.height, [&](int y) {
+    for (int x = 0; x < image.width; ++x) {
       const auto ray = sensor->ray({x + 0.5, y + 0.5});
       if (!ray) continue;
       if (const auto hit = scene.intersect(ray->origin, ray->direction))
-        s.image.at(x, y) = float(texture(ray->origin + hit->distance * ray->direction));
+        image.at(x, y) = float(texture(ray->origin + hit->distance * ray->direction));
     }
   });
+  s.image = std::move(image);
   s.buffer = raycast::render_item_buffer(scene, *sensor);
   s.gain = {1.0};
   s.offset = {0.0};

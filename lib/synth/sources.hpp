@@ -17,6 +17,7 @@
 #include "raycast/item_buffer.hpp"
 #include "raycast/scene.hpp"
 #include "sensor/sensor.hpp"
+#include "synth/source_image.hpp"
 
 namespace umbra::synth {
 
@@ -29,7 +30,7 @@ Interpolation parse_interpolation(const std::string& name);  // "bilinear", "bic
 struct Source {
   std::string name;
   std::unique_ptr<sensor::Sensor> sensor;
-  Image<float> image;       // values mapped onto the model
+  SourceImage image;        // values mapped onto the model (8-bit photos as bytes)
   raycast::ItemBuffer buffer;   // ids and range depth at the image's own pixels
   // How the buffer was had: "cast", "read" (umbra-itembuf's files), "cache" (read from the cache) or "cast and
   // cached" (cast, then stored in the cache).
@@ -72,7 +73,8 @@ Normalisation parse_normalisation(const std::string& name);  // "none", "gain", 
 // Histogram normalisation across the sources before mapping: per source and channel, the gain (and offset)
 // that brings its values at the faces' centres onto the median of all sources' values there, by least squares
 // (Cauchy-weighted, alternated with the references until the transforms settle, at most 50 rounds) over the
-// faces that two or more sources see clearly (the whole 3x3 neighbourhood on the face). Sets Source::gain/offset;
+// faces that two or more sources see clearly (the whole 3x3 neighbourhood on the face; of a large model an even
+// spread of about 50,000 faces). The mean transform is made the identity. Sets Source::gain/offset;
 // returns the transforms as data ([{name, gain, offset, faces, rounds, converged}]); a source sharing fewer than
 // 10 faces is left as it is.
 nlohmann::json normalise(const std::vector<Source*>& sources, const mesh::TriangleMesh& mesh, Normalisation mode);

@@ -303,15 +303,21 @@ TEST_CASE("render: histogram normalisation brings a brighter source onto the oth
   sources.push_back(make_source(scene, pinhole({-14, -16, 9}), "a"));
   sources.push_back(make_source(scene, pinhole({15, -13, 8}), "b"));
   sources.push_back(make_source(scene, pinhole({2, 18, 10}), "c"));
-  for (auto& v : sources[1].image.pixels) v = 1.5f * v + 0.1f;
+  for (auto& v : sources[1].image.floats.pixels) v = 1.5f * v + 0.1f;
   std::vector<synth::Source*> all;
   for (auto& s : sources) all.push_back(&s);
   const auto transforms = synth::normalise(all, mesh, synth::Normalisation::Affine);
   REQUIRE(transforms.size() == 3);
   CHECK(transforms[1]["converged"].get<bool>());
-  CHECK(sources[1].gain[0] == Approx(1 / 1.5).epsilon(0.03));
-  CHECK(sources[1].offset[0] == Approx(-0.1 / 1.5).margin(0.02));
-  CHECK(sources[0].gain[0] == Approx(1).epsilon(0.03));
+  // b = 1.5 a + 0.1 is brought onto a: gain_b · b + offset_b = gain_a · a + offset_a, and c is a's already.
+  const double gain_a = sources[0].gain[0], offset_a = sources[0].offset[0];
+  CHECK(sources[1].gain[0] * 1.5 == Approx(gain_a).epsilon(0.03));
+  CHECK(sources[1].gain[0] * 0.1 + sources[1].offset[0] == Approx(offset_a).margin(0.02));
+  CHECK(sources[2].gain[0] == Approx(gain_a).epsilon(0.03));
+  CHECK(sources[2].offset[0] == Approx(offset_a).margin(0.02));
+  // The scale of the set is fixed by making the mean transform the identity (continuous in the data).
+  CHECK((sources[0].gain[0] + sources[1].gain[0] + sources[2].gain[0]) / 3 == Approx(1).epsilon(1e-12));
+  CHECK((sources[0].offset[0] + sources[1].offset[0] + sources[2].offset[0]) / 3 == Approx(0).margin(1e-12));
   CHECK_THROWS_AS(synth::parse_normalisation("histogram"), Error);
 }
 
@@ -339,9 +345,10 @@ TEST_CASE("render: bad requests are clear errors", "[synth]") {
 TEST_CASE("sources: bicubic reads a ramp exactly, never rings at a step and keeps fine detail bilinear blurs", "[synth]") {
   auto source_of = [](int w, int h, double (*f)(double, double)) {
     synth::Source s;
-    s.image = Image<float>(w, h, 1, 0.0f);
+    Image<float> image(w, h, 1, 0.0f);
     for (int y = 0; y < h; ++y)
-      for (int x = 0; x < w; ++x) s.image.at(x, y, 0) = float(f(x + 0.5, y + 0.5));  // values at pixel centres
+      for (int x = 0; x < w; ++x) image.at(x, y, 0) = float(f(x + 0.5, y + 0.5));  // values at pixel centres
+    s.image = std::move(image);
     s.gain = {1.0};
     s.offset = {0.0};
     return s;
