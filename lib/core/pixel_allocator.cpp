@@ -2,7 +2,7 @@
 
 #include <sys/mman.h>
 
-#include <cstdint>
+#include <cstdlib>
 
 namespace umbra::pixel_memory {
 
@@ -11,20 +11,17 @@ constexpr std::size_t kHugePage = std::size_t(2) << 20;
 std::size_t rounded(std::size_t bytes) { return (bytes + kHugePage - 1) / kHugePage * kHugePage; }
 }  // namespace
 
-void* map_large(std::size_t bytes) {
+// From malloc, 2 MiB-aligned (only aligned blocks take huge pages): a block freed and asked for again (the next
+// frame of a sequence) is then reused without faulting its pages in again, where a fresh mapping per raster
+// would zero and fault every frame's memory anew.
+void* allocate_large(std::size_t bytes) {
   const std::size_t size = rounded(bytes);
-  // Mapped one huge page larger, then trimmed to a 2 MiB-aligned block: only aligned blocks take huge pages.
-  void* raw = mmap(nullptr, size + kHugePage, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
-  if (raw == MAP_FAILED) throw std::bad_alloc();
-  const auto start = reinterpret_cast<std::uintptr_t>(raw);
-  const std::uintptr_t aligned = (start + kHugePage - 1) / kHugePage * kHugePage;
-  if (aligned > start) munmap(raw, aligned - start);
-  const std::uintptr_t end = start + size + kHugePage, used_end = aligned + size;
-  if (end > used_end) munmap(reinterpret_cast<void*>(used_end), end - used_end);
-  madvise(reinterpret_cast<void*>(aligned), size, MADV_HUGEPAGE);  // advice: refused where THP is off, and harmless
-  return reinterpret_cast<void*>(aligned);
+  void* block = std::aligned_alloc(kHugePage, size);
+  if (!block) throw std::bad_alloc();
+  madvise(block, size, MADV_HUGEPAGE);  // advice: refused where THP is off, and harmless
+  return block;
 }
 
-void unmap_large(void* p, std::size_t bytes) noexcept { munmap(p, rounded(bytes)); }
+void free_large(void* p) noexcept { std::free(p); }
 
 }  // namespace umbra::pixel_memory

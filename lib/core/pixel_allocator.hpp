@@ -2,7 +2,7 @@
 // Where the pixels of large rasters live. A 6 Mpixel photo as float RGB is 72 MB: in 4 KiB pages that is 18,000
 // page faults on first touch, and on a virtual machine each costs microseconds (the Sceaux render spent 40% of
 // its source loading in faults and in zeroing memory the decoder then overwrote). Large blocks are therefore
-// mapped 2 MiB-aligned and offered to the kernel as transparent huge pages (where the system allows it), and
+// allocated 2 MiB-aligned and offered to the kernel as transparent huge pages (where the system allows it), and
 // elements are default-initialised: a raster that is about to be filled by a decoder or a file read is not
 // zeroed first. Code that needs a fill value passes it (Image's constructor does).
 #include <cstddef>
@@ -12,13 +12,9 @@
 namespace umbra {
 
 namespace pixel_memory {
-#if defined(__SANITIZE_ADDRESS__)
-constexpr std::size_t kLargeBytes = std::size_t(-1);  // AddressSanitizer guards only what operator new gives
-#else
-constexpr std::size_t kLargeBytes = std::size_t(4) << 20;  // below this ordinary operator new
-#endif
-void* map_large(std::size_t bytes);                       // throws std::bad_alloc
-void unmap_large(void* p, std::size_t bytes) noexcept;
+constexpr std::size_t kLargeBytes = std::size_t(2) << 20;  // below this ordinary operator new
+void* allocate_large(std::size_t bytes);  // throws std::bad_alloc
+void free_large(void* p) noexcept;
 }  // namespace pixel_memory
 
 template <typename T>
@@ -31,12 +27,12 @@ struct PixelAllocator {
   T* allocate(std::size_t n) {
     if (n > std::size_t(-1) / sizeof(T)) throw std::bad_alloc();
     const std::size_t bytes = n * sizeof(T);
-    if (bytes >= pixel_memory::kLargeBytes) return static_cast<T*>(pixel_memory::map_large(bytes));
+    if (bytes >= pixel_memory::kLargeBytes) return static_cast<T*>(pixel_memory::allocate_large(bytes));
     return static_cast<T*>(::operator new(bytes, std::align_val_t(alignof(T) > 16 ? alignof(T) : 16)));
   }
   void deallocate(T* p, std::size_t n) noexcept {
     const std::size_t bytes = n * sizeof(T);
-    if (bytes >= pixel_memory::kLargeBytes) pixel_memory::unmap_large(p, bytes);
+    if (bytes >= pixel_memory::kLargeBytes) pixel_memory::free_large(p);
     else ::operator delete(p, std::align_val_t(alignof(T) > 16 ? alignof(T) : 16));
   }
   // Default-initialisation for resize(n) and vector(n): no zeroing of what is about to be written.

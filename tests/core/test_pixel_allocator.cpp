@@ -11,9 +11,7 @@ using namespace umbra;
 
 TEST_CASE("pixel memory: large rasters are 2 MiB-aligned blocks, filled where asked and copied whole", "[core]") {
   const Image<float> filled(1500, 1000, 3, 0.5f);  // 18 MB: a large block
-#if !defined(__SANITIZE_ADDRESS__)
   CHECK(reinterpret_cast<std::uintptr_t>(filled.pixels.data()) % (std::uintptr_t(2) << 20) == 0);
-#endif
   CHECK(std::all_of(filled.pixels.begin(), filled.pixels.end(), [](float v) { return v == 0.5f; }));
   Image<float> copy = filled;
   copy.at(1499, 999, 2) = 2.f;
