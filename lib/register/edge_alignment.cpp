@@ -21,12 +21,6 @@ struct EdgePixel {
   float nx, ny;  // unit normal of the model boundary
 };
 
-struct Gradient {
-  Image<float> gx, gy;
-  double unit = 1;        // median magnitude
-  double saturation = kSaturation;  // in units
-};
-
 // Boundary pixels with the normal of their line, from the structure tensor of the blurred boundary map (lines
 // have no sign, tensors do not need one); corners and crossings, where no single normal holds, are left out.
 std::vector<EdgePixel> boundary_pixels(const Image<float>& boundaries, int border) {
@@ -57,11 +51,12 @@ std::vector<EdgePixel> boundary_pixels(const Image<float>& boundaries, int borde
   return edges;
 }
 
-// Sobel gradient of a lightly blurred photo, with its median magnitude as the unit of scores.
-Gradient photo_gradient(const Image<float>& photo) {
+}  // namespace
+
+PhotoGradient photo_gradient(const Image<float>& photo) {
   const int w = photo.width, h = photo.height;
   const Image<float> g = blur(photo, 1);
-  Gradient out{Image<float>(w, h, 1, 0.f), Image<float>(w, h, 1, 0.f), 1};
+  PhotoGradient out{Image<float>(w, h, 1, 0.f), Image<float>(w, h, 1, 0.f), 1};
   std::vector<float> magnitudes;
   for (int y = 1; y + 1 < h; ++y)
     for (int x = 1; x + 1 < w; ++x) {
@@ -83,6 +78,8 @@ Gradient photo_gradient(const Image<float>& photo) {
   return out;
 }
 
+namespace {
+
 float bilinear(const Image<float>& im, double x, double y) {
   const int x0 = std::clamp(int(std::floor(x)), 0, im.width - 2), y0 = std::clamp(int(std::floor(y)), 0, im.height - 2);
   const double fx = x - x0, fy = y - y0;
@@ -96,11 +93,22 @@ EdgeResiduals edge_residuals(const Image<float>& photo, const Image<float>& boun
                              double min_strength) {
   if (photo.width != boundaries.width || photo.height != boundaries.height)
     throw Error("edge residuals: the photo and the model's boundary map differ in size");
-  const auto edges = boundary_pixels(boundaries, reach + 1);
-  const Gradient g = photo_gradient(photo);
-  // Boundary pixels come in pairs either side of the model's edge: measure from the edge itself, the peak of
-  // the blurred boundary map across the pair.
-  const Image<float> soft = blur(boundaries, 1);
+  return edge_residuals(photo_gradient(photo), boundaries, reach, min_strength);
+}
+
+EdgeResiduals edge_residuals(const PhotoGradient& g, const Image<float>& boundaries, int reach, double min_strength) {
+  return edge_residuals(g, boundaries, {{reach, min_strength}}).front();
+}
+
+namespace {
+
+// One reading of the residuals from the boundary pixels (of a map, found with a border of at least reach + 1).
+EdgeResiduals residuals_of(const PhotoGradient& g, const std::vector<EdgePixel>& all_edges, const Image<float>& soft,
+                           int reach, double min_strength) {
+  const int w = soft.width, h = soft.height, border = reach + 1;
+  std::vector<EdgePixel> edges;  // those boundary_pixels(boundaries, reach + 1) gives
+  for (const auto& e : all_edges)
+    if (e.x >= border + 1 && e.x + border + 1 < w && e.y >= border + 1 && e.y + border + 1 < h) edges.push_back(e);
   EdgeResiduals out;
   out.edge_pixels = edges.size();
   std::vector<double> offsets;
@@ -135,8 +143,32 @@ EdgeResiduals edge_residuals(const Image<float>& photo, const Image<float>& boun
   return out;
 }
 
+}  // namespace
+
+std::vector<EdgeResiduals> edge_residuals(const PhotoGradient& g, const Image<float>& boundaries,
+                                          const std::vector<std::pair<int, double>>& readings) {
+  if (g.gx.width != boundaries.width || g.gx.height != boundaries.height)
+    throw Error("edge residuals: the photo and the model's boundary map differ in size");
+  if (readings.empty()) return {};
+  int reach = readings.front().first;
+  for (const auto& r : readings) reach = std::min(reach, r.first);
+  const auto edges = boundary_pixels(boundaries, reach + 1);  // the widest set: each reading keeps its own
+  // Boundary pixels come in pairs either side of the model's edge: measure from the edge itself, the peak of
+  // the blurred boundary map across the pair.
+  const Image<float> soft = blur(boundaries, 1);
+  std::vector<EdgeResiduals> out;
+  for (const auto& [r, strength] : readings) out.push_back(residuals_of(g, edges, soft, r, strength));
+  return out;
+}
+
 EdgeAlignment align_edges(const Image<float>& photo, const Image<float>& boundaries, int radius) {
   if (photo.width != boundaries.width || photo.height != boundaries.height)
+    throw Error("edge alignment: the photo and the model's boundary map differ in size");
+  return align_edges(photo_gradient(photo), boundaries, radius);
+}
+
+EdgeAlignment align_edges(const PhotoGradient& g, const Image<float>& boundaries, int radius) {
+  if (g.gx.width != boundaries.width || g.gx.height != boundaries.height)
     throw Error("edge alignment: the photo and the model's boundary map differ in size");
   EdgeAlignment result;
   result.search_radius = radius;
@@ -146,7 +178,6 @@ EdgeAlignment align_edges(const Image<float>& photo, const Image<float>& boundar
   if (edges.size() < 20) throw Error("edge alignment: the model shows only " + std::to_string(edges.size()) +
                                      " boundary pixels in this view; nothing to register");
 
-  const Gradient g = photo_gradient(photo);
   const auto& gx = g.gx;
   const auto& gy = g.gy;
   const double unit = g.unit, saturation = g.saturation;

@@ -5,6 +5,7 @@
 // left out), as long as they do not run parallel to a model boundary close by.
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/image.hpp"
@@ -20,8 +21,18 @@ struct EdgeAlignment {
   int search_radius = 0;
 };
 
+// The photo's side of the alignment: the Sobel gradient of a lightly blurred grey photo, and its median
+// magnitude as the unit of scores. Made once per photo, it serves a view's search, refinements and residuals.
+struct PhotoGradient {
+  Image<float> gx, gy;
+  double unit = 1;        // median magnitude
+  double saturation = 4;  // in units: a response counts up to this much
+};
+PhotoGradient photo_gradient(const Image<float>& photo);
+
 // boundaries: the model's boundary map (non-zero on boundary pixels) seen through the camera; photo: grey.
 EdgeAlignment align_edges(const Image<float>& photo, const Image<float>& boundaries, int radius);
+EdgeAlignment align_edges(const PhotoGradient& photo, const Image<float>& boundaries, int radius);
 
 // A best shift on the edge of a ±radius search window may have a better one beyond it: the warning to give
 // (umbra-register's and umbra-itembuf --register's words), or none.
@@ -38,5 +49,10 @@ struct EdgeResiduals {
 // min_strength: the least peak response (in median gradient magnitudes) that counts as an image edge.
 EdgeResiduals edge_residuals(const Image<float>& photo, const Image<float>& boundaries, int reach = 5,
                              double min_strength = 2);
+EdgeResiduals edge_residuals(const PhotoGradient& photo, const Image<float>& boundaries, int reach = 5,
+                             double min_strength = 2);
+// Several readings (reach, min_strength) of one boundary map: its boundary pixels are found once.
+std::vector<EdgeResiduals> edge_residuals(const PhotoGradient& photo, const Image<float>& boundaries,
+                                          const std::vector<std::pair<int, double>>& readings);
 
 }  // namespace umbra::registration

@@ -1,6 +1,7 @@
 #include "register/multi_view.hpp"
 
 #include <Eigen/Dense>
+#include <cmath>
 #include <tuple>
 
 #include "core/error.hpp"
@@ -48,9 +49,53 @@ ModelEdges edges_of(const raycast::Scene& scene, const mesh::TriangleMesh& mesh,
   return {shadow::item_buffer_of(shadows), predicted_edges(mesh, shadows).boundaries};
 }
 
+// Pixels within `reach` (along rows and columns: a square) of an edge pixel of `edges`.
+Image<std::uint8_t> near_edges(const Image<float>& edges, int reach) {
+  const int w = edges.width, h = edges.height;
+  Image<std::uint8_t> along_rows(w, h, 1, 0), out(w, h, 1, 0);
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0, last = -reach - 1; x < w; ++x) {
+      if (edges.at(x, y) > 0) last = x;
+      if (x - last <= reach) along_rows.at(x, y) = 1;
+    }
+    for (int x = w - 1, last = w + reach; x >= 0; --x) {
+      if (edges.at(x, y) > 0) last = x;
+      if (last - x <= reach) along_rows.at(x, y) = 1;
+    }
+  }
+  for (int x = 0; x < w; ++x) {
+    for (int y = 0, last = -reach - 1; y < h; ++y) {
+      if (along_rows.at(x, y)) last = y;
+      if (y - last <= reach) out.at(x, y) = 1;
+    }
+    for (int y = h - 1, last = h + reach; y >= 0; --y) {
+      if (along_rows.at(x, y)) last = y;
+      if (last - y <= reach) out.at(x, y) = 1;
+    }
+  }
+  return out;
+}
+
+// The predicted edges after the image content moved by at most `moved` px since `previous` was found, casting
+// only the band where they can be. An edge pixel depends on the buffer within 4 px of it (the blur, the
+// gradient, the ridge test, the outline test), and an edge moves by the shift and at most 2 px of rounding:
+// edges are kept within moved + 3 px of the old ones and cast 5 px beyond, which gives the full render's
+// edges for a few percent of its rays (an RPC view's rays are most of a registration's time).
+Image<float> shading_edges_near(const raycast::Scene& scene, const mesh::TriangleMesh& mesh, const sensor::Sensor& s,
+                                const Eigen::Vector3d& sun, const Image<float>& previous, double moved) {
+  const int keep = int(std::ceil(moved)) + 3;
+  const Image<std::uint8_t> cast = near_edges(previous, keep + 5), kept = near_edges(previous, keep);
+  shadow::ShadowOptions options;
+  options.cast_only = &cast;
+  Image<float> edges = predicted_edges(mesh, shadow::render_shadow_buffer(scene, s, sun, options)).boundaries;
+  for (std::size_t i = 0; i < edges.pixels.size(); ++i)
+    if (!kept.pixels[i]) edges.pixels[i] = 0;
+  return edges;
+}
+
 // Edge residuals over all boundaries, and separately over creases (an object's own folds) and outlines.
 nlohmann::json residuals_by_kind(const raycast::ItemBuffer& buffer, const mesh::TriangleMesh& mesh,
-                                 const Image<float>& photo) {
+                                 const PhotoGradient& photo) {
   BoundaryOptions creases, outlines;
   creases.silhouettes = creases.object_changes = false;
   outlines.creases = false;
@@ -59,11 +104,12 @@ nlohmann::json residuals_by_kind(const raycast::ItemBuffer& buffer, const mesh::
   // One item buffer serves the three kinds of boundary.
   auto json_of = [&](const BoundaryOptions& kinds) {
     const auto map = model_boundaries(model_edge_strength(buffer.ids, buffer.depth, mesh, kinds));
+    const auto readings = edge_residuals(photo, map, {{5, 2.0}, {3, 4.0}});
     nlohmann::json j;
-    for (const auto& [name, reach, strength] : {std::tuple{"any_within_5px", 5, 2.0}, std::tuple{"strong_within_3px", 3, 4.0}}) {
-      const auto r = edge_residuals(photo, map, reach, strength);
-      j[name] = {{"edge_pixels", r.edge_pixels}, {"with_photo_edge", r.with_peak},
-                 {"median_abs_px", r.median_abs_px}, {"within_1px", r.within_1px}};
+    for (std::size_t k = 0; k < readings.size(); ++k) {
+      const auto& r = readings[k];
+      j[k == 0 ? "any_within_5px" : "strong_within_3px"] = {{"edge_pixels", r.edge_pixels}, {"with_photo_edge", r.with_peak},
+                                                            {"median_abs_px", r.median_abs_px}, {"within_1px", r.within_1px}};
     }
     return j;
   };
@@ -75,16 +121,21 @@ void warn(ViewShift& view, const std::string& message) {
   view.warnings.push_back(message);
 }
 
-// An RPC view can take a sub-pixel shift: re-render at the estimate until the update is small.
-void refine_rpc_shift(const io::View& view, const Image<float>& photo, const raycast::Scene& scene,
+// An RPC view can take a sub-pixel shift: re-render at the estimate until the update is small. Under a sun each
+// render casts only the band around the last render's edges (shading_edges_near).
+void refine_rpc_shift(const io::View& view, const PhotoGradient& photo, const raycast::Scene& scene,
                       const mesh::TriangleMesh& mesh, const std::optional<geo::Frame>& frame,
                       const std::optional<Eigen::Vector3d>& sun, const MultiViewOptions& options,
-                      EdgeAlignment& alignment, ViewShift& out) {
+                      Image<float> edges, EdgeAlignment& alignment, ViewShift& out) {
   io::View trial = view;
-  Eigen::Vector2d total(alignment.best_dx, alignment.best_dy);
+  Eigen::Vector2d total(alignment.best_dx, alignment.best_dy), rendered_at = Eigen::Vector2d::Zero();
   for (; out.refinements < options.max_refinements; ++out.refinements) {
     trial.rpc_image_shift = view.rpc_image_shift + total;
-    const auto refined = align_edges(photo, edges_of(scene, mesh, *sensor::make_sensor(trial, frame), sun, options.crease_deg).edges, 3);
+    const auto sensor = sensor::make_sensor(trial, frame);
+    edges = sun ? shading_edges_near(scene, mesh, *sensor, *sun, edges, (total - rendered_at).norm())
+                : edges_of(scene, mesh, *sensor, sun, options.crease_deg).edges;
+    rendered_at = total;
+    const auto refined = align_edges(photo, edges, 3);
     const Eigen::Vector2d update(refined.best_dx, refined.best_dy);
     out.last_refinement_px = update.norm();
     total += update;
@@ -100,12 +151,16 @@ void refine_rpc_shift(const io::View& view, const Image<float>& photo, const ray
   alignment.best_dy = total.y();
 }
 
-ViewShift shift_of_view(const io::View& view, const Image<float>& photo, const raycast::Scene& scene,
-                        const mesh::TriangleMesh& mesh, const std::optional<geo::Frame>& frame,
-                        const MultiViewOptions& options) {
+void check_photo_size(const io::View& view, const Image<float>& photo) {
   if (photo.width != view.width() || photo.height != view.height())
     fail(view.image, "", "image is " + std::to_string(photo.width) + "x" + std::to_string(photo.height) +
                              " but its camera is " + std::to_string(view.width()) + "x" + std::to_string(view.height()));
+}
+
+// photo: the view's photo's gradient (check_photo_size first).
+ViewShift shift_of_view(const io::View& view, const PhotoGradient& photo, const raycast::Scene& scene,
+                        const mesh::TriangleMesh& mesh, const std::optional<geo::Frame>& frame,
+                        const MultiViewOptions& options) {
   ViewShift out;
   out.name = view.name;
   const auto s = sensor::make_sensor(view, frame);
@@ -118,7 +173,7 @@ ViewShift shift_of_view(const io::View& view, const Image<float>& photo, const r
     out.at_search_edge = true;
     warn(out, *edge);
   }
-  if (view.rpc) refine_rpc_shift(view, photo, scene, mesh, frame, sun, options, alignment, out);
+  if (view.rpc) refine_rpc_shift(view, photo, scene, mesh, frame, sun, options, model.edges, alignment, out);
   const auto [lo, hi] = mesh.bounds();
   const Eigen::Vector3d centre = 0.5 * (lo + hi);
   const double step = std::max(1e-3 * (hi - lo).norm(), 1e-9);
@@ -226,8 +281,11 @@ MultiViewResult register_views(const std::vector<io::View>& views, const std::ve
   MultiViewResult result;
   result.views = views;
   Progress progress("registering views", views.size(), "views");
+  std::vector<PhotoGradient> gradients;  // each photo's: the search, refinements and residuals all read it
   for (std::size_t i = 0; i < views.size(); ++i) {
-    result.report.views.push_back(shift_of_view(views[i], photos[i], scene, mesh, frame, options));
+    check_photo_size(views[i], photos[i]);
+    gradients.push_back(photo_gradient(photos[i]));
+    result.report.views.push_back(shift_of_view(views[i], gradients[i], scene, mesh, frame, options));
     if (views[i].rpc) result.views[i].rpc_image_shift += result.report.views.back().shift_px;
     progress.advance();
   }
@@ -252,10 +310,10 @@ MultiViewResult register_views(const std::vector<io::View>& views, const std::ve
     v.disagreement_px = v.relative_px.norm();
     if (views[i].rpc)
       v.residuals_after_shift = residuals_by_kind(
-          raycast::render_item_buffer(scene, *sensor::make_sensor(result.views[i], frame)), mesh, photos[i]);
+          raycast::render_item_buffer(scene, *sensor::make_sensor(result.views[i], frame)), mesh, gradients[i]);
     // The model moved instead of the image: the view as given.
     v.residuals_after_translation = residuals_by_kind(
-        raycast::render_item_buffer(moved_scene, *sensor::make_sensor(views[i], frame)), result.moved, photos[i]);
+        raycast::render_item_buffer(moved_scene, *sensor::make_sensor(views[i], frame)), result.moved, gradients[i]);
   }
   progress.done("translation " + std::to_string(result.report.model_translation.norm()));
   return result;

@@ -34,15 +34,23 @@ ShadowBuffer render_shadow_buffer(const raycast::Scene& scene, const sensor::Sen
   const Eigen::Vector3d up = options.up.normalized();
   out.offset = shadow_ray_offset(scene.mesh(), options.relative_offset);
   std::atomic<std::size_t> rays{0};
+  const Image<std::uint8_t>* only = options.cast_only;
+  if (only && (only->width != w || only->height != h)) throw Error("shadow buffer: the mask of pixels to cast has another size");
+  auto wanted = [&](int x, int y) { return x < w && (!only || only->at(x, y)); };
   // Per row, packets of 16 pixels: their primary rays, then one occlusion ray toward the sun per front-lit hit.
   tbb::parallel_for(0, h, [&](int y) {
     std::size_t local_rays = 0;
     for (int x0 = 0; x0 < w; x0 += 16) {
+      if (only) {
+        bool any = false;
+        for (int l = 0; l < 16 && !any; ++l) any = wanted(x0 + l, y);
+        if (!any) continue;
+      }
       std::array<Eigen::Vector3d, 16> origins, directions, points, normals;
       std::array<bool, 16> valid{}, lit_side{}, blocked{};
       std::array<std::optional<raycast::Hit>, 16> hits;
       for (int l = 0; l < 16; ++l) {
-        const auto ray = x0 + l < w ? sensor.ray({x0 + l + 0.5, y + 0.5}) : std::nullopt;
+        const auto ray = wanted(x0 + l, y) ? sensor.ray({x0 + l + 0.5, y + 0.5}) : std::nullopt;
         valid[l] = bool(ray);
         origins[l] = ray ? ray->origin : Eigen::Vector3d::Zero();
         directions[l] = ray ? ray->direction : Eigen::Vector3d::UnitZ();

@@ -37,6 +37,9 @@ struct ShadowOptions {
   double relative_offset = 1e-5;
   Eigen::Vector3d up{0, 0, 1};  // the scene's up, for cos_up
   SunDisc sun_disc;             // a point by default
+  // Where non-null, only the pixels it marks (non-zero) are cast; the others are left as seeing no model. A
+  // registration's refinement re-renders only the band where its edges can be (register/multi_view.cpp).
+  const Image<std::uint8_t>* cast_only = nullptr;
 };
 
 // How far shadow rays start off the surface: relative_offset times the extent of the mesh's bounds.

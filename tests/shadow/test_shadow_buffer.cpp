@@ -105,6 +105,39 @@ TEST_CASE("shadow buffer: faces turned from the sun are in attached shadow witho
   CHECK_THROWS(shadow::render_shadow_buffer(scene, camera, Vector3d(0, 0, 2)));
 }
 
+TEST_CASE("shadow buffer: only the marked pixels are cast, each as a full render gives it", "[shadow]") {
+  const Vector3d offset(0, 0, 0);
+  const auto mesh = cube_on_ground(offset);
+  const raycast::Scene scene(mesh);
+  const auto camera = nadir(offset);
+  const Vector3d sun = Vector3d(1, 0.5, 1).normalized();
+  const auto full = shadow::render_shadow_buffer(scene, camera, sun);
+  Image<std::uint8_t> band(600, 600, 1, 0);
+  for (int y = 0; y < 600; ++y)
+    for (int x = 0; x < 600; ++x) band.at(x, y) = (x / 7 + y / 5) % 3 == 0;  // stripes across packets and rows
+  shadow::ShadowOptions options;
+  options.cast_only = &band;
+  const auto part = shadow::render_shadow_buffer(scene, camera, sun, options);
+  std::size_t cast = 0, differ = 0, outside_with_model = 0;
+  for (int y = 0; y < 600; ++y)
+    for (int x = 0; x < 600; ++x) {
+      if (!band.at(x, y)) {
+        outside_with_model += part.mask.at(x, y) != shadow::kNoModel || part.ids.at(x, y) != 0;
+        continue;
+      }
+      ++cast;
+      differ += part.ids.at(x, y) != full.ids.at(x, y) || part.mask.at(x, y) != full.mask.at(x, y) ||
+                part.delta_cos.at(x, y) != full.delta_cos.at(x, y) || part.depth.at(x, y) != full.depth.at(x, y);
+    }
+  CHECK(cast > 100000);
+  CHECK(differ == 0);
+  CHECK(outside_with_model == 0);
+  CHECK(part.shadow_rays < full.shadow_rays / 2);
+  Image<std::uint8_t> wrong(10, 10, 1, 1);
+  options.cast_only = &wrong;
+  CHECK_THROWS_WITH(shadow::render_shadow_buffer(scene, camera, sun, options), Catch::Contains("another size"));
+}
+
 TEST_CASE("Otsu's threshold splits two populations", "[shadow]") {
   std::vector<float> values;
   for (int i = 0; i < 1000; ++i) values.push_back(100 + float(i % 7));
