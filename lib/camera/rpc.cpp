@@ -185,7 +185,8 @@ std::optional<RpcLocalization> RpcCamera::localize(const Eigen::Vector2d& pixel,
 }
 
 std::optional<RpcLocalization> RpcCamera::localize_from(const Eigen::Vector2d& start_lon_lat, const Eigen::Vector2d& pixel,
-                                                        double height_m, int max_iterations, double tolerance_px) const {
+                                                        double height_m, int max_iterations, double tolerance_px,
+                                                        bool with_residual) const {
   if (!std::isfinite(pixel.x()) || !std::isfinite(pixel.y()) || !std::isfinite(height_m)) return std::nullopt;
   if (!(std::abs((height_m - rpc_.height_off) / rpc_.height_scale) <= kExtrapolationLimit)) return std::nullopt;
   if (!start_lon_lat.allFinite()) return std::nullopt;
@@ -207,6 +208,7 @@ std::optional<RpcLocalization> RpcCamera::localize_from(const Eigen::Vector2d& s
                             (std::abs(ll.x()) * e.d_pixel_d_ll.col(0).norm() + std::abs(ll.y()) * e.d_pixel_d_ll.col(1).norm());
     const double enough = std::max(tolerance_px, floor_px);
     if ((e.d_pixel_d_ll * step).norm() < enough || residual.norm() < enough) {
+      if (!with_residual) return RpcLocalization{{ll.x(), ll.y(), height_m}, validity(ll.x(), ll.y(), height_m), iteration, NAN};
       const auto final_eval = evaluate(ll.x(), ll.y(), height_m, false);
       if (!final_eval.finite) return std::nullopt;
       return RpcLocalization{{ll.x(), ll.y(), height_m}, validity(ll.x(), ll.y(), height_m), iteration,

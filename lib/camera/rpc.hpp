@@ -78,9 +78,11 @@ class RpcCamera {
                                           double tolerance_px = 1e-9) const;
   // The same Newton iteration started at `start_lon_lat` (degrees) instead of the RPC's centre: from a start
   // near the answer (interpolated from exact neighbours) it converges in one or two steps to the same root.
+  // Without `with_residual` the solution is not projected once more: residual_px is NaN (rays need only the
+  // point; that last projection was a quarter to a third of a ray's cost).
   std::optional<RpcLocalization> localize_from(const Eigen::Vector2d& start_lon_lat, const Eigen::Vector2d& pixel,
                                                double height_m, int max_iterations = 30,
-                                               double tolerance_px = 1e-9) const;
+                                               double tolerance_px = 1e-9, bool with_residual = true) const;
 
   // The RPC as it applies to this image's own pixels (pixel centres at integers, as GDAL reads the RPC tag), with
   // the crop offset and an image shift (bias correction) folded into the line and sample offsets.

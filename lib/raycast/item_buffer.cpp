@@ -3,6 +3,8 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -92,7 +94,7 @@ std::size_t cast_lanes(const Scene& scene, const sensor::Sensor& sensor, const s
 // One ray a pixel, cast as 4 x 4 tiles of pixels (a packet's rays stay close together, so its traversal of the
 // BVH does too): the item buffer without supersampling. Returns the pixels without a ray.
 std::size_t cast_pixel_tiles(const Scene& scene, const sensor::Sensor& sensor, DepthKind depth, bool packets,
-                             ItemBuffer& out) {
+                             const Image<std::uint8_t>* only, ItemBuffer& out) {
   const int width = sensor.width(), height = sensor.height();
   std::atomic<std::size_t> without_ray{0};
   tbb::parallel_for(tbb::blocked_range<int>(0, (height + 3) / 4), [&](const tbb::blocked_range<int>& tile_rows) {
@@ -102,11 +104,14 @@ std::size_t cast_pixel_tiles(const Scene& scene, const sensor::Sensor& sensor, D
     std::array<Sample, 16> samples;
     for (int ty = tile_rows.begin(); ty != tile_rows.end(); ++ty)
       for (int x0 = 0; x0 < width; x0 += 4) {
+        bool any = false;
         for (int l = 0; l < 16; ++l) {
           const int x = x0 + (l & 3), y = 4 * ty + (l >> 2);
-          used[std::size_t(l)] = x < width && y < height;
+          used[std::size_t(l)] = x < width && y < height && (!only || only->at(x, y));
+          any = any || used[std::size_t(l)];
           pixels[std::size_t(l)] = {x + 0.5, y + 0.5};
         }
+        if (!any) continue;
         local_without_ray += cast_lanes(scene, sensor, pixels, used, depth, packets, samples);
         for (int l = 0; l < 16; ++l) {
           if (!samples[std::size_t(l)].id) continue;
@@ -215,10 +220,14 @@ ItemBuffer render_item_buffer(const Scene& scene, const sensor::Sensor& sensor, 
   ItemBuffer out;
   out.ids = Image<std::uint32_t>(width, height, 1, 0);
   out.depth = Image<float>(width, height, 1, std::numeric_limits<float>::quiet_NaN());
+  const Image<std::uint8_t>* only = options.cast_only;
+  if (only && (k_most != 1 || only->width != width || only->height != height))
+    throw Error("item buffer: a mask of pixels to cast needs one ray a pixel and the sensor's size");
   std::size_t without_ray = 0;
-  if (k == 1) without_ray = cast_pixel_tiles(scene, sensor, options.depth, options.packets, out);
+  if (k == 1) without_ray = cast_pixel_tiles(scene, sensor, options.depth, options.packets, only, out);
   else without_ray = cast_supersampled_rows(scene, sensor, options, k, out);
   out.rays = std::size_t(width) * height * k * k;
+  if (only) out.rays = std::size_t(std::count_if(only->pixels.begin(), only->pixels.end(), [](std::uint8_t m) { return m != 0; }));
   out.pixels_without_ray = without_ray / std::size_t(k * k);
   if (options.adaptive && k_most > 1) {
     out.pixels_refined = refine_edges(scene, sensor, options, k_most, out);

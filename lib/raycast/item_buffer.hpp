@@ -22,6 +22,9 @@ struct ItemBufferOptions {
   bool packets = true;  // Embree 16-ray packets; off: one ray at a time (for benchmarks)
   // One ray a pixel, then k×k (k = supersampling) only on pixels whose 4 neighbours do not all show their face.
   bool adaptive = false;
+  // Where non-null (one ray a pixel only): only the pixels it marks (non-zero) are cast, the others show nothing.
+  // A registration's residual renders cast only the band where the model's boundaries can be.
+  const Image<std::uint8_t>* cast_only = nullptr;
 };
 
 struct ItemBuffer {

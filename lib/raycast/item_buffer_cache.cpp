@@ -177,6 +177,7 @@ void check_item_buffer(const Scene& scene, const sensor::Sensor& sensor, const I
 
 CachedItemBuffer cached_item_buffer(const Scene& scene, const sensor::Sensor& sensor, const ItemBufferOptions& options,
                                     const std::string& dir) {
+  if (options.cast_only) throw Error("item buffer cache: a buffer cast only in part is not cached");
   CachedItemBuffer out;
   const ItemBufferKey key = item_buffer_key(scene, sensor, options);
   out.path = (std::filesystem::path(dir) / (key.hex() + ".ibuf")).string();

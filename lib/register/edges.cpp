@@ -67,23 +67,35 @@ Image<float> gradient_magnitude(const Image<float>& g) {
 }
 
 Image<float> blur(const Image<float>& image, int passes) {
-  Image<float> a = image, b = image;
+  Image<float> a = image, b = Image<float>::unfilled(image.width, image.height, image.channels);
   const int w = image.width, h = image.height;
-  constexpr float kKernel[5] = {1 / 16.f, 4 / 16.f, 6 / 16.f, 4 / 16.f, 1 / 16.f};
+  constexpr float k0 = 1 / 16.f, k1 = 4 / 16.f, k2 = 6 / 16.f;
+  // Each tap in the same order as a loop over k = -2..2 from 0 (the same floats to the bit), with the rows'
+  // interiors and whole columns free of clamps so that the compiler can vectorise them: a registration blurs
+  // dozens of full images.
+  auto tap5 = [](float p0, float p1, float p2, float p3, float p4) {
+    float s = 0;
+    s += k0 * p0;
+    s += k1 * p1;
+    s += k2 * p2;
+    s += k1 * p3;
+    s += k0 * p4;
+    return s;
+  };
   for (int p = 0; p < passes; ++p) {
     tbb::parallel_for(0, h, [&](int y) {
-      for (int x = 0; x < w; ++x) {
-        float s = 0;
-        for (int k = -2; k <= 2; ++k) s += kKernel[k + 2] * a.at(std::clamp(x + k, 0, w - 1), y);
-        b.at(x, y) = s;
-      }
+      const float* in = &a.at(0, y);
+      float* out = &b.at(0, y);
+      auto at = [&](int x) { return in[std::clamp(x, 0, w - 1)]; };
+      for (int x = 0; x < std::min(2, w); ++x) out[x] = tap5(at(x - 2), at(x - 1), at(x), at(x + 1), at(x + 2));
+      for (int x = 2; x + 2 < w; ++x) out[x] = tap5(in[x - 2], in[x - 1], in[x], in[x + 1], in[x + 2]);
+      for (int x = std::max(2, w - 2); x < w; ++x) out[x] = tap5(at(x - 2), at(x - 1), at(x), at(x + 1), at(x + 2));
     });
     tbb::parallel_for(0, h, [&](int y) {
-      for (int x = 0; x < w; ++x) {
-        float s = 0;
-        for (int k = -2; k <= 2; ++k) s += kKernel[k + 2] * b.at(x, std::clamp(y + k, 0, h - 1));
-        a.at(x, y) = s;
-      }
+      const float* rows[5];
+      for (int k = -2; k <= 2; ++k) rows[k + 2] = &b.at(0, std::clamp(y + k, 0, h - 1));
+      float* out = &a.at(0, y);
+      for (int x = 0; x < w; ++x) out[x] = tap5(rows[0][x], rows[1][x], rows[2][x], rows[3][x], rows[4][x]);
     });
   }
   return a;

@@ -94,8 +94,10 @@ Image<float> shading_edges_near(const raycast::Scene& scene, const mesh::Triangl
 }
 
 // Edge residuals over all boundaries, and separately over creases (an object's own folds) and outlines.
+// `kept`, where given, marks the pixels of a buffer cast only in part (residual_buffer) whose boundaries are
+// exact: the maps are cleared elsewhere.
 nlohmann::json residuals_by_kind(const raycast::ItemBuffer& buffer, const mesh::TriangleMesh& mesh,
-                                 const PhotoGradient& photo) {
+                                 const PhotoGradient& photo, const Image<std::uint8_t>* kept = nullptr) {
   BoundaryOptions creases, outlines;
   creases.silhouettes = creases.object_changes = false;
   outlines.creases = false;
@@ -103,7 +105,10 @@ nlohmann::json residuals_by_kind(const raycast::ItemBuffer& buffer, const mesh::
   // saturation, 4 median gradients) within 3 px, which is where the model's edge has a counterpart at all.
   // One item buffer serves the three kinds of boundary.
   auto json_of = [&](const BoundaryOptions& kinds) {
-    const auto map = model_boundaries(model_edge_strength(buffer.ids, buffer.depth, mesh, kinds));
+    auto map = model_boundaries(model_edge_strength(buffer.ids, buffer.depth, mesh, kinds));
+    if (kept)
+      for (std::size_t i = 0; i < map.pixels.size(); ++i)
+        if (!kept->pixels[i]) map.pixels[i] = 0;
     const auto readings = edge_residuals(photo, map, {{5, 2.0}, {3, 4.0}});
     nlohmann::json j;
     for (std::size_t k = 0; k < readings.size(); ++k) {
@@ -116,6 +121,51 @@ nlohmann::json residuals_by_kind(const raycast::ItemBuffer& buffer, const mesh::
   return {{"all", json_of({})}, {"creases", json_of(creases)}, {"outlines", json_of(outlines)}};
 }
 
+// The most any vertex's projection moves from mesh a through sensor a to its counterpart in mesh b through sensor
+// b (the meshes differ by a translation at most): a bound on how far the model's image moves. None where a
+// vertex does not project through one of them.
+std::optional<double> largest_motion(const mesh::TriangleMesh& a_mesh, const sensor::Sensor& a,
+                                     const mesh::TriangleMesh& b_mesh, const sensor::Sensor& b) {
+  double most = 0;
+  for (std::size_t v = 0; v < a_mesh.vertices.size(); ++v) {
+    const auto pa = a.project(a_mesh.vertices[v]), pb = b.project(b_mesh.vertices[v]);
+    if (!pa || !pb) return std::nullopt;
+    most = std::max(most, (*pb - *pa).norm());
+  }
+  return most;
+}
+
+// Where a residual render must cast: the model's boundaries (every kind) move by at most `moved` px from the
+// search render's, so they lie within moved + 2 px of those (a boundary pixel rounds its edge by one). A
+// boundary pixel is read from its own and its right and lower neighbours' ids and depths: cast one pixel
+// further, the boundary maps inside `kept` are exact and empty outside it, and every residual (whatever
+// blur it applies to the map) is the full render's. Without a bound on the motion everything is cast.
+struct Band {
+  std::optional<Image<std::uint8_t>> cast, kept;
+  raycast::ItemBuffer buffer(const raycast::Scene& scene, const sensor::Sensor& s) const {
+    raycast::ItemBufferOptions options;
+    options.cast_only = cast ? &*cast : nullptr;
+    return raycast::render_item_buffer(scene, s, options);
+  }
+  const Image<std::uint8_t>* kept_mask() const { return kept ? &*kept : nullptr; }
+};
+Band band_of(const Image<float>& searched, const std::optional<double>& moved) {
+  Band band;
+  if (!moved || !(*moved < 0.25 * std::max(searched.width, searched.height))) return band;
+  const int keep = int(std::ceil(*moved)) + 2;
+  band.kept = near_edges(searched, keep);
+  band.cast = near_edges(searched, keep + 1);
+  return band;
+}
+
+// The sensor of `view` moved to `image_shift`: an RPC sensor keeps its starting grid.
+std::unique_ptr<sensor::Sensor> shifted_sensor(const sensor::Sensor& base, io::View view, const Eigen::Vector2d& image_shift,
+                                               const std::optional<geo::Frame>& frame) {
+  if (const auto* rpc = dynamic_cast<const sensor::RpcSensor*>(&base)) return rpc->with_image_shift(image_shift);
+  view.rpc_image_shift = image_shift;
+  return sensor::make_sensor(view, frame);
+}
+
 void warn(ViewShift& view, const std::string& message) {
   log("warning: " + view.name + ": " + message);
   view.warnings.push_back(message);
@@ -123,15 +173,13 @@ void warn(ViewShift& view, const std::string& message) {
 
 // An RPC view can take a sub-pixel shift: re-render at the estimate until the update is small. Under a sun each
 // render casts only the band around the last render's edges (shading_edges_near).
-void refine_rpc_shift(const io::View& view, const PhotoGradient& photo, const raycast::Scene& scene,
-                      const mesh::TriangleMesh& mesh, const std::optional<geo::Frame>& frame,
+void refine_rpc_shift(const io::View& view, const sensor::Sensor& base, const PhotoGradient& photo,
+                      const raycast::Scene& scene, const mesh::TriangleMesh& mesh, const std::optional<geo::Frame>& frame,
                       const std::optional<Eigen::Vector3d>& sun, const MultiViewOptions& options,
                       Image<float> edges, EdgeAlignment& alignment, ViewShift& out) {
-  io::View trial = view;
   Eigen::Vector2d total(alignment.best_dx, alignment.best_dy), rendered_at = Eigen::Vector2d::Zero();
   for (; out.refinements < options.max_refinements; ++out.refinements) {
-    trial.rpc_image_shift = view.rpc_image_shift + total;
-    const auto sensor = sensor::make_sensor(trial, frame);
+    const auto sensor = shifted_sensor(base, view, view.rpc_image_shift + total, frame);
     edges = sun ? shading_edges_near(scene, mesh, *sensor, *sun, edges, (total - rendered_at).norm())
                 : edges_of(scene, mesh, *sensor, sun, options.crease_deg).edges;
     rendered_at = total;
@@ -157,10 +205,11 @@ void check_photo_size(const io::View& view, const Image<float>& photo) {
                              " but its camera is " + std::to_string(view.width()) + "x" + std::to_string(view.height()));
 }
 
-// photo: the view's photo's gradient (check_photo_size first).
+// photo: the view's photo's gradient (check_photo_size first). `boundaries`: set to the model's boundary map of
+// every kind as the search render shows it (for the residual renders' bands).
 ViewShift shift_of_view(const io::View& view, const PhotoGradient& photo, const raycast::Scene& scene,
                         const mesh::TriangleMesh& mesh, const std::optional<geo::Frame>& frame,
-                        const MultiViewOptions& options) {
+                        const MultiViewOptions& options, Image<float>& boundaries) {
   ViewShift out;
   out.name = view.name;
   const auto s = sensor::make_sensor(view, frame);
@@ -169,11 +218,12 @@ ViewShift shift_of_view(const io::View& view, const PhotoGradient& photo, const 
   const ModelEdges model = edges_of(scene, mesh, *s, sun, options.crease_deg);  // the search's and the residuals' before it
   auto alignment = align_edges(photo, model.edges, options.radius);
   out.residuals_before = residuals_by_kind(model.buffer, mesh, photo);
+  boundaries = model_boundaries(model_edge_strength(model.buffer.ids, model.buffer.depth, mesh, {}));
   if (const auto edge = search_edge_warning(alignment.best_dx, alignment.best_dy, options.radius)) {
     out.at_search_edge = true;
     warn(out, *edge);
   }
-  if (view.rpc) refine_rpc_shift(view, photo, scene, mesh, frame, sun, options, model.edges, alignment, out);
+  if (view.rpc) refine_rpc_shift(view, *s, photo, scene, mesh, frame, sun, options, model.edges, alignment, out);
   const auto [lo, hi] = mesh.bounds();
   const Eigen::Vector3d centre = 0.5 * (lo + hi);
   const double step = std::max(1e-3 * (hi - lo).norm(), 1e-9);
@@ -282,10 +332,11 @@ MultiViewResult register_views(const std::vector<io::View>& views, const std::ve
   result.views = views;
   Progress progress("registering views", views.size(), "views");
   std::vector<PhotoGradient> gradients;  // each photo's: the search, refinements and residuals all read it
+  std::vector<Image<float>> searched(views.size());  // each search render's boundaries
   for (std::size_t i = 0; i < views.size(); ++i) {
     check_photo_size(views[i], photos[i]);
     gradients.push_back(photo_gradient(photos[i]));
-    result.report.views.push_back(shift_of_view(views[i], gradients[i], scene, mesh, frame, options));
+    result.report.views.push_back(shift_of_view(views[i], gradients[i], scene, mesh, frame, options, searched[i]));
     if (views[i].rpc) result.views[i].rpc_image_shift += result.report.views.back().shift_px;
     progress.advance();
   }
@@ -308,12 +359,16 @@ MultiViewResult register_views(const std::vector<io::View>& views, const std::ve
     v.explained_px = v.jacobian * result.report.model_translation;
     v.relative_px = v.shift_px - v.explained_px;
     v.disagreement_px = v.relative_px.norm();
-    if (views[i].rpc)
-      v.residuals_after_shift = residuals_by_kind(
-          raycast::render_item_buffer(scene, *sensor::make_sensor(result.views[i], frame)), mesh, gradients[i]);
+    const auto searched_through = sensor::make_sensor(views[i], frame);
+    if (views[i].rpc) {
+      const auto shifted = shifted_sensor(*searched_through, views[i], result.views[i].rpc_image_shift, frame);
+      const Band band = band_of(searched[i], largest_motion(mesh, *searched_through, mesh, *shifted));
+      v.residuals_after_shift = residuals_by_kind(band.buffer(scene, *shifted), mesh, gradients[i], band.kept_mask());
+    }
     // The model moved instead of the image: the view as given.
-    v.residuals_after_translation = residuals_by_kind(
-        raycast::render_item_buffer(moved_scene, *sensor::make_sensor(views[i], frame)), result.moved, gradients[i]);
+    const Band band = band_of(searched[i], largest_motion(mesh, *searched_through, result.moved, *searched_through));
+    v.residuals_after_translation =
+        residuals_by_kind(band.buffer(moved_scene, *searched_through), result.moved, gradients[i], band.kept_mask());
   }
   progress.done("translation " + std::to_string(result.report.model_translation.norm()));
   return result;

@@ -75,9 +75,13 @@ std::optional<Eigen::Vector2d> RpcSensor::start_at(const std::vector<Eigen::Vect
 std::optional<WorldRay> RpcSensor::ray(const Eigen::Vector2d& pixel) const {
   const Eigen::Vector2d at = pixel - image_shift_;
   const auto top_start = start_at(start_.top, at), bottom_start = start_at(start_.bottom, at);
-  const auto top = top_start ? rpc_.localize_from(*top_start, at, rpc_.max_height()) : rpc_.localize(at, rpc_.max_height());
-  const auto bottom =
-      bottom_start ? rpc_.localize_from(*bottom_start, at, rpc_.min_height()) : rpc_.localize(at, rpc_.min_height());
+  constexpr int kMostIterations = 30;  // localize()'s own
+  constexpr double kTolerancePx = 1e-9;
+  const auto top = top_start ? rpc_.localize_from(*top_start, at, rpc_.max_height(), kMostIterations, kTolerancePx, false)
+                             : rpc_.localize(at, rpc_.max_height());
+  const auto bottom = bottom_start
+                          ? rpc_.localize_from(*bottom_start, at, rpc_.min_height(), kMostIterations, kTolerancePx, false)
+                          : rpc_.localize(at, rpc_.min_height());
   if (!top || !bottom) return std::nullopt;
   const Eigen::Vector3d a = frame_.local_from_geodetic({top->ground.lat_deg, top->ground.lon_deg, top->ground.height_m});
   const Eigen::Vector3d b =

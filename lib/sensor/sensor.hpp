@@ -77,6 +77,13 @@ class RpcSensor final : public Sensor {
   std::optional<Eigen::Vector2d> project(const Eigen::Vector3d& x_world) const override;
   std::optional<double> axial_depth(const WorldRay&, double) const override { return std::nullopt; }
   const camera::RpcCamera& rpc() const { return rpc_; }
+  // The same sensor with another image shift: its grid of starting points (in the unshifted image) is kept,
+  // where a new sensor would localize every node again (a registration's re-renders at trial shifts).
+  std::unique_ptr<RpcSensor> with_image_shift(const Eigen::Vector2d& image_shift) const {
+    auto out = std::make_unique<RpcSensor>(*this);
+    out->image_shift_ = image_shift;
+    return out;
+  }
 
  private:
   // Exact localizations at the top and bottom heights every `step` pixels over the image (16, or more so that

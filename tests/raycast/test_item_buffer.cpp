@@ -215,3 +215,35 @@ TEST_CASE("tiled packets give the item buffer of single rays", "[raycast]") {
   CHECK(differing <= 3);  // a ray through an edge two faces share may go to either
   CHECK(a.rays == b.rays);
 }
+
+TEST_CASE("an item buffer cast only where a mask says: those pixels as a full render has them, the rest empty", "[raycast]") {
+  const auto cube = unit_cube();
+  const raycast::Scene scene(cube);
+  const camera::Camera cam(camera::Model::SimplePinhole, 203, 149, {180, 101, 74});
+  const Eigen::Quaterniond q(Eigen::AngleAxisd(0.4, Vector3d(1, -1, 0.3).normalized()));
+  const Rigid3 pose{q, -(q * Vector3d(0.1, -0.6, -2.8))};
+  const auto full = raycast::render_item_buffer(scene, cam, pose, {});
+  Image<std::uint8_t> band(203, 149, 1, 0);
+  for (int y = 0; y < 149; ++y)
+    for (int x = 0; x < 203; ++x) band.at(x, y) = (x + 2 * y) % 11 < 4;  // crosses every 4 x 4 tile unevenly
+  raycast::ItemBufferOptions options;
+  options.cast_only = &band;
+  const auto part = raycast::render_item_buffer(scene, cam, pose, options);
+  std::size_t marked = 0, differ = 0, outside = 0, visible = 0;
+  for (std::size_t i = 0; i < band.pixels.size(); ++i) {
+    if (!band.pixels[i]) {
+      outside += part.ids.pixels[i] != 0 || part.depth.pixels[i] == part.depth.pixels[i];
+      continue;
+    }
+    ++marked;
+    visible += full.ids.pixels[i] != 0;
+    differ += part.ids.pixels[i] != full.ids.pixels[i] ||
+              (full.ids.pixels[i] && part.depth.pixels[i] != full.depth.pixels[i]);
+  }
+  CHECK(visible > 500);
+  CHECK(differ == 0);
+  CHECK(outside == 0);
+  CHECK(part.rays == marked);
+  options.supersampling = 3;
+  CHECK_THROWS_WITH(raycast::render_item_buffer(scene, cam, pose, options), Catch::Contains("one ray a pixel"));
+}
