@@ -44,6 +44,9 @@ int main(int argc, char** argv) {
   app.add_option("--bias-sigma", options.bias_sigma_m, "the prior's sigma per horizontal axis (frame units), for views\n"
                  "whose RPCs state none")
       ->check(cli::PositiveNumber);
+  app.add_flag("--full-renders", options.full_renders,
+               "cast every pixel of every render (the refinements and residuals otherwise cast only the band\n"
+               "where the model's edges can be, for the same report): a check, several times slower");
   app.add_option("-o,--output", output, "views with each RPC view's image shift set ('-' for stdout)");
   app.add_option("--mesh-out", mesh_out, "the model moved by the common translation");
   app.add_option("--report", report_path, "registration report (JSON; default stderr)");

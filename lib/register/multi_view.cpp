@@ -149,9 +149,9 @@ struct Band {
   }
   const Image<std::uint8_t>* kept_mask() const { return kept ? &*kept : nullptr; }
 };
-Band band_of(const Image<float>& searched, const std::optional<double>& moved) {
+Band band_of(const Image<float>& searched, const std::optional<double>& moved, const MultiViewOptions& options) {
   Band band;
-  if (!moved || !(*moved < 0.25 * std::max(searched.width, searched.height))) return band;
+  if (options.full_renders || !moved || !(*moved < 0.25 * std::max(searched.width, searched.height))) return band;
   const int keep = int(std::ceil(*moved)) + 2;
   band.kept = near_edges(searched, keep);
   band.cast = near_edges(searched, keep + 1);
@@ -180,8 +180,8 @@ void refine_rpc_shift(const io::View& view, const sensor::Sensor& base, const Ph
   Eigen::Vector2d total(alignment.best_dx, alignment.best_dy), rendered_at = Eigen::Vector2d::Zero();
   for (; out.refinements < options.max_refinements; ++out.refinements) {
     const auto sensor = shifted_sensor(base, view, view.rpc_image_shift + total, frame);
-    edges = sun ? shading_edges_near(scene, mesh, *sensor, *sun, edges, (total - rendered_at).norm())
-                : edges_of(scene, mesh, *sensor, sun, options.crease_deg).edges;
+    edges = sun && !options.full_renders ? shading_edges_near(scene, mesh, *sensor, *sun, edges, (total - rendered_at).norm())
+                                         : edges_of(scene, mesh, *sensor, sun, options.crease_deg).edges;
     rendered_at = total;
     const auto refined = align_edges(photo, edges, 3);
     const Eigen::Vector2d update(refined.best_dx, refined.best_dy);
@@ -362,11 +362,11 @@ MultiViewResult register_views(const std::vector<io::View>& views, const std::ve
     const auto searched_through = sensor::make_sensor(views[i], frame);
     if (views[i].rpc) {
       const auto shifted = shifted_sensor(*searched_through, views[i], result.views[i].rpc_image_shift, frame);
-      const Band band = band_of(searched[i], largest_motion(mesh, *searched_through, mesh, *shifted));
+      const Band band = band_of(searched[i], largest_motion(mesh, *searched_through, mesh, *shifted), options);
       v.residuals_after_shift = residuals_by_kind(band.buffer(scene, *shifted), mesh, gradients[i], band.kept_mask());
     }
     // The model moved instead of the image: the view as given.
-    const Band band = band_of(searched[i], largest_motion(mesh, *searched_through, result.moved, *searched_through));
+    const Band band = band_of(searched[i], largest_motion(mesh, *searched_through, result.moved, *searched_through), options);
     v.residuals_after_translation =
         residuals_by_kind(band.buffer(moved_scene, *searched_through), result.moved, gradients[i], band.kept_mask());
   }

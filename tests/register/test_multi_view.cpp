@@ -30,6 +30,10 @@ TEST_CASE("register_views finds the translation that moved the model", "[registe
     CHECK(v.shift_px.norm() > 0.5);        // the motion shows in every view...
     CHECK(v.disagreement_px < 0.5);        // ...and the one translation explains it
   }
+  // The residual renders cast only bands around the search render's boundaries: the report is that of full renders.
+  registration::MultiViewOptions full = options;
+  full.full_renders = true;
+  CHECK(registration::register_views(views, photos, model, std::nullopt, full).report.json() == result.report.json());
   // The moved model registers with no shift left.
   const auto again = registration::register_views(views, photos, result.moved, std::nullopt, options);
   for (const auto& v : again.report.views) CHECK(v.shift_px.norm() < 0.35);

@@ -15,6 +15,11 @@ make -s -C "$source_dir" -f pipelines/giza.mk BIN="$bin" DATA="$data/giza" OUT="
 jq -e 'all(.views[]; .disagreement_px < 0.6 and .edge_residuals_after_translation.creases.strong_within_3px.median_abs_px < 1.0)' \
   "$out/registration.json" > /dev/null || fail "registration: $(jq -c '[.views[] | [.disagreement_px, .edge_residuals_after_translation.creases.strong_within_3px.median_abs_px]]' "$out/registration.json")"
 jq -e -s 'all(.[]; .compare.iou >= 0.9)' "$out/shadows.jsonl" > /dev/null || fail "shadow IoU: $(jq -c '.compare.iou' "$out/shadows.jsonl")"
+# The refinement and residual renders cast only the band where edges can be: the report is the full renders'.
+"$bin/tools/umbra-register" --views "$out/views.jsonl" --mesh "$out/pyramid.ply" --frame "$out/frame.json" --radius 40 \
+  --full-renders -o "$scratch/registered-full.jsonl" --report "$scratch/registration-full.json" -q
+cmp -s "$out/registration.json" "$scratch/registration-full.json" \
+  || fail "the banded registration differs from full renders: $(diff <(jq -S . "$out/registration.json") <(jq -S . "$scratch/registration-full.json") | head -5)"
 # The acquisition times come from the products' metadata; the registration predicts the edges under their sun
 # and says how well the common translation is determined.
 jq -e -s '.[0].utc_time == "2013-02-08T08:36:09.1Z" and .[1].utc_time == "2013-02-08T08:36:01.3Z"' "$out/views.jsonl" > /dev/null \
