@@ -4,7 +4,8 @@
 // its source loading in faults and in zeroing memory the decoder then overwrote). Large blocks are therefore
 // allocated 2 MiB-aligned and offered to the kernel as transparent huge pages (where the system allows it), and
 // elements are default-initialised: a raster that is about to be filled by a decoder or a file read is not
-// zeroed first. Code that needs a fill value passes it (Image's constructor does).
+// zeroed first. Code that needs a fill value passes it (Image's constructor does). Freed blocks of up to 32 MiB
+// are kept (128 MiB in all) for the next raster of their size.
 #include <cstddef>
 #include <new>
 #include <utility>
@@ -14,7 +15,7 @@ namespace umbra {
 namespace pixel_memory {
 constexpr std::size_t kLargeBytes = std::size_t(2) << 20;  // below this ordinary operator new
 void* allocate_large(std::size_t bytes);  // throws std::bad_alloc
-void free_large(void* p) noexcept;
+void free_large(void* p, std::size_t bytes) noexcept;  // kept for reuse when small enough
 }  // namespace pixel_memory
 
 template <typename T>
@@ -32,7 +33,7 @@ struct PixelAllocator {
   }
   void deallocate(T* p, std::size_t n) noexcept {
     const std::size_t bytes = n * sizeof(T);
-    if (bytes >= pixel_memory::kLargeBytes) pixel_memory::free_large(p);
+    if (bytes >= pixel_memory::kLargeBytes) pixel_memory::free_large(p, bytes);
     else ::operator delete(p, std::align_val_t(alignof(T) > 16 ? alignof(T) : 16));
   }
   // Default-initialisation for resize(n) and vector(n): no zeroing of what is about to be written.

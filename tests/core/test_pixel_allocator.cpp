@@ -24,3 +24,17 @@ TEST_CASE("pixel memory: large rasters are 2 MiB-aligned blocks, filled where as
   unfilled.pixels.back() = 42;
   CHECK(unfilled.pixels.back() == 42);
 }
+
+TEST_CASE("pixel memory: a freed large block is reused for the next raster of its size", "[core]") {
+  const void* first = nullptr;
+  {
+    const Image<float> frame(1000, 1000, 3, 1.f);  // 12 MB: kept when freed
+    first = frame.pixels.data();
+  }
+  const Image<float> next(1000, 1000, 3, 2.f);
+#if !defined(__SANITIZE_ADDRESS__)
+  CHECK(next.pixels.data() == first);
+#endif
+  CHECK(std::all_of(next.pixels.begin(), next.pixels.end(), [](float v) { return v == 2.f; }));  // filled as asked
+}
+
