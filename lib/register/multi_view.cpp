@@ -49,7 +49,8 @@ ModelEdges edges_of(const raycast::Scene& scene, const mesh::TriangleMesh& mesh,
   return {shadow::item_buffer_of(shadows), predicted_edges(mesh, shadows).boundaries};
 }
 
-// Pixels within `reach` (along rows and columns: a square) of an edge pixel of `edges`.
+// Pixels within `reach` (along rows and columns: a square) of an edge pixel of `edges` or of the image's border:
+// an edge just outside the image can move in.
 Image<std::uint8_t> near_edges(const Image<float>& edges, int reach) {
   const int w = edges.width, h = edges.height;
   Image<std::uint8_t> along_rows(w, h, 1, 0), out(w, h, 1, 0);
@@ -73,6 +74,9 @@ Image<std::uint8_t> near_edges(const Image<float>& edges, int reach) {
       if (last - y <= reach) out.at(x, y) = 1;
     }
   }
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      if (x < reach || y < reach || x >= w - reach || y >= h - reach) out.at(x, y) = 1;
   return out;
 }
 
