@@ -2,7 +2,6 @@
 
 #include <Eigen/Dense>
 #include <cmath>
-#include <tuple>
 
 #include "core/error.hpp"
 #include "core/progress.hpp"
@@ -49,6 +48,12 @@ ModelEdges edges_of(const raycast::Scene& scene, const mesh::TriangleMesh& mesh,
   return {shadow::item_buffer_of(shadows), predicted_edges(mesh, shadows).boundaries};
 }
 
+// Edge pixels outside `kept` cleared: what a render cast only in part shows beyond its exact band.
+void clear_outside(Image<float>& edges, const Image<std::uint8_t>& kept) {
+  for (std::size_t i = 0; i < edges.pixels.size(); ++i)
+    if (!kept.pixels[i]) edges.pixels[i] = 0;
+}
+
 // Pixels within `reach` (along rows and columns: a square) of an edge pixel of `edges` or of the image's border:
 // an edge just outside the image can move in.
 Image<std::uint8_t> near_edges(const Image<float>& edges, int reach) {
@@ -92,14 +97,13 @@ Image<float> shading_edges_near(const raycast::Scene& scene, const mesh::Triangl
   shadow::ShadowOptions options;
   options.cast_only = &cast;
   Image<float> edges = predicted_edges(mesh, shadow::render_shadow_buffer(scene, s, sun, options)).boundaries;
-  for (std::size_t i = 0; i < edges.pixels.size(); ++i)
-    if (!kept.pixels[i]) edges.pixels[i] = 0;
+  clear_outside(edges, kept);
   return edges;
 }
 
 // Edge residuals over all boundaries, and separately over creases (an object's own folds) and outlines.
-// `kept`, where given, marks the pixels of a buffer cast only in part (residual_buffer) whose boundaries are
-// exact: the maps are cleared elsewhere.
+// `kept`, where given, marks the pixels of a buffer cast only in part (Band) whose boundaries are exact: the maps
+// are cleared elsewhere.
 nlohmann::json residuals_by_kind(const raycast::ItemBuffer& buffer, const mesh::TriangleMesh& mesh,
                                  const PhotoGradient& photo, const Image<std::uint8_t>* kept = nullptr) {
   BoundaryOptions creases, outlines;
@@ -110,9 +114,7 @@ nlohmann::json residuals_by_kind(const raycast::ItemBuffer& buffer, const mesh::
   // One item buffer serves the three kinds of boundary.
   auto json_of = [&](const BoundaryOptions& kinds) {
     auto map = model_boundaries(model_edge_strength(buffer.ids, buffer.depth, mesh, kinds));
-    if (kept)
-      for (std::size_t i = 0; i < map.pixels.size(); ++i)
-        if (!kept->pixels[i]) map.pixels[i] = 0;
+    if (kept) clear_outside(map, *kept);
     const auto readings = edge_residuals(photo, map, {{5, 2.0}, {3, 4.0}});
     nlohmann::json j;
     for (std::size_t k = 0; k < readings.size(); ++k) {
@@ -209,17 +211,16 @@ void check_photo_size(const io::View& view, const Image<float>& photo) {
                              " but its camera is " + std::to_string(view.width()) + "x" + std::to_string(view.height()));
 }
 
-// photo: the view's photo's gradient (check_photo_size first). `boundaries`: set to the model's boundary map of
-// every kind as the search render shows it (for the residual renders' bands).
-ViewShift shift_of_view(const io::View& view, const PhotoGradient& photo, const raycast::Scene& scene,
-                        const mesh::TriangleMesh& mesh, const std::optional<geo::Frame>& frame,
+// s: the view's sensor; photo: its photo's gradient (check_photo_size first). `boundaries`: set to the model's
+// boundary map of every kind as the search render shows it (for the residual renders' bands).
+ViewShift shift_of_view(const io::View& view, const sensor::Sensor& s, const PhotoGradient& photo,
+                        const raycast::Scene& scene, const mesh::TriangleMesh& mesh, const std::optional<geo::Frame>& frame,
                         const MultiViewOptions& options, Image<float>& boundaries) {
   ViewShift out;
   out.name = view.name;
-  const auto s = sensor::make_sensor(view, frame);
   const auto sun = sun_for_edges(view, frame, options.edges, options.toward_sun);
   out.edge_model = sun ? "shading" : "geometric";
-  const ModelEdges model = edges_of(scene, mesh, *s, sun, options.crease_deg);  // the search's and the residuals' before it
+  const ModelEdges model = edges_of(scene, mesh, s, sun, options.crease_deg);  // the search's and the residuals' before it
   auto alignment = align_edges(photo, model.edges, options.radius);
   out.residuals_before = residuals_by_kind(model.buffer, mesh, photo);
   boundaries = model_boundaries(model_edge_strength(model.buffer.ids, model.buffer.depth, mesh, {}));
@@ -227,14 +228,14 @@ ViewShift shift_of_view(const io::View& view, const PhotoGradient& photo, const 
     out.at_search_edge = true;
     warn(out, *edge);
   }
-  if (view.rpc) refine_rpc_shift(view, *s, photo, scene, mesh, frame, sun, options, model.edges, alignment, out);
+  if (view.rpc) refine_rpc_shift(view, s, photo, scene, mesh, frame, sun, options, model.edges, alignment, out);
   const auto [lo, hi] = mesh.bounds();
   const Eigen::Vector3d centre = 0.5 * (lo + hi);
   const double step = std::max(1e-3 * (hi - lo).norm(), 1e-9);
-  const auto p0 = s->project(centre);
+  const auto p0 = s.project(centre);
   if (!p0) fail(view.name, "", "the model's centre does not project into this view");
   for (int axis = 0; axis < 3; ++axis) {
-    const auto p = s->project(centre + step * Eigen::Vector3d::Unit(axis));
+    const auto p = s.project(centre + step * Eigen::Vector3d::Unit(axis));
     if (!p) fail(view.name, "", "the model's centre leaves the view when moved");
     out.jacobian.col(axis) = (*p - *p0) / step;
   }
@@ -337,10 +338,13 @@ MultiViewResult register_views(const std::vector<io::View>& views, const std::ve
   Progress progress("registering views", views.size(), "views");
   std::vector<PhotoGradient> gradients;  // each photo's: the search, refinements and residuals all read it
   std::vector<Image<float>> searched(views.size());  // each search render's boundaries
+  std::vector<std::unique_ptr<sensor::Sensor>> sensors;  // as given: made once (an RPC sensor localizes its grid)
   for (std::size_t i = 0; i < views.size(); ++i) {
     check_photo_size(views[i], photos[i]);
     gradients.push_back(photo_gradient(photos[i]));
-    result.report.views.push_back(shift_of_view(views[i], gradients[i], scene, mesh, frame, options, searched[i]));
+    sensors.push_back(sensor::make_sensor(views[i], frame));
+    result.report.views.push_back(
+        shift_of_view(views[i], *sensors[i], gradients[i], scene, mesh, frame, options, searched[i]));
     if (views[i].rpc) result.views[i].rpc_image_shift += result.report.views.back().shift_px;
     progress.advance();
   }
@@ -363,16 +367,16 @@ MultiViewResult register_views(const std::vector<io::View>& views, const std::ve
     v.explained_px = v.jacobian * result.report.model_translation;
     v.relative_px = v.shift_px - v.explained_px;
     v.disagreement_px = v.relative_px.norm();
-    const auto searched_through = sensor::make_sensor(views[i], frame);
+    const sensor::Sensor& searched_through = *sensors[i];
     if (views[i].rpc) {
-      const auto shifted = shifted_sensor(*searched_through, views[i], result.views[i].rpc_image_shift, frame);
-      const Band band = band_of(searched[i], largest_motion(mesh, *searched_through, mesh, *shifted), options);
+      const auto shifted = shifted_sensor(searched_through, views[i], result.views[i].rpc_image_shift, frame);
+      const Band band = band_of(searched[i], largest_motion(mesh, searched_through, mesh, *shifted), options);
       v.residuals_after_shift = residuals_by_kind(band.buffer(scene, *shifted), mesh, gradients[i], band.kept_mask());
     }
     // The model moved instead of the image: the view as given.
-    const Band band = band_of(searched[i], largest_motion(mesh, *searched_through, result.moved, *searched_through), options);
+    const Band band = band_of(searched[i], largest_motion(mesh, searched_through, result.moved, searched_through), options);
     v.residuals_after_translation =
-        residuals_by_kind(band.buffer(moved_scene, *searched_through), result.moved, gradients[i], band.kept_mask());
+        residuals_by_kind(band.buffer(moved_scene, searched_through), result.moved, gradients[i], band.kept_mask());
   }
   progress.done("translation " + std::to_string(result.report.model_translation.norm()));
   return result;
