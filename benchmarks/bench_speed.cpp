@@ -93,8 +93,10 @@ class SpeedRun {
     if (wanted("primary_and_shadow_rays")) rows.push_back(shadows());
     if (wanted("frame_same_sun")) rows.push_back(frame(false, {}));
     if (wanted("frame_relit")) rows.push_back(frame(true, {}));
+    if (wanted("frame_relit_bilinear")) rows.push_back(frame(true, {}, synth::Interpolation::Bilinear));
     if (wanted("frame_relit_with_truth")) rows.push_back(frame(true, truth));
     if (wanted("sequence_relit_per_frame")) rows.push_back(sequence());
+    if (wanted("sequence_relit_bilinear_per_frame")) rows.push_back(sequence(synth::Interpolation::Bilinear));
     return rows;
   }
 
@@ -196,9 +198,11 @@ class SpeedRun {
     return r;
   }
 
-  synth::RenderOptions render_options(bool relight, const synth::Layers& layers) const {
+  synth::RenderOptions render_options(bool relight, const synth::Layers& layers,
+                                      synth::Interpolation how = synth::Interpolation::Bicubic) const {
     synth::RenderOptions o;
     o.layers = layers;
+    o.interpolation = how;
     if (relight) {
       light::LightModel model;
       model.cos_theta1 = s_.toward_sun.z();
@@ -217,9 +221,11 @@ class SpeedRun {
                   r.source_pixel.pixels.size() * 4 + r.mask.pixels.size());
   }
 
-  Row frame(bool relight, const synth::Layers& layers) {
-    Row r{std::string(relight ? "frame_relit" : "frame_same_sun") + (layers.depth ? "_with_truth" : "")};
-    const auto options = render_options(relight, layers);
+  // umbra reads its sources with Catmull-Rom by default; `_bilinear` reads them as the reference does.
+  Row frame(bool relight, const synth::Layers& layers, synth::Interpolation how = synth::Interpolation::Bicubic) {
+    Row r{std::string(relight ? "frame_relit" : "frame_same_sun") + (layers.depth ? "_with_truth" : "") +
+          (how == synth::Interpolation::Bilinear ? "_bilinear" : "")};
+    const auto options = render_options(relight, layers, how);
     reset_peak_memory();
     synth::RenderResult out;
     std::vector<float> image;
@@ -242,9 +248,9 @@ class SpeedRun {
 
   // Frames along the camera path, everything else made once: umbra's render_view per frame (what
   // umbra-render --sequence does after its setup) against the reference frame per frame.
-  Row sequence() {
-    Row r{"sequence_relit_per_frame"};
-    const auto options = render_options(true, {});
+  Row sequence(synth::Interpolation how = synth::Interpolation::Bicubic) {
+    Row r{how == synth::Interpolation::Bilinear ? "sequence_relit_bilinear_per_frame" : "sequence_relit_per_frame"};
+    const auto options = render_options(true, {}, how);
     reset_peak_memory();
     std::vector<float> image;
     double umbra_total = 0, reference_total = 0;

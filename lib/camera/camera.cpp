@@ -255,7 +255,7 @@ std::optional<Eigen::Vector2d> ideal_coordinates(Projection projection, const Ei
 
 }  // namespace
 
-std::optional<Eigen::Vector2d> Camera::project(const Eigen::Vector3d& p) const {
+std::optional<Eigen::Vector2d> Camera::project_through_lens(const Eigen::Vector3d& p) const {
   const auto m = ideal_coordinates(projection_, p);
   if (!m || !(m->norm() < fold_radius_)) return std::nullopt;
   const Eigen::Vector2d d = distort(*m);

@@ -65,7 +65,18 @@ class Camera {
 
   // Pixel coordinates of a point in the camera frame, or nothing where the model cannot image it
   // (behind a perspective camera, beyond the fold of the distortion, beyond 180 degrees).
-  std::optional<Eigen::Vector2d> project(const Eigen::Vector3d& point_in_cam) const;
+  std::optional<Eigen::Vector2d> project(const Eigen::Vector3d& point_in_cam) const {
+    // A lens without distortion, inline as in ray() (texturing projects every sample into every source). The
+    // same answers as the general path, whose fold radius is infinite here.
+    if (lens_is_ideal_ && !fov_omega_ && projection_ == Projection::Perspective) {
+      const Eigen::Vector3d& p = point_in_cam;
+      if (!p.allFinite() || !(p.z() > 0)) return std::nullopt;
+      const Eigen::Vector2d m = p.head<2>() / p.z();
+      if (!(m.squaredNorm() < fold_radius_ * fold_radius_)) return std::nullopt;
+      return Eigen::Vector2d(fx_ * m.x() + cx_, fy_ * m.y() + cy_);
+    }
+    return project_through_lens(point_in_cam);
+  }
   // The same projection with other values of this model's parameters (as many as params()) and this camera's
   // fold radius: what a refinement of the intrinsics differentiates. Cheap, and validates nothing.
   std::optional<Eigen::Vector2d> project_with(const double* params, const Eigen::Vector3d& point_in_cam) const;
@@ -85,6 +96,7 @@ class Camera {
 
  private:
   std::optional<Eigen::Vector3d> ray_through_lens(const Eigen::Vector2d& pixel) const;
+  std::optional<Eigen::Vector2d> project_through_lens(const Eigen::Vector3d& point_in_cam) const;
   Eigen::Vector2d distort(const Eigen::Vector2d& m) const;
   std::optional<UndistortResult> undistort(const Eigen::Vector2d& d, const UndistortSettings& settings) const;
 

@@ -14,9 +14,23 @@ std::optional<SightLine> Sensor::sight(const Eigen::Vector3d& x_world, const Eig
   return SightLine{-r->direction, (x_world - r->origin).dot(r->direction)};
 }
 
+std::optional<FrontView> Sensor::front_view(const Eigen::Vector3d& x_world, const Eigen::Vector3d& normal) const {
+  const auto p = project(x_world);
+  if (!p) return std::nullopt;
+  const auto line = sight(x_world, *p);
+  if (!line || !(normal.dot(line->toward_sensor) > 0)) return std::nullopt;
+  return FrontView{*p, *line};
+}
+
+void Sensor::front_views(const Eigen::Vector3d* x_world, const Eigen::Vector3d* normal, const bool* wanted, int n,
+                         std::optional<FrontView>* out) const {
+  for (int i = 0; i < n; ++i) out[i] = wanted[i] ? front_view(x_world[i], normal[i]) : std::nullopt;
+}
+
 CentralSensor::CentralSensor(camera::Camera camera, const Rigid3& cam_from_world)
     : camera_(std::move(camera)), cam_from_world_(cam_from_world) {
   const Rigid3 world_from_cam = cam_from_world.inverse();
+  cam_from_world_rotation_ = cam_from_world.rotation.toRotationMatrix();
   world_from_cam_rotation_ = world_from_cam.rotation.toRotationMatrix();
   centre_ = world_from_cam.translation;
 }
@@ -28,7 +42,7 @@ std::optional<WorldRay> CentralSensor::ray(const Eigen::Vector2d& pixel) const {
 }
 
 std::optional<Eigen::Vector2d> CentralSensor::project(const Eigen::Vector3d& x_world) const {
-  return camera_.project(cam_from_world_ * x_world);
+  return camera_.project(cam_from_world_rotation_ * x_world + cam_from_world_.translation);
 }
 
 std::optional<double> CentralSensor::axial_depth(const WorldRay& ray, double range) const {
@@ -40,6 +54,23 @@ std::optional<SightLine> CentralSensor::sight(const Eigen::Vector3d& x_world, co
   const double range = back.norm();
   if (!(range > 0)) return std::nullopt;
   return SightLine{back / range, range};
+}
+
+std::optional<FrontView> CentralSensor::front_view(const Eigen::Vector3d& x_world, const Eigen::Vector3d& normal) const {
+  const Eigen::Vector3d back = centre_ - x_world;
+  const double range = back.norm();
+  if (!(range > 0)) return std::nullopt;
+  const Eigen::Vector3d toward = back / range;
+  if (!(normal.dot(toward) > 0)) return std::nullopt;
+  const auto p = project(x_world);
+  if (!p) return std::nullopt;
+  return FrontView{*p, SightLine{toward, range}};
+}
+
+void CentralSensor::front_views(const Eigen::Vector3d* x_world, const Eigen::Vector3d* normal, const bool* wanted,
+                                int n, std::optional<FrontView>* out) const {
+  // The class is final: these calls are direct, and the ideal lens's projection inline.
+  for (int i = 0; i < n; ++i) out[i] = wanted[i] ? CentralSensor::front_view(x_world[i], normal[i]) : std::nullopt;
 }
 
 RpcSensor::RpcSensor(camera::RpcCamera rpc, geo::Frame frame, Eigen::Vector2d image_shift)

@@ -26,6 +26,12 @@ struct SightLine {
   double range = 0;
 };
 
+// A point on a surface as a sensor sees it from the surface's front: its pixel and the sight line back.
+struct FrontView {
+  Eigen::Vector2d pixel;
+  SightLine sight;
+};
+
 class Sensor {
  public:
   virtual ~Sensor() = default;
@@ -44,6 +50,13 @@ class Sensor {
   virtual std::optional<double> axial_depth(const WorldRay& ray, double range) const = 0;
   // The sight line to a point that images at `pixel` (= project(x_world)); by default from ray(pixel).
   virtual std::optional<SightLine> sight(const Eigen::Vector3d& x_world, const Eigen::Vector2d& pixel) const;
+  // project() and sight() of a point on a surface with unit normal `normal`; nothing where either has none or
+  // where the sensor sees the surface from behind (toward_sensor · normal ≤ 0). Texturing asks this of every
+  // source for every sample: a central sensor tests the side first and projects only what faces it.
+  virtual std::optional<FrontView> front_view(const Eigen::Vector3d& x_world, const Eigen::Vector3d& normal) const;
+  // front_view() of the n points marked in `wanted` into out (nothing for the others): one call per ray packet.
+  virtual void front_views(const Eigen::Vector3d* x_world, const Eigen::Vector3d* normal, const bool* wanted, int n,
+                           std::optional<FrontView>* out) const;
 };
 
 class CentralSensor final : public Sensor {
@@ -55,6 +68,9 @@ class CentralSensor final : public Sensor {
   std::optional<Eigen::Vector2d> project(const Eigen::Vector3d& x_world) const override;
   std::optional<double> axial_depth(const WorldRay& ray, double range) const override;
   std::optional<SightLine> sight(const Eigen::Vector3d& x_world, const Eigen::Vector2d& pixel) const override;
+  std::optional<FrontView> front_view(const Eigen::Vector3d& x_world, const Eigen::Vector3d& normal) const override;
+  void front_views(const Eigen::Vector3d* x_world, const Eigen::Vector3d* normal, const bool* wanted, int n,
+                   std::optional<FrontView>* out) const override;
   const Eigen::Vector3d& centre() const { return centre_; }
   const camera::Camera& camera() const { return camera_; }
   const Rigid3& cam_from_world() const { return cam_from_world_; }
@@ -62,7 +78,8 @@ class CentralSensor final : public Sensor {
  private:
   camera::Camera camera_;
   Rigid3 cam_from_world_;
-  Eigen::Matrix3d world_from_cam_rotation_;
+  // Its rotation as a matrix: 9 multiplications a point against the quaternion's 15 and more.
+  Eigen::Matrix3d cam_from_world_rotation_, world_from_cam_rotation_;
   Eigen::Vector3d centre_;
 };
 

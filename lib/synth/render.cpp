@@ -1,6 +1,7 @@
 #include "synth/render.hpp"
 
 #include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
 #include <mutex>
@@ -59,6 +60,23 @@ struct Sample {
   float cos_incidence = NAN;
 };
 
+// A sample that hit nothing yet, field by field: assigning a fresh Sample{} zeroes a temporary with `rep stos`,
+// which cost a quarter of the sampling loop's own time.
+void clear(Sample& s, float background) {
+  s.hit = false;
+  s.face = 0;
+  s.range = NAN;
+  s.normal.setZero();
+  s.point.setZero();
+  s.colour.fill(background);
+  s.albedo.fill(NAN);
+  s.source = -1;
+  s.source_pixel = Eigen::Vector2d(NAN, NAN);
+  s.mask = kNoInformation;
+  s.shade = shadow::kNoModel;
+  s.cos_incidence = NAN;
+}
+
 class Evaluator {
  public:
   Evaluator(const raycast::Scene& scene, const sensor::Sensor& target, const SourceSet& sources,
@@ -72,36 +90,42 @@ class Evaluator {
 
   // The samples at `pixels` (n of them) into `out`, their primary rays cast 16 at a time and then their rays toward
   // the sun 16 at a time. `shadow_rays` counts the latter (per thread: no shared counter here).
-  void at(const Eigen::Vector2d* pixels, std::size_t n, Sample* out, std::vector<Candidate>& scratch,
+  void at(const Eigen::Vector2d* pixels, std::size_t n, Sample* out, LaneCandidates& scratch,
           std::size_t& shadow_rays) const {
-    for (std::size_t base = 0; base < n; base += 16) {
-      const std::size_t lanes = std::min<std::size_t>(16, n - base);
-      std::array<Eigen::Vector3d, 16> origins, directions;
-      std::array<bool, 16> valid{}, toward_sun{}, blocked{};
-      std::array<std::optional<raycast::Hit>, 16> hits;
-      for (std::size_t l = 0; l < 16; ++l) {
+    for (std::size_t base = 0; base < n; base += kLanes) {
+      const std::size_t lanes = std::min<std::size_t>(kLanes, n - base);
+      std::array<Eigen::Vector3d, kLanes> origins, directions;
+      std::array<bool, kLanes> valid{}, hit{}, toward_sun{}, blocked{};
+      std::array<std::optional<raycast::Hit>, kLanes> hits;
+      for (std::size_t l = 0; l < kLanes; ++l) {
         const auto ray = l < lanes ? target_.ray(pixels[base + l]) : std::nullopt;
         valid[l] = bool(ray);
         origins[l] = ray ? ray->origin : Eigen::Vector3d::Zero();
         directions[l] = ray ? ray->direction : Eigen::Vector3d::UnitZ();
       }
       scene_.intersect16(origins, directions, valid, hits);
-      std::array<Eigen::Vector3d, 16> points, normals;
-      std::array<Next, 16> next;
-      next.fill(Next::Done);
+      std::array<SurfacePoint, kLanes> points;
       for (std::size_t l = 0; l < lanes; ++l) {
         Sample& s = out[base + l];
-        s = Sample{};
-        s.colour.fill(options_.background);
-        s.albedo.fill(NAN);
+        clear(s, float(options_.background));
+        scratch[l].clear();
         if (!hits[l]) continue;
-        const Eigen::Vector3d x = origins[l] + hits[l]->distance * directions[l];
-        next[l] = surface(pixels[base + l], directions[l], *hits[l], x, s, scratch);
+        hit[l] = true;
+        points[l] = geometry(pixels[base + l], directions[l], *hits[l], origins[l] + hits[l]->distance * directions[l], s);
+      }
+      gather_candidates(sources_, points, hit, options_.selection, scratch);
+      std::array<Eigen::Vector3d, kLanes> normals, xs;
+      std::array<Next, kLanes> next;
+      next.fill(Next::Done);
+      for (std::size_t l = 0; l < lanes; ++l) {
+        if (!hit[l]) continue;
+        Sample& s = out[base + l];
+        next[l] = texture(s, scratch[l]);
         toward_sun[l] = next[l] == Next::SunRay;
-        points[l] = x, normals[l] = s.normal;
+        xs[l] = s.point, normals[l] = s.normal;
       }
       if (options_.relight)
-        shadow::blocked_toward_sun16(scene_, points, normals, toward_sun, options_.relight->toward_sun, shadow_offset_,
+        shadow::blocked_toward_sun16(scene_, xs, normals, toward_sun, options_.relight->toward_sun, shadow_offset_,
                                      blocked);
       for (std::size_t l = 0; l < lanes; ++l)
         if (next[l] != Next::Done) light(out[base + l], next[l] == Next::SunRay, blocked[l], shadow_rays);
@@ -109,13 +133,11 @@ class Evaluator {
   }
 
  private:
-  enum class Next { Done, Light, SunRay };  // what a sample needs after surface()
+  enum class Next { Done, Light, SunRay };  // what a sample needs after texture()
 
-  // The surface part of a sample that hit face `hit.face` at x: geometry, candidates, the mapped value. Without a
-  // sun its colour is then its value (Done); with one it needs the light (Light), after a ray toward the sun
-  // where the face faces it (SunRay).
-  Next surface(const Eigen::Vector2d& pixel, const Eigen::Vector3d& direction, const raycast::Hit& hit,
-               const Eigen::Vector3d& x, Sample& s, std::vector<Candidate>& scratch) const {
+  // The geometry of a sample that hit face `hit.face` at x, and the surface point the sources are asked about.
+  SurfacePoint geometry(const Eigen::Vector2d& pixel, const Eigen::Vector3d& direction, const raycast::Hit& hit,
+                        const Eigen::Vector3d& x, Sample& s) const {
     s.hit = true;
     s.face = hit.face;
     s.range = hit.distance;
@@ -123,26 +145,35 @@ class Evaluator {
     s.normal = hit.geometric_normal.dot(direction) > 0 ? -hit.geometric_normal : hit.geometric_normal;
     s.mask = 0;
     const auto& sel = options_.selection;
-    const double footprint = sel.blend > 1 && sel.resolution_weight > 0
-                                 ? pixel_footprint(target_, x, pixel, -direction, hit.distance)
-                                 : NAN;
-    scratch.clear();
-    gather_candidates(sources_, x, hit.face, s.normal, -direction, footprint, sel, scratch);
-    const Choice choice = choose(sources_, hit.face, scratch, sel);
+    SurfacePoint p;
+    p.x = x;
+    p.face = hit.face;
+    p.normal = s.normal;
+    p.toward_view = -direction;
+    if (sel.blend > 1 && sel.resolution_weight > 0) p.footprint = pixel_footprint(target_, x, pixel, -direction, hit.distance);
+    return p;
+  }
+
+  // The mapped value of a sample from the sources that see it (`candidates`). Without a sun its colour is then
+  // its value (Done); with one it needs the light (Light), after a ray toward the sun where the face faces it
+  // (SunRay).
+  Next texture(Sample& s, std::vector<Candidate>& candidates) const {
+    const auto& sel = options_.selection;
+    const Choice choice = choose(sources_, s.face, candidates, sel);
     s.mask = choice.mask;
     if (choice.count > 0) {
-      for (int c = 0; c < channels_; ++c) {
-        double v = 0;
-        for (int k = 0; k < choice.count; ++k) {
-          const auto& cand = scratch[choice.candidate[k]];
-          v += choice.weight[k] * sources_[cand.source]->sample(cand.pixel, c, options_.interpolation);
-        }
-        s.albedo[c] = float(v);
+      std::array<double, kMaxChannels> v{};
+      for (int k = 0; k < choice.count; ++k) {
+        const auto& cand = candidates[choice.candidate[k]];
+        std::array<float, kMaxChannels> value;
+        sources_[cand.source]->sample(cand.pixel, options_.interpolation, value.data());
+        for (int c = 0; c < channels_; ++c) v[c] += choice.weight[k] * value[c];
       }
-      s.source = scratch[choice.candidate[0]].source;
-      s.source_pixel = scratch[choice.candidate[0]].pixel;
-    } else if (sel.defaults && defaults_.seen(hit.face)) {
-      for (int c = 0; c < channels_; ++c) s.albedo[c] = defaults_.mean[std::size_t(hit.face) * channels_ + c];
+      for (int c = 0; c < channels_; ++c) s.albedo[c] = float(v[c]);
+      s.source = candidates[choice.candidate[0]].source;
+      s.source_pixel = candidates[choice.candidate[0]].pixel;
+    } else if (sel.defaults && defaults_.seen(s.face)) {
+      for (int c = 0; c < channels_; ++c) s.albedo[c] = defaults_.mean[std::size_t(s.face) * channels_ + c];
       s.mask |= kDefaultFilled;
     } else if (sel.defaults) {
       for (int c = 0; c < channels_; ++c) s.albedo[c] = defaults_.global[c];
@@ -161,7 +192,7 @@ class Evaluator {
     return cosine > 0 ? Next::SunRay : Next::Light;
   }
 
-  // The light of a relit sample whose surface() is done: `cast` whether it sent a ray toward the sun, `blocked`
+  // The light of a relit sample whose texture() is done: `cast` whether it sent a ray toward the sun, `blocked`
   // what the ray met.
   void light(Sample& s, bool cast, bool blocked, std::size_t& shadow_rays) const {
     const Relight& r = *options_.relight;
@@ -254,14 +285,25 @@ struct BandCounts {
 // The samples of the pixels of a band of rows, and each pixel's value: k×k, or adaptive. Adaptive: the pixel
 // corners, shared with the neighbours (two rows of them at a time), and the centre detect disagreement; a
 // straight edge through a pixel always separates one of its corners from another.
+// A sampler's working memory, one per thread for the whole render: made per band of 8 rows it was 125 rounds of
+// allocating, faulting in and handing back some 150 kB for a 1000-pixel-wide frame.
+struct SamplerBuffers {
+  LaneCandidates scratch;
+  std::vector<Eigen::Vector2d> positions;
+  std::vector<Sample> samples, upper, lower, centres, cast, grids;
+};
+
 class PixelSampler {
  public:
-  PixelSampler(const Evaluator& eval, const RenderOptions& options, int width, bool centre_wanted, BandCounts& counts)
+  PixelSampler(const Evaluator& eval, const RenderOptions& options, int width, bool centre_wanted, BandCounts& counts,
+               SamplerBuffers& buffers)
       : eval_(eval), options_(options), width_(width), counts_(counts),
         // The pixel-centre sample carries the ground truth; it is one of the k×k samples when k is odd.
         cast_centre_(centre_wanted || options.adaptive || options.supersampling % 2 == 1),
         // k×k grids are cast for this many pixels at a time: packets stay full, the buffer stays small.
-        chunk_(std::max(1, 256 / (options.supersampling * options.supersampling))) {}
+        chunk_(std::max(1, 256 / (options.supersampling * options.supersampling))), scratch_(buffers.scratch),
+        positions_(buffers.positions), samples_(buffers.samples), upper_(buffers.upper), lower_(buffers.lower),
+        centres_(buffers.centres), cast_(buffers.cast), grids_(buffers.grids) {}
 
   void begin_band(int first_row) {
     if (options_.adaptive) corner_row(first_row, upper_);
@@ -364,9 +406,9 @@ class PixelSampler {
   BandCounts& counts_;
   bool cast_centre_;
   int chunk_;
-  std::vector<Candidate> scratch_;
-  std::vector<Eigen::Vector2d> positions_;
-  std::vector<Sample> samples_, upper_, lower_, centres_, cast_, grids_;
+  LaneCandidates& scratch_;
+  std::vector<Eigen::Vector2d>& positions_;
+  std::vector<Sample> &samples_, &upper_, &lower_, &centres_, &cast_, &grids_;
   int grid_first_ = 0, grid_end_ = 0;  // the pixels whose grids grids_ holds
   const Sample* centre_ = nullptr;
   std::size_t pixel_rays_ = 0;
@@ -459,9 +501,10 @@ RenderResult render_view(const raycast::Scene& scene, const sensor::Sensor& targ
   // Bands of a fixed height: an adaptive band casts its own first row of corners, so the ray counts must not
   // depend on how the scheduler happened to split the rows.
   constexpr int kBandRows = 8;
+  tbb::enumerable_thread_specific<SamplerBuffers> buffers;
   tbb::parallel_for(tbb::blocked_range<int>(0, h, kBandRows), [&](const tbb::blocked_range<int>& rows) {
     BandCounts counts;
-    PixelSampler sampler(eval, options, w, truth.needs_centre(), counts);
+    PixelSampler sampler(eval, options, w, truth.needs_centre(), counts, buffers.local());
     sampler.begin_band(rows.begin());
     std::array<double, kMaxChannels> value{};
     for (int y = rows.begin(); y != rows.end(); ++y) {

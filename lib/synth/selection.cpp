@@ -42,35 +42,48 @@ bool neighbourhood_sees(const Source& s, int px, int py, std::uint32_t face, dou
 
 }  // namespace
 
-void gather_candidates(const SourceSet& sources, const Eigen::Vector3d& x, std::uint32_t face,
-                       const Eigen::Vector3d& normal, const Eigen::Vector3d& toward_view, double footprint,
-                       const SelectionOptions& options, std::vector<Candidate>& out) {
+void gather_candidates(const SourceSet& sources, const std::array<SurfacePoint, kLanes>& points,
+                       const std::array<bool, kLanes>& wanted, const SelectionOptions& options, LaneCandidates& out) {
+  std::array<Eigen::Vector3d, kLanes> xs, normals;
+  for (int l = 0; l < kLanes; ++l) xs[l] = points[l].x, normals[l] = points[l].normal;
+  std::array<std::optional<sensor::FrontView>, kLanes> views;
   for (int s = 0; s < int(sources.size()); ++s) {
     const Source& source = *sources[s];
-    const auto p = source.sensor->project(x);
-    if (!p || !(p->x() >= 0 && p->y() >= 0 && p->x() < source.image.width && p->y() < source.image.height)) continue;
-    const auto line = source.sensor->sight(x, *p);
-    if (!line) continue;
-    const double cos_orientation = normal.dot(line->toward_sensor);
-    if (cos_orientation <= 0) continue;  // the source sees the face from behind
-    const int px = int(p->x()), py = int(p->y());
-    if (!sees(source, px, py, face, line->range, options)) continue;
-    Candidate c;
-    c.source = s;
-    c.pixel = *p;
-    c.cos_orientation = cos_orientation;
-    c.cos_priority = toward_view.dot(line->toward_sensor);
-    c.range = line->range;
-    // A blend needs every candidate's test; a single source only the winner's (choose()).
-    if (options.neighbourhood && options.blend > 1) {
-      c.neighbourhood_ok = neighbourhood_sees(source, px, py, face, line->range, options);
-      c.neighbourhood_tested = true;
+    source.sensor->front_views(xs.data(), normals.data(), wanted.data(), kLanes, views.data());  // none: the back
+    const auto& ids = source.buffer.ids;
+    // The item buffer's pixels first, all lanes' loads issued together; the tests after.
+    std::array<std::uint32_t, kLanes> shown;
+    std::array<int, kLanes> px, py;
+    for (int l = 0; l < kLanes; ++l) {
+      const auto& v = views[l];
+      const bool inside = v && v->pixel.x() >= 0 && v->pixel.y() >= 0 && v->pixel.x() < source.image.width &&
+                          v->pixel.y() < source.image.height;
+      px[l] = inside ? int(v->pixel.x()) : -1;
+      py[l] = inside ? int(v->pixel.y()) : -1;
+      shown[l] = inside && px[l] < ids.width && py[l] < ids.height ? ids.at(px[l], py[l]) : 0;
     }
-    if (options.blend > 1 && options.resolution_weight > 0 && footprint > 0) {
-      const double own = pixel_footprint(*source.sensor, x, *p, line->toward_sensor, line->range);
-      c.resolution_penalty = std::isfinite(own) ? std::max(0.0, std::log(own / footprint)) : 0;
+    for (int l = 0; l < kLanes; ++l) {
+      if (px[l] < 0) continue;
+      const SurfacePoint& point = points[l];
+      const auto& line = views[l]->sight;
+      if (shown[l] != point.face + 1 && !sees(source, px[l], py[l], point.face, line.range, options)) continue;
+      // Built in place: a Candidate made on the stack and copied in stalled on its own stores.
+      Candidate& c = out[l].emplace_back();
+      c.source = s;
+      c.pixel = views[l]->pixel;
+      c.cos_orientation = point.normal.dot(line.toward_sensor);
+      c.cos_priority = point.toward_view.dot(line.toward_sensor);
+      c.range = line.range;
+      // A blend needs every candidate's test; a single source only the winner's (choose()).
+      if (options.neighbourhood && options.blend > 1) {
+        c.neighbourhood_ok = neighbourhood_sees(source, px[l], py[l], point.face, line.range, options);
+        c.neighbourhood_tested = true;
+      }
+      if (options.blend > 1 && options.resolution_weight > 0 && point.footprint > 0) {
+        const double own = pixel_footprint(*source.sensor, point.x, c.pixel, line.toward_sensor, line.range);
+        c.resolution_penalty = std::isfinite(own) ? std::max(0.0, std::log(own / point.footprint)) : 0;
+      }
     }
-    out.push_back(c);
   }
 }
 

@@ -61,11 +61,23 @@ struct Choice {
   std::uint8_t mask = 0;
 };
 
-// The point `x` on face `face` (normal facing the new view), seen from the new view along `toward_view`, with
-// `footprint` the new pixel's size there (scene units). Appends the sources that see it to `out`.
-void gather_candidates(const SourceSet& sources, const Eigen::Vector3d& x, std::uint32_t face,
-                       const Eigen::Vector3d& normal, const Eigen::Vector3d& toward_view, double footprint,
-                       const SelectionOptions& options, std::vector<Candidate>& out);
+// A surface point a render textures: where, on which face, its normal (facing the new view), the direction
+// toward the new view, and the new pixel's size there (scene units; NaN where the selection does not need it).
+struct SurfacePoint {
+  Eigen::Vector3d x = Eigen::Vector3d::Zero();
+  std::uint32_t face = 0;
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ(), toward_view = Eigen::Vector3d::UnitZ();
+  double footprint = NAN;
+};
+
+constexpr int kLanes = 16;  // the points of one ray packet
+using LaneCandidates = std::array<std::vector<Candidate>, kLanes>;
+
+// The sources that see each of up to 16 points (those marked in `wanted`), appended to out[lane] in source
+// order. Source by source: each sensor sees all the lanes in one call, and its item buffer is read for all of
+// them together, so that those reads (cache misses, mostly) overlap.
+void gather_candidates(const SourceSet& sources, const std::array<SurfacePoint, kLanes>& points,
+                       const std::array<bool, kLanes>& wanted, const SelectionOptions& options, LaneCandidates& out);
 
 // The source (or the blend) for the point on `face` that gave `candidates` (gather_candidates() with the same
 // sources and options); makes the neighbourhood tests gather_candidates() left to it.

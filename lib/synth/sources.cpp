@@ -22,17 +22,30 @@ namespace umbra::synth {
 
 namespace {
 
-// Bilinear interpolation of read(x, y) (one channel) at a pixel position, clamped at the border.
-template <typename Read>
-double bilinear_of(int width, int height, const Eigen::Vector2d& pixel, const Read& read) {
+// The offsets of a pixel's column and row in an interleaved image, clamped to the image.
+struct Taps {
+  std::size_t column[4], row[4];
+};
+
+// Bilinear interpolation of every channel at a pixel position, clamped at the border; value(stored) is a stored
+// value as float.
+template <typename T, typename Value>
+void bilinear_of(const Image<T>& im, const Eigen::Vector2d& pixel, const Value& value, double* out) {
+  const int width = im.width, height = im.height, channels = im.channels;
   const double fx = std::clamp(pixel.x() - 0.5, 0.0, double(width - 1));
   const double fy = std::clamp(pixel.y() - 0.5, 0.0, double(height - 1));
   const int x0 = int(fx), y0 = int(fy);
   const int x1 = std::min(x0 + 1, width - 1), y1 = std::min(y0 + 1, height - 1);
   const double tx = fx - x0, ty = fy - y0;
-  const double top = (1 - tx) * read(x0, y0) + tx * read(x1, y0);
-  const double bottom = (1 - tx) * read(x0, y1) + tx * read(x1, y1);
-  return (1 - ty) * top + ty * bottom;
+  const std::size_t stride = std::size_t(width) * channels;
+  const T* r0 = im.pixels.data() + y0 * stride;
+  const T* r1 = im.pixels.data() + y1 * stride;
+  const std::size_t c0 = std::size_t(x0) * channels, c1 = std::size_t(x1) * channels;
+  for (int c = 0; c < channels; ++c) {
+    const double top = (1 - tx) * value(r0[c0 + c]) + tx * value(r0[c1 + c]);
+    const double bottom = (1 - tx) * value(r1[c0 + c]) + tx * value(r1[c1 + c]);
+    out[c] = (1 - ty) * top + ty * bottom;
+  }
 }
 
 // Catmull-Rom's weights of the four pixels around a position t in [0, 1) past the second.
@@ -44,48 +57,57 @@ void catmull_rom_weights(double t, double w[4]) {
   w[3] = 0.5 * (t3 - t2);
 }
 
-template <typename Read>
-double bicubic_of(int width, int height, const Eigen::Vector2d& pixel, const Read& read) {
+// Catmull-Rom of every channel, the weights and clamped taps made once for all of them.
+template <typename T, typename Value>
+void bicubic_of(const Image<T>& im, const Eigen::Vector2d& pixel, const Value& value, double* out) {
+  const int width = im.width, height = im.height, channels = im.channels;
   const double fx = std::clamp(pixel.x() - 0.5, 0.0, double(width - 1));
   const double fy = std::clamp(pixel.y() - 0.5, 0.0, double(height - 1));
   const int x0 = int(fx), y0 = int(fy);
   double wx[4], wy[4];
   catmull_rom_weights(fx - x0, wx);
   catmull_rom_weights(fy - y0, wy);
-  int xs[4];
-  for (int i = 0; i < 4; ++i) xs[i] = std::clamp(x0 - 1 + i, 0, width - 1);
-  double v = 0;
-  for (int j = 0; j < 4; ++j) {
-    const int y = std::clamp(y0 - 1 + j, 0, height - 1);
-    double row = 0;
-    for (int i = 0; i < 4; ++i) row += wx[i] * read(xs[i], y);
-    v += wy[j] * row;
+  Taps t;
+  for (int i = 0; i < 4; ++i) {
+    t.column[i] = std::size_t(std::clamp(x0 - 1 + i, 0, width - 1)) * channels;
+    t.row[i] = std::size_t(std::clamp(y0 - 1 + i, 0, height - 1)) * width * channels;
   }
-  const int y1 = std::min(y0 + 1, height - 1);
-  const double a = read(xs[1], y0), b = read(xs[2], y0), d = read(xs[1], y1), e = read(xs[2], y1);
-  return std::clamp(v, std::min({a, b, d, e}), std::max({a, b, d, e}));
+  for (int c = 0; c < channels; ++c) {
+    const T* p = im.pixels.data() + c;
+    double v = 0;
+    for (int j = 0; j < 4; ++j) {
+      double row = 0;
+      for (int i = 0; i < 4; ++i) row += wx[i] * value(p[t.row[j] + t.column[i]]);
+      v += wy[j] * row;
+    }
+    // Clamped to the 2 x 2 nearest (rows y0 and min(y0 + 1, h - 1), columns x0 and min(x0 + 1, w - 1)).
+    const double a = value(p[t.row[1] + t.column[1]]), b = value(p[t.row[1] + t.column[2]]);
+    const double d = value(p[t.row[2] + t.column[1]]), e = value(p[t.row[2] + t.column[2]]);
+    out[c] = std::clamp(v, std::min({a, b, d, e}), std::max({a, b, d, e}));
+  }
 }
 
-// Calls sample(read) with a reader of channel c in the type the image holds: one test per lookup, not per pixel.
-template <typename Sample>
-double in_stored_type(const SourceImage& image, int c, const Sample& sample) {
+// Calls interpolate(image, value) with the image in the type it holds: one test per lookup, not per pixel.
+template <typename Interpolate>
+void in_stored_type(const SourceImage& image, const Interpolate& interpolate) {
   if (image.holds_bytes()) {
     const auto& table = kByteValues;
-    return sample([&](int x, int y) { return table[image.bytes.at(x, y, c)]; });
+    interpolate(image.bytes, [&](std::uint8_t b) { return table[b]; });
+  } else {
+    interpolate(image.floats, [](float v) { return v; });
   }
-  return sample([&](int x, int y) { return image.floats.at(x, y, c); });
 }
 
 }  // namespace
 
-float Source::bilinear(const Eigen::Vector2d& pixel, int c) const {
-  const double v = in_stored_type(image, c, [&](const auto& read) { return bilinear_of(image.width, image.height, pixel, read); });
-  return float(gain[c] * v + offset[c]);
-}
-
-float Source::bicubic(const Eigen::Vector2d& pixel, int c) const {
-  const double v = in_stored_type(image, c, [&](const auto& read) { return bicubic_of(image.width, image.height, pixel, read); });
-  return float(gain[c] * v + offset[c]);
+void Source::sample(const Eigen::Vector2d& pixel, Interpolation how, float* values) const {
+  std::array<double, 4> v{};
+  if (image.channels > int(v.size())) throw Error("source " + name + ": more than 4 channels");
+  in_stored_type(image, [&](const auto& im, const auto& value) {
+    if (how == Interpolation::Bicubic) bicubic_of(im, pixel, value, v.data());
+    else bilinear_of(im, pixel, value, v.data());
+  });
+  for (int c = 0; c < image.channels; ++c) values[c] = float(gain[c] * v[c] + offset[c]);
 }
 
 Interpolation parse_interpolation(const std::string& name) {
@@ -259,7 +281,7 @@ std::vector<float> face_centre_values(const std::vector<Source*>& sources, const
       for (int dy = -1; dy <= 1 && all; ++dy)
         for (int dx = -1; dx <= 1 && all; ++dx) all = s.buffer.ids.at(px + dx, py + dy) == f + 1;
       if (!all) continue;
-      for (int c = 0; c < channels; ++c) values[(k * n + i) * channels + c] = s.bilinear(*p, c);  // gain 1 here
+      s.sample(*p, Interpolation::Bilinear, &values[(k * n + i) * channels]);  // gain 1 here
     }
   });
   return values;

@@ -38,14 +38,10 @@ struct Source {
   std::vector<double> gain, offset;  // per channel: value' = gain·value + offset (identity without normalisation)
 
   float value(int x, int y, int c) const { return float(gain[c] * image.at(x, y, c) + offset[c]); }
-  // Bilinear interpolation at a pixel position (umbra's convention: the upper-left pixel's centre is 0.5, 0.5),
-  // clamped at the image border.
-  float bilinear(const Eigen::Vector2d& pixel, int c) const;
-  // Catmull-Rom over the 4 x 4 pixels around the position, clamped to the range of the 2 x 2 nearest.
-  float bicubic(const Eigen::Vector2d& pixel, int c) const;
-  float sample(const Eigen::Vector2d& pixel, int c, Interpolation how) const {
-    return how == Interpolation::Bicubic ? bicubic(pixel, c) : bilinear(pixel, c);
-  }
+  // Every channel at a pixel position (umbra's convention: the upper-left pixel's centre is 0.5, 0.5), clamped at
+  // the image border, into values[0, channels): bilinear, or Catmull-Rom over the 4 x 4 pixels around the
+  // position clamped to the range of the 2 x 2 nearest.
+  void sample(const Eigen::Vector2d& pixel, Interpolation how, float* values) const;
 };
 
 // The sources one render uses (a leave-one-out run renders each source's view from the others).

@@ -353,14 +353,20 @@ TEST_CASE("sources: bicubic reads a ramp exactly, never rings at a step and keep
     s.offset = {0.0};
     return s;
   };
+  const auto read = [](const synth::Source& s, Eigen::Vector2d p, synth::Interpolation how) {
+    float v[4];
+    s.sample(p, how, v);
+    return v[0];
+  };
+  const auto cubic = synth::Interpolation::Bicubic, linear = synth::Interpolation::Bilinear;
   const auto ramp = source_of(16, 16, [](double x, double y) { return 0.1 * x + 0.05 * y; });
   for (double x = 2.0; x < 13.0; x += 0.37)
-    for (double y = 2.0; y < 13.0; y += 0.41) REQUIRE(ramp.bicubic({x, y}, 0) == Approx(0.1 * x + 0.05 * y).margin(1e-5));
-  REQUIRE(ramp.bicubic({5.5, 7.5}, 0) == Approx(ramp.image.at(5, 7, 0)).margin(1e-6));
+    for (double y = 2.0; y < 13.0; y += 0.41) REQUIRE(read(ramp, {x, y}, cubic) == Approx(0.1 * x + 0.05 * y).margin(1e-5));
+  REQUIRE(read(ramp, {5.5, 7.5}, cubic) == Approx(ramp.image.at(5, 7, 0)).margin(1e-6));
 
   const auto step = source_of(16, 4, [](double x, double) { return x < 8 ? 0.0 : 1.0; });
   for (double x = 0.5; x < 15.5; x += 0.05) {
-    const float v = step.bicubic({x, 2.0}, 0);
+    const float v = read(step, {x, 2.0}, cubic);
     REQUIRE(v >= 0.0f);
     REQUIRE(v <= 1.0f);
   }
@@ -370,10 +376,47 @@ TEST_CASE("sources: bicubic reads a ramp exactly, never rings at a step and keep
   const auto fine = source_of(64, 4, wave);
   double cubic_error = 0, linear_error = 0;
   for (double x = 4.0; x < 60.0; x += 0.1) {
-    cubic_error += std::abs(fine.bicubic({x, 2.0}, 0) - wave(x, 0));
-    linear_error += std::abs(fine.bilinear({x, 2.0}, 0) - wave(x, 0));
+    cubic_error += std::abs(read(fine, {x, 2.0}, cubic) - wave(x, 0));
+    linear_error += std::abs(read(fine, {x, 2.0}, linear) - wave(x, 0));
   }
   REQUIRE(cubic_error < 0.6 * linear_error);
   REQUIRE(synth::parse_interpolation("bicubic") == synth::Interpolation::Bicubic);
   REQUIRE_THROWS_AS(synth::parse_interpolation("nearest"), Error);
+}
+
+TEST_CASE("sources: every channel read at once is each channel read alone, bytes or floats, with its transform", "[synth]") {
+  // Three channels of different content, and each as a one-channel source: one read of all must give each.
+  Image<std::uint8_t> rgb(23, 17, 3, 0);
+  for (int y = 0; y < rgb.height; ++y)
+    for (int x = 0; x < rgb.width; ++x)
+      for (int c = 0; c < 3; ++c) rgb.at(x, y, c) = std::uint8_t((37 * x + 91 * y * (c + 1) + 53 * c) % 256);
+  auto source = [](synth::SourceImage image, std::vector<double> gain, std::vector<double> offset) {
+    synth::Source s;
+    s.image = std::move(image);
+    s.gain = std::move(gain);
+    s.offset = std::move(offset);
+    return s;
+  };
+  const auto as_bytes = source(synth::SourceImage(rgb), {1.5, 0.8, 1.0}, {0.01, -0.02, 0.0});
+  const auto as_floats = source(synth::SourceImage(as_bytes.image.to_float()), as_bytes.gain, as_bytes.offset);
+  std::vector<synth::Source> alone;
+  for (int c = 0; c < 3; ++c) {
+    Image<std::uint8_t> one(rgb.width, rgb.height, 1, 0);
+    for (int y = 0; y < rgb.height; ++y)
+      for (int x = 0; x < rgb.width; ++x) one.at(x, y) = rgb.at(x, y, c);
+    alone.push_back(source(synth::SourceImage(one), {as_bytes.gain[c]}, {as_bytes.offset[c]}));
+  }
+  for (const auto how : {synth::Interpolation::Bilinear, synth::Interpolation::Bicubic})
+    for (const Eigen::Vector2d p : {Eigen::Vector2d(0.1, 0.2), Eigen::Vector2d(7.3, 9.8), Eigen::Vector2d(22.9, 16.99),
+                                    Eigen::Vector2d(1.5, 15.2), Eigen::Vector2d(12.0, 0.5)}) {
+      float all[4], all_floats[4];
+      as_bytes.sample(p, how, all);
+      as_floats.sample(p, how, all_floats);
+      for (int c = 0; c < 3; ++c) {
+        float one[4];
+        alone[std::size_t(c)].sample(p, how, one);
+        REQUIRE(all[c] == one[0]);        // the same to the bit
+        REQUIRE(all_floats[c] == all[c]);  // bytes read as OpenImageIO's floats
+      }
+    }
 }
