@@ -5,7 +5,7 @@
 // allocated 2 MiB-aligned and offered to the kernel as transparent huge pages (where the system allows it), and
 // elements are default-initialised: a raster that is about to be filled by a decoder or a file read is not
 // zeroed first. Code that needs a fill value passes it (Image's constructor does). Freed blocks of up to 32 MiB
-// are kept (128 MiB in all) for the next raster of their size.
+// are kept (128 MiB in all) for the next raster of their size. A raster can also be a file's pages (below).
 #include <cstddef>
 #include <new>
 #include <utility>
@@ -16,6 +16,17 @@ namespace pixel_memory {
 constexpr std::size_t kLargeBytes = std::size_t(2) << 20;  // below this ordinary operator new
 void* allocate_large(std::size_t bytes);  // throws std::bad_alloc
 void free_large(void* p, std::size_t bytes) noexcept;  // kept for reuse when small enough
+
+// A file's bytes as a raster's memory: the calling thread's next large allocation of exactly `bytes` becomes the
+// mapping of [offset, offset + bytes) of the open file `fd`, copy-on-write (writes to the raster stay in this
+// process; the file is never changed), its pages mapped at once. Reading a cache entry into fresh memory makes
+// the kernel zero every page first: on a virtual machine that was the largest part of loading the Sceaux
+// render's 0.5 GB of item buffers. False (and nothing pending) where the mapping is refused or the size is
+// below kLargeBytes: the caller then reads the bytes itself. The file must not be truncated while mapped (cache
+// entries are replaced by a rename, never rewritten in place).
+bool map_next_allocation(int fd, std::size_t offset, std::size_t bytes);
+// Whether the pending mapping was taken (it is dropped either way).
+bool take_back_pending_mapping() noexcept;
 }  // namespace pixel_memory
 
 template <typename T>

@@ -1,5 +1,6 @@
 #include "raycast/item_buffer_cache.hpp"
 
+#include <sys/stat.h>
 #include <xxhash.h>
 
 #include <array>
@@ -17,6 +18,7 @@
 #include "core/binary_file.hpp"
 #include "core/cache_entry.hpp"
 #include "core/error.hpp"
+#include "core/pixel_allocator.hpp"
 
 namespace umbra::raycast {
 
@@ -56,6 +58,19 @@ std::uint64_t payload_checksum(const ItemBuffer& b) {
   return Checksum64().add(b.ids.pixels.data(), b.ids.pixels.size()).add(b.depth.pixels.data(), b.depth.pixels.size()).digest();
 }
 
+// A width x height raster of T at `offset` in the file: its pages mapped where the system allows (see
+// pixel_memory::map_next_allocation), read otherwise.
+template <class T>
+bool read_raster(std::FILE* f, std::size_t offset, int width, int height, Image<T>& out) {
+  const std::size_t bytes = std::size_t(width) * height * sizeof(T);
+  if (pixel_memory::map_next_allocation(fileno(f), offset, bytes)) {
+    out = Image<T>::unfilled(width, height, 1);
+    if (pixel_memory::take_back_pending_mapping()) return true;
+  }
+  out = Image<T>::unfilled(width, height, 1);
+  return std::fseek(f, long(offset), SEEK_SET) == 0 && read_exactly(f, out.pixels.data(), bytes);
+}
+
 // The entry at `path` when it holds `key` for a width x height buffer; otherwise none, and `why` says why.
 std::optional<ItemBuffer> read_entry(const std::string& path, const ItemBufferKey& key, int width, int height,
                                      DepthKind kind, std::string& why) {
@@ -67,13 +82,15 @@ std::optional<ItemBuffer> read_entry(const std::string& path, const ItemBufferKe
     why = "its header is another buffer's (key, size or depth kind)";
     return std::nullopt;
   }
+  const std::size_t pixels = std::size_t(width) * height;
+  const std::size_t ids_at = sizeof(Header), depth_at = ids_at + pixels * sizeof(std::uint32_t);
+  const std::size_t sum_at = depth_at + pixels * sizeof(float);
+  struct stat file {};
   ItemBuffer b;
-  b.ids = Image<std::uint32_t>::unfilled(width, height, 1);
-  b.depth = Image<float>::unfilled(width, height, 1);
   std::uint64_t stored_sum = 0;
-  if (!read_exactly(f.get(), b.ids.pixels.data(), b.ids.pixels.size() * sizeof(std::uint32_t)) ||
-      !read_exactly(f.get(), b.depth.pixels.data(), b.depth.pixels.size() * sizeof(float)) ||
-      !read_exactly(f.get(), &stored_sum, sizeof stored_sum) || std::fgetc(f.get()) != EOF) {
+  if (fstat(fileno(f.get()), &file) != 0 || std::size_t(file.st_size) != sum_at + sizeof stored_sum ||
+      !read_raster(f.get(), ids_at, width, height, b.ids) || !read_raster(f.get(), depth_at, width, height, b.depth) ||
+      std::fseek(f.get(), long(sum_at), SEEK_SET) != 0 || !read_exactly(f.get(), &stored_sum, sizeof stored_sum)) {
     why = "truncated or too long";
     return std::nullopt;
   }
