@@ -191,6 +191,8 @@ Camera::Camera(Model model, int width, int height, std::vector<double> params)
   check_plausible(*info_, width_, height_, params_, lens);
   fx_ = lens.fx;
   fy_ = lens.fy;
+  inverse_fx_ = 1 / fx_;
+  inverse_fy_ = 1 / fy_;
   cx_ = lens.cx;
   cy_ = lens.cy;
   projection_ = lens.projection;

@@ -65,8 +65,10 @@ std::size_t cast_lanes(const Scene& scene, const sensor::Sensor& sensor, const s
   std::array<std::uint32_t, 16> faces;
   std::array<float, 16> distances;
   std::size_t without_ray = 0;
+  std::array<std::optional<sensor::WorldRay>, 16> cast;
+  sensor.rays(pixels.data(), used.data(), 16, cast.data());
   for (std::size_t l = 0; l < 16; ++l) {
-    const auto ray = used[l] ? sensor.ray(pixels[l]) : std::nullopt;
+    const auto& ray = cast[l];
     without_ray += used[l] && !ray;
     valid[l] = bool(ray);
     if (ray) rays[l] = *ray;

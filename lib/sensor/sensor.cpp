@@ -22,6 +22,10 @@ std::optional<FrontView> Sensor::front_view(const Eigen::Vector3d& x_world, cons
   return FrontView{*p, *line};
 }
 
+void Sensor::rays(const Eigen::Vector2d* pixels, const bool* wanted, int n, std::optional<WorldRay>* out) const {
+  for (int i = 0; i < n; ++i) out[i] = wanted[i] ? ray(pixels[i]) : std::nullopt;
+}
+
 void Sensor::front_views(const Eigen::Vector3d* x_world, const Eigen::Vector3d* normal, const bool* wanted, int n,
                          std::optional<FrontView>* out) const {
   for (int i = 0; i < n; ++i) out[i] = wanted[i] ? front_view(x_world[i], normal[i]) : std::nullopt;
@@ -35,10 +39,33 @@ CentralSensor::CentralSensor(camera::Camera camera, const Rigid3& cam_from_world
   centre_ = world_from_cam.translation;
 }
 
-std::optional<WorldRay> CentralSensor::ray(const Eigen::Vector2d& pixel) const {
+// The bodies of ray() and front_view(), inlined into their one-packet forms (a call a lane was a fifth of the
+// primary rays' time on a small scene).
+[[gnu::always_inline]] inline std::optional<WorldRay> CentralSensor::ray_of(const Eigen::Vector2d& pixel) const {
   const auto direction = camera_.ray(pixel);
   if (!direction) return std::nullopt;
   return WorldRay{centre_, world_from_cam_rotation_ * *direction};
+}
+
+[[gnu::always_inline]] inline std::optional<FrontView> CentralSensor::front_view_of(const Eigen::Vector3d& x_world,
+                                                                                   const Eigen::Vector3d& normal) const {
+  const Eigen::Vector3d back = centre_ - x_world;
+  const double range = back.norm();
+  if (!(range > 0)) return std::nullopt;
+  const Eigen::Vector3d toward = back / range;
+  if (!(normal.dot(toward) > 0)) return std::nullopt;
+  const auto p = camera_.project(cam_from_world_rotation_ * x_world + cam_from_world_.translation);
+  if (!p) return std::nullopt;
+  return FrontView{*p, SightLine{toward, range}};
+}
+
+std::optional<WorldRay> CentralSensor::ray(const Eigen::Vector2d& pixel) const { return ray_of(pixel); }
+
+void CentralSensor::rays(const Eigen::Vector2d* pixels, const bool* wanted, int n, std::optional<WorldRay>* out) const {
+  for (int i = 0; i < n; ++i) {
+    if (wanted[i]) out[i] = ray_of(pixels[i]);
+    else out[i].reset();
+  }
 }
 
 std::optional<Eigen::Vector2d> CentralSensor::project(const Eigen::Vector3d& x_world) const {
@@ -57,20 +84,15 @@ std::optional<SightLine> CentralSensor::sight(const Eigen::Vector3d& x_world, co
 }
 
 std::optional<FrontView> CentralSensor::front_view(const Eigen::Vector3d& x_world, const Eigen::Vector3d& normal) const {
-  const Eigen::Vector3d back = centre_ - x_world;
-  const double range = back.norm();
-  if (!(range > 0)) return std::nullopt;
-  const Eigen::Vector3d toward = back / range;
-  if (!(normal.dot(toward) > 0)) return std::nullopt;
-  const auto p = project(x_world);
-  if (!p) return std::nullopt;
-  return FrontView{*p, SightLine{toward, range}};
+  return front_view_of(x_world, normal);
 }
 
 void CentralSensor::front_views(const Eigen::Vector3d* x_world, const Eigen::Vector3d* normal, const bool* wanted,
                                 int n, std::optional<FrontView>* out) const {
-  // The class is final: these calls are direct, and the ideal lens's projection inline.
-  for (int i = 0; i < n; ++i) out[i] = wanted[i] ? CentralSensor::front_view(x_world[i], normal[i]) : std::nullopt;
+  for (int i = 0; i < n; ++i) {
+    if (wanted[i]) out[i] = front_view_of(x_world[i], normal[i]);
+    else out[i].reset();
+  }
 }
 
 RpcSensor::RpcSensor(camera::RpcCamera rpc, geo::Frame frame, Eigen::Vector2d image_shift)

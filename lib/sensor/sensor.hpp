@@ -39,6 +39,8 @@ class Sensor {
   virtual int height() const = 0;
   // The ray seen through a pixel position (umbra's convention), or nothing where the model has none.
   virtual std::optional<WorldRay> ray(const Eigen::Vector2d& pixel) const = 0;
+  // ray() of the n pixel positions marked in `wanted` into out (nothing for the others): one call per packet.
+  virtual void rays(const Eigen::Vector2d* pixels, const bool* wanted, int n, std::optional<WorldRay>* out) const;
   // The pixel a scene point images to, or nothing (behind, beyond a fold, outside an RPC's validity box).
   virtual std::optional<Eigen::Vector2d> project(const Eigen::Vector3d& x_world) const = 0;
   // The same, given a pixel near the answer (a neighbour's): sensors whose projection searches start from it.
@@ -65,6 +67,7 @@ class CentralSensor final : public Sensor {
   int width() const override { return camera_.width(); }
   int height() const override { return camera_.height(); }
   std::optional<WorldRay> ray(const Eigen::Vector2d& pixel) const override;
+  void rays(const Eigen::Vector2d* pixels, const bool* wanted, int n, std::optional<WorldRay>* out) const override;
   std::optional<Eigen::Vector2d> project(const Eigen::Vector3d& x_world) const override;
   std::optional<double> axial_depth(const WorldRay& ray, double range) const override;
   std::optional<SightLine> sight(const Eigen::Vector3d& x_world, const Eigen::Vector2d& pixel) const override;
@@ -76,6 +79,9 @@ class CentralSensor final : public Sensor {
   const Rigid3& cam_from_world() const { return cam_from_world_; }
 
  private:
+  std::optional<WorldRay> ray_of(const Eigen::Vector2d& pixel) const;
+  std::optional<FrontView> front_view_of(const Eigen::Vector3d& x_world, const Eigen::Vector3d& normal) const;
+
   camera::Camera camera_;
   Rigid3 cam_from_world_;
   // Its rotation as a matrix: 9 multiplications a point against the quaternion's 15 and more.

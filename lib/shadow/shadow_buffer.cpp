@@ -49,8 +49,13 @@ ShadowBuffer render_shadow_buffer(const raycast::Scene& scene, const sensor::Sen
       std::array<Eigen::Vector3d, 16> origins, directions, points, normals;
       std::array<bool, 16> valid{}, lit_side{}, blocked{};
       std::array<std::optional<raycast::Hit>, 16> hits;
+      std::array<Eigen::Vector2d, 16> pixels;
+      std::array<bool, 16> asked{};
+      std::array<std::optional<sensor::WorldRay>, 16> rays;
+      for (int l = 0; l < 16; ++l) pixels[l] = {x0 + l + 0.5, y + 0.5}, asked[l] = wanted(x0 + l, y);
+      sensor.rays(pixels.data(), asked.data(), 16, rays.data());
       for (int l = 0; l < 16; ++l) {
-        const auto ray = wanted(x0 + l, y) ? sensor.ray({x0 + l + 0.5, y + 0.5}) : std::nullopt;
+        const auto& ray = rays[l];
         valid[l] = bool(ray);
         origins[l] = ray ? ray->origin : Eigen::Vector3d::Zero();
         directions[l] = ray ? ray->direction : Eigen::Vector3d::UnitZ();

@@ -97,8 +97,13 @@ class Evaluator {
       std::array<Eigen::Vector3d, kLanes> origins, directions;
       std::array<bool, kLanes> valid{}, hit{}, toward_sun{}, blocked{};
       std::array<std::optional<raycast::Hit>, kLanes> hits;
+      std::array<bool, kLanes> asked{};
+      std::array<Eigen::Vector2d, kLanes> at_pixels;
+      std::array<std::optional<sensor::WorldRay>, kLanes> rays;
+      for (std::size_t l = 0; l < kLanes; ++l) asked[l] = l < lanes, at_pixels[l] = pixels[base + std::min(l, lanes - 1)];
+      target_.rays(at_pixels.data(), asked.data(), kLanes, rays.data());
       for (std::size_t l = 0; l < kLanes; ++l) {
-        const auto ray = l < lanes ? target_.ray(pixels[base + l]) : std::nullopt;
+        const auto& ray = rays[l];
         valid[l] = bool(ray);
         origins[l] = ray ? ray->origin : Eigen::Vector3d::Zero();
         directions[l] = ray ? ray->direction : Eigen::Vector3d::UnitZ();

@@ -56,9 +56,10 @@ constexpr int kMaxBlend = 8;
 
 struct Choice {
   int count = 0;  // 0: no source sees the point
-  std::array<int, kMaxBlend> candidate{};  // indices into the candidate list
-  std::array<double, kMaxBlend> weight{};  // sum to 1; the first is the largest
   std::uint8_t mask = 0;
+  // The first `count` entries are set, the rest left as they are: a render makes a Choice for every sample.
+  std::array<int, kMaxBlend> candidate;  // indices into the candidate list
+  std::array<double, kMaxBlend> weight;  // sum to 1; the first is the largest
 };
 
 // A surface point a render textures: where, on which face, its normal (facing the new view), the direction

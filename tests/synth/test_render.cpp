@@ -407,7 +407,7 @@ TEST_CASE("sources: every channel read at once is each channel read alone, bytes
     alone.push_back(source(synth::SourceImage(one), {as_bytes.gain[c]}, {as_bytes.offset[c]}));
   }
   for (const auto how : {synth::Interpolation::Bilinear, synth::Interpolation::Bicubic})
-    for (const Eigen::Vector2d p : {Eigen::Vector2d(0.1, 0.2), Eigen::Vector2d(7.3, 9.8), Eigen::Vector2d(22.9, 16.99),
+    for (const Eigen::Vector2d& p : {Eigen::Vector2d(0.1, 0.2), Eigen::Vector2d(7.3, 9.8), Eigen::Vector2d(22.9, 16.99),
                                     Eigen::Vector2d(1.5, 15.2), Eigen::Vector2d(12.0, 0.5)}) {
       float all[4], all_floats[4];
       as_bytes.sample(p, how, all);
