@@ -145,17 +145,37 @@ struct FaceSums {
   std::vector<std::uint32_t> counts;
 };
 
+// The values of every pixel that shows a face added to its sums, in pixel order: Source::value's arithmetic with
+// the stored type's test, the gains and the indexing taken out of the loop (a Sceaux source is 6 Mpixels).
+template <typename T, typename Value>
+void add_face_values(const Image<T>& image, const Image<std::uint32_t>& ids, const double* gain,
+                     const double* offset, const Value& value, FaceSums& out) {
+  const int channels = image.channels;
+  const T* pixel = image.pixels.data();
+  const std::uint32_t* id = ids.pixels.data();
+  for (std::size_t i = 0, n = ids.pixels.size(); i < n; ++i, pixel += channels) {
+    if (id[i] == 0) continue;
+    double* sum = &out.sums[std::size_t(id[i] - 1) * channels];
+    for (int c = 0; c < channels; ++c) sum[c] += float(gain[c] * value(pixel[c]) + offset[c]);
+    ++out.counts[id[i] - 1];
+  }
+}
+
 FaceSums face_sums(const Source& source, std::size_t faces) {
   const int channels = source.image.channels;
   FaceSums out{std::vector<double>(faces * channels, 0.0), std::vector<std::uint32_t>(faces, 0)};
   const auto& ids = source.buffer.ids;
-  for (int y = 0; y < ids.height; ++y)
-    for (int x = 0; x < ids.width; ++x) {
-      const std::uint32_t id = ids.at(x, y);
-      if (id == 0) continue;
-      for (int c = 0; c < channels; ++c) out.sums[std::size_t(id - 1) * channels + c] += source.value(x, y, c);
-      ++out.counts[id - 1];
-    }
+  if (ids.width != source.image.width || ids.height != source.image.height)
+    throw Error("source " + source.name + ": its item buffer is " + std::to_string(ids.width) + " x " +
+                std::to_string(ids.height) + ", its image " + std::to_string(source.image.width) + " x " +
+                std::to_string(source.image.height));
+  if (source.image.holds_bytes()) {
+    const auto& table = kByteValues;
+    add_face_values(source.image.bytes, ids, source.gain.data(), source.offset.data(),
+                    [&](std::uint8_t b) { return table[b]; }, out);
+  } else {
+    add_face_values(source.image.floats, ids, source.gain.data(), source.offset.data(), [](float v) { return v; }, out);
+  }
   return out;
 }
 
