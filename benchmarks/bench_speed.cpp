@@ -193,7 +193,7 @@ class SpeedRun {
           r.reference_rays = double(loop_->shadow_buffer(reference_target_, shading_, lit) + lit.size());
         });
     r.pixels = double(target_->width()) * target_->height();
-    r.output_bytes = r.pixels * (4 + 4 + 4 + 4 + 1);
+    r.output_bytes = r.pixels * (4 + 4 + 4 + 4 + 4 + 1);  // ids, depth, three cosines, the mask
     r.peak_mb = peak_memory_mb();
     return r;
   }
