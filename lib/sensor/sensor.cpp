@@ -39,8 +39,7 @@ CentralSensor::CentralSensor(camera::Camera camera, const Rigid3& cam_from_world
   centre_ = world_from_cam.translation;
 }
 
-// The bodies of ray() and front_view(), inlined into their one-packet forms (a call a lane was a fifth of the
-// primary rays' time on a small scene).
+// The bodies of ray() and front_view(), inlined into their one-packet forms: one virtual call a packet.
 [[gnu::always_inline]] inline std::optional<WorldRay> CentralSensor::ray_of(const Eigen::Vector2d& pixel) const {
   const auto direction = camera_.ray(pixel);
   if (!direction) return std::nullopt;

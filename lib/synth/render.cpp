@@ -95,13 +95,12 @@ class Evaluator {
     for (std::size_t base = 0; base < n; base += kLanes) {
       const std::size_t lanes = std::min<std::size_t>(kLanes, n - base);
       std::array<Eigen::Vector3d, kLanes> origins, directions;
-      std::array<bool, kLanes> valid{}, hit{}, toward_sun{}, blocked{};
-      std::array<std::optional<raycast::Hit>, kLanes> hits;
-      std::array<bool, kLanes> asked{};
-      std::array<Eigen::Vector2d, kLanes> at_pixels;
+      std::array<bool, kLanes> asked{}, valid{}, hit{}, toward_sun{}, blocked{};
+      std::array<Eigen::Vector2d, kLanes> lane_pixels;
       std::array<std::optional<sensor::WorldRay>, kLanes> rays;
-      for (std::size_t l = 0; l < kLanes; ++l) asked[l] = l < lanes, at_pixels[l] = pixels[base + std::min(l, lanes - 1)];
-      target_.rays(at_pixels.data(), asked.data(), kLanes, rays.data());
+      std::array<std::optional<raycast::Hit>, kLanes> hits;
+      for (std::size_t l = 0; l < lanes; ++l) asked[l] = true, lane_pixels[l] = pixels[base + l];
+      target_.rays(lane_pixels.data(), asked.data(), kLanes, rays.data());
       for (std::size_t l = 0; l < kLanes; ++l) {
         const auto& ray = rays[l];
         valid[l] = bool(ray);

@@ -51,7 +51,7 @@ void gather_candidates(const SourceSet& sources, const std::array<SurfacePoint, 
     const Source& source = *sources[s];
     source.sensor->front_views(xs.data(), normals.data(), wanted.data(), kLanes, views.data());  // none: the back
     const auto& ids = source.buffer.ids;
-    // The item buffer's pixels first, all lanes' loads issued together; the tests after.
+    // The item buffer's pixel under each lane first, the tests after.
     std::array<std::uint32_t, kLanes> shown;
     std::array<int, kLanes> px, py;
     for (int l = 0; l < kLanes; ++l) {

@@ -75,8 +75,7 @@ constexpr int kLanes = 16;  // the points of one ray packet
 using LaneCandidates = std::array<std::vector<Candidate>, kLanes>;
 
 // The sources that see each of up to 16 points (those marked in `wanted`), appended to out[lane] in source
-// order. Source by source: each sensor sees all the lanes in one call, and its item buffer is read for all of
-// them together, so that those reads (cache misses, mostly) overlap.
+// order. Source by source: each sensor sees all the lanes in one call, then its item buffer is read for them.
 void gather_candidates(const SourceSet& sources, const std::array<SurfacePoint, kLanes>& points,
                        const std::array<bool, kLanes>& wanted, const SelectionOptions& options, LaneCandidates& out);
 
