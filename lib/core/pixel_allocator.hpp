@@ -19,7 +19,7 @@ void free_large(void* p, std::size_t bytes) noexcept;  // kept for reuse when sm
 
 // A file's bytes as a raster's memory: the calling thread's next large allocation of exactly `bytes` becomes the
 // mapping of [offset, offset + bytes) of the open file `fd`, copy-on-write (writes to the raster stay in this
-// process; the file is never changed), its pages mapped at once. Reading a cache entry into fresh memory makes
+// process; the file is never changed), its pages read ahead and mapped as they are touched. Reading a cache entry into fresh memory makes
 // the kernel zero every page first: on a virtual machine that was the largest part of loading the Sceaux
 // render's 0.5 GB of item buffers. False (and nothing pending) where the mapping is refused or the size is
 // below kLargeBytes: the caller then reads the bytes itself. The file must not be truncated while mapped (cache

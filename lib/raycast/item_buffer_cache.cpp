@@ -63,11 +63,9 @@ std::uint64_t payload_checksum(const ItemBuffer& b) {
 template <class T>
 bool read_raster(std::FILE* f, std::size_t offset, int width, int height, Image<T>& out) {
   const std::size_t bytes = std::size_t(width) * height * sizeof(T);
-  if (pixel_memory::map_next_allocation(fileno(f), offset, bytes)) {
-    out = Image<T>::unfilled(width, height, 1);
-    if (pixel_memory::take_back_pending_mapping()) return true;
-  }
+  const bool mapped = pixel_memory::map_next_allocation(fileno(f), offset, bytes);
   out = Image<T>::unfilled(width, height, 1);
+  if (mapped && pixel_memory::take_back_pending_mapping()) return true;
   return std::fseek(f, long(offset), SEEK_SET) == 0 && read_exactly(f, out.pixels.data(), bytes);
 }
 

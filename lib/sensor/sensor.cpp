@@ -53,7 +53,7 @@ CentralSensor::CentralSensor(camera::Camera camera, const Rigid3& cam_from_world
   if (!(range > 0)) return std::nullopt;
   const Eigen::Vector3d toward = back / range;
   if (!(normal.dot(toward) > 0)) return std::nullopt;
-  const auto p = camera_.project(cam_from_world_rotation_ * x_world + cam_from_world_.translation);
+  const auto p = camera_.project(in_camera(x_world));
   if (!p) return std::nullopt;
   return FrontView{*p, SightLine{toward, range}};
 }
@@ -68,7 +68,7 @@ void CentralSensor::rays(const Eigen::Vector2d* pixels, const bool* wanted, int 
 }
 
 std::optional<Eigen::Vector2d> CentralSensor::project(const Eigen::Vector3d& x_world) const {
-  return camera_.project(cam_from_world_rotation_ * x_world + cam_from_world_.translation);
+  return camera_.project(in_camera(x_world));
 }
 
 std::optional<double> CentralSensor::axial_depth(const WorldRay& ray, double range) const {

@@ -79,6 +79,9 @@ class CentralSensor final : public Sensor {
   const Rigid3& cam_from_world() const { return cam_from_world_; }
 
  private:
+  Eigen::Vector3d in_camera(const Eigen::Vector3d& x_world) const {
+    return cam_from_world_rotation_ * x_world + cam_from_world_.translation;
+  }
   std::optional<WorldRay> ray_of(const Eigen::Vector2d& pixel) const;
   std::optional<FrontView> front_view_of(const Eigen::Vector3d& x_world, const Eigen::Vector3d& normal) const;
 

@@ -22,11 +22,6 @@ namespace umbra::synth {
 
 namespace {
 
-// The offsets of a pixel's column and row in an interleaved image, clamped to the image.
-struct Taps {
-  std::size_t column[4], row[4];
-};
-
 // Bilinear interpolation of every channel at a pixel position, clamped at the border; value(stored) is a stored
 // value as float.
 template <typename T, typename Value>
@@ -67,34 +62,35 @@ void bicubic_of(const Image<T>& im, const Eigen::Vector2d& pixel, const Value& v
   double wx[4], wy[4];
   catmull_rom_weights(fx - x0, wx);
   catmull_rom_weights(fy - y0, wy);
-  Taps t;
+  std::size_t column[4], row[4];  // the taps' offsets in the interleaved pixels, clamped to the image
   for (int i = 0; i < 4; ++i) {
-    t.column[i] = std::size_t(std::clamp(x0 - 1 + i, 0, width - 1)) * channels;
-    t.row[i] = std::size_t(std::clamp(y0 - 1 + i, 0, height - 1)) * width * channels;
+    column[i] = std::size_t(std::clamp(x0 - 1 + i, 0, width - 1)) * channels;
+    row[i] = std::size_t(std::clamp(y0 - 1 + i, 0, height - 1)) * width * channels;
   }
   for (int c = 0; c < channels; ++c) {
     const T* p = im.pixels.data() + c;
     double v = 0;
     for (int j = 0; j < 4; ++j) {
-      double row = 0;
-      for (int i = 0; i < 4; ++i) row += wx[i] * value(p[t.row[j] + t.column[i]]);
-      v += wy[j] * row;
+      double along = 0;
+      for (int i = 0; i < 4; ++i) along += wx[i] * value(p[row[j] + column[i]]);
+      v += wy[j] * along;
     }
     // Clamped to the 2 x 2 nearest (rows y0 and min(y0 + 1, h - 1), columns x0 and min(x0 + 1, w - 1)).
-    const double a = value(p[t.row[1] + t.column[1]]), b = value(p[t.row[1] + t.column[2]]);
-    const double d = value(p[t.row[2] + t.column[1]]), e = value(p[t.row[2] + t.column[2]]);
+    const double a = value(p[row[1] + column[1]]), b = value(p[row[1] + column[2]]);
+    const double d = value(p[row[2] + column[1]]), e = value(p[row[2] + column[2]]);
     out[c] = std::clamp(v, std::min({a, b, d, e}), std::max({a, b, d, e}));
   }
 }
 
-// Calls interpolate(image, value) with the image in the type it holds: one test per lookup, not per pixel.
-template <typename Interpolate>
-void in_stored_type(const SourceImage& image, const Interpolate& interpolate) {
+// Calls use(image, value) with the image in the type it holds and value(stored) its float: one test per
+// lookup or scan, not per pixel.
+template <typename Use>
+void in_stored_type(const SourceImage& image, const Use& use) {
   if (image.holds_bytes()) {
     const auto& table = kByteValues;
-    interpolate(image.bytes, [&](std::uint8_t b) { return table[b]; });
+    use(image.bytes, [&](std::uint8_t b) { return table[b]; });
   } else {
-    interpolate(image.floats, [](float v) { return v; });
+    use(image.floats, [](float v) { return v; });
   }
 }
 
@@ -145,8 +141,8 @@ struct FaceSums {
   std::vector<std::uint32_t> counts;
 };
 
-// The values of every pixel that shows a face added to its sums, in pixel order: Source::value's arithmetic with
-// the stored type's test, the gains and the indexing taken out of the loop (a Sceaux source is 6 Mpixels).
+// The values of every pixel that shows a face (gain·value + offset, as float) added to its sums, in pixel order,
+// with the stored type's test, the gains and the indexing out of the loop (a Sceaux source is 6 Mpixels).
 template <typename T, typename Value>
 void add_face_values(const Image<T>& image, const Image<std::uint32_t>& ids, const double* gain,
                      const double* offset, const Value& value, FaceSums& out) {
@@ -169,13 +165,9 @@ FaceSums face_sums(const Source& source, std::size_t faces) {
     throw Error("source " + source.name + ": its item buffer is " + std::to_string(ids.width) + " x " +
                 std::to_string(ids.height) + ", its image " + std::to_string(source.image.width) + " x " +
                 std::to_string(source.image.height));
-  if (source.image.holds_bytes()) {
-    const auto& table = kByteValues;
-    add_face_values(source.image.bytes, ids, source.gain.data(), source.offset.data(),
-                    [&](std::uint8_t b) { return table[b]; }, out);
-  } else {
-    add_face_values(source.image.floats, ids, source.gain.data(), source.offset.data(), [](float v) { return v; }, out);
-  }
+  in_stored_type(source.image, [&](const auto& image, const auto& value) {
+    add_face_values(image, ids, source.gain.data(), source.offset.data(), value, out);
+  });
   return out;
 }
 

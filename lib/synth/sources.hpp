@@ -37,7 +37,6 @@ struct Source {
   std::string buffer_origin = "cast";
   std::vector<double> gain, offset;  // per channel: value' = gain·value + offset (identity without normalisation)
 
-  float value(int x, int y, int c) const { return float(gain[c] * image.at(x, y, c) + offset[c]); }
   // Every channel at a pixel position (umbra's convention: the upper-left pixel's centre is 0.5, 0.5), clamped at
   // the image border, into values[0, channels): bilinear, or Catmull-Rom over the 4 x 4 pixels around the
   // position clamped to the range of the 2 x 2 nearest.
