@@ -9,7 +9,7 @@ function(umbra_library name)
 endfunction()
 
 umbra_library(core
-  SOURCES core/error.cpp core/atomic_file.cpp core/output_names.cpp core/memory_budget.cpp core/progress.cpp core/json_reader.cpp core/mask.cpp
+  SOURCES core/error.cpp core/atomic_file.cpp core/output_names.cpp core/input_files.cpp core/memory_budget.cpp core/progress.cpp core/json_reader.cpp core/mask.cpp
           core/binary_file.cpp core/pixel_allocator.cpp
   DEPS Eigen3::Eigen nlohmann_json::nlohmann_json TBB::tbb PkgConfig::XXHASH)
 umbra_library(geo
@@ -20,8 +20,8 @@ umbra_library(camera
   SOURCES camera/distortion.cpp camera/camera.cpp camera/rpc.cpp camera/focal_plane.cpp
   DEPS umbra_core)
 umbra_library(io
-  SOURCES io/colmap_model.cpp io/colmap_binary.cpp io/colmap_text.cpp io/reprojection.cpp io/views.cpp io/image.cpp
-  DEPS umbra_camera OpenImageIO::OpenImageIO)
+  SOURCES io/colmap_model.cpp io/colmap_binary.cpp io/colmap_text.cpp io/reprojection.cpp io/views.cpp io/image.cpp io/tiff_writer.cpp
+  DEPS umbra_camera OpenImageIO::OpenImageIO TIFF::TIFF)
 umbra_library(mesh
   SOURCES mesh/mesh.cpp mesh/mesh_file_check.cpp mesh/mesh_import.cpp mesh/mesh_repair.cpp mesh/mesh_export.cpp mesh/mesh_support.cpp mesh/shapes.cpp
   DEPS umbra_core OpenMeshCore CGAL::CGAL TBB::tbb)

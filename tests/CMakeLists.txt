@@ -76,6 +76,8 @@ add_test(NAME faults
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/extreme/test_faults.sh ${CMAKE_BINARY_DIR} ${CMAKE_BINARY_DIR}/test-scratch/faults ${CMAKE_SOURCE_DIR})
 add_test(NAME hostile_inputs
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/extreme/test_hostile_inputs.sh ${CMAKE_BINARY_DIR} ${CMAKE_BINARY_DIR}/test-scratch/hostile)
+add_test(NAME output_safety
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/extreme/test_output_safety.sh ${CMAKE_BINARY_DIR} ${CMAKE_BINARY_DIR}/test-scratch/output-safety)
 
 # The fuzz harnesses (tests/fuzz): under libFuzzer in the fuzz build (make fuzz); in every other build each one
 # replays its corpus and the inputs that once broke it (regressions), as a test.

@@ -116,7 +116,7 @@ int main(int argc, char** argv) {
   cli::add_sky_cache(app, rounds.sky_cache);
   app.add_option("--ground", ground, "object id of the ground for --check");
   app.add_option("--object", object, "object id whose shaded and sunlit faces --check compares");
-  app.outputs({"--out-dir"});
+  app.output_folders({"--out-dir"});
   return app.run(argc, argv, [&] {
     const auto frame = scene.read_frame();
     light::LightModel model = light::LightModel::read(light_path);
@@ -132,6 +132,10 @@ int main(int argc, char** argv) {
       bool linearize = false;
       images.push_back(io::read_image_linear(view.image, encoding, &linearize));
       linearized.push_back(linearize);
+      const std::size_t light_channels = model.channels.size();
+      if (light_channels != 1 && light_channels != std::size_t(images.back().channels))
+        fail(light_path, "", "has " + std::to_string(light_channels) + " channels, the image " + view.image + " " +
+                                 std::to_string(images.back().channels) + ": fit the light on images like these");
       sensors.push_back(sensor::make_sensor(view, frame));
       if (scene.toward_sun_for(view, frame).dot(toward_sun) < std::cos(M_PI / 180))
         fail(scene.views_path, view.name, "its sun is more than 1 degree from " + views.front().name +

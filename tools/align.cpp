@@ -45,7 +45,8 @@ int main(int argc, char** argv) {
       ->delimiter(',')->needs(adjust);
   app.add_option("--max-rounds", options.bundle.max_rounds, "with --adjust: bound on the association rounds")
       ->check(cli::Range(1, 100))->needs(adjust);
-  app.outputs({"-o", "--report", "--model-out"});
+  app.outputs({"-o", "--report"});
+  app.output_folders({"--model-out"});
   app.input_folder("MODEL_DIR");
   return app.run(argc, argv, [&] {
     options.alignment.similarity = !rigid;

@@ -14,7 +14,7 @@ int main(int argc, char** argv) {
   std::string settings_path, out_dir;
   app.add_option("--settings", settings_path, "the settings file (JSON; docs/datasets.md)")->required();
   app.add_option("--out-dir", out_dir, "the dataset's folder")->required();
-  app.outputs({"--out-dir"});
+  app.output_folders({"--out-dir"});
   return app.run(argc, argv, [&] {
     const auto settings = dataset::read_settings(settings_path);
     const auto layout = dataset::write_layout(settings, out_dir);

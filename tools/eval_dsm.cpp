@@ -73,10 +73,14 @@ int main(int argc, char** argv) {
     Image<std::uint32_t> objects;
     if (!objects_path.empty()) {
       check_same_grid(objects_path, geo::read_geotiff_info(objects_path).grid, reference_path, reference_info.grid);
-      const Image<float> ids = io::read_image_float(objects_path);
-      objects = Image<std::uint32_t>(ids.width, ids.height, 1, 0);
-      for (std::size_t i = 0; i < ids.pixels.size(); ++i)
-        objects.pixels[i] = std::isfinite(ids.pixels[i]) && ids.pixels[i] > 0 ? std::uint32_t(std::lround(ids.pixels[i])) : 0;
+      if (io::integer_bits(objects_path) == 32) {
+        objects = io::read_image_u32(objects_path);
+      } else {  // written before the layer was uint32: float ids, NaN or nodata where no model
+        const Image<float> ids = io::read_image_values(objects_path);
+        objects = Image<std::uint32_t>(ids.width, ids.height, 1, 0);
+        for (std::size_t i = 0; i < ids.pixels.size(); ++i)
+          objects.pixels[i] = std::isfinite(ids.pixels[i]) && ids.pixels[i] > 0 ? std::uint32_t(std::lround(ids.pixels[i])) : 0;
+      }
     }
     const std::vector<std::string> names = mesh_path.empty() ? std::vector<std::string>() : mesh::read_mesh(mesh_path).object_names;
     const auto score = eval::score_dsm(reference, estimate, objects, options);

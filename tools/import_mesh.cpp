@@ -36,6 +36,9 @@ int main(int argc, char** argv) {
     umbra::mesh::TriangleMesh mesh = umbra::mesh::read_mesh(input, &imported);
     nlohmann::json report = {{"input", input}, {"import", imported.to_json()}};
     if (!no_repair) report["repair"] = umbra::mesh::repair_mesh(mesh).to_json();
+    if (mesh.num_faces() == 0)
+      umbra::fail(input, "", "no face is left after the repair: every one of the " + std::to_string(imported.triangles) +
+                                 " triangles is degenerate (zero area) or a duplicate");
     if (!support_model.empty()) {
       const auto model = umbra::io::read_colmap_model(support_model);
       std::vector<Eigen::Vector3d> points;

@@ -7,6 +7,7 @@
 #include "common/tool_app.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/memory_budget.hpp"
 #include "core/progress.hpp"
 #include "geo/geotiff.hpp"
 #include "io/image.hpp"
@@ -69,7 +70,8 @@ int main(int argc, char** argv) {
   app.add_option("--overlay", overlay_path, "PNG of the photo with the model's boundaries (needs --view)")->needs(view_option);
   app.add_flag("--overlays", overlays, "write OUT_DIR/NAME.overlay.png for every view (the edges --register scores)");
   app.add_flag("--no-packets", no_packets, "trace one ray at a time (benchmark baseline)");
-  app.outputs({"--out-dir", "--overlay"});
+  app.outputs({"--overlay"});
+  app.output_folders({"--out-dir"});
   return app.run(argc, argv, [&] {
     if (!overlay_path.empty() && scene.view_names.size() != 1) throw UsageError("--overlay needs exactly one --view");
     const auto views = scene.read_views();
@@ -82,6 +84,9 @@ int main(int argc, char** argv) {
     buffer_options.packets = !no_packets;
     score_options.score = score == "ncc" ? registration::Score::Ncc : registration::Score::Oriented;
     score_options.up = scene.given_up();
+    if (box.size() == 4 && !(box[0] < box[2] && box[1] < box[3]))
+      throw UsageError("--boundary-box " + std::to_string(box[0]) + " " + std::to_string(box[1]) + " " +
+                       std::to_string(box[2]) + " " + std::to_string(box[3]) + ": expected X0 < X1 and Y0 < Y1");
     if (box.size() == 4) score_options.box = std::array<int, 4>{box[0], box[1], box[2], box[3]};
     const auto scored = registration::boundaries_of_kind(boundary, score_options.kinds, score_options.up);
     const bool wants_overlay = overlays || !overlay_path.empty();
@@ -97,10 +102,21 @@ int main(int argc, char** argv) {
       files.claim(names, files.depth());
       if (wants_overlay) files.claim(names, overlay_path.empty() ? files.overlay() : overlay_path);
     }
+    // Every view's sensor (its sensor and platform files checked) and photo before the first file is written.
+    std::vector<std::unique_ptr<sensor::Sensor>> sensors;
+    for (const auto& view : views) {
+      sensors.push_back(sensor::make_sensor(view, frame));
+      check_memory(double(view.width()) * view.height() * 8, scene.views_path + ": view '" + view.name + "': a " +
+                                                                std::to_string(view.width()) + " x " +
+                                                                std::to_string(view.height()) + " item buffer");
+      if ((do_register || wants_overlay) && view.image.empty())
+        fail(scene.views_path, view.name, "the view has no image to compare with");
+    }
     create_folders(out_dir);
     Progress progress("item buffers", views.size(), "views");
-    for (const auto& view : views) {
-      const auto sensor = sensor::make_sensor(view, frame);
+    for (std::size_t v = 0; v < views.size(); ++v) {
+      const io::View& view = views[v];
+      const auto& sensor = sensors[v];
       const raycast::ItemBuffer buffer = raycast::render_item_buffer(*loaded->scene, *sensor, buffer_options);
       const io::ViewFiles files(out_dir, view.name);
       files.create_folder();
@@ -112,8 +128,6 @@ int main(int argc, char** argv) {
                              {"pixels_refined", buffer.pixels_refined}, {"rays", buffer.rays}, {"seconds", buffer.seconds},
                              {"visible_fraction", double(visible) / double(buffer.ids.pixels.size())},
                              {"pixels_without_ray", buffer.pixels_without_ray}};
-      if ((do_register || wants_overlay) && view.image.empty())
-        fail(scene.views_path, view.name, "the view has no image to compare with");
       // Under a known sun the image's edges are where the model's shading changes (register/predicted_edges.hpp).
       std::optional<Image<float>> predicted;
       if (do_register || wants_overlay)

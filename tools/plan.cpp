@@ -138,7 +138,7 @@ int main(int argc, char** argv) {
   scene.add_mesh(app, false, "the model: the default target is its bounds' centre; a survey's area its bounds");
   block->add_option("--area", o.area, "ground rectangle x0 y0 x1 y1 (scene frame, z up)")->expected(4);
   block->add_option("--ground", o.block.ground_z, "the ground's z with --area (overlaps hold there)");
-  block->add_option("--flying-height", o.block.height, "above the ground")->check(cli::PositiveNumber)->required();
+  block->add_option("--flying-height", o.block.height, "above the ground (0.1 m to 1000 km)")->check(cli::Range(0.1, 1e6))->required();
   block->add_option("--forward-overlap", o.block.forward_overlap, "along each line (share of the footprint)")->check(cli::Range(0.0, 0.95));
   block->add_option("--side-overlap", o.block.side_overlap, "between lines (share of the footprint)")->check(cli::Range(0.0, 0.95));
   block->add_option("--heading", o.block.heading_deg, "direction of the first line, degrees clockwise from +y");

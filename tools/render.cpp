@@ -1,5 +1,7 @@
 // umbra-render: a new view of the real scene, textured from the real images, under their light or a new sun,
 // with ground truth beside it (synth/render_job.hpp).
+#include <filesystem>
+
 #include "common/selection_options.hpp"
 #include "common/scene_options.hpp"
 #include "common/tool_app.hpp"
@@ -107,7 +109,8 @@ int main(int argc, char** argv) {
   app.add_option("--compare", job.compare_with, "compare with this real view's image where other images see the scene")->excludes(loo);
   app.add_flag("--stats", job.stats, "time and memory per stage in the JSON report");
   app.add_option("--background", job.render.background, "value where no model is seen");
-  app.outputs({"-o", "--out-dir", "--transforms"});
+  app.outputs({"-o", "--transforms"});
+  app.output_folders({"--out-dir"});
   return app.run(argc, argv, [&] {
     job.real_views_path = scene.views_path;
     job.real = io::read_views(scene.views_path);
@@ -119,6 +122,11 @@ int main(int argc, char** argv) {
       job.sequence_dir = job.leave_one_out_dir;
     } else if (!leave_one_out) {
       if (job.output.empty()) throw UsageError("where to write the image: -o FILE");
+      const std::string ext = std::filesystem::path(job.output).extension().string();
+      if (ext != ".png" && ext != ".tif" && ext != ".tiff" && ext != ".exr" && ext != ".PNG" && ext != ".TIF" &&
+          ext != ".TIFF" && ext != ".EXR")
+        throw UsageError("-o " + job.output + ": the output must end in .png, .tif, .tiff or .exr (a lossy format "
+                         "would change the values the truth describes)");
       if (like.empty() && new_path.empty()) throw UsageError("the new view: --like NAME or --new FILE");
       if (!like.empty()) job.target = io::pick_view(job.real, scene.views_path, like, "--like");
       if (!new_path.empty()) {
@@ -128,7 +136,11 @@ int main(int argc, char** argv) {
         job.pair_rows = pair_axis == "y";
       }
     }
-    job.render.layers = synth::Layers::parse(truth);
+    try {
+      job.render.layers = synth::Layers::parse(truth);
+    } catch (const Error& e) {
+      throw UsageError(std::string("--truth ") + truth + ": " + e.what());
+    }
     job.render.layers.depth_along_axis = depth_kind == "z";
     if (depth_kind == "z" && !job.render.layers.depth) throw UsageError("--depth z is the depth layer's kind: ask for it with --truth depth");
     if (!job.compare_with.empty() || leave_one_out) job.render.layers.mask = job.render.layers.object = true;

@@ -40,7 +40,7 @@ int main(int argc, char** argv) {
   app.add_option("--offset", relative_offset, "shadow-ray offset relative to the scene's extent")->check(cli::Range(1e-9, 1e-2));
   cli::add_sun_disc(app, sun_disc);
   app.add_option("--compare", compare_object, "object id whose cast shadow is compared with the image's dark region");
-  app.outputs({"--out-dir"});
+  app.output_folders({"--out-dir"});
   return app.run(argc, argv, [&] {
     using namespace umbra;
     const auto frame = scene.read_frame();
@@ -68,7 +68,7 @@ int main(int argc, char** argv) {
       const io::ViewFiles files(out_dir, view.name);
       files.create_folder();
       Image<std::uint8_t> cast(buffer.mask.width, buffer.mask.height, 1, 0), attached = cast;
-      std::size_t counts[4] = {0, 0, 0, 0};
+      std::size_t counts[5] = {0, 0, 0, 0, 0};
       for (std::size_t i = 0; i < buffer.mask.pixels.size(); ++i) {
         cast.pixels[i] = buffer.mask.pixels[i] == shadow::kCast ? 255 : 0;
         attached.pixels[i] = buffer.mask.pixels[i] == shadow::kAttached ? 255 : 0;
@@ -79,11 +79,7 @@ int main(int argc, char** argv) {
       line["attached"] = counts[shadow::kAttached];
       line["cast"] = counts[shadow::kCast];
       line["no_model"] = counts[shadow::kNoModel];
-      std::size_t penumbra = 0;
-      for (std::size_t i = 0; i < buffer.mask.pixels.size(); ++i)
-        penumbra += buffer.mask.pixels[i] == shadow::kLit &&
-                    buffer.delta_cos.pixels[i] < 0.999f * buffer.cos_incidence.pixels[i];
-      line["penumbra"] = penumbra;
+      line["penumbra"] = counts[shadow::kPenumbra];
       line["shadow_rays"] = buffer.shadow_rays;
       line["offset"] = buffer.offset;
       line["seconds"] = buffer.seconds;

@@ -66,8 +66,8 @@ int main(int argc, char** argv) {
   shadow::ShadingOptions shading;
   bool shading_mode = false;
   auto* time = app.add_option("--time", time_text, "ISO 8601 with a time zone (Z, +02:00)");
-  auto* lat_option = app.add_option("--lat", lat, "latitude, degrees (default: the frame's origin)");
-  auto* lon_option = app.add_option("--lon", lon, "longitude, degrees")->needs(lat_option);
+  auto* lat_option = app.add_option("--lat", lat, "latitude, degrees (default: the frame's origin)")->check(cli::Range(-90.0, 90.0));
+  auto* lon_option = app.add_option("--lon", lon, "longitude, degrees")->needs(lat_option)->check(cli::Range(-180.0, 360.0));
   lat_option->needs(lon_option);
   app.add_option("--height", height, "metres above the WGS84 ellipsoid")->needs(lat_option);
   app.add_option("--pressure", options.pressure_mbar, "mbar")->check(cli::Range(0.0, 1200.0));

@@ -139,6 +139,8 @@ void check_plausible(const ModelInfo& info, int width, int height, const std::ve
   auto refuse = [&](const std::string& what) { throw Error(std::string(info.name) + ": " + what); };
   if (lens.fx > 1000 * side || lens.fy > 1000 * side)
     refuse("a focal length of " + shown(std::max(lens.fx, lens.fy)) + " px is over 1000 times the image's side");
+  if (lens.fx < side / 1000 || lens.fy < side / 1000)
+    refuse("a focal length of " + shown(std::min(lens.fx, lens.fy)) + " px is under a thousandth of the image's side");
   if (std::abs(lens.cx - width / 2.0) > 10.5 * width || std::abs(lens.cy - height / 2.0) > 10.5 * height)
     refuse("the principal point (" + shown(lens.cx) + ", " + shown(lens.cy) + ") is more than 10 image sides away");
   std::istringstream names(info.params_info);
@@ -170,9 +172,9 @@ const ModelInfo* find_model(int colmap_id) {
 Camera::Camera(Model model, int width, int height, std::vector<double> params)
     : info_(&kModels.at(static_cast<std::size_t>(model))), width_(width), height_(height),
       params_(std::move(params)) {
-  if (width_ <= 0 || height_ <= 0)
-    throw Error(std::string(info_->name) + ": image size must be positive, got " + std::to_string(width_) + "x" +
-                std::to_string(height_));
+  if (width_ <= 0 || height_ <= 0 || width_ > kMaxImageSide || height_ > kMaxImageSide)
+    throw Error(std::string(info_->name) + ": image size must be 1 to " + std::to_string(kMaxImageSide) +
+                " pixels a side, got " + std::to_string(width_) + "x" + std::to_string(height_));
   if (static_cast<int>(params_.size()) != info_->num_params) {
     std::ostringstream msg;
     msg << info_->name << " needs " << info_->num_params << " values (" << info_->params_info << "), got "

@@ -51,6 +51,9 @@ struct RayReport {
   double residual_px = 0;
 };
 
+// The largest image side any reader or writer of umbra takes (views files, COLMAP models, sensors): 2^20.
+inline constexpr int kMaxImageSide = 1 << 20;
+
 class Camera {
  public:
   // Throws umbra::Error naming the parameter when the parameters are not valid for the model.

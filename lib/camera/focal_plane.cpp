@@ -53,6 +53,7 @@ LensField::Grid read_grid(JsonRecord g) {
 
 LensField read_lens(JsonRecord l) {
   LensField lens;
+  // Bounded by the field they act on (check_lens_field): a narrow field takes large normalised coefficients.
   lens.k1 = l.number_or("k1", 0);
   lens.k2 = l.number_or("k2", 0);
   lens.k3 = l.number_or("k3", 0);
@@ -149,6 +150,30 @@ FocalPlane FocalPlane::read(const std::string& path) {
   return from_json(j, path, std::filesystem::path(path).parent_path().string());
 }
 
+// The Brown terms at the detectors' farthest point from the principal point (normalised radius ρ): the radial
+// factor |k1|ρ² + |k2|ρ⁴ + |k3|ρ⁶ and the decentering 2(|p1| + |p2|)ρ must each stay under 1, i.e. the lens field
+// moves no detector by as much as its own distance from the axis. k1 = 1e6 on a 62.5 mm line scanner moved its
+// edge 6,900 times that; a 18 m Pleiades-like telescope's k1 = 3000 moves it by 0.1%.
+void FocalPlane::check_lens_field(const std::string& where) const {
+  double largest_mm = 0;
+  auto reach = [&](const Eigen::Vector2d& p) { largest_mm = std::max(largest_mm, (p - principal_point_mm_).norm()); };
+  if (layout_ == Layout::Lines) {
+    for (const auto& a : arrays_)
+      for (const double end : {-0.5, 0.5}) reach(a.centre_mm + Eigen::Vector2d(end * a.detectors * a.pitch_mm, 0));
+  } else {
+    const Eigen::Vector2d half(0.5 * width_ * area_pitch_mm_, 0.5 * area_rows_ * area_pitch_mm_);
+    for (const double sx : {-1.0, 1.0})
+      for (const double sy : {-1.0, 1.0}) reach(area_centre_mm_ + Eigen::Vector2d(sx * half.x(), sy * half.y()));
+  }
+  const double rho = largest_mm / focal_mm_, rho2 = rho * rho;
+  const double radial = std::abs(lens_.k1) * rho2 + std::abs(lens_.k2) * rho2 * rho2 + std::abs(lens_.k3) * rho2 * rho2 * rho2;
+  const double decentering = 2 * (std::abs(lens_.p1) + std::abs(lens_.p2)) * rho;
+  if (!(radial < 1) || !(decentering < 1))
+    throw Error(located(where, "", "lens: k1 k2 k3 p1 p2 move the detectors at the field's edge (" + shown(rho) +
+                                       " focal lengths off axis) by " + shown(std::max(radial, decentering)) +
+                                       " times their distance from it; expected under 1"));
+}
+
 FocalPlane FocalPlane::from_json(const json& j, const std::string& where, const std::string& base_dir) {
   JsonRecord r(j, where);
   FocalPlane fp;
@@ -188,7 +213,10 @@ FocalPlane FocalPlane::from_json(const json& j, const std::string& where, const 
                                          "] swap or overlap them (more than half a pitch)");
     }
   }
-  if (r.has("lens")) fp.lens_ = read_lens(r.object("lens"));
+  if (r.has("lens")) {
+    fp.lens_ = read_lens(r.object("lens"));
+    fp.check_lens_field(where);
+  }
   fp.body_from_sensor_ = default_body_from_sensor();
   if (r.has("mounting")) {
     JsonRecord m = r.object("mounting");

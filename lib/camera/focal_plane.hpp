@@ -93,6 +93,7 @@ class FocalPlane {
   double pitch_mm(int array) const { return array < 0 ? area_pitch_mm_ : arrays_[std::size_t(array)].pitch_mm; }
 
  private:
+  void check_lens_field(const std::string& where) const;
   Layout layout_ = Layout::Lines;
   int width_ = 0, area_rows_ = 0;
   double focal_mm_ = 0, line_period_s_ = 0, area_pitch_mm_ = 0;

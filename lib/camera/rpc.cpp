@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/input_files.hpp"
 
 namespace umbra::camera {
 
@@ -65,6 +66,7 @@ void check_rpc(const RpcCoefficients& rpc, const std::string& where) {
 }
 
 RpcCoefficients read_ossim_geom(const std::string& path) {
+  open_input(path, "an RPC file");
   std::ifstream in(path);
   if (!in) fail(path, "", "cannot open the RPC file");
   std::map<std::string, std::string> keys;

@@ -13,6 +13,7 @@
 #include "core/atomic_file.hpp"
 #include "core/binary_file.hpp"
 #include "core/error.hpp"
+#include "core/input_files.hpp"
 
 namespace umbra {
 
@@ -28,6 +29,11 @@ struct CacheOutcome {
 template <class Header>
 BinaryFile open_entry(const std::string& path, const char (&magic)[8], std::uint32_t version, Header& header,
                       const std::string& kind, std::string& why) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    why = "not a regular file";
+    return nullptr;
+  }
   BinaryFile f(std::fopen(path.c_str(), "rb"));
   if (!f) {
     why = std::strerror(errno);
@@ -65,6 +71,7 @@ T fetch_or_make(CacheOutcome& out, const std::string& remade, Read read, Make ma
     std::string why;
     if (std::optional<T> value = read(why)) {
       out.from_cache = true;
+      declare_input(out.path, "a cache entry it uses");
       return std::move(*value);
     }
     out.note = out.path + ": cache entry not used (" + why + "); " + remade;

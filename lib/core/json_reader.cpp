@@ -4,6 +4,7 @@
 #include <fstream>
 
 #include "core/error.hpp"
+#include "core/input_files.hpp"
 #include "core/progress.hpp"
 
 namespace umbra {
@@ -11,6 +12,7 @@ namespace umbra {
 using nlohmann::json;
 
 json read_json_file(const std::string& path) {
+  open_input(path, "a JSON file");
   std::ifstream in(path);
   if (!in) fail(path, "", "cannot open the file");
   try {

@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include "core/error.hpp"
+#include "core/input_files.hpp"
 
 namespace umbra {
 
@@ -15,6 +16,7 @@ std::string same_file(const std::string& path) {
 }
 
 void OutputNames::claim(const std::string& path, const std::string& owner) {
+  refuse_overwriting_input(path);
   const auto [it, inserted] = owner_of_.emplace(same_file(path), owner);
   if (!inserted)
     fail(path, "", "would be written twice in one run, by " + it->second + " and by " + owner +

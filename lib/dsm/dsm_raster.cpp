@@ -29,6 +29,10 @@ DsmRaster read_dsm(const std::string& path, const DsmReadOptions& options) {
   DsmRaster dsm;
   dsm.grid = info.grid;
   dsm.vertical_cs = info.vertical_cs;
+  // A surface model's cells are centimetres to kilometres; a millimetre or less is a unit mistake (a 1e-9 m grid
+  // made a mesh of a nanometre square), and the same holds for the cells the DSM tools write.
+  if (!(dsm.cell_metres() >= 1e-3) || !(dsm.cell_metres() <= 1e5))
+    fail(path, "ModelPixelScale", "cells of " + shown(dsm.cell_metres()) + " m; expected 1 mm to 100 km");
   if (info.vertical_cs && !ellipsoidal(*info.vertical_cs) && !geoid_undulation)
     fail(path, "VerticalCSTypeGeoKey",
          "heights above a geoid (EPSG " + std::to_string(*info.vertical_cs) +

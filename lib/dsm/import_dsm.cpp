@@ -140,7 +140,11 @@ nlohmann::json import_dsm(const ImportDsmOptions& options) {
           " cell edges with walls)");
 
   std::vector<geo::Geodetic> geodetic(grid_mesh.points.size());
-  tbb::parallel_for(std::size_t(0), geodetic.size(), [&](std::size_t v) { geodetic[v] = geodetic_of(dsm.grid, grid_mesh.points[v]); });
+  try {
+    tbb::parallel_for(std::size_t(0), geodetic.size(), [&](std::size_t v) { geodetic[v] = geodetic_of(dsm.grid, grid_mesh.points[v]); });
+  } catch (const Error& e) {  // a grid outside its own CRS (easting beyond the zone): the file's, say which
+    fail(options.dsm_path, "", std::string(e.what()) + " (are the grid's coordinates in " + dsm.grid.crs.name() + "?)");
+  }
   // Simplification and the check work in metres with z up: an ENU frame at the DSM's centre.
   const geo::Frame working_frame = geo::Frame::enu(centre_of(dsm));
   const std::vector<Eigen::Vector3d> working = in_frame(geodetic, working_frame);

@@ -148,7 +148,7 @@ RelightScore score_relight(const Image<float>& relit, const Image<float>& refere
         ++out.edge_pixels;
         continue;
       }
-      const bool lit = m == shadow::kLit, was_lit = old == shadow::kLit;
+      const bool lit = shadow::sees_sun(m), was_lit = shadow::sees_sun(old);
       acc[lit ? 0 : 1].add(relit, reference, x, y);
       acc[2 + (lit ? 0 : 2) + (was_lit ? 0 : 1)].add(relit, reference, x, y);
       acc[6].add(relit, reference, x, y);
@@ -178,7 +178,7 @@ AlbedoScore score_albedo(const Image<float>& albedo, const Image<float>& referen
         ++out.edge_pixels;
         continue;
       }
-      acc[m == shadow::kLit ? 0 : 1].add(albedo, reference, x, y);
+      acc[shadow::sees_sun(m) ? 0 : 1].add(albedo, reference, x, y);
       acc[2].add(albedo, reference, x, y);
     }
   out.sunlit = acc[0].score();

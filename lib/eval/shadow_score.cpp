@@ -41,6 +41,7 @@ nlohmann::json ShadowScore::to_json(const std::vector<std::string>& object_names
   nlohmann::json j = all.to_json();
   j["recall_cast"] = nullable(recall_cast);
   j["recall_attached"] = nullable(recall_attached);
+  j["penumbra_pixels_not_scored"] = penumbra_pixels;
   j["objects"] = objects;
   return j;
 }
@@ -58,8 +59,12 @@ ShadowScore score_shadow(const Image<std::uint8_t>& detected, const Image<std::u
   std::size_t cast = 0, cast_found = 0, attached = 0, attached_found = 0;
   for (int y = 0; y < truth.height; ++y)
     for (int x = 0; x < truth.width; ++x) {
-      const std::uint8_t t = truth.at(x, y) & 3;
+      const std::uint8_t t = truth.at(x, y);
       if (t == shadow::kNoModel) continue;
+      if (t == shadow::kPenumbra) {  // part of the sun: neither shadow nor not, so not scored
+        ++score.penumbra_pixels;
+        continue;
+      }
       const bool shadow = t != shadow::kLit, said = detected.at(x, y, 0) != 0;
       count(score.all, shadow, said);
       if (!objects.pixels.empty() && objects.at(x, y) != 0) count(score.per_object[objects.at(x, y)], shadow, said);

@@ -24,6 +24,7 @@ struct ShadowScore {
   Confusion all;
   std::map<std::uint32_t, Confusion> per_object;  // by object id + 1 (the object layer's value)
   double recall_cast = 0, recall_attached = 0;    // NaN where the truth has none of that kind
+  std::size_t penumbra_pixels = 0;                 // seeing part of the sun's disc: left out of the counts
   Image<std::uint8_t> map;  // 0 no model, 1 true negative, 2 true positive, 3 false positive, 4 false negative
   nlohmann::json to_json(const std::vector<std::string>& object_names = {}) const;
 };

@@ -10,9 +10,11 @@
 #include <cstring>
 #include <regex>
 #include <memory>
+#include <type_traits>
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/input_files.hpp"
 
 namespace umbra::geo {
 
@@ -47,6 +49,7 @@ void register_tags() {
 }
 
 TiffHandle open(const std::string& path) {
+  open_input(path, "a TIFF");
   register_tags();
   TIFFSetWarningHandler(nullptr);  // unknown private tags are normal in products
   TIFFSetErrorHandler(nullptr);    // libtiff would print; the failure is reported below with the file named
@@ -55,9 +58,10 @@ TiffHandle open(const std::string& path) {
   return tif;
 }
 
-// Writes a float32 single-band image with whatever tags `tag` sets, atomically.
-template <typename Tag>
-void write_float_tiff(const std::string& path, const Image<float>& image, double nodata, Tag tag) {
+// Writes a float32 or uint32 image (1 to 16 bands) with whatever tags `tag` sets, atomically.
+template <typename T, typename Tag>
+void write_float_tiff(const std::string& path, const Image<T>& image, double nodata, Tag tag) {
+  static_assert(std::is_same_v<T, float> || std::is_same_v<T, std::uint32_t>);
   if (image.channels < 1 || image.channels > 16) fail(path, "", "GeoTIFF output takes 1 to 16 bands");
   register_tags();
   AtomicFile file(path);
@@ -72,7 +76,7 @@ void write_float_tiff(const std::string& path, const Image<float>& image, double
       TIFFSetField(tif.get(), TIFFTAG_EXTRASAMPLES, std::uint16_t(extra.size()), extra.data());
     }
     TIFFSetField(tif.get(), TIFFTAG_BITSPERSAMPLE, std::uint16_t(32));
-    TIFFSetField(tif.get(), TIFFTAG_SAMPLEFORMAT, SAMPLEFORMAT_IEEEFP);
+    TIFFSetField(tif.get(), TIFFTAG_SAMPLEFORMAT, std::is_same_v<T, float> ? SAMPLEFORMAT_IEEEFP : SAMPLEFORMAT_UINT);
     TIFFSetField(tif.get(), TIFFTAG_PHOTOMETRIC, PHOTOMETRIC_MINISBLACK);
     TIFFSetField(tif.get(), TIFFTAG_PLANARCONFIG, PLANARCONFIG_CONTIG);
     TIFFSetField(tif.get(), TIFFTAG_COMPRESSION, COMPRESSION_ADOBE_DEFLATE);
@@ -82,12 +86,15 @@ void write_float_tiff(const std::string& path, const Image<float>& image, double
     TIFFSetField(tif.get(), kGdalNoData, nodata_text);
     tag(tif.get());
     const int c = image.channels;
-    std::vector<float> row(std::size_t(image.width) * std::size_t(c));
+    std::vector<T> row(std::size_t(image.width) * std::size_t(c));
     for (int y = 0; y < image.height; ++y) {
       for (int x = 0; x < image.width; ++x)
         for (int k = 0; k < c; ++k) {
-          const float v = image.at(x, y, k);
-          row[std::size_t(x) * std::size_t(c) + std::size_t(k)] = std::isfinite(v) ? v : float(nodata);
+          const T v = image.at(x, y, k);
+          if constexpr (std::is_same_v<T, float>)
+            row[std::size_t(x) * std::size_t(c) + std::size_t(k)] = std::isfinite(v) ? v : float(nodata);
+          else
+            row[std::size_t(x) * std::size_t(c) + std::size_t(k)] = v;
         }
       if (TIFFWriteScanline(tif.get(), row.data(), std::uint32_t(y), 0) < 0)
         fail(path, "row " + std::to_string(y), "write failed" + system_reason());
@@ -100,7 +107,10 @@ void write_float_tiff(const std::string& path, const Image<float>& image, double
 
 }  // namespace
 
-void write_geotiff(const std::string& path, const Image<float>& image, const MapGrid& grid, double nodata) {
+namespace {
+
+template <typename T>
+void write_geotiff_of(const std::string& path, const Image<T>& image, const MapGrid& grid, double nodata) {
   if (grid.width != image.width || grid.height != image.height) fail(path, "", "grid and image sizes differ");
   write_float_tiff(path, image, nodata, [&](TIFF* tif) {
     const double tie[6] = {0, 0, 0, grid.x0, grid.y0, 0};
@@ -123,6 +133,16 @@ void write_geotiff(const std::string& path, const Image<float>& image, const Map
     GTIFWriteKeys(gtif);
     GTIFFree(gtif);
   });
+}
+
+}  // namespace
+
+void write_geotiff(const std::string& path, const Image<float>& image, const MapGrid& grid, double nodata) {
+  write_geotiff_of(path, image, grid, nodata);
+}
+
+void write_geotiff(const std::string& path, const Image<std::uint32_t>& image, const MapGrid& grid) {
+  write_geotiff_of(path, image, grid, 0);
 }
 
 void write_rpc_tiff(const std::string& path, const Image<float>& image, const camera::RpcCoefficients& rpc,

@@ -24,6 +24,8 @@ std::optional<camera::RpcCoefficients> read_tiff_rpc(const std::string& tiff_pat
 // A single-band float32 GeoTIFF: north-up grid in its CRS (EPSG code, tie point, pixel scale, pixel-is-area),
 // nodata written as GDAL's GDAL_NODATA tag. Atomic: nothing is left behind on failure.
 void write_geotiff(const std::string& path, const Image<float>& image, const MapGrid& grid, double nodata);
+// Integer codes (object id + 1, 0 none: nodata 0), exact past float's 2^24.
+void write_geotiff(const std::string& path, const Image<std::uint32_t>& image, const MapGrid& grid);
 
 // Where a north-up GeoTIFF lies: its grid (UTM WGS84 by EPSG 326zz/327zz, or geographic WGS84) and its
 // GDAL_NODATA value. Throws umbra::Error naming the file and the tag when it is not such a raster (rotated,

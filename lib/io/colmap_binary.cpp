@@ -3,6 +3,7 @@
 #include <fstream>
 
 #include "core/error.hpp"
+#include "core/input_files.hpp"
 #include "io/colmap_model.hpp"
 
 namespace umbra::io {
@@ -13,6 +14,7 @@ namespace {
 class BinaryReader {
  public:
   explicit BinaryReader(const std::filesystem::path& path) : path_(path.string()) {
+    open_input(path_, "a COLMAP model file");
     std::ifstream in(path, std::ios::binary);
     if (!in) fail(path_, "", "cannot open");
     data_.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());

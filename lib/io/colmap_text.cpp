@@ -6,6 +6,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/input_files.hpp"
 #include "io/colmap_model.hpp"
 
 namespace umbra::io {
@@ -60,6 +61,7 @@ class Fields {
 // (images.txt may have an empty observation line).
 template <typename Handle>
 void for_each_line(const std::filesystem::path& path, bool keep_blank, Handle handle) {
+  open_input(path.string(), "a COLMAP model file");
   std::ifstream in(path);
   if (!in) fail(path.string(), "", "cannot open");
   std::string line;

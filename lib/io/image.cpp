@@ -1,6 +1,9 @@
 #include "io/image.hpp"
 
 #include <algorithm>
+#include <cctype>
+#include <filesystem>
+#include <type_traits>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -10,7 +13,9 @@
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/input_files.hpp"
 #include "core/memory_budget.hpp"
+#include "io/tiff_writer.hpp"
 
 namespace umbra::io {
 
@@ -31,9 +36,16 @@ std::string reproducible_timestamp() {
   return text;
 }
 
+// Every read of an image goes through here: a path that is not a regular file (/dev/zero, a named pipe) is
+// refused before a decoder blocks on it or reads it forever, and the file becomes an input of the run.
+std::unique_ptr<OIIO::ImageInput> open_image_input(const std::string& path) {
+  open_input(path, "an image");
+  return OIIO::ImageInput::open(path);
+}
+
 template <typename T>
 Image<T> read_as(const std::string& path, OIIO::TypeDesc type) {
-  auto in = OIIO::ImageInput::open(path);
+  auto in = open_image_input(path);
   if (!in) fail(path, "", "cannot read image: " + OIIO::geterror());
   const OIIO::ImageSpec& spec = in->spec();
   if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0) fail(path, "", "the image has no pixels");
@@ -46,18 +58,36 @@ Image<T> read_as(const std::string& path, OIIO::TypeDesc type) {
   return image;
 }
 
+bool is_tiff(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return ext == ".tif" || ext == ".tiff";
+}
+
+// TIFFs through libtiff (io/tiff_writer: tags that say what the samples are), every other format through OIIO.
 template <typename T>
 void write_as(const std::string& path, const Image<T>& image, OIIO::TypeDesc type, OIIO::TypeDesc stored,
-              int png_compression = 6, const std::string& description = "") {
+              int png_compression = 6, const std::string& description = "", TiffSamples samples = TiffSamples::Data) {
   if (image.width <= 0 || image.height <= 0) fail(path, "", "refusing to write an empty image");
+  if (is_tiff(path)) {
+    if (stored == type) {
+      write_tiff(path, image, samples, description, reproducible_timestamp());
+      return;
+    }
+    if constexpr (std::is_same_v<T, float>) {
+      write_tiff_quantised(path, image, stored == OIIO::TypeDesc::UINT8 ? 8 : 16, samples, reproducible_timestamp());
+      return;
+    }
+    fail(path, "", "no TIFF conversion from this sample type");
+  }
   AtomicFile file(path);
   auto out = OIIO::ImageOutput::create(path);
   if (!out) fail(path, "", "no image writer for this file name: " + OIIO::geterror());
   OIIO::ImageSpec spec(image.width, image.height, image.channels, stored);
   if (stored == OIIO::TypeDesc::UINT32 || stored == OIIO::TypeDesc::FLOAT) spec.attribute("compression", "zip");
   spec.attribute("png:compressionLevel", png_compression);
-  // OIIO stamps TIFFs with the current time unless told otherwise; the same command must give the same bytes.
-  spec.attribute("DateTime", reproducible_timestamp());
+  // The same command must give the same bytes: a time only under SOURCE_DATE_EPOCH (OIIO's EXR writer stamps none).
+  if (const std::string stamp = reproducible_timestamp(); !stamp.empty()) spec.attribute("DateTime", stamp);
   if (!description.empty()) spec.attribute("ImageDescription", description);
   // The image libraries' messages leave out the system's reason (a full disk, a size limit): errno keeps it.
   errno = 0;
@@ -86,7 +116,7 @@ Image<float> read_native(const std::string& path, OIIO::TypeDesc type) {
 Image<float> read_image_values(const std::string& path) {
   OIIO::TypeDesc stored;
   {
-    auto in = OIIO::ImageInput::open(path);
+    auto in = open_image_input(path);
     if (!in) fail(path, "", "cannot read image: " + OIIO::geterror());
     stored = in->spec().format;
   }
@@ -105,7 +135,7 @@ Image<float> read_image_values(const std::string& path) {
 
 Image<std::uint32_t> read_image_u32(const std::string& path) {
   {
-    auto in = OIIO::ImageInput::open(path);
+    auto in = open_image_input(path);
     if (!in) fail(path, "", "cannot read image: " + OIIO::geterror());
     if (in->spec().format != OIIO::TypeDesc::UINT32) fail(path, "", "expected 32-bit integer pixels (an item buffer)");
   }
@@ -116,7 +146,7 @@ Image<std::uint8_t> read_image_u8(const std::string& path) { return read_as<std:
 
 Image<std::uint8_t> read_image_preview(const std::string& path, std::optional<double> nodata) {
   {
-    auto in = OIIO::ImageInput::open(path);
+    auto in = open_image_input(path);
     if (!in) fail(path, "", "cannot read image: " + OIIO::geterror());
     if (in->spec().format == OIIO::TypeDesc::UINT8) return read_image_u8(path);
   }
@@ -144,7 +174,7 @@ Image<std::uint8_t> read_image_preview(const std::string& path, std::optional<do
 }
 
 bool is_8bit(const std::string& path) {
-  auto in = OIIO::ImageInput::open(path);
+  auto in = open_image_input(path);
   if (!in) fail(path, "", "cannot read image: " + OIIO::geterror());
   return in->spec().format == OIIO::TypeDesc::UINT8;
 }
@@ -172,13 +202,13 @@ Image<float> read_image_linear(const std::string& path, const std::string& encod
 }
 
 std::pair<int, int> image_size(const std::string& path) {
-  auto in = OIIO::ImageInput::open(path);
+  auto in = open_image_input(path);
   if (!in) fail(path, "", "cannot read image: " + OIIO::geterror());
   return {in->spec().width, in->spec().height};
 }
 
 int integer_bits(const std::string& path) {
-  auto in = OIIO::ImageInput::open(path);
+  auto in = open_image_input(path);
   if (!in) fail(path, "", "cannot read image: " + OIIO::geterror());
   const auto base = in->spec().format.basetype;
   if (base == OIIO::TypeDesc::UINT8 || base == OIIO::TypeDesc::INT8) return 8;
@@ -224,7 +254,7 @@ void write_image(const std::string& path, const Image<float>& image, int bits) {
   if (bits != 8 && bits != 16 && bits != 32) fail(path, "", "bits must be 8, 16 or 32, got " + std::to_string(bits));
   // OpenImageIO clamps 0..1 to the integer range.
   const auto stored = bits == 8 ? OIIO::TypeDesc::UINT8 : bits == 16 ? OIIO::TypeDesc::UINT16 : OIIO::TypeDesc::FLOAT;
-  write_as(path, image, OIIO::TypeDesc::FLOAT, stored);
+  write_as(path, image, OIIO::TypeDesc::FLOAT, stored, 6, "", TiffSamples::Picture);
 }
 
 }  // namespace umbra::io

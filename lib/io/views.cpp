@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "core/error.hpp"
+#include "core/input_files.hpp"
 #include "core/json_reader.hpp"
 
 namespace umbra::io {
@@ -34,7 +35,7 @@ std::vector<double> numbers(const json& j, const std::string& what, const std::s
 }
 
 // Image sizes and line counts: read as 64-bit and bounded, so that 2^32 + 640 is refused instead of wrapping to 640.
-constexpr long long kLargestSize = 1LL << 20;
+constexpr long long kLargestSize = camera::kMaxImageSide;
 
 int positive_int(const json& j, const std::string& what, const std::string& where) {
   if (!j.is_number_integer() || (j.is_number_unsigned() && j.get<unsigned long long>() > (1ULL << 62)) ||
@@ -136,14 +137,31 @@ int PlatformCamera::height() const {
 
 namespace {
 
-PlatformCamera platform_camera_from_json(const json& j, const std::string& where) {
+std::string path_beside(const std::string& path, const std::string& folder);
+
+// A file the views line names, read with the line's place in any error ("views.jsonl:3: camera.sensor: x.json:
+// cannot open the file").
+template <class Read>
+auto read_named_file(const std::string& where, const std::string& key, Read read) {
+  try {
+    return read();
+  } catch (const Error& e) {
+    throw Error(located(where, "", "camera." + key + ": " + e.what()));
+  }
+}
+
+PlatformCamera platform_camera_from_json(const json& j, const std::string& where, const std::string& folder) {
   JsonRecord r(j, where, "camera.");
   PlatformCamera out;
   out.as_written = j;
   r.string("model");
   const json& sensor = r.raw("sensor");
   camera::FocalPlane focal_plane = [&] {
-    if (sensor.is_string()) return camera::FocalPlane::read(sensor.get<std::string>());
+    if (sensor.is_string()) {
+      const std::string path = path_beside(sensor.get<std::string>(), folder);
+      out.as_written["sensor"] = path;
+      return read_named_file(where, "sensor", [&] { return camera::FocalPlane::read(path); });
+    }
     if (sensor.is_object()) return camera::FocalPlane::from_json(sensor, where + ": camera.sensor");
     r.fail("sensor", "expected a sensor file's path or a sensor object");
   }();
@@ -151,8 +169,10 @@ PlatformCamera platform_camera_from_json(const json& j, const std::string& where
   focal_plane = focal_plane.band(out.band, where + ": camera");
   const json& platform = r.raw("platform");
   if (platform.is_string()) {
-    out.platform = read_json_file(platform.get<std::string>());
-    out.platform_where = platform.get<std::string>();
+    const std::string path = path_beside(platform.get<std::string>(), folder);
+    out.as_written["platform"] = path;
+    out.platform = read_named_file(where, "platform", [&] { return read_json_file(path); });
+    out.platform_where = path;
   } else if (platform.is_object()) {
     out.platform = platform;
     out.platform_where = where + ": camera.platform";
@@ -225,7 +245,7 @@ void check_camera_distance(const Rigid3& cam_from_world, const std::string& wher
                                        " m (beyond, single-precision rays cannot reach the scene)"));
 }
 
-View view_from_json(const json& j, const std::string& where) {
+View view_from_json(const json& j, const std::string& where, const std::string& folder) {
   const json& name = field(j, "name", where);
   warn_unknown_keys(j, {"name", "image", "camera", "cam_from_world", "utc_time"}, where);
   if (!name.is_string()) throw Error(located(where, "", "name: expected a string"));
@@ -238,7 +258,7 @@ View view_from_json(const json& j, const std::string& where) {
   const json& camera_json = field(j, "camera", where);
   if (camera_json.is_object() && camera_json.contains("model") && camera_json["model"] == "SENSOR") {
     View view{name.get<std::string>(), image, std::nullopt, Rigid3{}, std::nullopt, {0, 0}, std::nullopt, std::nullopt};
-    view.platform_camera = platform_camera_from_json(camera_json, where);
+    view.platform_camera = platform_camera_from_json(camera_json, where, folder);
     view.utc_time = utc_time_of(j, where);
     return view;
   }
@@ -269,16 +289,20 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// A relative image path in a views file is relative to the file's folder. Files written before that rule held
-// paths relative to where the tool ran: when only that path exists, it is kept, so they still read.
-std::string image_beside(const std::string& image, const std::string& views_path) {
-  if (image.empty() || views_path == "-" || fs::path(image).is_absolute()) return image;
-  const fs::path folder = fs::path(views_path).parent_path();
-  if (folder.empty()) return image;
-  const fs::path beside = (folder / image).lexically_normal();
+// The folder relative paths of a views file are taken from: its own ("" for stdin: the current folder).
+std::string folder_of(const std::string& views_path) {
+  return views_path == "-" ? "" : fs::path(views_path).parent_path().string();
+}
+
+// A relative path in a views file (a photo, a sensor or platform file) is relative to the file's folder. Files
+// written before that rule held paths relative to where the tool ran: when only that path exists, it is kept,
+// so they still read.
+std::string path_beside(const std::string& path, const std::string& folder) {
+  if (path.empty() || folder.empty() || fs::path(path).is_absolute()) return path;
+  const fs::path beside = (fs::path(folder) / path).lexically_normal();
   std::error_code ignored;
-  if (fs::exists(beside, ignored) || !fs::exists(image, ignored)) return beside.string();
-  return image;
+  if (fs::exists(beside, ignored) || !fs::exists(path, ignored)) return beside.string();
+  return path;
 }
 
 // The image path as the views file at views_path holds it: relative to the file's folder (absolute paths and
@@ -300,6 +324,7 @@ std::vector<View> read_views(const std::string& path) {
   std::istream* in = &std::cin;
   const std::string label = path == "-" ? "<stdin>" : path;
   if (path != "-") {
+    open_input(path, "the views file");
     file.open(path);
     if (!file) fail(path, "", "cannot open views file");
     in = &file;
@@ -316,8 +341,9 @@ std::vector<View> read_views(const std::string& path) {
     } catch (const json::exception& e) {  // parse errors, and numbers beyond double (out_of_range.406)
       throw Error(located(where, "", std::string("not valid JSON: ") + e.what()));
     }
-    views.push_back(view_from_json(j, where));
-    views.back().image = image_beside(views.back().image, path);
+    views.push_back(view_from_json(j, where, folder_of(path)));
+    views.back().image = path_beside(views.back().image, folder_of(path));
+    declare_input(views.back().image, "the photo of view '" + views.back().name + "'");
     if (const auto first = first_line.emplace(views.back().name, line_no); !first.second)
       throw Error(located(where, "", "name \"" + views.back().name + "\": already the name of the view on line " +
                                          std::to_string(first.first->second)));
@@ -343,8 +369,15 @@ const View& pick_view(const std::vector<View>& views, const std::string& path, c
 }
 
 void write_views(std::ostream& out, const std::vector<View>& views, const std::string& views_path) {
+  // What a reader refuses is not written: the same bounds (a plan asked for cameras 1.5e10 m away wrote them).
+  for (const View& v : views)
+    if (v.camera) check_camera_distance(v.cam_from_world, (views_path == "-" ? "<stdout>" : views_path) + ": view '" + v.name + "'");
   for (View v : views) {
     v.image = image_for(v.image, views_path);
+    if (v.platform_camera)
+      for (const char* key : {"sensor", "platform"})
+        if (v.platform_camera->as_written[key].is_string())
+          v.platform_camera->as_written[key] = image_for(v.platform_camera->as_written[key].get<std::string>(), views_path);
     out << view_to_json(v).dump() << '\n';
   }
 }

@@ -62,8 +62,9 @@ void check_view_name(const std::string& name, const std::string& where);
 void check_camera_distance(const Rigid3& cam_from_world, const std::string& where);
 
 nlohmann::json view_to_json(const View& view);
-// `where` names the file and line for messages.
-View view_from_json(const nlohmann::json& j, const std::string& where);
+// `where` names the file and line for messages; `folder`, the views file's, is where relative sensor and
+// platform paths start (path_beside).
+View view_from_json(const nlohmann::json& j, const std::string& where, const std::string& folder = "");
 
 // "-" reads stdin. A relative image path is taken relative to the views file's folder (stdin's: the current
 // folder); one that exists only relative to the current folder (files written before this rule) is kept.

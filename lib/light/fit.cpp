@@ -58,7 +58,7 @@ Image<std::uint8_t> horizontal_states(const Image<float>& image, const mesh::Tri
       for (int c = 0; c < image.channels; ++c) saturated |= !(image.at(x, y, c) < options.saturation);
       if (saturated) continue;
       const auto m = shadow.mask.at(x, y);
-      if (m == shadow::kLit) state.at(x, y) = kSunHorizontal;
+      if (shadow::sees_sun(m)) state.at(x, y) = kSunHorizontal;
       if (m == shadow::kCast) state.at(x, y) = kShadeHorizontal;
     }
   return state;

@@ -63,30 +63,60 @@ Eigen::Vector2d barycentric(const mesh::TriangleMesh& mesh, std::size_t face, co
   return {(c * p - b * q) / det, (a * q - b * p) / det};
 }
 
+namespace {
+
+// Intervals per edge of face f at `spacing`: from its longest edge, so a long thin face gets as many as a wide one.
+int face_resolution(const mesh::TriangleMesh& mesh, std::size_t f, double spacing, int max_resolution) {
+  const auto& t = mesh.faces[f];
+  double longest = 0;
+  for (int k = 0; k < 3; ++k) longest = std::max(longest, (mesh.vertices[t[k]] - mesh.vertices[t[(k + 1) % 3]]).norm());
+  const double wanted = std::ceil(longest / spacing);
+  return std::isfinite(wanted) ? int(std::clamp(wanted, 1.0, double(max_resolution))) : 1;
+}
+
+std::size_t lattice_samples(int n) { return std::size_t(n + 1) * std::size_t(n + 2) / 2; }
+
+std::size_t samples_at(const mesh::TriangleMesh& mesh, double spacing, int max_resolution) {
+  std::size_t total = 0;
+  for (std::size_t f = 0; f < mesh.faces.size(); ++f) total += lattice_samples(face_resolution(mesh, f, spacing, max_resolution));
+  return total;
+}
+
+// The spacing that gives about `target` samples. The area's estimate is a start: the lattice follows each face's
+// longest edge, so slivers (gable roofs, long ground strips) hold more samples than their area (a 200 m block had
+// 3x the target). The count falls as the spacing grows; at most 12 corrections by the square root of the ratio,
+// and a face never has fewer than its 3 corners.
+double spacing_for(const mesh::TriangleMesh& mesh, std::size_t target, int max_resolution) {
+  double area = 0;
+  for (std::size_t f = 0; f < mesh.faces.size(); ++f) area += mesh.face_area(f);
+  // A lattice of spacing h holds about 2/√3 samples per h² of area (h²·√3/4 per half cell, one sample per two).
+  double spacing = std::sqrt(area * 2 / std::sqrt(3.0) / double(target));
+  if (!(spacing > 0)) return 1;
+  const std::size_t floor_samples = 3 * mesh.faces.size();
+  for (int round = 0; round < 12; ++round) {
+    const std::size_t count = samples_at(mesh, spacing, max_resolution);
+    if (count <= target + target / 10 || count <= floor_samples + floor_samples / 10) break;
+    spacing *= std::sqrt(double(count) / double(target));
+  }
+  return spacing;
+}
+
+}  // namespace
+
 SurfaceGrid make_surface_grid(const mesh::TriangleMesh& mesh, double spacing, std::size_t target_samples,
                               int max_resolution) {
   if (max_resolution < 1 || max_resolution > 65535) throw Error("surface grid: max_resolution must be in [1, 65535]");
-  if (!(spacing > 0)) {
-    double area = 0;
-    for (std::size_t f = 0; f < mesh.faces.size(); ++f) area += mesh.face_area(f);
-    // A lattice of spacing h holds about 2/√3 samples per h² of area (h²·√3/4 per half cell, one sample per two).
-    spacing = std::sqrt(area * 2 / std::sqrt(3.0) / double(std::max<std::size_t>(target_samples, 1)));
-    if (!(spacing > 0)) spacing = 1;
-  }
+  if (!(spacing > 0)) spacing = spacing_for(mesh, std::max<std::size_t>(target_samples, 1), max_resolution);
   SurfaceGrid grid;
   grid.spacing = spacing;
   grid.resolution.resize(mesh.faces.size());
   grid.first.resize(mesh.faces.size() + 1);
   std::size_t total = 0;
   for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
-    const auto& t = mesh.faces[f];
-    double longest = 0;
-    for (int k = 0; k < 3; ++k) longest = std::max(longest, (mesh.vertices[t[k]] - mesh.vertices[t[(k + 1) % 3]]).norm());
-    const double wanted = std::ceil(longest / spacing);
-    const int n = std::isfinite(wanted) ? int(std::clamp(wanted, 1.0, double(max_resolution))) : 1;
+    const int n = face_resolution(mesh, f, spacing, max_resolution);
     grid.resolution[f] = std::uint16_t(n);
     grid.first[f] = total;
-    total += std::size_t(n + 1) * std::size_t(n + 2) / 2;
+    total += lattice_samples(n);
   }
   grid.first.back() = total;
   return grid;

@@ -46,7 +46,8 @@ struct SurfaceGrid {
 Eigen::Vector2d barycentric(const mesh::TriangleMesh& mesh, std::size_t face, const Eigen::Vector3d& point);
 
 // A lattice with samples about `spacing` apart on every face (n = ceil(longest edge / spacing), at most
-// max_resolution). spacing <= 0 chooses it from the surface area so that there are about target_samples.
+// max_resolution). spacing <= 0 chooses it so that there are at most about 1.1 x target_samples (or 3 per face
+// where the faces alone are more).
 SurfaceGrid make_surface_grid(const mesh::TriangleMesh& mesh, double spacing, std::size_t target_samples = 200000,
                               int max_resolution = 256);
 

@@ -37,8 +37,13 @@ std::pair<Eigen::Vector3d, Eigen::Vector3d> TriangleMesh::bounds() const {
 void TriangleMesh::validate(const std::string& where) const {
   if (object_ids.size() != faces.size() || source_faces.size() != faces.size())
     fail(where, "", "per-face ids do not match the face count");
-  for (std::size_t i = 0; i < vertices.size(); ++i)
+  for (std::size_t i = 0; i < vertices.size(); ++i) {
     if (!vertices[i].allFinite()) fail(where, "vertex " + std::to_string(i), "coordinates are not finite");
+    if (!(vertices[i].norm() <= kMaxVertexDistance))
+      fail(where, "vertex " + std::to_string(i),
+           "lies " + shown(vertices[i].norm()) + " m from the origin; expected at most " + shown(kMaxVertexDistance) +
+               " m (a stray vertex, or coordinates in the wrong unit)");
+  }
   for (std::size_t f = 0; f < faces.size(); ++f)
     for (auto v : faces[f])
       if (v >= vertices.size())

@@ -10,6 +10,11 @@
 
 namespace umbra::mesh {
 
+// The farthest a vertex may lie from the origin, as for camera centres (io::kMaxCameraDistance): past the
+// geostationary orbit from the Earth's centre. Farther out, the float coordinates the ray caster keeps around its
+// local origin would lose the scene (a stray triangle at 1e12 m hid every face).
+inline constexpr double kMaxVertexDistance = 1e8;
+
 struct TriangleMesh {
   std::vector<Eigen::Vector3d> vertices;
   std::vector<std::array<std::uint32_t, 3>> faces;
@@ -23,7 +28,8 @@ struct TriangleMesh {
   double face_area(std::size_t f) const;
   // Axis-aligned bounds of the vertices.
   std::pair<Eigen::Vector3d, Eigen::Vector3d> bounds() const;
-  // Throws umbra::Error when sizes disagree, an index is out of range or a vertex is not finite.
+  // Throws umbra::Error when sizes disagree, an index is out of range or a vertex is not finite or farther than
+  // kMaxVertexDistance from the origin.
   void validate(const std::string& where) const;
 };
 

@@ -31,6 +31,8 @@ bool little_endian() {
 // (OpenMesh reads it back).
 void write_ply(const std::string& path, const TriangleMesh& mesh) {
   mesh.validate(path);
+  // Every reader refuses a mesh without faces (read_mesh, the ray caster): it is not written either.
+  if (mesh.faces.empty()) fail(path, "", "refusing to write a mesh without faces");
   AtomicFile file(path);
   {
     std::ofstream out(file.temp_path(), std::ios::binary);

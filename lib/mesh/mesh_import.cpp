@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/input_files.hpp"
 #include "mesh/mesh.hpp"
 #include "mesh/mesh_file_check.hpp"
 
@@ -83,13 +84,19 @@ FileFaces scan_faces(const std::string& path, const std::string& ext) {
   return out;
 }
 
-// Reads a PLY face property named object_id of whatever integer type the file used.
-bool ply_object_ids(PolyMesh& mesh, std::vector<std::uint32_t>& ids) {
+// Reads a PLY face property named object_id of whatever integer type the file used. An id must be at least 0 and
+// below 2^32 - 1: the object layer stores id + 1, with 0 for "no model" (a negative id wrapped there).
+bool ply_object_ids(PolyMesh& mesh, std::vector<std::uint32_t>& ids, const std::string& path) {
   auto try_type = [&](auto tag) {
     using T = decltype(tag);
     OpenMesh::FPropHandleT<T> prop;
     if (!mesh.get_property_handle(prop, "object_id")) return false;
-    for (auto f : mesh.faces()) ids[f.idx()] = static_cast<std::uint32_t>(mesh.property(prop, f));
+    for (auto f : mesh.faces()) {
+      const auto id = static_cast<long long>(mesh.property(prop, f));
+      if (id < 0 || id >= 0xFFFFFFFFll)
+        fail(path, "face " + std::to_string(f.idx()), "object_id " + std::to_string(id) + ": expected 0 to 4294967294");
+      ids[f.idx()] = static_cast<std::uint32_t>(id);
+    }
     return true;
   };
   return try_type(std::int32_t{}) || try_type(std::uint32_t{}) || try_type(std::uint8_t{}) ||
@@ -99,6 +106,7 @@ bool ply_object_ids(PolyMesh& mesh, std::vector<std::uint32_t>& ids) {
 }  // namespace
 
 TriangleMesh read_mesh(const std::string& path, ImportReport* report) {
+  open_input(path, "a mesh");  // a named pipe or a device is refused as such, not as missing
   if (!std::filesystem::is_regular_file(path)) fail(path, "", "mesh file not found");
   const std::string ext = lower_extension(path);
   if (ext != ".ply" && ext != ".obj" && ext != ".off" && ext != ".stl")
@@ -128,7 +136,7 @@ TriangleMesh read_mesh(const std::string& path, ImportReport* report) {
     std::vector<std::uint32_t> ids;
     if (OpenMesh::IO::read_mesh(poly, path, options) && poly.n_faces() == polygons.size()) {
       ids.assign(poly.n_faces(), 0);
-      if (ply_object_ids(poly, ids)) {
+      if (ply_object_ids(poly, ids, path)) {
         polygon_objects = ids;
         object_source = "ply:object_id";
       }

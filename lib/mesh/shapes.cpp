@@ -45,9 +45,8 @@ void check_shape(const PyramidShape& s) {
 
 }  // namespace
 
-TriangleMesh box_on_ground(double ground_half, double box_half, double height, int n) {
-  if (!(ground_half > box_half && box_half > 0 && height > 0) || n < 1 || n > 10000)
-    throw Error("box on ground: the ground must be larger than the box, the sizes positive, the cells 1..10000");
+TriangleMesh ground_grid(double ground_half, int n) {
+  if (!(ground_half > 0) || n < 1 || n > 10000) throw Error("ground grid: the size must be positive, the cells 1..10000");
   TriangleMesh m;
   for (int j = 0; j <= n; ++j)
     for (int i = 0; i <= n; ++i)
@@ -59,6 +58,15 @@ TriangleMesh box_on_ground(double ground_half, double box_half, double height, i
       m.faces.push_back({a, c, d});
     }
   m.object_ids.assign(m.faces.size(), 0);
+  for (std::size_t i = 0; i < m.faces.size(); ++i) m.source_faces.push_back(std::uint32_t(i));
+  return m;
+}
+
+TriangleMesh box_on_ground(double ground_half, double box_half, double height, int n) {
+  if (!(ground_half > box_half && box_half > 0 && height > 0) || n < 1 || n > 10000)
+    throw Error("box on ground: the ground must be larger than the box, the sizes positive, the cells 1..10000");
+  TriangleMesh m = ground_grid(ground_half, n);
+  m.source_faces.clear();
   const auto base = std::uint32_t(m.vertices.size());
   for (int i = 0; i < 8; ++i)
     m.vertices.emplace_back(i & 1 ? box_half : -box_half, i & 2 ? box_half : -box_half, i & 4 ? height : 0);

@@ -19,6 +19,10 @@ struct Pyramid {
   double top_side = 0;  // side of the top platform (0: pointed)
 };
 
+// A 2·ground_half square of ground at z = 0 centred on the origin, cells × cells squares of two triangles each
+// (object 0, source faces in order).
+TriangleMesh ground_grid(double ground_half, int cells);
+
 // A 2·ground_half square of ground at z = 0 (cells × cells squares, object 0) with a 2·box_half square box of
 // `height` on it at the origin (object 1). Faces: the ground's, then the box's top (2), sides and bottom.
 TriangleMesh box_on_ground(double ground_half, double box_half, double height, int cells = 1);

@@ -34,12 +34,13 @@ geo::MapGrid grid_of(const OrthoOptions& o, const geo::Frame& frame, const mesh:
   return grid_over(mesh, frame, crs, o.cell);
 }
 
+// Object id + 1 per cell as uint32 (0: no model): float32 ids were exact only up to 2^24.
 void write_objects(const std::string& path, const Products& products, const mesh::TriangleMesh& mesh,
-                   const geo::MapGrid& grid, double nodata) {
-  Image<float> objects(grid.width, grid.height, 1, NAN);
+                   const geo::MapGrid& grid) {
+  Image<std::uint32_t> objects(grid.width, grid.height, 1, 0);
   for (std::size_t i = 0; i < objects.pixels.size(); ++i)
-    if (const auto face = products.ids.pixels[i]) objects.pixels[i] = float(mesh.object_ids[face - 1] + 1);
-  geo::write_geotiff(path, objects, grid, nodata);
+    if (const auto face = products.ids.pixels[i]) objects.pixels[i] = mesh.object_ids[face - 1] + 1;
+  geo::write_geotiff(path, objects, grid);
 }
 
 }  // namespace
@@ -69,7 +70,7 @@ nlohmann::json run_ortho(const OrthoOptions& o) {
   const Products products = render_products(scene, mesh, frame, grid, source);
   if (!o.dsm_path.empty()) geo::write_geotiff(o.dsm_path, products.dsm, grid, o.nodata);
   if (!o.ortho_path.empty()) geo::write_geotiff(o.ortho_path, products.ortho, grid, o.nodata);
-  if (!o.objects_path.empty()) write_objects(o.objects_path, products, mesh, grid, o.nodata);
+  if (!o.objects_path.empty()) write_objects(o.objects_path, products, mesh, grid);
   nlohmann::json report = {{"crs", grid.crs.name()}, {"epsg", grid.crs.epsg()}, {"width", grid.width},
                            {"height", grid.height}, {"x0", grid.x0}, {"y0", grid.y0}, {"cell", grid.cell},
                            {"seconds", products.seconds}, {"cells_seen_by_source", products.cells_seen},

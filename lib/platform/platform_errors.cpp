@@ -25,7 +25,7 @@ ErrorRealisation::ErrorRealisation(const ErrorSignal& signal, std::uint64_t seed
     throw Error("platform errors: a random walk needs a finite time span and a positive step");
   const double knots = std::ceil((end - begin) / step) + 1;
   if (knots > double(kMaxKnots))
-    throw Error("platform errors: the random walk over " + std::to_string(end - begin) + " s at a step of " +
+    throw Error("platform errors: the random walk over " + shown(end - begin) + " s at a step of " +
                 std::to_string(step) + " s needs more than " + std::to_string(kMaxKnots) + " knots");
   NormalDeviates normal(seed);
   const double increment = signal.random_walk * std::sqrt(step);

@@ -36,7 +36,8 @@ ErrorSignal read_signal(const json& value, const std::string& where, const std::
       JsonRecord w(list[i], s.where(), prefix + "sinusoids[" + std::to_string(i) + "].");
       Sinusoid sine;
       sine.amplitude = w.number("amplitude_" + unit);
-      sine.frequency_hz = w.number_in("frequency_hz", 0, 1e9);
+      // Attitude and position jitter of real platforms is below a few kHz; far above the line rate it only aliases.
+      sine.frequency_hz = w.number_in("frequency_hz", 0, 1e5);
       sine.phase_deg = w.number_or("phase_deg", 0);
       w.warn_unread();
       out.sinusoids.push_back(sine);
@@ -71,7 +72,7 @@ Eigen::Vector3d frame_up(const std::optional<geo::Frame>& frame) {
 std::shared_ptr<const Trajectory> read_flight_line(JsonRecord& r, const std::optional<geo::Frame>& frame) {
   const Eigen::Vector3d start = r.vector3("start");
   const double heading = r.number_in("heading_deg", -360, 360) * M_PI / 180;
-  const double speed = r.positive_number("speed_m_s");
+  const double speed = r.number_in("speed_m_s", 1e-3, 2e4);  // up to past the escape velocity (11.2 km/s)
   const double climb = r.number_or("climb_m_s", 0);
   const Eigen::Vector3d up = frame_up(frame);
   Eigen::Vector3d north = Eigen::Vector3d::UnitY() - up.y() * up;

@@ -2,6 +2,7 @@
 
 #include <embree3/rtcore.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -33,6 +34,23 @@ void on_error(void* user, RTCError code, const char* text) {
   state->message = std::string("Embree: ") + error_name(code) + (text ? std::string(": ") + text : "");
 }
 
+// The per-axis median of (an even spread of at most 100k of) the vertices: the float coordinates are most
+// precise around it, so it belongs where the bulk of the model is. The centre of the bounds would follow one stray
+// far triangle (at 1e8 m, 12,229 item ids of a 40 m square changed).
+Eigen::Vector3d bulk_centre(const mesh::TriangleMesh& mesh) {
+  const std::size_t n = mesh.vertices.size(), stride = std::max<std::size_t>(1, n / 100000);
+  Eigen::Vector3d centre;
+  std::vector<double> values;
+  for (int axis = 0; axis < 3; ++axis) {
+    values.clear();
+    for (std::size_t i = 0; i < n; i += stride) values.push_back(mesh.vertices[i][axis]);
+    if (values.empty()) return Eigen::Vector3d::Zero();
+    std::nth_element(values.begin(), values.begin() + std::ptrdiff_t(values.size() / 2), values.end());
+    centre[axis] = values[values.size() / 2];
+  }
+  return centre;
+}
+
 }  // namespace
 
 struct Scene::Impl {
@@ -58,7 +76,8 @@ Scene::Scene(const mesh::TriangleMesh& mesh) : impl_(std::make_unique<Impl>()), 
   normals_ = mesh.face_normals();
   if (mesh.faces.empty()) throw Error("scene: the mesh has no faces");
   const auto [lo, hi] = mesh.bounds();
-  origin_.origin = 0.5 * (lo + hi);
+  origin_.origin = bulk_centre(mesh);
+  extent_ = (hi - lo).norm();
 
   impl_->device = rtcNewDevice(nullptr);
   if (!impl_->device) throw Error(std::string("Embree: cannot create a device: ") + error_name(rtcGetDeviceError(nullptr)));
@@ -118,6 +137,12 @@ bool traceable(const Eigen::Vector3f& local_origin, const Eigen::Vector3d& direc
          std::isfinite(direction.z()) && direction.squaredNorm() > 0;
 }
 
+// A direction component for Embree's coherent packets: one smaller than 1e-18 in magnitude becomes +0. Embree
+// takes the reciprocal of such a component as +1e18 whatever its sign, while the packet's frustum sorts the ray by
+// its sign: a nadir pushbroom's rays carry along-track components of +-1e-19 (rounding in its rotations), and the
+// packets that held both signs lost all their hits (16 black columns beside nadir). +0 is positive to both.
+float packet_component(float d) { return std::abs(d) < 1e-18f ? 0.0f : d; }
+
 // A packet's rays in the local float frame; `lanes` marks the traced ones (-1) as Embree wants. Embree's
 // coherent path reads every lane, traced or not: an untraced lane holds a harmless ray.
 void fill_packet(const LocalOrigin& origin, const std::array<Eigen::Vector3d, 16>& origins,
@@ -132,9 +157,9 @@ void fill_packet(const LocalOrigin& origin, const std::array<Eigen::Vector3d, 16
     packet.org_x[i] = o.x();
     packet.org_y[i] = o.y();
     packet.org_z[i] = o.z();
-    packet.dir_x[i] = d.x();
-    packet.dir_y[i] = d.y();
-    packet.dir_z[i] = d.z();
+    packet.dir_x[i] = packet_component(d.x());
+    packet.dir_y[i] = packet_component(d.y());
+    packet.dir_z[i] = packet_component(d.z());
     packet.tnear[i] = float(t_near);
     packet.tfar[i] = std::numeric_limits<float>::infinity();
     packet.mask[i] = 0xFFFFFFFFu;
@@ -144,6 +169,18 @@ void fill_packet(const LocalOrigin& origin, const std::array<Eigen::Vector3d, 16
 }
 
 }  // namespace
+
+double Scene::exact_distance(std::uint32_t face, const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
+                             double near_distance) const {
+  const Eigen::Vector3d& normal = normals_[face];
+  const double along = normal.dot(direction);
+  if (!(std::abs(along) > 1e-9)) return near_distance;
+  const double t = normal.dot(mesh_.vertices[mesh_.faces[face][0]] - origin) / along;
+  // Embree's answer is within float precision of the local coordinates and the range: a plane answer far from
+  // it is a nearly degenerate face's, not a better one.
+  const double tolerance = 1e-5 * (std::abs(near_distance) + extent_);
+  return std::abs(t - near_distance) <= tolerance ? t : near_distance;
+}
 
 std::optional<Hit> Scene::intersect(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double t_near,
                                     double t_far) const {
@@ -155,7 +192,8 @@ std::optional<Hit> Scene::intersect(const Eigen::Vector3d& origin, const Eigen::
   fill_ray(rh, local, direction, t_near, t_far);
   rtcIntersect1(impl_->scene, &context, &rh);
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
-  return Hit{rh.hit.primID, double(rh.ray.tfar), normals_[rh.hit.primID]};
+  const std::uint32_t face = rh.hit.primID;
+  return Hit{face, exact_distance(face, origin, direction, double(rh.ray.tfar)), normals_[face]};
 }
 
 bool Scene::occluded(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double t_near,
@@ -182,9 +220,9 @@ void Scene::occluded16(const std::array<Eigen::Vector3d, 16>& origins, const std
   for (int i = 0; i < 16; ++i) blocked[i] = lanes[i] != 0 && packet.tfar[i] < 0;
 }
 
-void Scene::intersect16(const std::array<Eigen::Vector3d, 16>& origins, const std::array<Eigen::Vector3d, 16>& directions,
-                        const std::array<bool, 16>& valid, std::array<std::uint32_t, 16>& faces,
-                        std::array<float, 16>& distances) const {
+void Scene::trace16(const std::array<Eigen::Vector3d, 16>& origins, const std::array<Eigen::Vector3d, 16>& directions,
+                    const std::array<bool, 16>& valid, std::array<std::uint32_t, 16>& faces,
+                    std::array<double, 16>& distances) const {
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
@@ -196,21 +234,30 @@ void Scene::intersect16(const std::array<Eigen::Vector3d, 16>& origins, const st
   for (int i = 0; i < 16; ++i) {
     const bool hit = lanes[i] != 0 && packet.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID;
     faces[i] = hit ? packet.hit.primID[i] : kNoFace;
-    distances[i] = packet.ray.tfar[i];
+    distances[i] = hit ? exact_distance(faces[i], origins[i], directions[i], double(packet.ray.tfar[i]))
+                       : double(packet.ray.tfar[i]);
   }
+}
+
+void Scene::intersect16(const std::array<Eigen::Vector3d, 16>& origins, const std::array<Eigen::Vector3d, 16>& directions,
+                        const std::array<bool, 16>& valid, std::array<std::uint32_t, 16>& faces,
+                        std::array<float, 16>& distances) const {
+  std::array<double, 16> exact;
+  trace16(origins, directions, valid, faces, exact);
+  for (int i = 0; i < 16; ++i) distances[i] = float(exact[i]);
 }
 
 void Scene::intersect16(const std::array<Eigen::Vector3d, 16>& origins, const std::array<Eigen::Vector3d, 16>& directions,
                         const std::array<bool, 16>& valid, std::array<std::optional<Hit>, 16>& hits) const {
   std::array<std::uint32_t, 16> faces;
-  std::array<float, 16> distances;
-  intersect16(origins, directions, valid, faces, distances);
+  std::array<double, 16> distances;
+  trace16(origins, directions, valid, faces, distances);
   for (int i = 0; i < 16; ++i) {
     if (faces[i] == kNoFace) {
       hits[i].reset();
       continue;
     }
-    hits[i] = Hit{faces[i], double(distances[i]), normals_[faces[i]]};
+    hits[i] = Hit{faces[i], distances[i], normals_[faces[i]]};
   }
 }
 

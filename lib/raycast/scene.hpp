@@ -1,6 +1,7 @@
 #pragma once
 // The Embree scene of a triangle mesh. Geometry stays in double in the mesh; Embree gets float coordinates
-// relative to a local origin (the centre of the mesh's bounds), so that UTM or ECEF magnitudes lose no precision.
+// relative to a local origin (the median vertex: where the bulk of the model is), so that UTM or ECEF magnitudes
+// lose no precision.
 #include <Eigen/Core>
 #include <array>
 #include <limits>
@@ -48,15 +49,27 @@ class Scene {
   void occluded16(const std::array<Eigen::Vector3d, 16>& origins, const std::array<Eigen::Vector3d, 16>& directions,
                   const std::array<bool, 16>& valid, double t_near, std::array<bool, 16>& blocked) const;
 
+  // Where origin + t·direction meets the plane of `face`, in double from the mesh's own vertices: Embree's
+  // float hit is good to about 1e-7 of the range (0.1 m at 700 km), this to the doubles' precision. Returns
+  // `near_distance` where the ray runs along the plane or the plane's answer is not near it (a sliver face).
+  double exact_distance(std::uint32_t face, const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
+                        double near_distance) const;
+
   const LocalOrigin& local_origin() const { return origin_; }
   const mesh::TriangleMesh& mesh() const { return mesh_; }
 
  private:
+  // The packet query behind both intersect16: the face and its exact_distance per lane.
+  void trace16(const std::array<Eigen::Vector3d, 16>& origins, const std::array<Eigen::Vector3d, 16>& directions,
+               const std::array<bool, 16>& valid, std::array<std::uint32_t, 16>& faces,
+               std::array<double, 16>& distances) const;
+
   struct Impl;
   std::unique_ptr<Impl> impl_;
   const mesh::TriangleMesh& mesh_;
   std::vector<Eigen::Vector3d> normals_;  // per face: a hit's normal is one load, not three vertices and a cross
   LocalOrigin origin_;
+  double extent_ = 0;  // the diagonal of the mesh's bounds
 };
 
 }  // namespace umbra::raycast

@@ -44,8 +44,12 @@ std::unique_ptr<Sensor> make_platform_sensor(const io::View& view, const std::op
   std::shared_ptr<const platform::Trajectory> trajectory = file.nominal;
   if (errors == SensorErrors::AsGiven && file.errors.any()) {
     const double end = start + view.height() * ideal.line_period_s();
-    trajectory = std::make_shared<platform::PerturbedTrajectory>(file.nominal, file.errors, start - kErrorMarginS,
-                                                                 end + kErrorMarginS);
+    try {
+      trajectory = std::make_shared<platform::PerturbedTrajectory>(file.nominal, file.errors, start - kErrorMarginS,
+                                                                   end + kErrorMarginS);
+    } catch (const Error& e) {  // the errors are the platform file's, their time span the view's
+      throw Error(pc.platform_where + ": errors of view '" + view.name + "': " + e.what());
+    }
   }
   return std::make_unique<PlatformSensor>(errors == SensorErrors::AsGiven ? *pc.focal_plane : ideal, trajectory,
                                           to_scene, pc.lines, start);

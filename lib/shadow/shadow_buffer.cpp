@@ -88,7 +88,7 @@ ShadowBuffer render_shadow_buffer(const raycast::Scene& scene, const sensor::Sen
         const double share = visible_share(scene, points[l], normals[l], toward_sun, out.offset, options.sun_disc,
                                            blocked[l], local_rays);
         out.delta_cos.at(x, y) = float(share * out.cos_incidence.at(x, y));
-        out.mask.at(x, y) = share > 0 ? kLit : kCast;
+        out.mask.at(x, y) = sun_class(share);
       }
     }
     rays += local_rays;

@@ -1,7 +1,8 @@
 #pragma once
 // The paper's shadow buffer (section 3.1): per pixel of an image, δ·cosθ (0 in shade, 1 where there is no model,
 // the cosine of the sun's incidence otherwise), from one ray toward the sun per visible point; with a sun disc
-// (sun_disc.hpp) δ is the share of the disc the point sees, and the mask says lit where any of it is seen. Faces turned
+// (sun_disc.hpp) δ is the share of the disc the point sees, and the mask says lit where all of it is seen,
+// penumbra where part of it is. Faces turned
 // away from the sun are in their own (attached) shadow without a ray; cast shadow needs the ray.
 #include <algorithm>
 #include <array>
@@ -16,7 +17,13 @@
 
 namespace umbra::shadow {
 
-enum Mask : std::uint8_t { kLit = 0, kAttached = 1, kCast = 2, kNoModel = 3 };
+// kPenumbra: with a sun disc, a point that sees part of it (0 < δ < 1); with a point sun there is none.
+enum Mask : std::uint8_t { kLit = 0, kAttached = 1, kCast = 2, kNoModel = 3, kPenumbra = 4 };
+
+// The class of a point facing the sun that sees `share` of its disc.
+inline Mask sun_class(double share) { return share >= 1 ? kLit : share > 0 ? kPenumbra : kCast; }
+// Whether the sun reaches the point at all (lit or penumbra): δ·cosθ then holds its light.
+inline bool sees_sun(std::uint8_t mask) { return mask == kLit || mask == kPenumbra; }
 
 struct ShadowBuffer {
   Image<float> delta_cos;        // δ·cosθ

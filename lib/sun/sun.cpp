@@ -139,6 +139,9 @@ UtcTime parse_time(const std::string& text) {
   seconds -= day_shift * 86400.0;
   double d1 = 0, d2 = 0;
   if (eraCal2jd(*year, *month, *day, &d1, &d2) != 0) refuse("not a calendar date");
+  // UTC, its leap seconds and the Earth's rotation (delta-T) are modelled over two centuries around now: a year
+  // 0000 or 9999 is a typing mistake, not a photo.
+  if (*year < 1800 || *year > 2200) refuse("year " + std::to_string(*year) + ": expected 1800 to 2200");
   int iy, im, id;
   double fd;
   if (eraJd2cal(d1, d2 + day_shift, &iy, &im, &id, &fd) != 0) refuse("out of range");

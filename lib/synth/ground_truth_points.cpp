@@ -8,7 +8,8 @@
 
 namespace umbra::synth {
 
-GroundTruthPoints ground_truth_points(const sensor::Sensor& actual, const sensor::Sensor* ideal,
+GroundTruthPoints ground_truth_points(const raycast::Scene& scene, const sensor::Sensor& actual,
+                                      const sensor::Sensor* ideal, const Image<std::uint32_t>& faces,
                                       const Image<float>& range, const std::optional<geo::Frame>& frame) {
   const int w = range.width, h = range.height;
   GroundTruthPoints out;
@@ -23,11 +24,13 @@ GroundTruthPoints ground_truth_points(const sensor::Sensor& actual, const sensor
     for (int y = rows.begin(); y != rows.end(); ++y)
       for (int x = 0; x < w; ++x) {
         const float r = range.at(x, y);
-        if (!std::isfinite(r)) continue;
+        const std::uint32_t face = faces.at(x, y);
+        if (!std::isfinite(r) || face == 0) continue;
         const Eigen::Vector2d pixel(x + 0.5, y + 0.5);
         const auto ray = actual.ray(pixel);
         if (!ray) continue;
-        const Eigen::Vector3d point = ray->origin + double(r) * ray->direction;
+        const double t = scene.exact_distance(face - 1, ray->origin, ray->direction, double(r));
+        const Eigen::Vector3d point = ray->origin + t * ray->direction;
         for (int c = 0; c < 3; ++c) out.ground.at(x, y, c) = point[c];
         if (geodetic) {
           const auto g = frame->geodetic_from_local(point);

@@ -6,6 +6,7 @@
 
 #include "core/image.hpp"
 #include "geo/frame.hpp"
+#include "raycast/scene.hpp"
 #include "sensor/sensor.hpp"
 
 namespace umbra::synth {
@@ -17,9 +18,12 @@ struct GroundTruthPoints {
   Image<float> displacement;  // ideal - actual pixel, the error's effect; empty without an ideal sensor
 };
 
-// `range`: the depth layer (range along the pixel-centre ray).
-// Coordinates are double (float64 TIFFs): a float lon/lat is off by 0.2 m.
-GroundTruthPoints ground_truth_points(const sensor::Sensor& actual, const sensor::Sensor* ideal,
+// `faces`: the face layer (face + 1 of the pixel-centre ray's hit, 0: none); `range`: the depth layer (range
+// along that ray), the fallback where the face's plane gives no better answer. Each point is the pixel-centre ray
+// met with its face's plane in double (raycast::Scene::exact_distance): float ranges are off by 1e-7 of the range,
+// 0.1 m from an orbit. Coordinates are double (float64 TIFFs): a float lon/lat is off by 0.2 m.
+GroundTruthPoints ground_truth_points(const raycast::Scene& scene, const sensor::Sensor& actual,
+                                      const sensor::Sensor* ideal, const Image<std::uint32_t>& faces,
                                       const Image<float>& range, const std::optional<geo::Frame>& frame);
 
 }  // namespace umbra::synth

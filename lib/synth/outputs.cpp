@@ -178,8 +178,8 @@ void write_light_layers(LayerWriter& w, const RenderResult& r, const Layers& L, 
     io::write_image(w.layer("cos_incidence"), r.cos_incidence);
     io::write_image(w.layer("shadow_mask"), r.shadow_mask);
     Image<std::uint8_t> s(r.shadow_mask.width, r.shadow_mask.height, 1, 0);
-    const std::uint8_t grey[4] = {255, 110, 40, 0};  // lit, attached, cast, no model
-    for (std::size_t i = 0; i < s.pixels.size(); ++i) s.pixels[i] = grey[r.shadow_mask.pixels[i] & 3];
+    const std::uint8_t grey[8] = {255, 110, 40, 0, 180, 0, 0, 0};  // lit, attached, cast, no model, penumbra
+    for (std::size_t i = 0; i < s.pixels.size(); ++i) s.pixels[i] = grey[r.shadow_mask.pixels[i] & 7];
     w.preview("shadow", s);
   }
   if (L.albedo) {

@@ -206,9 +206,9 @@ class Evaluator {
       ++shadow_rays;
       share = shadow::visible_share(scene_, s.point, s.normal, r.toward_sun, shadow_offset_, terms.sun_disc, blocked,
                                     shadow_rays);
-      s.shade = share > 0 ? shadow::kLit : shadow::kCast;
+      s.shade = shadow::sun_class(share);
     }
-    const bool in_shade = s.shade != shadow::kLit;
+    const bool in_shade = !shadow::sees_sun(s.shade);
     const double cosine = s.normal.dot(r.toward_sun);
     double view = 1.0;
     std::array<float, kMaxChannels> from_sky{}, from_sun{};
@@ -540,8 +540,12 @@ RenderResult render_view(const raycast::Scene& scene, const sensor::Sensor& targ
 std::vector<Eigen::Vector3d> visible_points(const raycast::Scene& scene, const sensor::Sensor& target, int step) {
   std::vector<Eigen::Vector3d> points;
   step = std::max(step, 1);
-  for (int y = step / 2; y < target.height(); y += step)
-    for (int x = step / 2; x < target.width(); x += step) {
+  // At least one sample a side, spread evenly: an image narrower than the step (1 x 1, 640 x 1) is still sampled.
+  const auto samples = [step](int size) { return std::max(1, (size + step - 1) / step); };
+  const int columns = samples(target.width()), rows = samples(target.height());
+  for (int j = 0; j < rows; ++j)
+    for (int i = 0; i < columns; ++i) {
+      const int x = int((i + 0.5) * target.width() / columns), y = int((j + 0.5) * target.height() / rows);
       const auto ray = target.ray({x + 0.5, y + 0.5});
       if (!ray) continue;
       if (const auto hit = scene.intersect(ray->origin, ray->direction))

@@ -8,6 +8,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/input_files.hpp"
 #include "core/output_names.hpp"
 #include "core/progress.hpp"
 #include "core/stage_log.hpp"
@@ -86,8 +87,17 @@ std::string output_path_of(const RenderJob& job, const io::View& view) {
   return io::ViewFiles(job.sequence.empty() ? job.leave_one_out_dir : job.sequence_dir, view.name).render();
 }
 
-// Every file the job may write, claimed before the first render: two views must not share one.
+// Every file the job may write, claimed before the first render: two views must not share one, and none may be a
+// file the job reads (a source's image or pseudo-albedo, its item buffer and depth).
 void claim_outputs(const RenderJob& job, const std::vector<io::View>& targets) {
+  for (const auto& view : job.real) {
+    const std::string role = " of view '" + view.name + "'";
+    declare_input(job.image_of ? job.image_of(view) : view.image, "the source image" + role);
+    if (job.source_buffers.itembuf_dir.empty()) continue;
+    const io::ViewFiles buffers(job.source_buffers.itembuf_dir, view.name);
+    declare_input(buffers.ids(), "the item buffer" + role);
+    declare_input(buffers.depth(), "the depth buffer" + role);
+  }
   OutputNames names;
   for (const auto& view : targets)
     for (const auto& path : output_files(output_path_of(job, view))) names.claim(path, "view '" + view.name + "'");
@@ -193,12 +203,13 @@ nlohmann::json render_target(const raycast::Scene& scene, const RenderJob& job, 
   if (options.relight) options.relight->environment = environment;
   const bool points_wanted = options.layers.ground || options.layers.displacement;
   options.layers.depth |= points_wanted || job.pair.has_value();  // the ground points and the pair truth come from it
+  options.layers.face |= points_wanted;
   auto result = render_view(scene, target, used, defaults, options);
   if (points_wanted) {
     stages.start("ground truth points");
     const auto ideal = options.layers.displacement ? sensor::make_sensor(view, job.frame, sensor::SensorErrors::None)
                                                    : nullptr;
-    auto points = ground_truth_points(target, ideal.get(), result.depth, job.frame);
+    auto points = ground_truth_points(scene, target, ideal.get(), result.face, result.depth, job.frame);
     result.ground = std::move(points.ground);
     result.geodetic = std::move(points.geodetic);
     result.ideal_pixel = std::move(points.ideal_pixel);
@@ -266,7 +277,13 @@ nlohmann::json run_render_job(const raycast::Scene& scene, RenderJob job, const 
   std::vector<Eigen::Vector3d> points;  // of all targets: which sources to load
   std::vector<std::vector<Eigen::Vector3d>> target_points;  // per target: which sources each render uses
   std::vector<std::unique_ptr<sensor::Sensor>> target_sensors;
-  for (const io::View& t : targets) check_render_memory(t.width(), t.height(), 3);  // before the footprints
+  for (const io::View& t : targets) {  // before the footprints
+    try {
+      check_render_memory(t.width(), t.height(), 3);
+    } catch (const Error& e) {
+      throw Error("view '" + t.name + "': " + e.what());
+    }
+  }
   for (const io::View& t : targets) {
     if (job.render.layers.displacement && !t.platform_camera)
       fail(t.name, "", "the displacement layer needs a sensor view (camera model SENSOR): other cameras have no "

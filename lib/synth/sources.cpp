@@ -119,18 +119,20 @@ SourceSet all_of(const std::vector<Source>& sources) {
 }
 
 std::vector<bool> reaches(const std::vector<const sensor::Sensor*>& sensors, const std::vector<Eigen::Vector3d>& points) {
-  std::vector<bool> out(sensors.size(), false);
+  // One byte per sensor while the tasks write: neighbouring elements of a vector<bool> share a word, and two
+  // tasks setting theirs at once lose one of the writes.
+  std::vector<char> reached(sensors.size(), 0);
   tbb::parallel_for(std::size_t(0), sensors.size(), [&](std::size_t s) {
     const auto& sensor = *sensors[s];
     for (const auto& x : points) {
       const auto p = sensor.project(x);
       if (p && p->x() >= 0 && p->y() >= 0 && p->x() < sensor.width() && p->y() < sensor.height()) {
-        out[s] = true;
+        reached[s] = 1;
         return;
       }
     }
   });
-  return out;
+  return std::vector<bool>(reached.begin(), reached.end());
 }
 
 namespace {

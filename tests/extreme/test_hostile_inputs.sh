@@ -202,7 +202,9 @@ jq -c '.name = "big" | .image = "" | .camera.width = 1600 | .camera.height = 120
   <<< "$line1" > big.jsonl
 for signal in TERM INT; do
   rm -rf killed; mkdir killed
-  "$tools/umbra-render" --views views.jsonl --mesh mesh.ply --new big.jsonl -o killed/big.png --truth all --previews -q \
+  # A background job of a script inherits SIGINT ignored, and umbra keeps an inherited "ignore" (nohup): the
+  # signal is given back its default for this run.
+  env --default-signal=INT "$tools/umbra-render" --views views.jsonl --mesh mesh.ply --new big.jsonl -o killed/big.png --truth all --previews -q \
     > /dev/null 2>&1 &
   pid=$!
   # Wait for the truth to begin (its first layer), then stop the run in the middle of writing its set.
@@ -226,9 +228,68 @@ kill -KILL $pid; wait $pid || true
 
 # --- an output path that is a folder: a clear error, no temporary left --------------------------------------
 mkdir -p a-folder
-expect_error "-o naming a folder" "a-folder: cannot move finished output into place" "$tools/umbra-import-mesh" scene/mesh.obj -o a-folder
-expect_error "a views file named like a folder" "a-folder: cannot move" "$tools/umbra-import-colmap" scene/sparse -o a-folder
+expect_error "-o naming a folder" "a-folder: is a folder, not a file to write" "$tools/umbra-import-mesh" scene/mesh.obj -o a-folder
+expect_error "a views file named like a folder" "a-folder: is a folder" "$tools/umbra-import-colmap" scene/sparse -o a-folder
 [ -z "$(ls -A a-folder)" ] && [ -z "$(find . -maxdepth 1 -name 'a-folder.tmp*')" ] || fail "a temporary left beside a-folder"
+
+# --- values a writer accepted and every reader refuses: one set of limits --------------------------------
+expect_error "a plan 1e12 m away" "from the origin; expected at most" \
+  "$tools/umbra-plan" stereo --target 0 0 0 --distance 1e12 --base-to-height 0.3 --width 100 --height 100 -o far-plan.jsonl
+expect_error "a plan with base-to-height 1e9" "from the origin; expected at most" \
+  "$tools/umbra-plan" stereo --target 0 0 0 --distance 30 --base-to-height 1e9 --width 100 --height 100 -o wide-plan.jsonl
+[ ! -e far-plan.jsonl ] && [ ! -e wide-plan.jsonl ] || fail "a plan beyond the readers' bounds was written"
+expect_usage_error "--flying-height 1e-9" "flying-height" \
+  "$tools/umbra-plan" survey --mesh mesh.ply --flying-height 1e-9 --forward-overlap 0.6 --side-overlap 0.3 --width 100 --height 100 -o s.jsonl
+rm -rf model; cp -r scene/sparse model
+awk '!/^#/ && NF >= 5 && !done { $3 = 1073741824; $4 = 1073741824; done = 1 } { print }' scene/sparse/cameras.txt > model/cameras.txt
+expect_error "a 2^30 x 2^30 COLMAP camera" "1 to 1048576 pixels a side" "$tools/umbra-import-colmap" model -o big-views.jsonl
+[ ! -e big-views.jsonl ] || fail "a 2^30 camera: views written"
+jq -c '.camera.params[0] = 1e-6' <<< "$line1" > tiny-focal.jsonl
+expect_error "a 1e-6 px focal length" "under a thousandth of the image's side" \
+  "$tools/umbra-itembuf" --views tiny-focal.jsonl --mesh mesh.ply --out-dir tiny-focal
+for year in 0000 1000 9999; do
+  expect_error "the year $year" "year.*expected 1800 to 2200" "$tools/umbra-sun" --time "$year-06-01T12:00:00Z" --lat 30 --lon 31
+done
+sensor='{"type": "pushbroom", "focal_length_mm": 62.5, "line_period_ms": 7.4, "arrays": [{"detectors": 200, "pitch_um": 6.5}]}'
+platform='{"type": "flight_line", "start": [0, 0, 40], "heading_deg": 0, "speed_m_s": 10}'
+pushbroom() {  # NAME SENSOR PLATFORM: a views line of a line scanner over the sample, inline files
+  jq -nc --arg n "$1" --argjson s "$2" --argjson p "$3" '{name: $n, camera: {model: "SENSOR", sensor: $s, platform: $p, lines: 50}}'
+}
+pushbroom fast "$sensor" "$(jq -c '.speed_m_s = 3e8' <<< "$platform")" > fast.jsonl
+expect_error "a platform at 3e8 m/s" "fast.jsonl:1.*speed_m_s: expected a number in" \
+  "$tools/umbra-itembuf" --views fast.jsonl --mesh mesh.ply --out-dir fast
+pushbroom jitter "$sensor" "$(jq -c '.errors = {roll: {sinusoids: [{amplitude_urad: 10, frequency_hz: 1e9}]}}' <<< "$platform")" > jitter.jsonl
+expect_error "a 1e9 Hz jitter" "frequency_hz: expected a number in" "$tools/umbra-itembuf" --views jitter.jsonl --mesh mesh.ply --out-dir jitter
+pushbroom lens "$(jq -c '.lens = {k1: 1e6}' <<< "$sensor")" "$platform" > lens.jsonl
+expect_error "lens k1 = 1e6" "lens: k1 k2 k3 p1 p2 move the detectors" "$tools/umbra-itembuf" --views lens.jsonl --mesh mesh.ply --out-dir lens
+printf 'ply\nformat ascii 1.0\nelement vertex 3\nproperty double x\nproperty double y\nproperty double z\nelement face 1\nproperty list uchar int vertex_indices\nproperty int object_id\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2 -1\n' > negative-id.ply
+expect_error "a negative PLY object_id" "negative-id.ply:face 0.*object_id -1" "$tools/umbra-import-mesh" negative-id.ply -o n.ply
+printf 'v 0 0 0\nv 1 0 0\nv 2 0 0\nv 0 0 0\nf 1 2 3\nf 1 4 2\n' > degenerate.obj
+expect_error "a mesh of degenerate faces only" "no face is left after the repair" "$tools/umbra-import-mesh" degenerate.obj -o d.ply
+printf 'v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1e12 0 0\nf 1 2 3\nf 2 4 3\n' > stray.obj
+expect_error "a vertex 1e12 m away" "vertex 3.*expected at most" "$tools/umbra-import-mesh" stray.obj -o stray.ply
+[ ! -e n.ply ] && [ ! -e d.ply ] && [ ! -e stray.ply ] || fail "a refused mesh was written"
+
+# --- messages name their place, and command lines that make no sense exit 2 -------------------------------
+expect_usage_error "--base-to-height nan" "finite" \
+  "$tools/umbra-plan" stereo --target 0 0 0 --distance 30 --base-to-height nan --width 100 --height 100 -o nan.jsonl
+expect_usage_error "--truth foo" "--truth foo" "$tools/umbra-render" --views views.jsonl --mesh mesh.ply --like view2.png -o t.png --truth foo
+expect_usage_error "-o r.jpg" "must end in .png, .tif, .tiff or .exr" \
+  "$tools/umbra-render" --views views.jsonl --mesh mesh.ply --like view2.png -o r.jpg
+expect_usage_error "an inverted --boundary-box" "X0 < X1" \
+  "$tools/umbra-itembuf" --views views.jsonl --mesh mesh.ply --view view2.png --register --boundary-box 100 100 50 50 --out-dir bb
+expect_usage_error "--toward-sun 0 0 0" "--toward-sun 0 0 0" "$tools/umbra-shadowbuf" --views views.jsonl --mesh mesh.ply \
+  --toward-sun 0 0 0 --out-dir zero-sun
+expect_usage_error "umbra-sun --lat 100" "--lat" "$tools/umbra-sun" --time 2020-06-01T12:00:00Z --lat 100 --lon 0
+expect_usage_error "a negative distance" "expected a number above 0, got -1" \
+  "$tools/umbra-plan" stereo --target 0 0 0 --distance -1 --base-to-height 0.3 --width 100 --height 100 -o neg.jsonl
+[ "$(wc -c < err.txt)" -lt 400 ] || fail "a range message of $(wc -c < err.txt) bytes: $(head -c 200 err.txt)"
+pushbroom walk "$sensor" "$(jq -c '.errors = {walk_step_s: 1e-6, yaw: {random_walk_urad_per_sqrt_s: 10}}' <<< "$platform")" \
+  | jq -c '.camera.lines = 1000000 | .camera.start_time_s = 0' > walk.jsonl
+expect_error "a random walk too long" "errors of view 'walk'.*random walk" "$tools/umbra-itembuf" --views walk.jsonl --mesh mesh.ply --out-dir walk
+jq -c '.camera.width = 400000 | .camera.height = 400000 | .camera.params[2] = 200000 | .camera.params[3] = 200000' <<< "$line1" > huge.jsonl
+expect_error "an item buffer past the memory budget" "huge.jsonl: view 'view1.png'.*memory budget" \
+  "$tools/umbra-itembuf" --views huge.jsonl --mesh mesh.ply --out-dir huge
 
 # --- the same command, the same bytes (any thread count) ---------------------------------------------------
 for threads in 1 2; do

@@ -124,7 +124,7 @@ TEST_CASE("bad COLMAP input: clear errors naming the file and the record", "[io]
   SECTION("an image whose camera does not exist") {
     const auto dir = scratch_dir("colmap_camera_ref");
     copy_model(original_txt, dir);
-    std::ofstream(dir / "cameras.txt") << "5 PINHOLE 2832 2128 1 1 1 1\n";
+    std::ofstream(dir / "cameras.txt") << "5 PINHOLE 2832 2128 2000 2000 1416 1064\n";
     CHECK_THROWS_WITH(io::read_colmap_model(dir), Catch::Contains("CAMERA_ID 1 does not exist"));
   }
   SECTION("not a model at all") {

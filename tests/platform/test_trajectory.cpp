@@ -138,7 +138,7 @@ TEST_CASE("platform files: each mistake names the file and the field", "[platfor
     return std::string("no error");
   };
   CHECK_THAT(error_of(R"({"type": "flight_line", "start": [0, 0, 1], "heading_deg": 0, "speed_m_s": -3})"),
-             Catch::Contains("p.json") && Catch::Contains("speed_m_s: expected a positive number"));
+             Catch::Contains("p.json") && Catch::Contains("speed_m_s: expected a number in"));
   CHECK_THAT(error_of(R"({"type": "glider"})"), Catch::Contains("type: expected"));
   CHECK_THAT(error_of(R"({"type": "orbit", "altitude_m": 700000, "inclination_deg": 98})"),
              Catch::Contains("over: missing"));

@@ -1,6 +1,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
+#include "mesh/shapes.hpp"
 #include "raycast/item_buffer.hpp"
 #include "test_data.hpp"
 
@@ -246,4 +247,90 @@ TEST_CASE("an item buffer cast only where a mask says: those pixels as a full re
   CHECK(part.rays == marked);
   options.supersampling = 3;
   CHECK_THROWS_WITH(raycast::render_item_buffer(scene, cam, pose, options), Catch::Contains("one ray a pixel"));
+}
+
+
+TEST_CASE("packets whose directions have tiny components of both signs hit what single rays hit", "[raycast]") {
+  // Rays like a nadir pushbroom's: across-track components of both signs, along-track ones of +-1e-19 (rounding
+  // in its rotations) or zero. Embree's coherent packets lost every hit of such packets in the README's pushbroom
+  // (16 black columns beside nadir; reproduced in test_pushbroom_render.cpp); here packets and single rays must
+  // agree for each sign pattern.
+  const auto square = mesh::ground_grid(20, 40);
+  const raycast::Scene scene(square);
+  for (const double along : {1e-19, -1e-19, 1e-25, 0.0, -0.0, 3e-18})
+  for (const int side : {-1, 0, 1}) {  // the packet left of nadir, right of it, or across it
+    std::array<Vector3d, 16> origins, directions;
+    std::array<bool, 16> valid;
+    for (int l = 0; l < 16; ++l) {
+      const double across = side == 0 ? (l - 7.5) * 1e-3 : side * (l + 1) * 1e-3;
+      origins[l] = Vector3d(-2, -17.98, 40);
+      directions[l] = Vector3d(across, across > 0 ? -along : along, -1).normalized();
+      valid[l] = true;
+    }
+    std::array<std::optional<raycast::Hit>, 16> hits;
+    scene.intersect16(origins, directions, valid, hits);
+    std::array<std::uint32_t, 16> faces;
+    std::array<float, 16> distances;
+    scene.intersect16(origins, directions, valid, faces, distances);
+    bool blocked_all = true;
+    std::array<bool, 16> blocked;
+    scene.occluded16(origins, directions, valid, 0.0, blocked);
+    for (int l = 0; l < 16; ++l) {
+      const auto single = scene.intersect(origins[l], directions[l]);
+      INFO("along " << along << ", side " << side << ", lane " << l);
+      REQUIRE(single);
+      REQUIRE(hits[l]);
+      CHECK(hits[l]->face == single->face);
+      CHECK(faces[l] == single->face);
+      CHECK(hits[l]->distance == Approx(single->distance).epsilon(1e-9));
+      blocked_all = blocked_all && blocked[l];
+    }
+    CHECK(blocked_all);
+  }
+}
+
+TEST_CASE("a stray triangle far away leaves the item buffer of the scene as it was; one beyond the bound is refused",
+          "[raycast]") {
+  const auto square = mesh::ground_grid(20, 8);
+  const camera::Camera cam(camera::Model::Pinhole, 200, 200, {300, 300, 100, 100});
+  const Rigid3 pose{Eigen::Quaterniond(Eigen::AngleAxisd(M_PI, Vector3d::UnitX())), {0, 0, 60}};  // 60 m up, nadir
+  const auto alone = raycast::render_item_buffer(raycast::Scene(square), cam, pose, {});
+  auto with_stray = square;
+  const auto first = std::uint32_t(with_stray.vertices.size());
+  for (const Vector3d& v : {Vector3d(1e8, 0, 0), Vector3d(1e8 - 1, 1, 0), Vector3d(1e8 - 1, 0, 1)}) with_stray.vertices.push_back(v);
+  with_stray.faces.push_back({first, first + 1, first + 2});
+  with_stray.object_ids.push_back(0);
+  with_stray.source_faces.push_back(0);
+  const auto stray = raycast::render_item_buffer(raycast::Scene(with_stray), cam, pose, {});
+  std::size_t differing = 0, visible = 0;
+  double worst_depth = 0;
+  for (std::size_t i = 0; i < alone.ids.pixels.size(); ++i) {
+    differing += alone.ids.pixels[i] != stray.ids.pixels[i];
+    if (alone.ids.pixels[i] == 0) continue;
+    ++visible;
+    worst_depth = std::max(worst_depth, double(std::abs(alone.depth.pixels[i] - stray.depth.pixels[i])));
+  }
+  CHECK(visible > 10000);
+  CHECK(differing == 0);
+  CHECK(worst_depth < 1e-4);
+  with_stray.vertices[first] = Vector3d(1e12, 0, 0);
+  CHECK_THROWS_WITH(raycast::Scene(with_stray), Catch::Contains("vertex " + std::to_string(first)) &&
+                                                    Catch::Contains("from the origin; expected at most"));
+}
+
+TEST_CASE("hit distances from an orbit are exact in double, not float-precise", "[raycast]") {
+  // 694 km above a 40 m square: Embree's float range is good to 0.04-0.1 m there; the plane of the face it
+  // returns, met in double, gives the range to the micrometre.
+  const auto square = mesh::ground_grid(20, 8);
+  const raycast::Scene scene(square);
+  double worst = 0;
+  for (int i = 0; i < 50; ++i) {
+    const Vector3d origin(137.25 * i - 3000, 4000 - 91.5 * i, 694e3);
+    const Vector3d target(-19 + 0.77 * i, 19 - 0.71 * i, 0);
+    const Vector3d direction = (target - origin).normalized();
+    const auto hit = scene.intersect(origin, direction);
+    REQUIRE(hit);
+    worst = std::max(worst, std::abs(hit->distance - (target - origin).norm()));
+  }
+  CHECK(worst < 1e-6);
 }

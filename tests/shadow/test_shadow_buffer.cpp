@@ -254,18 +254,24 @@ TEST_CASE("sun disc: the penumbra behind a cube's edge has the width of the disc
   // A point sun: the paper's hard edge.
   CHECK(share_at(14.99, shadow::SunDisc{}) == 0.0);
   CHECK(share_at(15.01, shadow::SunDisc{}) == 1.0);
-  // The buffer: the edge's pixels are lit with δ·cosθ below cosθ; the same rays without a disc give none.
+  // The buffer: the edge's pixels are penumbra, with δ·cosθ below cosθ (and above 0); lit pixels get all of it;
+  // the same rays without a disc give no penumbra.
   shadow::ShadowOptions options;
   options.sun_disc = disc;
   const auto soft = shadow::render_shadow_buffer(scene, nadir(Vector3d::Zero()), toward_sun, options);
   const auto hard = shadow::render_shadow_buffer(scene, nadir(Vector3d::Zero()), toward_sun);
-  int partial = 0, partial_hard = 0;
+  int partial = 0, partial_hard = 0, lit_not_full = 0, penumbra_not_partial = 0;
   for (std::size_t i = 0; i < soft.mask.pixels.size(); ++i) {
-    partial += soft.mask.pixels[i] == shadow::kLit && soft.delta_cos.pixels[i] < 0.999f * soft.cos_incidence.pixels[i];
-    partial_hard += hard.mask.pixels[i] == shadow::kLit && hard.delta_cos.pixels[i] < 0.999f * hard.cos_incidence.pixels[i];
+    const float d = soft.delta_cos.pixels[i], c = soft.cos_incidence.pixels[i];
+    partial += soft.mask.pixels[i] == shadow::kPenumbra;
+    partial_hard += hard.mask.pixels[i] == shadow::kPenumbra;
+    lit_not_full += soft.mask.pixels[i] == shadow::kLit && d < 0.999999f * c;
+    penumbra_not_partial += soft.mask.pixels[i] == shadow::kPenumbra && !(d > 0 && d < c);
   }
   CHECK(partial > 100);  // about 7 px deep around the shadow's 30 m of edge (the cube's outline, at 10 px/m)
   CHECK(partial_hard == 0);
+  CHECK(lit_not_full == 0);
+  CHECK(penumbra_not_partial == 0);
   CHECK(soft.shadow_rays > hard.shadow_rays);
   shadow::SunDisc wrong;
   wrong.diameter_deg = 12;

@@ -3,7 +3,9 @@
 #include <cmath>
 
 #include "core/ncc_shift.hpp"
+#include "mesh/shapes.hpp"
 #include "platform/platform_errors.hpp"
+#include "raycast/item_buffer.hpp"
 #include "sensor/platform_sensor.hpp"
 #include "synth/ground_truth_points.hpp"
 #include "synth/render.hpp"
@@ -61,9 +63,10 @@ TEST_CASE("a roll jitter shows in the rendered image as the cross-track shift th
   synth::RenderOptions options;
   options.supersampling = 2;
   options.layers.depth = true;
+  options.layers.face = true;
   const auto ideal_image = synth::render_view(scene, ideal, set, defaults, options);
   const auto actual_image = synth::render_view(scene, actual, set, defaults, options);
-  const auto truth = synth::ground_truth_points(actual, &ideal, actual_image.depth, std::nullopt);
+  const auto truth = synth::ground_truth_points(scene, actual, &ideal, actual_image.face, actual_image.depth, std::nullopt);
 
   double worst_image = 0, worst_truth = 0;
   const int band = 8;
@@ -94,4 +97,47 @@ TEST_CASE("a roll jitter shows in the rendered image as the cross-track shift th
   }
   CHECK(worst_truth < 0.01);
   CHECK(worst_image < 0.15);
+}
+
+TEST_CASE("ground truth from an orbit lies on the surface to the micrometre", "[synth][sensor]") {
+  // 694 km above a plane, 10 m pixels: the float range Embree returns is off by up to 0.1 m there, so a ground
+  // point from it lies off the plane; from the face's plane met in double it lies on it.
+  const auto ground = mesh::ground_grid(2000, 8);
+  const raycast::Scene scene(ground);
+  const Rigid3 cam_from_world{Eigen::Quaterniond(Eigen::AngleAxisd(M_PI, Vector3d::UnitX())), {0, 0, 694e3}};
+  const sensor::CentralSensor sensor(camera::Camera(camera::Model::Pinhole, 300, 300, {69400, 69400, 150, 150}),
+                                     cam_from_world);
+  const auto buffer = raycast::render_item_buffer(scene, sensor, {});
+  const auto truth = synth::ground_truth_points(scene, sensor, nullptr, buffer.ids, buffer.depth, std::nullopt);
+  double worst_height = 0;
+  std::size_t points = 0;
+  for (int y = 0; y < 300; ++y)
+    for (int x = 0; x < 300; ++x) {
+      if (buffer.ids.at(x, y) == 0) continue;
+      ++points;
+      worst_height = std::max(worst_height, std::abs(truth.ground.at(x, y, 2)));
+    }
+  CHECK(points == 300u * 300u);
+  CHECK(worst_height < 1e-6);
+}
+
+TEST_CASE("a nadir pushbroom sees the ground in every column, whatever its heading", "[synth][sensor]") {
+  // The README's pushbroom lost columns 384-399 at headings 0, 90 and 270 degrees: the packets next to nadir,
+  // whose along-track direction components are +-1e-19.
+  const auto ground = mesh::ground_grid(60, 16);
+  const raycast::Scene scene(ground);
+  const auto fp = camera::FocalPlane::from_json(
+      json::parse(R"({"type": "pushbroom", "focal_length_mm": 62.5, "line_period_ms": 7.4,
+                      "arrays": [{"detectors": 800, "pitch_um": 6.5}]})"), "line.json");
+  for (const double heading_deg : {0.0, 90.0, 180.0, 270.0, 0.001, 45.0}) {
+    const double h = heading_deg * M_PI / 180;
+    auto line = std::make_shared<platform::FlightLine>(Vector3d(0, 0, 500), 70 * Vector3d(std::sin(h), std::cos(h), 0),
+                                                       Vector3d::UnitZ(), platform::Pointing{});
+    const sensor::PlatformSensor sensor(fp, line, Rigid3{}, 200, -0.74);
+    const auto buffer = raycast::render_item_buffer(scene, sensor, {});
+    std::size_t missed = 0;
+    for (const auto id : buffer.ids.pixels) missed += id == 0;
+    INFO("heading " << heading_deg << " deg");
+    CHECK(missed == 0);
+  }
 }

@@ -420,3 +420,25 @@ TEST_CASE("sources: every channel read at once is each channel read alone, bytes
       }
     }
 }
+
+TEST_CASE("sources: every sensor that sees a point is found, on every call from parallel tasks", "[synth]") {
+  // reaches() set a vector<bool> from parallel tasks; neighbours share a word, and a render left a source out at
+  // random (about 0.4% of calls lost one). 64 sensors that all see the point, 4,000 calls: all found each time.
+  std::vector<std::unique_ptr<sensor::CentralSensor>> owned;
+  std::vector<const sensor::Sensor*> sensors;
+  for (int i = 0; i < 64; ++i) {
+    const Eigen::Vector3d centre(1.5 + 0.01 * i, -0.8 - 0.005 * i, 10);
+    const Rigid3 cam_from_world{Eigen::Quaterniond(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX())),
+                                -(Eigen::Quaterniond(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX())) * centre)};
+    owned.push_back(std::make_unique<sensor::CentralSensor>(
+        camera::Camera(camera::Model::Pinhole, 64, 64, {100, 100, 32, 32}), cam_from_world));
+    sensors.push_back(owned.back().get());
+  }
+  const std::vector<Eigen::Vector3d> points = {{1.5, -0.8, 0}};
+  int calls_missing = 0;
+  for (int call = 0; call < 4000; ++call) {
+    const auto found = synth::reaches(sensors, points);
+    calls_missing += std::count(found.begin(), found.end(), false) > 0;
+  }
+  CHECK(calls_missing == 0);
+}

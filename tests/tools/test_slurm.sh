@@ -27,6 +27,8 @@ for f in "$out"/dataset/renders/*/own/*/image.png; do
   [ -s "$f" ] && [ -s "${f%.png}.depth.tif" ] && [ -s "${f%.png}.mask.png" ] || fail "missing outputs beside $f"
 done
 [ "$(find "$out/dataset/renders" -name '*.partial' | wc -l)" -eq 0 ] || fail "partial renders left"
+while IFS= read -r f; do [ -s "$f" ] || fail "the index names a file that is not there: $f"; done \
+  < <(jq -r '.outputs | .. | strings' "$out/dataset/index.jsonl")
 # Every render ran as its own SLURM job, and each completed.
 jobs=$(scontrol show jobs -o)
 [ "$(grep -c 'JobName=umbra-render' <<< "$jobs")" -eq 4 ] || fail "expected 4 SLURM jobs: $jobs"

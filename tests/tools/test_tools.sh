@@ -266,7 +266,9 @@ finite = [int(v) for v in text.split("FiniteCount:")[1].split()[:2]]
 assert 0.3 < dev[0] < 3 and dev[1] < 1 and finite[0] > 400000, (dev, finite)
 PY
 set +e
-jq -c '.camera.lines = -4' "$src/samples/sensors/pushbroom.jsonl" | head -1 > "$out/bad-sensor.jsonl"
+# Copied elsewhere, the line names its sensor and platform files absolutely (relative paths are the views file's).
+jq -c --arg d "$src/samples/sensors/" '.camera.lines = -4 | .camera.sensor = $d + .camera.sensor | .camera.platform = $d + .camera.platform' \
+  "$src/samples/sensors/pushbroom.jsonl" | head -1 > "$out/bad-sensor.jsonl"
 (cd "$src" && "$bin/tools/umbra-render" --views "$out/views.jsonl" --mesh "$out/mesh.ply" --new "$out/bad-sensor.jsonl" \
    -o "$out/bad-sensor.png" 2> "$out/err.txt"); rc=$?
 set -e
@@ -333,6 +335,8 @@ make -s -C "$src" -f pipelines/dataset.mk BIN="$bin" SETTINGS="$out/dataset.json
   || { cat "$out/dataset.log"; fail "dataset"; }
 [ "$(wc -l < "$D/index.jsonl")" -eq 8 ] && [ "$(ls "$D"/renders/*/*/*/image.png | wc -l)" -eq 8 ] || fail "8 images in the dataset"
 [ -s "$D/renders/survey-L01-0001/low-west/noisy/image.depth.tif" ] || fail "truth beside each image"
+while IFS= read -r f; do [ -s "$f" ] || fail "the index names a file that is not there: $f"; done \
+  < <(jq -r '.outputs | .. | strings' "$D/index.jsonl")
 oiiotool --diff "$D/renders/survey-L01-0001/east/clean/image.png" "$D/renders/survey-L01-0001/east/noisy/image.png" > /dev/null \
   && fail "the noisy setting made the same image"
 touch "$out/dataset.json"

@@ -2,6 +2,7 @@
 
 #include <CLI/CLI.hpp>
 #include <array>
+#include <cmath>
 
 namespace umbra::cli {
 
@@ -10,14 +11,28 @@ template <class V>
 Check check_of(V validator) {
   return Check(std::make_shared<const CLI::Validator>(std::move(validator)));
 }
+
+// A number above 0 (or at least 0), said in the message as a bound a person reads: CLI11's own checks print the
+// upper end of their range, DBL_MAX, in 309 digits.
+CLI::Validator lower_bound(bool strict) {
+  return CLI::Validator(
+      [strict](std::string& text) -> std::string {
+        double value = 0;
+        if (!CLI::detail::lexical_cast(text, value)) return "expected a number, got " + text;
+        if (!std::isfinite(value)) return "expected a finite number, got " + text;
+        if (strict ? value > 0 : value >= 0) return "";
+        return std::string("expected a number ") + (strict ? "above 0" : "of 0 or more") + ", got " + text;
+      },
+      strict ? "POSITIVE" : "NONNEGATIVE");
+}
 }  // namespace
 
 Check Range(int lo, int hi) { return check_of(CLI::Range(lo, hi)); }
 Check Range(double lo, double hi) { return check_of(CLI::Range(lo, hi)); }
 Check IsMember(std::initializer_list<std::string> names) { return check_of(CLI::IsMember(std::vector<std::string>(names))); }
 Check IsMember(std::initializer_list<int> values) { return check_of(CLI::IsMember(std::vector<int>(values))); }
-const Check PositiveNumber = check_of(CLI::PositiveNumber);
-const Check NonNegativeNumber = check_of(CLI::NonNegativeNumber);
+const Check PositiveNumber = check_of(lower_bound(true));
+const Check NonNegativeNumber = check_of(lower_bound(false));
 
 Option* Option::check(const Check& check) {
   option_->check(check.validator());

@@ -88,6 +88,8 @@ Eigen::Vector3d SceneOptions::up_or_default(const std::optional<geo::Frame>& f) 
 }
 
 Eigen::Vector3d SceneOptions::toward_sun_for(const io::View& v, const std::optional<geo::Frame>& f) const {
+  if (toward_sun.size() == 3 && !(Eigen::Vector3d(toward_sun[0], toward_sun[1], toward_sun[2]).norm() > 0))
+    throw UsageError("--toward-sun 0 0 0: expected a non-zero direction toward the sun");
   const Eigen::Vector3d d =
       sun_path.empty() ? sun::toward_sun_given_or_of_view(toward_sun, v.name, v.utc_time, f) : read_sun_file(sun_path);
   // A sun given as a direction below the horizon would light the walls that face it through the Earth: the

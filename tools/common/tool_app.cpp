@@ -13,6 +13,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/input_files.hpp"
 #include "core/memory_budget.hpp"
 #include "core/output_names.hpp"
 #include "core/progress.hpp"
@@ -55,6 +56,13 @@ void ToolApp::outputs(std::initializer_list<const char*> names) {
   for (const char* name : names) outputs_.push_back(owned_app_->get_option(name));
 }
 
+void ToolApp::output_folders(std::initializer_list<const char*> names) {
+  for (const char* name : names) {
+    outputs_.push_back(owned_app_->get_option(name));
+    output_folders_.push_back(outputs_.back());
+  }
+}
+
 void ToolApp::input_folder(const char* name) { input_folders_.push_back(owned_app_->get_option(name)); }
 
 namespace {
@@ -64,7 +72,8 @@ std::string option_label(const CLI::Option* option) {
   return name.empty() ? option->get_name() : name;
 }
 
-// A number on the command line that is not finite (nan, inf, 1e400) is a mistake for every option umbra has.
+// A number on the command line that is not finite (nan, inf, 1e400) is a mistake for every option umbra has,
+// a subcommand's too (umbra-plan stereo --base-to-height nan).
 void refuse_non_finite_numbers(const CLI::App& app) {
   for (const CLI::Option* o : app.get_options())
     for (const std::string& value : o->results()) {
@@ -73,6 +82,7 @@ void refuse_non_finite_numbers(const CLI::App& app) {
       if (end != value.c_str() && *end == '\0' && !std::isfinite(v))
         throw UsageError(option_label(o) + " " + value + ": expected a finite number");
     }
+  for (const CLI::App* sub : app.get_subcommands()) refuse_non_finite_numbers(*sub);
 }
 
 }  // namespace
@@ -82,6 +92,13 @@ void ToolApp::check_outputs() const {
   for (const CLI::Option* o : outputs_)
     for (const std::string& value : o->results()) {
       if (value.empty() || value == "-") continue;
+      const bool folder = std::find(output_folders_.begin(), output_folders_.end(), o) != output_folders_.end();
+      try {
+        if (folder) check_can_write_into(value);
+        else check_can_write(value);
+      } catch (const Error& e) {
+        throw Error(option_label(o) + " " + e.what());
+      }
       const auto [it, inserted] = written.emplace(same_file(value), o);
       if (!inserted)
         throw UsageError(option_label(it->second) + " and " + option_label(o) + " both write " + value);
@@ -124,6 +141,7 @@ int ToolApp::run(int argc, char** argv, const std::function<void()>& body) {
     return 2;
   }
   remove_temporaries_on_signals();
+  guard_inputs(true);  // this process is one run: nothing it reads may be written (core/input_files)
   std::unique_ptr<tbb::global_control> thread_limit;
   if (threads_ > 0)
     thread_limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, std::size_t(threads_));

@@ -20,10 +20,13 @@ class ToolApp : public Command {
   // (tests/tools/test_examples.sh runs every one).
   ToolApp& example(const std::string& command);
 
-  // Marks the options named ("-o", "--report") as naming files (or folders) the tool writes. Before the work
-  // starts, run() refuses two outputs that name one file, and an output that is a file given to another option
-  // (what the user gave is never overwritten).
+  // Marks the options named ("-o", "--report") as naming files the tool writes. Before the work starts, run()
+  // refuses two outputs that name one file, an output that is a file given to another option (what the user
+  // gave is never overwritten), and an output that cannot be written (a folder, a folder that is read-only):
+  // a run that would fail at its last file fails before its first.
   void outputs(std::initializer_list<const char*> names);
+  // The same for options that name a folder the tool writes into (--out-dir).
+  void output_folders(std::initializer_list<const char*> names);
   // Marks `option` as naming a folder whose files the tool reads (a COLMAP model): no output may be one of them.
   void input_folder(const char* name);
 
@@ -37,6 +40,7 @@ class ToolApp : public Command {
   std::unique_ptr<CLI::App> owned_app_;  // what Command refers to
   std::vector<std::string> examples_;
   std::vector<const CLI::Option*> outputs_;
+  std::vector<const CLI::Option*> output_folders_;  // also in outputs_
   std::vector<const CLI::Option*> input_folders_;
   int threads_ = 0;
 };
