@@ -19,6 +19,19 @@ if(UMBRA_FUZZ)
                       -fsanitize-recover=float-cast-overflow -O1 -gline-tables-only)
   add_link_options(-fsanitize=address,undefined)
 endif()
+# The ThreadSanitizer build (make tsan): every library, tool and unit test instrumented for data races (a
+# vector<bool> written from parallel tasks once dropped a source view at random). TSan cannot see through
+# Debian's uninstrumented TBB, so this build compiles umbra's TBB calls against tests/tsan (the same subset of
+# TBB's interface over std::thread, mutexes and condition variables, which TSan follows). -O1 with line tables.
+option(UMBRA_TSAN "Build with ThreadSanitizer (needs clang)" OFF)
+if(UMBRA_TSAN)
+  if(UMBRA_FUZZ)
+    message(FATAL_ERROR "UMBRA_TSAN and UMBRA_FUZZ cannot be combined (ThreadSanitizer excludes AddressSanitizer)")
+  endif()
+  add_compile_options(-fsanitize=thread -O1 -gline-tables-only)
+  add_link_options(-fsanitize=thread)
+  include_directories(BEFORE ${CMAKE_SOURCE_DIR}/tests/tsan)
+endif()
 # Rebuilds on a 2-core machine are mostly recompiles of unchanged files: let ccache serve them where it is installed.
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)

@@ -9,7 +9,7 @@ BUILD ?= build
 JOBS ?= $(shell nproc)
 DEMO ?= demo-out
 
-.PHONY: all deps build test demo bench error-vs-time docs sanitize-build sanitize sanitize-quick fuzz-build fuzz clean
+.PHONY: all deps build test demo bench error-vs-time docs sanitize-build sanitize sanitize-quick tsan-build tsan fuzz-build fuzz clean
 all: build
 
 # Installs the Debian packages that are missing (as root), or prints the one command that does.
@@ -57,14 +57,30 @@ fuzz-build: deps
 	$(SANITIZE_CONFIGURE)
 	cmake --build $(SANITIZE_BUILD) -j $(JOBS) --target $(FUZZ_HARNESSES)
 
+# Then the ThreadSanitizer run (make tsan, below): `make sanitize` is every sanitizer.
 sanitize: sanitize-build
 	cd $(SANITIZE_BUILD) && UBSAN_OPTIONS=$(UBSAN_OPTIONS) ctest --output-on-failure -j $(JOBS) -L unit
+	$(MAKE) tsan JOBS=$(JOBS)
 
 # The pre-stop share of it (CI has no time left for it since session 13; run before every stop): all but the unit tests that take over 40 s each under the sanitizers (Ceres and Eigen loops,
 # 25 to 50 times slower there: 1,200 of the suite's 1,390 CPU seconds).
 SANITIZE_SLOW := terraces under a low sun|a pyramid under a low sun|RPC view renders back|mesh bundle adjustment|pushbroom fitted to a known one|register_views finds|sun from shading|adaptive supersampling matches|a roll jitter shows|along-track pushbroom pair: rows are
 sanitize-quick: sanitize-build
 	cd $(SANITIZE_BUILD) && UBSAN_OPTIONS=$(UBSAN_OPTIONS) ctest --output-on-failure -j $(JOBS) -L unit -E '$(SANITIZE_SLOW)'
+
+# ThreadSanitizer (build-tsan, clang; tests/tsan/README.md): the libraries, tools and unit tests instrumented for
+# data races, umbra's TBB calls over a shim TSan can follow. Runs the unit tests but the slowest (as
+# sanitize-quick) and the output-safety suite (tools, relit renders) there; a race fails the run.
+TSAN_BUILD ?= build-tsan
+TSAN_RUN := TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1:suppressions=$(CURDIR)/tests/tsan/suppressions.txt
+tsan-build: deps
+	CXX=clang++-14 cmake -S . -B $(TSAN_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DUMBRA_TSAN=ON \
+	  -DUMBRA_PRECOMPILED_HEADERS=ON -DUMBRA_DATA_DIR=$(CURDIR)/$(TSAN_BUILD)/no-real-data
+	cmake --build $(TSAN_BUILD) -j $(JOBS)
+# A forked child of a threaded process is not supported by TSan: the signal test (it forks) is left to the others.
+tsan: tsan-build
+	cd $(TSAN_BUILD) && $(TSAN_RUN) ctest --output-on-failure -j $(JOBS) -L unit -E '$(SANITIZE_SLOW)|a signal in the middle of a write'
+	cd $(TSAN_BUILD) && $(TSAN_RUN) ctest --output-on-failure -R '^output_safety$$'
 
 # libFuzzer over every parser (tests/fuzz) in the same build, FUZZ_SECONDS each; FUZZ_MODE=fixed runs a fixed
 # number of inputs from a fixed seed instead (CI), FUZZ_MODE=runs:N runs N inputs each (runs:1000000).
@@ -75,4 +91,4 @@ fuzz: fuzz-build
 	./scripts/fuzz.sh $(SANITIZE_BUILD) $(FUZZ_SECONDS) $(FUZZ_MODE)
 
 clean:
-	rm -rf $(BUILD) $(DEMO) $(SANITIZE_BUILD)
+	rm -rf $(BUILD) $(DEMO) $(SANITIZE_BUILD) $(TSAN_BUILD)

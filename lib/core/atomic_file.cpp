@@ -90,7 +90,8 @@ void remove_temporaries_on_signals() {
 
 namespace {
 
-// The folder a file at `path` would be made in, or the nearest existing one above it; the path when it is one.
+// Throws unless the nearest existing folder at or above `folder` (where an output named `shown_path` goes, its
+// missing folders made) is a folder this process may write in.
 void check_nearest_folder(const std::filesystem::path& shown_path, std::filesystem::path folder) {
   std::error_code ec;
   if (folder.empty()) folder = ".";

@@ -112,6 +112,9 @@ namespace {
 template <typename T>
 void write_geotiff_of(const std::string& path, const Image<T>& image, const MapGrid& grid, double nodata) {
   if (grid.width != image.width || grid.height != image.height) fail(path, "", "grid and image sizes differ");
+  // The DSM reader's bound on cells (dsm/dsm_raster.cpp), about a metre per 1/111,320 degree where geographic.
+  const double cell_m = grid.crs.kind == Crs::Kind::Utm ? grid.cell : grid.cell * 111320;
+  if (!(cell_m >= 1e-3 && cell_m <= 1e5)) fail(path, "", "cells of " + shown(cell_m) + " m; expected 1 mm to 100 km");
   write_float_tiff(path, image, nodata, [&](TIFF* tif) {
     const double tie[6] = {0, 0, 0, grid.x0, grid.y0, 0};
     const double scale[3] = {grid.cell, grid.cell, 0};

@@ -269,6 +269,11 @@ expect_error "a mesh of degenerate faces only" "no face is left after the repair
 printf 'v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1e12 0 0\nf 1 2 3\nf 2 4 3\n' > stray.obj
 expect_error "a vertex 1e12 m away" "vertex 3.*expected at most" "$tools/umbra-import-mesh" stray.obj -o stray.ply
 [ ! -e n.ply ] && [ ! -e d.ply ] && [ ! -e stray.ply ] || fail "a refused mesh was written"
+gdal_translate -q -of GTiff -ot Float32 -b 1 -a_srs EPSG:32636 -a_ullr 0 4.8e-7 6.4e-7 0 \
+  scene/images/view1.png nano-cells.tif 2> /dev/null
+expect_error "a DSM of 1e-9 m cells" "nano-cells.tif:ModelPixelScale: cells of.*expected 1 mm to 100 km" \
+  "$tools/umbra-import-dsm" nano-cells.tif -o nano.ply --frame-out nano-frame.json
+[ ! -e nano.ply ] && [ ! -e nano-frame.json ] || fail "a DSM of 1e-9 m cells: outputs written"
 
 # --- messages name their place, and command lines that make no sense exit 2 -------------------------------
 expect_usage_error "--base-to-height nan" "finite" \
