@@ -10,7 +10,6 @@
 #include <vector>
 
 #include "core/error.hpp"
-#include "core/input_files.hpp"
 
 namespace umbra::mesh {
 
@@ -214,7 +213,6 @@ void check_stl(const std::string& path, std::uintmax_t file_size) {
 }  // namespace
 
 void check_mesh_file(const std::string& path, const std::string& extension) {
-  open_input(path, "a mesh");
   std::error_code ec;
   const std::uintmax_t size = std::filesystem::file_size(path, ec);
   if (ec) fail(path, "", "cannot read the mesh file: " + ec.message());
