@@ -14,7 +14,7 @@ umbra_library(core
   DEPS Eigen3::Eigen nlohmann_json::nlohmann_json TBB::tbb PkgConfig::XXHASH)
 umbra_library(geo
   SOURCES geo/frame.cpp geo/crs.cpp geo/geotiff.cpp geo/up_estimate.cpp
-  DEPS umbra_core umbra_camera umbra_mesh ${GeographicLib_LIBRARIES} geotiff TIFF::TIFF)
+  DEPS umbra_core umbra_camera umbra_mesh umbra_io ${GeographicLib_LIBRARIES} geotiff TIFF::TIFF)
 target_include_directories(umbra_geo PUBLIC ${GeographicLib_INCLUDE_DIRS})
 umbra_library(camera
   SOURCES camera/distortion.cpp camera/camera.cpp camera/rpc.cpp camera/focal_plane.cpp

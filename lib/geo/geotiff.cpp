@@ -6,15 +6,16 @@
 #include <tiffio.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <regex>
 #include <memory>
 #include <type_traits>
 
-#include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/input_files.hpp"
+#include "io/tiff_writer.hpp"
 
 namespace umbra::geo {
 
@@ -58,56 +59,24 @@ TiffHandle open(const std::string& path) {
   return tif;
 }
 
-// Writes a float32 or uint32 image (1 to 16 bands) with whatever tags `tag` sets, atomically.
+// Writes a float32 or uint32 image (1 to 16 bands, non-finite floats as `nodata`) with GDAL's nodata tag and
+// whatever tags `tag` sets (io/tiff_writer: atomic, deflate, MINISBLACK with unspecified extra samples).
 template <typename T, typename Tag>
 void write_float_tiff(const std::string& path, const Image<T>& image, double nodata, Tag tag) {
   static_assert(std::is_same_v<T, float> || std::is_same_v<T, std::uint32_t>);
   if (image.channels < 1 || image.channels > 16) fail(path, "", "GeoTIFF output takes 1 to 16 bands");
   register_tags();
-  AtomicFile file(path);
-  {
-    TiffHandle tif(XTIFFOpen(file.temp_path().c_str(), "w"));
-    if (!tif) fail(path, "", "cannot create the TIFF" + system_reason());
-    TIFFSetField(tif.get(), TIFFTAG_IMAGEWIDTH, std::uint32_t(image.width));
-    TIFFSetField(tif.get(), TIFFTAG_IMAGELENGTH, std::uint32_t(image.height));
-    TIFFSetField(tif.get(), TIFFTAG_SAMPLESPERPIXEL, std::uint16_t(image.channels));
-    if (image.channels > 1) {  // bands beyond the first are plain data to GDAL, not alpha
-      std::vector<std::uint16_t> extra(std::size_t(image.channels - 1), EXTRASAMPLE_UNSPECIFIED);
-      TIFFSetField(tif.get(), TIFFTAG_EXTRASAMPLES, std::uint16_t(extra.size()), extra.data());
-    }
-    TIFFSetField(tif.get(), TIFFTAG_BITSPERSAMPLE, std::uint16_t(32));
-    TIFFSetField(tif.get(), TIFFTAG_SAMPLEFORMAT, std::is_same_v<T, float> ? SAMPLEFORMAT_IEEEFP : SAMPLEFORMAT_UINT);
-    TIFFSetField(tif.get(), TIFFTAG_PHOTOMETRIC, PHOTOMETRIC_MINISBLACK);
-    TIFFSetField(tif.get(), TIFFTAG_PLANARCONFIG, PLANARCONFIG_CONTIG);
-    TIFFSetField(tif.get(), TIFFTAG_COMPRESSION, COMPRESSION_ADOBE_DEFLATE);
-    TIFFSetField(tif.get(), TIFFTAG_ROWSPERSTRIP, std::uint32_t(16));
+  XTIFFInitialize();  // libgeotiff's own tags (tie points, pixel scale, keys) for the plain TIFFOpen below
+  io::TiffOptions options;
+  options.non_finite_as = nodata;
+  options.extra_tags = [&](TIFF* tif) {
     char nodata_text[64];
     std::snprintf(nodata_text, sizeof nodata_text, "%.17g", nodata);
-    TIFFSetField(tif.get(), kGdalNoData, nodata_text);
-    tag(tif.get());
-    const int c = image.channels;
-    std::vector<T> row(std::size_t(image.width) * std::size_t(c));
-    for (int y = 0; y < image.height; ++y) {
-      for (int x = 0; x < image.width; ++x)
-        for (int k = 0; k < c; ++k) {
-          const T v = image.at(x, y, k);
-          if constexpr (std::is_same_v<T, float>)
-            row[std::size_t(x) * std::size_t(c) + std::size_t(k)] = std::isfinite(v) ? v : float(nodata);
-          else
-            row[std::size_t(x) * std::size_t(c) + std::size_t(k)] = v;
-        }
-      if (TIFFWriteScanline(tif.get(), row.data(), std::uint32_t(y), 0) < 0)
-        fail(path, "row " + std::to_string(y), "write failed" + system_reason());
-    }
-    // The last strip and the directory are written here, not by the scanlines: a full disk shows only now.
-    if (!TIFFFlush(tif.get())) fail(path, "", "write failed" + system_reason());
-  }
-  file.commit();
+    TIFFSetField(tif, kGdalNoData, nodata_text);
+    tag(tif);
+  };
+  io::write_tiff(path, image, options);
 }
-
-}  // namespace
-
-namespace {
 
 template <typename T>
 void write_geotiff_of(const std::string& path, const Image<T>& image, const MapGrid& grid, double nodata) {

@@ -71,11 +71,12 @@ void write_as(const std::string& path, const Image<T>& image, OIIO::TypeDesc typ
   if (image.width <= 0 || image.height <= 0) fail(path, "", "refusing to write an empty image");
   if (is_tiff(path)) {
     if (stored == type) {
-      write_tiff(path, image, samples, description, reproducible_timestamp());
+      write_tiff(path, image, TiffOptions{samples, description, reproducible_timestamp(), {}, {}});
       return;
     }
     if constexpr (std::is_same_v<T, float>) {
-      write_tiff_quantised(path, image, stored == OIIO::TypeDesc::UINT8 ? 8 : 16, samples, reproducible_timestamp());
+      write_tiff_quantised(path, image, stored == OIIO::TypeDesc::UINT8 ? 8 : 16,
+                           TiffOptions{samples, "", reproducible_timestamp(), {}, {}});
       return;
     }
     fail(path, "", "no TIFF conversion from this sample type");

@@ -49,8 +49,7 @@ void set_layout(TIFF* tif, int width, int height, int channels, int bits, std::u
 
 // Opens the temporary, sets the tags, writes `rows(y, buffer)` for every row, flushes; then commits.
 template <typename Stored, typename Row>
-void write_rows(const std::string& path, int width, int height, int channels, TiffSamples samples,
-                const std::string& description, const std::string& date_time, Row row) {
+void write_rows(const std::string& path, int width, int height, int channels, const TiffOptions& options, Row row) {
   if (width <= 0 || height <= 0) fail(path, "", "refusing to write an empty image");
   if (channels < 1 || channels > 64) fail(path, "", "a TIFF output takes 1 to 64 samples per pixel");
   TIFFSetWarningHandler(nullptr);
@@ -60,9 +59,10 @@ void write_rows(const std::string& path, int width, int height, int channels, Ti
     errno = 0;
     TiffHandle tif(TIFFOpen(file.temp_path().c_str(), "w"));
     if (!tif) fail(path, "", "cannot create the TIFF" + system_reason());
-    set_layout(tif.get(), width, height, channels, int(8 * sizeof(Stored)), sample_format<Stored>(), samples);
-    if (!description.empty()) TIFFSetField(tif.get(), TIFFTAG_IMAGEDESCRIPTION, description.c_str());
-    if (!date_time.empty()) TIFFSetField(tif.get(), TIFFTAG_DATETIME, date_time.c_str());
+    set_layout(tif.get(), width, height, channels, int(8 * sizeof(Stored)), sample_format<Stored>(), options.samples);
+    if (!options.description.empty()) TIFFSetField(tif.get(), TIFFTAG_IMAGEDESCRIPTION, options.description.c_str());
+    if (!options.date_time.empty()) TIFFSetField(tif.get(), TIFFTAG_DATETIME, options.date_time.c_str());
+    if (options.extra_tags) options.extra_tags(tif.get());
     std::vector<Stored> buffer(std::size_t(width) * std::size_t(channels));
     for (int y = 0; y < height; ++y) {
       row(y, buffer.data());
@@ -87,26 +87,29 @@ Int quantised(float v) {
 }  // namespace
 
 template <typename T>
-void write_tiff(const std::string& path, const Image<T>& image, TiffSamples samples, const std::string& description,
-                const std::string& date_time) {
+void write_tiff(const std::string& path, const Image<T>& image, const TiffOptions& options) {
   const std::size_t row_values = std::size_t(image.width) * std::size_t(image.channels);
-  write_rows<T>(path, image.width, image.height, image.channels, samples, description, date_time, [&](int y, T* out) {
+  write_rows<T>(path, image.width, image.height, image.channels, options, [&](int y, T* out) {
     const T* in = image.pixels.data() + std::size_t(y) * row_values;
     std::copy(in, in + row_values, out);
+    if constexpr (std::is_floating_point_v<T>) {
+      if (options.non_finite_as)
+        for (std::size_t i = 0; i < row_values; ++i)
+          if (!std::isfinite(out[i])) out[i] = T(*options.non_finite_as);
+    }
   });
 }
 
-template void write_tiff(const std::string&, const Image<std::uint8_t>&, TiffSamples, const std::string&, const std::string&);
-template void write_tiff(const std::string&, const Image<std::uint32_t>&, TiffSamples, const std::string&, const std::string&);
-template void write_tiff(const std::string&, const Image<float>&, TiffSamples, const std::string&, const std::string&);
-template void write_tiff(const std::string&, const Image<double>&, TiffSamples, const std::string&, const std::string&);
+template void write_tiff(const std::string&, const Image<std::uint8_t>&, const TiffOptions&);
+template void write_tiff(const std::string&, const Image<std::uint32_t>&, const TiffOptions&);
+template void write_tiff(const std::string&, const Image<float>&, const TiffOptions&);
+template void write_tiff(const std::string&, const Image<double>&, const TiffOptions&);
 
-void write_tiff_quantised(const std::string& path, const Image<float>& image, int bits, TiffSamples samples,
-                          const std::string& date_time) {
+void write_tiff_quantised(const std::string& path, const Image<float>& image, int bits, const TiffOptions& options) {
   const std::size_t row_values = std::size_t(image.width) * std::size_t(image.channels);
   auto convert = [&](auto tag) {
     using Int = decltype(tag);
-    write_rows<Int>(path, image.width, image.height, image.channels, samples, "", date_time, [&](int y, Int* out) {
+    write_rows<Int>(path, image.width, image.height, image.channels, options, [&](int y, Int* out) {
       const float* in = image.pixels.data() + std::size_t(y) * row_values;
       for (std::size_t i = 0; i < row_values; ++i) out[i] = quantised<Int>(in[i]);
     });

@@ -73,10 +73,13 @@ struct Scene::Impl {
 
 Scene::Scene(const mesh::TriangleMesh& mesh) : impl_(std::make_unique<Impl>()), mesh_(mesh) {
   mesh.validate("scene");
-  normals_ = mesh.face_normals();
   if (mesh.faces.empty()) throw Error("scene: the mesh has no faces");
   const auto [lo, hi] = mesh.bounds();
   origin_.origin = bulk_centre(mesh);
+  const std::vector<Eigen::Vector3d> normals = mesh.face_normals();
+  planes_.resize(mesh.faces.size());
+  for (std::size_t f = 0; f < mesh.faces.size(); ++f)
+    planes_[f] = FacePlane{normals[f], normals[f].dot(mesh.vertices[mesh.faces[f][0]] - origin_.origin)};
   extent_ = (hi - lo).norm();
 
   impl_->device = rtcNewDevice(nullptr);
@@ -172,10 +175,10 @@ void fill_packet(const LocalOrigin& origin, const std::array<Eigen::Vector3d, 16
 
 double Scene::exact_distance(std::uint32_t face, const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
                              double near_distance) const {
-  const Eigen::Vector3d& normal = normals_[face];
-  const double along = normal.dot(direction);
+  const FacePlane& plane = planes_[face];
+  const double along = plane.normal.dot(direction);
   if (!(std::abs(along) > 1e-9)) return near_distance;
-  const double t = normal.dot(mesh_.vertices[mesh_.faces[face][0]] - origin) / along;
+  const double t = (plane.offset - plane.normal.dot(origin - origin_.origin)) / along;
   // Embree's answer is within float precision of the local coordinates and the range: a plane answer far from
   // it is a nearly degenerate face's, not a better one.
   const double tolerance = 1e-5 * (std::abs(near_distance) + extent_);
@@ -193,7 +196,7 @@ std::optional<Hit> Scene::intersect(const Eigen::Vector3d& origin, const Eigen::
   rtcIntersect1(impl_->scene, &context, &rh);
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
   const std::uint32_t face = rh.hit.primID;
-  return Hit{face, exact_distance(face, origin, direction, double(rh.ray.tfar)), normals_[face]};
+  return Hit{face, exact_distance(face, origin, direction, double(rh.ray.tfar)), planes_[face].normal};
 }
 
 bool Scene::occluded(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double t_near,
@@ -257,7 +260,7 @@ void Scene::intersect16(const std::array<Eigen::Vector3d, 16>& origins, const st
       hits[i].reset();
       continue;
     }
-    hits[i] = Hit{faces[i], distances[i], normals_[faces[i]]};
+    hits[i] = Hit{faces[i], distances[i], planes_[faces[i]].normal};
   }
 }
 

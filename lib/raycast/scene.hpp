@@ -67,7 +67,13 @@ class Scene {
   struct Impl;
   std::unique_ptr<Impl> impl_;
   const mesh::TriangleMesh& mesh_;
-  std::vector<Eigen::Vector3d> normals_;  // per face: a hit's normal is one load, not three vertices and a cross
+  // Per face, its plane n·(x - local origin) = offset: a hit's normal and exact distance cost one load and two
+  // dot products, not three vertex loads and a cross product (32 bytes, half a cache line).
+  struct FacePlane {
+    Eigen::Vector3d normal;
+    double offset = 0;
+  };
+  std::vector<FacePlane> planes_;
   LocalOrigin origin_;
   double extent_ = 0;  // the diagonal of the mesh's bounds
 };

@@ -69,6 +69,10 @@ std::optional<AcquisitionTime> acquisition_time(const std::map<std::string, std:
   for (const char* name : {"DATASET_NAME", "DATASET_ID"})
     if (const std::string* id = field(metadata, name))
       if (auto t = from_dataset_id(*id, std::string("dataset id ") + name, where)) return t;
+  // A dataset id inside another item: GDAL's JPEG2000 GML box (gml.root-instance) of a Pleiades or SPOT crop
+  // names its coverage COVERAGE_DS_PHR1B_..., and nothing else there states the time.
+  for (const auto& [name, value] : metadata)
+    if (auto t = from_dataset_id(value, "dataset id in GDAL metadata " + name, where)) return t;
   return from_dataset_id(file_name, "file name", where);
 }
 

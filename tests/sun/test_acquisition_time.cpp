@@ -41,3 +41,19 @@ TEST_CASE("Giza: the Pleiades crops carry their acquisition times in GDAL's meta
   CHECK(two->utc == "2013-02-08T08:36:01.3Z");  // "a few seconds earlier in the same pass"
   CHECK(geo::read_gdal_metadata(data_path("giza/img1.tif")).at("MISSION") == "PHR");
 }
+
+TEST_CASE("s2p-pair: a crop states its time only in the dataset id of its GML coverage", "[sun][data]") {
+  REQUIRE_DATA("s2p-pair/img_01.tif");
+  const auto metadata = geo::read_gdal_metadata(data_path("s2p-pair/img_01.tif"));
+  REQUIRE(metadata.count("gml.root-instance"));
+  const auto t = sun::acquisition_time(metadata, "img_01.tif", "img_01.tif");
+  REQUIRE(t);
+  // COVERAGE_DS_PHR1B_201306290637144_FR1_PX_E055S22_0919_01724 in the GML (gdalinfo shows it).
+  CHECK(t->utc == "2013-06-29T06:37:14.4Z");
+  CHECK(t->source == "dataset id in GDAL metadata gml.root-instance");
+  // Named fields win over an id found elsewhere.
+  auto named = metadata;
+  named["IMAGING_DATE"] = "2013-06-29";
+  named["IMAGING_TIME"] = "06:37:20Z";
+  CHECK(sun::acquisition_time(named, "img_01.tif", "img_01.tif")->utc == "2013-06-29T06:37:20Z");
+}
