@@ -9,7 +9,7 @@ BUILD ?= build
 JOBS ?= $(shell nproc)
 DEMO ?= demo-out
 
-.PHONY: all deps build test demo bench error-vs-time docs sanitize-build sanitize sanitize-quick tsan-build tsan fuzz-build fuzz clean
+.PHONY: all deps build test demo bench error-vs-time docs sanitize-build sanitize sanitize-quick tsan-build tsan tsan-quick-build tsan-quick tsan-run fuzz-build fuzz clean
 all: build
 
 # Installs the Debian packages that are missing (as root), or prints the one command that does.
@@ -77,8 +77,17 @@ tsan-build: deps
 	CXX=clang++-14 cmake -S . -B $(TSAN_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DUMBRA_TSAN=ON \
 	  -DUMBRA_PRECOMPILED_HEADERS=ON -DUMBRA_DATA_DIR=$(CURDIR)/$(TSAN_BUILD)/no-real-data
 	cmake --build $(TSAN_BUILD) -j $(JOBS)
+# CI's share (make tsan-quick): the unit tests and the tools the output-safety suite runs, not the other tools,
+# benchmarks and samples (a third less to compile on CI's two cores).
+TSAN_QUICK_TARGETS := umbra_tests umbra-import-colmap umbra-import-mesh umbra-itembuf umbra-render umbra-make-sample
+tsan-quick-build: deps
+	CXX=clang++-14 cmake -S . -B $(TSAN_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DUMBRA_TSAN=ON \
+	  -DUMBRA_PRECOMPILED_HEADERS=ON -DUMBRA_DATA_DIR=$(CURDIR)/$(TSAN_BUILD)/no-real-data
+	cmake --build $(TSAN_BUILD) -j $(JOBS) --target $(TSAN_QUICK_TARGETS)
+tsan-quick: tsan-quick-build tsan-run
 # A forked child of a threaded process is not supported by TSan: the signal test (it forks) is left to the others.
-tsan: tsan-build
+tsan: tsan-build tsan-run
+tsan-run:
 	cd $(TSAN_BUILD) && $(TSAN_RUN) ctest --output-on-failure -j $(JOBS) -L unit -E '$(SANITIZE_SLOW)|a signal in the middle of a write'
 	cd $(TSAN_BUILD) && $(TSAN_RUN) ctest --output-on-failure -R '^output_safety$$'
 

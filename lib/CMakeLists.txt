@@ -41,7 +41,7 @@ umbra_library(raycast
   SOURCES raycast/scene.cpp raycast/item_buffer.cpp raycast/item_buffer_cache.cpp
   DEPS umbra_sensor umbra_mesh embree TBB::tbb PkgConfig::XXHASH)
 umbra_library(register
-  SOURCES register/edges.cpp register/registration.cpp register/model_alignment.cpp register/keypoint_transfer.cpp register/edge_alignment.cpp register/mesh_bundle.cpp register/multi_view.cpp register/model_to_mesh.cpp register/view_score.cpp register/predicted_edges.cpp
+  SOURCES register/edges.cpp register/registration.cpp register/model_alignment.cpp register/keypoint_transfer.cpp register/edge_alignment.cpp register/mesh_bundle.cpp register/multi_view.cpp register/model_to_mesh.cpp register/view_score.cpp register/predicted_edges.cpp register/shading_alignment.cpp register/view_shift.cpp
   DEPS umbra_raycast umbra_io umbra_sensor umbra_shadow umbra_sun Ceres::ceres)
 umbra_library(ortho
   SOURCES ortho/ortho.cpp ortho/ortho_job.cpp

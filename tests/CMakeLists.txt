@@ -41,6 +41,10 @@ add_test(NAME giza_pipeline
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_giza.sh ${CMAKE_BINARY_DIR} ${UMBRA_DATA_DIR}
                  ${CMAKE_BINARY_DIR}/test-scratch/giza ${CMAKE_SOURCE_DIR})
 set_tests_properties(giza_pipeline PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:")
+add_test(NAME s2p_pair_registration
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_s2p_pair.sh ${CMAKE_BINARY_DIR} ${UMBRA_DATA_DIR}
+                 ${CMAKE_BINARY_DIR}/test-scratch/s2p-pair)
+set_tests_properties(s2p_pair_registration PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:")
 add_test(NAME sceaux_registration
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_sceaux.sh ${CMAKE_BINARY_DIR} ${UMBRA_DATA_DIR}
                  ${CMAKE_BINARY_DIR}/test-scratch/sceaux ${CMAKE_SOURCE_DIR})
@@ -118,4 +122,4 @@ catch_discover_tests(umbra_tests PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:" L
 # Without a previous run's timings (a clean CI checkout) ctest starts tests in the order they are declared: the
 # real-data pipelines (5-6 min each) would start last and run alone. Their cost puts them first.
 set_tests_properties(sceaux_registration giza_pipeline PROPERTIES COST 1000)
-set_tests_properties(tool_examples faults tools_end_to_end hostile_inputs PROPERTIES COST 100)
+set_tests_properties(tool_examples faults tools_end_to_end hostile_inputs s2p_pair_registration PROPERTIES COST 100)

@@ -13,10 +13,12 @@ using namespace umbra;
 
 int main(int argc, char** argv) {
   cli::ToolApp app("umbra-register",
-                   "Registers a model with its images: per view the image shift that puts the model's boundaries on the\n"
-                   "image's edges (oriented-edge score over a search window), then the one 3D translation of the model\n"
-                   "that explains those shifts best (weighted least squares over the views), with per-view disagreement\n"
-                   "and edge residuals (distance from the projected boundaries to the image's gradient peaks) before and after.");
+                   "Registers a model with its images: per view the image shift that best matches the model to the image\n"
+                   "(its predicted shading under the known sun correlated with the image, or its boundaries on the image's\n"
+                   "edges), then the one 3D translation of the model that explains those shifts best (weighted least squares\n"
+                   "over the views), with per-view disagreement and edge residuals before and after. A shift or translation\n"
+                   "is applied only where it is well determined and the model, seen through the result, matches its photo\n"
+                   "at least as well as with the cameras as given (the report says which and why; --force overrides).");
   app.example("umbra-register --views demo-out/views.jsonl --mesh demo-out/mesh.ply --radius 5 \\\n"
               "      -o demo-out/registered.jsonl --report demo-out/registration.json");
   app.example("umbra-register --views demo-out/giza-views.jsonl --mesh demo-out/pyramid.ply \\\n"
@@ -31,6 +33,15 @@ int main(int argc, char** argv) {
   app.add_option("--radius", options.radius, "largest shift tried, pixels")->check(cli::Range(1, 200));
   cli::EdgeOptions edges;
   edges.add(app);
+  std::string search = "auto";
+  app.add_option("--search", search,
+                 "what a view's shift is searched by: shading (the gradient of the predicted shading under the sun\n"
+                 "correlated with the photo's), edges (the model's edges against the photo's gradient), or auto\n"
+                 "(shading where the sun is known, else edges)")
+      ->check(cli::IsMember({"auto", "shading", "edges"}));
+  app.add_flag("--force", options.force,
+               "apply every shift and the translation even where refused: poorly determined (a weak peak, a shift on\n"
+               "the window's edge), or the model matching its photo worse than with the cameras as given");
   app.add_option("--crease-deg", options.crease_deg, "geometric edges: faces meeting at a larger angle make a crease")
       ->check(cli::Range(0.0, 180.0));
   app.add_option("--weak-peak", options.weak_peak_ratio,
@@ -57,6 +68,9 @@ int main(int argc, char** argv) {
                          : bias_prior == "never" ? registration::BiasPrior::Never
                                                  : registration::BiasPrior::WhenWeak;
     options.toward_sun = edges.toward_sun();
+    options.search = search == "edges"         ? registration::SearchScore::Edges
+                     : search == "shading" ? registration::SearchScore::Shading
+                                               : registration::SearchScore::Auto;
     const auto views = scene.read_views();
     std::vector<Image<float>> photos;
     for (const auto& view : views) {

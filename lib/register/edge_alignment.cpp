@@ -233,15 +233,18 @@ EdgeAlignment align_edges(const PhotoGradient& g, const Image<float>& boundaries
   result.best_dy = by - radius;
   // Standard error of the mean response per unit of curvature: sigma² ≈ var(mean) / |d²score/ds²|².
   const double standard_error = spread[best] / std::sqrt(double(edges.size()));
+  // A peak on the window's edge, or without curvature, says only that the shift lies there or beyond: its
+  // sigma is the window's radius (not 0, which would read as certain).
+  result.sigma_dx = result.sigma_dy = radius;
   if (bx > 0 && bx < side - 1) {
     result.best_dx += parabola_peak(grid[best - 1], grid[best], grid[best + 1]);
     const double curvature = -(grid[best - 1] - 2 * grid[best] + grid[best + 1]);
-    result.sigma_dx = curvature > 0 ? std::sqrt(2 * standard_error / curvature) : INFINITY;
+    if (curvature > 0) result.sigma_dx = std::min(std::sqrt(2 * standard_error / curvature), double(radius));
   }
   if (by > 0 && by < side - 1) {
     result.best_dy += parabola_peak(grid[best - side], grid[best], grid[best + side]);
     const double curvature = -(grid[best - side] - 2 * grid[best] + grid[best + side]);
-    result.sigma_dy = curvature > 0 ? std::sqrt(2 * standard_error / curvature) : INFINITY;
+    if (curvature > 0) result.sigma_dy = std::min(std::sqrt(2 * standard_error / curvature), double(radius));
   }
   return result;
 }

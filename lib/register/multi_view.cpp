@@ -9,10 +9,15 @@
 #include "register/edge_alignment.hpp"
 #include "register/edges.hpp"
 #include "register/predicted_edges.hpp"
+#include "register/view_shift.hpp"
 #include "sensor/view_sensor.hpp"
 #include "sun/sun.hpp"
 
 namespace umbra::registration {
+
+using detail::clear_outside;
+using detail::near_edges;
+using detail::shifted_sensor;
 
 std::optional<Eigen::Vector3d> sun_for_edges(const io::View& view, const std::optional<geo::Frame>& frame, EdgeModel edges,
                                              const std::optional<Eigen::Vector3d>& toward_sun) {
@@ -24,82 +29,6 @@ std::optional<Eigen::Vector3d> sun_for_edges(const io::View& view, const std::op
 }
 
 namespace {
-
-Image<float> boundaries_of(const raycast::ItemBuffer& buffer, const mesh::TriangleMesh& mesh, double crease_deg) {
-  BoundaryOptions kinds;
-  kinds.crease_deg = crease_deg;
-  return model_boundaries(model_edge_strength(buffer.ids, buffer.depth, mesh, kinds));
-}
-
-// The model's edges through a sensor and its item buffer. Under a sun one shadow buffer gives both: the sensor's
-// rays (an RPC view's, most of a render's cost) are cast once.
-struct ModelEdges {
-  raycast::ItemBuffer buffer;
-  Image<float> edges;
-};
-ModelEdges edges_of(const raycast::Scene& scene, const mesh::TriangleMesh& mesh, const sensor::Sensor& s,
-                    const std::optional<Eigen::Vector3d>& sun, double crease_deg) {
-  if (!sun) {
-    ModelEdges out{raycast::render_item_buffer(scene, s), {}};
-    out.edges = boundaries_of(out.buffer, mesh, crease_deg);
-    return out;
-  }
-  const shadow::ShadowBuffer shadows = shadow::render_shadow_buffer(scene, s, *sun);
-  return {shadow::item_buffer_of(shadows), predicted_edges(mesh, shadows).boundaries};
-}
-
-// Edge pixels outside `kept` cleared: what a render cast only in part shows beyond its exact band.
-void clear_outside(Image<float>& edges, const Image<std::uint8_t>& kept) {
-  for (std::size_t i = 0; i < edges.pixels.size(); ++i)
-    if (!kept.pixels[i]) edges.pixels[i] = 0;
-}
-
-// Pixels within `reach` (along rows and columns: a square) of an edge pixel of `edges` or of the image's border:
-// an edge just outside the image can move in.
-Image<std::uint8_t> near_edges(const Image<float>& edges, int reach) {
-  const int w = edges.width, h = edges.height;
-  Image<std::uint8_t> along_rows(w, h, 1, 0), out(w, h, 1, 0);
-  for (int y = 0; y < h; ++y) {
-    for (int x = 0, last = -reach - 1; x < w; ++x) {
-      if (edges.at(x, y) > 0) last = x;
-      if (x - last <= reach) along_rows.at(x, y) = 1;
-    }
-    for (int x = w - 1, last = w + reach; x >= 0; --x) {
-      if (edges.at(x, y) > 0) last = x;
-      if (last - x <= reach) along_rows.at(x, y) = 1;
-    }
-  }
-  for (int x = 0; x < w; ++x) {
-    for (int y = 0, last = -reach - 1; y < h; ++y) {
-      if (along_rows.at(x, y)) last = y;
-      if (y - last <= reach) out.at(x, y) = 1;
-    }
-    for (int y = h - 1, last = h + reach; y >= 0; --y) {
-      if (along_rows.at(x, y)) last = y;
-      if (last - y <= reach) out.at(x, y) = 1;
-    }
-  }
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x)
-      if (x < reach || y < reach || x >= w - reach || y >= h - reach) out.at(x, y) = 1;
-  return out;
-}
-
-// The predicted edges after the image content moved by at most `moved` px since `previous` was found, casting
-// only the band where they can be. An edge pixel depends on the buffer within 4 px of it (the blur, the
-// gradient, the ridge test, the outline test), and an edge moves by the shift and at most 2 px of rounding:
-// edges are kept within moved + 3 px of the old ones and cast 5 px beyond, which gives the full render's
-// edges for a few percent of its rays (an RPC view's rays are most of a registration's time).
-Image<float> shading_edges_near(const raycast::Scene& scene, const mesh::TriangleMesh& mesh, const sensor::Sensor& s,
-                                const Eigen::Vector3d& sun, const Image<float>& previous, double moved) {
-  const int keep = int(std::ceil(moved)) + 3;
-  const Image<std::uint8_t> cast = near_edges(previous, keep + 5), kept = near_edges(previous, keep);
-  shadow::ShadowOptions options;
-  options.cast_only = &cast;
-  Image<float> edges = predicted_edges(mesh, shadow::render_shadow_buffer(scene, s, sun, options)).boundaries;
-  clear_outside(edges, kept);
-  return edges;
-}
 
 // Edge residuals over all boundaries, and separately over creases (an object's own folds) and outlines.
 // `kept`, where given, marks the pixels of a buffer cast only in part (Band) whose boundaries are exact: the maps
@@ -164,92 +93,10 @@ Band band_of(const Image<float>& searched, const std::optional<double>& moved, c
   return band;
 }
 
-// The sensor of `view` moved to `image_shift`: an RPC sensor keeps its starting grid.
-std::unique_ptr<sensor::Sensor> shifted_sensor(const sensor::Sensor& base, io::View view, const Eigen::Vector2d& image_shift,
-                                               const std::optional<geo::Frame>& frame) {
-  if (const auto* rpc = dynamic_cast<const sensor::RpcSensor*>(&base)) return rpc->with_image_shift(image_shift);
-  view.rpc_image_shift = image_shift;
-  return sensor::make_sensor(view, frame);
-}
-
-void warn(ViewShift& view, const std::string& message) {
-  log("warning: " + view.name + ": " + message);
-  view.warnings.push_back(message);
-}
-
-// An RPC view can take a sub-pixel shift: re-render at the estimate until the update is small. Under a sun each
-// render casts only the band around the last render's edges (shading_edges_near).
-void refine_rpc_shift(const io::View& view, const sensor::Sensor& base, const PhotoGradient& photo,
-                      const raycast::Scene& scene, const mesh::TriangleMesh& mesh, const std::optional<geo::Frame>& frame,
-                      const std::optional<Eigen::Vector3d>& sun, const MultiViewOptions& options,
-                      Image<float> edges, EdgeAlignment& alignment, ViewShift& out) {
-  Eigen::Vector2d total(alignment.best_dx, alignment.best_dy), rendered_at = Eigen::Vector2d::Zero();
-  for (; out.refinements < options.max_refinements; ++out.refinements) {
-    const auto sensor = shifted_sensor(base, view, view.rpc_image_shift + total, frame);
-    edges = sun && !options.full_renders ? shading_edges_near(scene, mesh, *sensor, *sun, edges, (total - rendered_at).norm())
-                                         : edges_of(scene, mesh, *sensor, sun, options.crease_deg).edges;
-    rendered_at = total;
-    const auto refined = align_edges(photo, edges, 3);
-    const Eigen::Vector2d update(refined.best_dx, refined.best_dy);
-    out.last_refinement_px = update.norm();
-    total += update;
-    alignment.sigma_dx = refined.sigma_dx;
-    alignment.sigma_dy = refined.sigma_dy;
-    if (out.last_refinement_px < options.refinement_tolerance_px) break;
-  }
-  out.refinement_settled = out.last_refinement_px < options.refinement_tolerance_px;
-  if (!out.refinement_settled)
-    warn(out, "the shift refinement did not settle below " + std::to_string(options.refinement_tolerance_px) +
-                  " px (last update " + std::to_string(out.last_refinement_px) + " px)");
-  alignment.best_dx = total.x();
-  alignment.best_dy = total.y();
-}
-
 void check_photo_size(const io::View& view, const Image<float>& photo) {
   if (photo.width != view.width() || photo.height != view.height())
     fail(view.image, "", "image is " + std::to_string(photo.width) + "x" + std::to_string(photo.height) +
                              " but its camera is " + std::to_string(view.width()) + "x" + std::to_string(view.height()));
-}
-
-// s: the view's sensor; photo: its photo's gradient (check_photo_size first). `boundaries`: set to the model's
-// boundary map of every kind as the search render shows it (for the residual renders' bands).
-ViewShift shift_of_view(const io::View& view, const sensor::Sensor& s, const PhotoGradient& photo,
-                        const raycast::Scene& scene, const mesh::TriangleMesh& mesh, const std::optional<geo::Frame>& frame,
-                        const MultiViewOptions& options, Image<float>& boundaries) {
-  ViewShift out;
-  out.name = view.name;
-  const auto sun = sun_for_edges(view, frame, options.edges, options.toward_sun);
-  out.edge_model = sun ? "shading" : "geometric";
-  const ModelEdges model = edges_of(scene, mesh, s, sun, options.crease_deg);  // the search's and the residuals' before it
-  auto alignment = align_edges(photo, model.edges, options.radius);
-  out.residuals_before = residuals_by_kind(model.buffer, mesh, photo);
-  boundaries = model_boundaries(model_edge_strength(model.buffer.ids, model.buffer.depth, mesh, {}));
-  if (const auto edge = search_edge_warning(alignment.best_dx, alignment.best_dy, options.radius)) {
-    out.at_search_edge = true;
-    warn(out, *edge);
-  }
-  if (view.rpc) refine_rpc_shift(view, s, photo, scene, mesh, frame, sun, options, model.edges, alignment, out);
-  const auto [lo, hi] = mesh.bounds();
-  const Eigen::Vector3d centre = 0.5 * (lo + hi);
-  const double step = std::max(1e-3 * (hi - lo).norm(), 1e-9);
-  const auto p0 = s.project(centre);
-  if (!p0) fail(view.name, "", "the model's centre does not project into this view");
-  for (int axis = 0; axis < 3; ++axis) {
-    const auto p = s.project(centre + step * Eigen::Vector3d::Unit(axis));
-    if (!p) fail(view.name, "", "the model's centre leaves the view when moved");
-    out.jacobian.col(axis) = (*p - *p0) / step;
-  }
-  out.shift_px = {alignment.best_dx, alignment.best_dy};
-  out.sigma_px = {alignment.sigma_dx, alignment.sigma_dy};
-  out.peak_ratio = alignment.peak_ratio;
-  // No shift lies 3 px away in a window of less than 3 px: the ratio is unknown (0), not weak.
-  out.weak_peak = alignment.peak_ratio > 0 && alignment.peak_ratio < options.weak_peak_ratio;
-  if (out.weak_peak)
-    warn(out, "weak evidence: the best shift scores only " + shown(alignment.peak_ratio) +
-                  " times any shift 3 px or more away; this view's shift, and the common translation it feeds, may be biased");
-  out.score_at_zero = alignment.score_at_zero;
-  out.best_score = alignment.best_score;
-  return out;
 }
 
 // The translation that explains the shifts best (weighted by their sigmas, floored at 0.1 px). One view
@@ -325,6 +172,93 @@ void hold_to_stated_bias(const std::vector<io::View>& views, const std::optional
                                      " per horizontal axis): without it " + shown(report.translation_without_prior.norm()));
 }
 
+// Image motion of the model's centre per unit translation along each axis.
+Eigen::Matrix<double, 2, 3> centre_jacobian(const io::View& view, const sensor::Sensor& s, const mesh::TriangleMesh& mesh) {
+  const auto [lo, hi] = mesh.bounds();
+  const Eigen::Vector3d centre = 0.5 * (lo + hi);
+  const double step = std::max(1e-3 * (hi - lo).norm(), 1e-9);
+  const auto p0 = s.project(centre);
+  if (!p0) fail(view.name, "", "the model's centre does not project into this view");
+  Eigen::Matrix<double, 2, 3> jacobian;
+  for (int axis = 0; axis < 3; ++axis) {
+    const auto p = s.project(centre + step * Eigen::Vector3d::Unit(axis));
+    if (!p) fail(view.name, "", "the model's centre leaves the view when moved");
+    jacobian.col(axis) = (*p - *p0) / step;
+  }
+  return jacobian;
+}
+
+// Whether a view's shift goes into the views written: an RPC view's, found with clear evidence, that makes the
+// model match the photo at least as well as the camera as given (or forced).
+void decide_shift(const io::View& view, const MultiViewOptions& options, ViewShift& v) {
+  if (!view.rpc) {
+    v.refusals.push_back("a central camera takes no image shift: only the translation moves its model");
+    return;
+  }
+  if (v.weak_peak) v.refusals.push_back("weak peak (ratio " + shown(v.peak_ratio) + ")");
+  if (v.at_search_edge) v.refusals.push_back("the best shift is on the search window's edge");
+  if (v.match_after_shift < v.match_before)
+    v.refusals.push_back("the model matches the photo worse through the shifted camera (" + v.match_measure + " " +
+                         shown(v.match_after_shift) + " < " + shown(v.match_before) + " as given)");
+  v.shift_applied = v.refusals.empty() || options.force;
+  if (!v.refusals.empty())
+    detail::warn(v, std::string(options.force ? "applied although refused (--force): " : "shift not applied: ") +
+                        v.refusals.front());
+}
+
+// Under the stated-bias prior each view's shift is held to it too: per image axis, the prior's sigma in pixels
+// (the metres of ERR_BIAS through the view's horizontal motion per metre) against the shift's own, the
+// posterior mean of a zero-mean prior and the measured shift.
+Eigen::Vector2d held_shift(const ViewShift& v, double bias_sigma, const Eigen::Vector3d& up) {
+  const Eigen::Matrix3d horizontal = Eigen::Matrix3d::Identity() - up * up.transpose();
+  Eigen::Vector2d out;
+  for (int r = 0; r < 2; ++r) {
+    const double prior_px = bias_sigma * (v.jacobian.row(r) * horizontal).norm();
+    const double floor = v.weak_peak || v.at_search_edge ? 3.0 : 0.1;
+    const double sigma = std::max(v.sigma_px[r], floor);
+    out[r] = v.shift_px[r] * prior_px * prior_px / (prior_px * prior_px + sigma * sigma);
+  }
+  return out;
+}
+
+// The translation goes into --mesh-out only where it is well determined and makes the model match its photos
+// at least as well on average (or forced).
+void decide_translation(const MultiViewOptions& options, MultiViewReport& report) {
+  if (report.absolute_poorly_determined && !report.bias_prior_applied)
+    report.translation_refusals.push_back("the translation is poorly determined");
+  double before = 0, after = 0;
+  for (const auto& v : report.views) {
+    before += v.match_before;
+    after += v.match_after_translation;
+  }
+  if (after < before)
+    report.translation_refusals.push_back("the moved model matches the photos worse (mean " + shown(after / double(report.views.size())) +
+                                          " < " + shown(before / double(report.views.size())) + " as given)");
+  report.translation_applied = report.translation_refusals.empty() || options.force;
+  for (const auto& r : report.translation_refusals)
+    log(std::string("warning: ") + (options.force ? "translation applied although refused (--force): " : "translation not applied: ") + r);
+}
+
+// The residual renders: the edges after the shift (RPC views) and with the model moved.
+void edge_residuals_after(const std::vector<io::View>& views, const std::vector<Image<float>>& searched,
+                          const std::vector<std::unique_ptr<sensor::Sensor>>& sensors,
+                          const std::vector<PhotoGradient>& gradients, const raycast::Scene& scene,
+                          const mesh::TriangleMesh& mesh, const raycast::Scene& moved_scene,
+                          const mesh::TriangleMesh& moved, const std::optional<geo::Frame>& frame,
+                          const MultiViewOptions& options, MultiViewReport& report) {
+  for (std::size_t i = 0; i < views.size(); ++i) {
+    ViewShift& v = report.views[i];
+    const sensor::Sensor& given = *sensors[i];
+    if (views[i].rpc) {
+      const auto shifted = shifted_sensor(given, views[i], views[i].rpc_image_shift + v.shift_px, frame);
+      const Band band = band_of(searched[i], largest_motion(mesh, given, mesh, *shifted), options);
+      v.residuals_after_shift = residuals_by_kind(band.buffer(scene, *shifted), mesh, gradients[i], band.kept_mask());
+    }
+    const Band band = band_of(searched[i], largest_motion(mesh, given, moved, given), options);
+    v.residuals_after_translation = residuals_by_kind(band.buffer(moved_scene, given), moved, gradients[i], band.kept_mask());
+  }
+}
+
 }  // namespace
 
 MultiViewResult register_views(const std::vector<io::View>& views, const std::vector<Image<float>>& photos,
@@ -333,7 +267,10 @@ MultiViewResult register_views(const std::vector<io::View>& views, const std::ve
   if (photos.size() != views.size()) throw Error("registration: one photo per view expected");
   if (views.empty()) throw Error("registration: no views");
   const raycast::Scene scene(mesh);
+  const std::vector<bool> border_faces = mesh::faces_at_open_border(mesh);
+  const detail::SearchContext context{scene, mesh, border_faces, frame, options};
   MultiViewResult result;
+  MultiViewReport& report = result.report;
   result.views = views;
   Progress progress("registering views", views.size(), "views");
   std::vector<PhotoGradient> gradients;  // each photo's: the search, refinements and residuals all read it
@@ -343,42 +280,44 @@ MultiViewResult register_views(const std::vector<io::View>& views, const std::ve
     check_photo_size(views[i], photos[i]);
     gradients.push_back(photo_gradient(photos[i]));
     sensors.push_back(sensor::make_sensor(views[i], frame));
-    result.report.views.push_back(
-        shift_of_view(views[i], *sensors[i], gradients[i], scene, mesh, frame, options, searched[i]));
-    if (views[i].rpc) result.views[i].rpc_image_shift += result.report.views.back().shift_px;
+    report.views.push_back(detail::shift_of_view(views[i], *sensors[i], photos[i], gradients[i], context, searched[i]));
+    report.views.back().jacobian = centre_jacobian(views[i], *sensors[i], mesh);
     progress.advance();
   }
-  Translation translation = common_translation(result.report.views);
-  result.report.translation_without_prior = translation.value;
-  for (const auto& v : result.report.views) {
-    if (v.weak_peak) result.report.absolute_warnings.push_back(v.name + ": weak peak (ratio " + shown(v.peak_ratio) + ")");
-    if (v.at_search_edge) result.report.absolute_warnings.push_back(v.name + ": best shift on the search window's edge");
-    if (v.weak_peak || v.at_search_edge) result.report.absolute_poorly_determined = true;
+  Translation translation = common_translation(report.views);
+  report.translation_without_prior = translation.value;
+  for (const auto& v : report.views) {
+    if (v.weak_peak) report.absolute_warnings.push_back(v.name + ": weak peak (ratio " + shown(v.peak_ratio) + ")");
+    if (v.at_search_edge) report.absolute_warnings.push_back(v.name + ": best shift on the search window's edge");
+    if (v.weak_peak || v.at_search_edge) report.absolute_poorly_determined = true;
   }
-  hold_to_stated_bias(views, frame, options, translation, result.report);
-  result.report.model_translation = translation.value;
-  result.report.translation_sigma = translation.sigma;
-  result.report.condition = translation.condition;
-  result.moved = mesh;
-  for (auto& v : result.moved.vertices) v += result.report.model_translation;
-  const raycast::Scene moved_scene(result.moved);
+  hold_to_stated_bias(views, frame, options, translation, report);
+  report.model_translation = translation.value;
+  report.translation_sigma = translation.sigma;
+  report.condition = translation.condition;
+  mesh::TriangleMesh moved = mesh;
+  for (auto& p : moved.vertices) p += report.model_translation;
+  const raycast::Scene moved_scene(moved);
+  const std::vector<bool> moved_border = mesh::faces_at_open_border(moved);
+  const Eigen::Vector3d up = frame ? frame->up() : Eigen::Vector3d::UnitZ();
   for (std::size_t i = 0; i < views.size(); ++i) {
-    ViewShift& v = result.report.views[i];
-    v.explained_px = v.jacobian * result.report.model_translation;
+    ViewShift& v = report.views[i];
+    v.explained_px = v.jacobian * report.model_translation;
     v.relative_px = v.shift_px - v.explained_px;
     v.disagreement_px = v.relative_px.norm();
-    const sensor::Sensor& searched_through = *sensors[i];
-    if (views[i].rpc) {
-      const auto shifted = shifted_sensor(searched_through, views[i], result.views[i].rpc_image_shift, frame);
-      const Band band = band_of(searched[i], largest_motion(mesh, searched_through, mesh, *shifted), options);
-      v.residuals_after_shift = residuals_by_kind(band.buffer(scene, *shifted), mesh, gradients[i], band.kept_mask());
-    }
-    // The model moved instead of the image: the view as given.
-    const Band band = band_of(searched[i], largest_motion(mesh, searched_through, result.moved, searched_through), options);
-    v.residuals_after_translation =
-        residuals_by_kind(band.buffer(moved_scene, searched_through), result.moved, gradients[i], band.kept_mask());
+    const auto sun = sun_for_edges(views[i], frame, options.edges, options.toward_sun);
+    v.match_after_translation =
+        detail::match_score(moved_scene, moved, moved_border, *sensors[i], photos[i], gradients[i], sun, options, v.smoothing_px);
+    decide_shift(views[i], options, v);
+    if (!v.shift_applied) continue;
+    v.applied_shift_px = report.bias_prior_applied ? held_shift(v, *report.bias_sigma, up) : v.shift_px;
+    result.views[i].rpc_image_shift += v.applied_shift_px;
   }
-  progress.done("translation " + std::to_string(result.report.model_translation.norm()));
+  decide_translation(options, report);
+  edge_residuals_after(views, searched, sensors, gradients, scene, mesh, moved_scene, moved, frame, options, report);
+  result.moved = report.translation_applied ? std::move(moved) : mesh;
+  progress.done("translation " + shown(report.model_translation.norm()) +
+                (report.translation_applied ? "" : " (not applied)"));
   return result;
 }
 
@@ -389,9 +328,13 @@ nlohmann::json MultiViewReport::json() const {
                         {"shift_px", {v.shift_px.x(), v.shift_px.y()}},
                         {"sigma_px", {v.sigma_px.x(), v.sigma_px.y()}},
                         {"peak_ratio", v.peak_ratio},
+                        {"peak_z", v.peak_z},
+                        {"smoothing_px", v.smoothing_px},
                         {"refinements", v.refinements},
                         {"last_refinement_px", v.last_refinement_px},
                         {"refinement_settled", v.refinement_settled},
+                        {"refinement_bounded", v.refinement_bounded},
+                        {"search", v.search},
                         {"at_search_edge", v.at_search_edge},
                         {"edge_model", v.edge_model},
                         {"weak_peak", v.weak_peak},
@@ -402,13 +345,21 @@ nlohmann::json MultiViewReport::json() const {
                         {"shift_explained_by_translation_px", {v.explained_px.x(), v.explained_px.y()}},
                         {"relative_shift_px", {v.relative_px.x(), v.relative_px.y()}},
                         {"disagreement_px", v.disagreement_px},
-                        {"edge_residuals_after_translation", v.residuals_after_translation}};
+                        {"edge_residuals_after_translation", v.residuals_after_translation},
+                        {"match", {{"measure", v.match_measure}, {"as_given", v.match_before},
+                                   {"after_translation", v.match_after_translation}}},
+                        {"shift_applied", v.shift_applied},
+                        {"applied_shift_px", {v.applied_shift_px.x(), v.applied_shift_px.y()}},
+                        {"refusals", v.refusals}};
+    if (!v.residuals_after_shift.is_null()) j["match"]["after_shift"] = v.match_after_shift;
     if (!v.residuals_after_shift.is_null()) j["edge_residuals_after_shift"] = v.residuals_after_shift;
     per_view.push_back(j);
   }
   return {{"model_translation", {model_translation.x(), model_translation.y(), model_translation.z()}},
           {"translation_sigma", {translation_sigma.x(), translation_sigma.y(), translation_sigma.z()}},
           {"absolute_poorly_determined", absolute_poorly_determined},
+          {"translation_applied", translation_applied},
+          {"translation_refusals", translation_refusals},
           {"absolute_warnings", absolute_warnings},
           {"bias_prior", {{"applied", bias_prior_applied},
                           {"sigma", bias_sigma ? nlohmann::json(*bias_sigma) : nlohmann::json(nullptr)},

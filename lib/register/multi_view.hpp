@@ -24,14 +24,26 @@ enum class EdgeModel { Auto, Geometric, Shading };
 // that the model's horizontal offset from where the RPCs put it is 0 with that standard deviation per axis.
 enum class BiasPrior { WhenWeak, Always, Never };
 
+// What a view's shift is searched by: the predicted shading correlated with the photo (register/
+// shading_alignment.hpp), or the model's edges against the photo's gradient (register/edge_alignment.hpp). Auto:
+// the shading where the sun is known (the edge model is shading), the edges otherwise.
+enum class SearchScore { Auto, Edges, Shading };
+
 struct MultiViewOptions {
   int radius = 20;                        // largest shift tried, pixels
   int max_refinements = 8;                // re-renderings of an RPC view's sub-pixel shift
   double refinement_tolerance_px = 0.05;  // the refinement has settled when an update is below this
+  double max_refinement_step_px = 1.5;    // a refinement step beyond this has lost the peak: stop
+  double max_refinement_total_px = 2;     // nor may the refinements move the search's answer further than this
   EdgeModel edges = EdgeModel::Auto;
+  SearchScore search = SearchScore::Auto;
   double crease_deg = 25;  // geometric edges: faces meeting at a larger angle make a crease
   std::optional<Eigen::Vector3d> toward_sun;  // unit, in the scene's frame, for every view; else each view's time
   double weak_peak_ratio = 1.05;  // a best score less distinct than this from any shift 3 px away is weak evidence
+  double weak_peak_z = 3;  // the shading search: a best score fewer standard errors than this above any 3 px away
+  // Apply every view's shift and the translation even where the checks refuse them (poorly determined, or the
+  // model matching its photo worse than with the cameras as given).
+  bool force = false;
   BiasPrior bias_prior = BiasPrior::WhenWeak;
   std::optional<double> bias_sigma_m;  // the prior's sigma (frame units); else the mean ERR_BIAS of the RPC views
   // The refinement and residual renders cast only the band where the model's edges can be (the same report as
@@ -43,11 +55,23 @@ struct ViewShift {
   std::string name;
   Eigen::Vector2d shift_px{0, 0}, sigma_px{0, 0};
   double peak_ratio = 0, score_at_zero = 0, best_score = 0;
+  double peak_z = 0;  // shading search: the best score's distance above the rival in standard errors
+  int smoothing_px = 0;  // shading search: the smoothing whose peak stood out most (box half-width)
   int refinements = 0;
   double last_refinement_px = 0;
   bool refinement_settled = true;
+  bool refinement_bounded = false;  // a refinement step or their total went past its bound: stopped there
   bool at_search_edge = false;  // the search's best shift lies on its window's edge: the true one may be beyond
   std::string edge_model;       // "shading" or "geometric": what the model's edges were
+  std::string search;           // "shading" or "edges": what the shift was searched by
+  // The check: how well the model matches the photo (match_measure: the predicted shading's NCC under a known
+  // sun, else the oriented-edge score) with the camera as given, through the shifted camera (RPC views), and
+  // with the model moved by the common translation.
+  std::string match_measure;
+  double match_before = 0, match_after_shift = 0, match_after_translation = 0;
+  bool shift_applied = false;        // written to the views: else the view keeps its camera
+  std::vector<std::string> refusals;  // why the shift was not applied
+  Eigen::Vector2d applied_shift_px{0, 0};  // what was added to the view's image shift
   bool weak_peak = false;       // the peak ratio is below options.weak_peak_ratio
   std::vector<std::string> warnings;  // each also on stderr: a shift at the window's edge, a refinement unsettled
   Eigen::Matrix<double, 2, 3> jacobian;  // image motion of the model's centre per unit translation
@@ -69,6 +93,8 @@ struct MultiViewReport {
   std::vector<std::string> absolute_warnings;
   // The prior on the translation: applied or not, its sigma and where it came from, and the translation the
   // shifts alone give.
+  bool translation_applied = false;  // --mesh-out moves the model by it; else the model is written as given
+  std::vector<std::string> translation_refusals;
   bool bias_prior_applied = false;
   std::optional<double> bias_sigma;
   std::string bias_source;
@@ -79,8 +105,8 @@ struct MultiViewReport {
 
 struct MultiViewResult {
   MultiViewReport report;
-  std::vector<io::View> views;  // RPC views with their image shift set; central views as given
-  mesh::TriangleMesh moved;     // the model moved by the common translation
+  std::vector<io::View> views;  // RPC views with their image shift set where applied; central views as given
+  mesh::TriangleMesh moved;     // the model moved by the common translation where applied, else as given
 };
 
 // The sun a view's edges are predicted under, or none (geometric edges): `toward_sun` for every view where given,

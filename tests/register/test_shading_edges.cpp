@@ -22,25 +22,56 @@ namespace {
 // A terraced hill: rings 3 m wide and risers 0.4 m high over 0.5 m around a top near the middle, on 40 x 40 m
 // (beyond what the views see, as a DSM fills a satellite image: no outline to hold on to); 0.125 m cells. The
 // rings turn every way, so every direction of a shift shows.
-// `rounding`: passes of a [1 4 6 4 1] blur over the heights, as a stereo DSM rounds every break.
-mesh::TriangleMesh terraces(int rounding = 0) {
-  const double cell = 0.125;
-  const int n = 320;
-  Image<float> heights(n, n, 1);
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i) {
-      const double x = -20 + (i + 0.5) * cell, y = 20 - (j + 0.5) * cell;  // rows run south
-      const double u = 30 - std::hypot(x - 1.3, y - 2.1);                  // rises inwards
+constexpr double kCell = 0.125;
+constexpr int kCells = 320;
+Image<float> terrace_heights() {
+  Image<float> heights(kCells, kCells, 1);
+  for (int j = 0; j < kCells; ++j)
+    for (int i = 0; i < kCells; ++i) {
+      const double x = -20 + (i + 0.5) * kCell, y = 20 - (j + 0.5) * kCell;  // rows run south
+      const double u = 30 - std::hypot(x - 1.3, y - 2.1);                    // rises inwards
       const double period = 3.0, riser = 0.5, phase = std::fmod(u, period);
       heights.at(i, j) = float(0.4 * (std::floor(u / period) + std::clamp((phase - (period - riser)) / riser, 0.0, 1.0)));
     }
-  const auto grid = dsm::triangulate_grid(registration::blur(heights, rounding), INFINITY);
+  return heights;
+}
+
+mesh::TriangleMesh mesh_of(const Image<float>& heights) {
+  const auto grid = dsm::triangulate_grid(heights, INFINITY);
   mesh::TriangleMesh m;
-  for (const auto& p : grid.points) m.vertices.emplace_back(-20 + p.x() * cell, 20 - p.y() * cell, p.z());
+  for (const auto& p : grid.points) m.vertices.emplace_back(-20 + p.x() * kCell, 20 - p.y() * kCell, p.z());
   m.faces = grid.faces;
   m.object_ids.assign(m.faces.size(), 0);
   m.source_faces = grid.face_cells;
   return m;
+}
+
+// `rounding`: passes of a [1 4 6 4 1] blur over the heights, as a stereo DSM rounds every break.
+mesh::TriangleMesh terraces(int rounding = 0) { return mesh_of(registration::blur(terrace_heights(), rounding)); }
+
+// The terraces as a stereo pipeline's DSM of them, its cells about the images' pixels (s2p's 0.5 m from
+// 0.5-0.7 m Pleiades pixels; here 0.125 m cells from about 0.06 m pixels): breaks smoothed (two passes of the
+// [1 4 6 4 1] blur, sigma 1.4 cells), noise as matching windows make it (0.2 m per cell blurred over a few cells:
+// 0.05 m, an eighth of a riser, correlated over about 2 cells), and 12 holes where matching failed (disks of 1
+// to 3 m), left open as a DSM leaves them.
+mesh::TriangleMesh stereo_dsm_of_terraces() {
+  Image<float> heights = registration::blur(terrace_heights(), 2);
+  std::uint32_t state = 7;
+  auto uniform = [&] {
+    state = state * 1664525u + 1013904223u;
+    return double(state >> 8) / double(1u << 24);
+  };
+  Image<float> noise(kCells, kCells, 1);
+  for (float& v : noise.pixels) v = float(0.2 * std::sqrt(-2 * std::log(std::max(uniform(), 1e-12))) * std::cos(2 * M_PI * uniform()));
+  noise = registration::blur(noise, 2);
+  for (std::size_t i = 0; i < heights.pixels.size(); ++i) heights.pixels[i] += noise.pixels[i];
+  for (int hole = 0; hole < 12; ++hole) {
+    const double cx = uniform() * kCells, cy = uniform() * kCells, r = (1 + 2 * uniform()) / kCell;
+    for (int j = 0; j < kCells; ++j)
+      for (int i = 0; i < kCells; ++i)
+        if (std::hypot(i + 0.5 - cx, j + 0.5 - cy) < r) heights.at(i, j) = NAN;
+  }
+  return mesh_of(heights);
 }
 
 // The photo: Lambertian under the sun with cast shadows, a little texture, and the blur of a real sensor's
@@ -102,6 +133,49 @@ TEST_CASE("terraces under a low sun: shading edges register a DSM whose breaks a
   }
 }
 
+TEST_CASE("a stereo DSM (0.5 m cells, smoothed, noisy, holed) registers by its shading; its edges are refused",
+          "[register]") {
+  const mesh::TriangleMesh surface = terraces();
+  const mesh::TriangleMesh model = stereo_dsm_of_terraces();
+  const Eigen::Vector3d sun = Eigen::Vector3d(0.2, 0.784, 0.588).normalized();
+  const std::vector<io::View> views = {testing::pinhole_view("a", {-140, -120, 100}),
+                                       testing::pinhole_view("b", {130, -130, 90}),
+                                       testing::pinhole_view("c", {20, 160, 120})};
+  const Eigen::Vector3d truth(0.12, -0.08, 0.1);  // 3-4 px in these views
+  mesh::TriangleMesh moved = surface;
+  for (auto& v : moved.vertices) v += truth;
+  std::vector<Image<float>> photos;
+  for (const auto& v : views) photos.push_back(sunlit_photo(moved, v, sun));
+  registration::MultiViewOptions options;
+  options.radius = 8;
+  options.toward_sun = sun;
+  const auto shading = registration::register_views(views, photos, model, std::nullopt, options);
+  const double error = (shading.report.model_translation - truth).norm();
+  INFO("translation " << shading.report.model_translation.transpose() << " (error " << error << ")");
+  // A pixel of these views is about 0.03 m: 0.014 m (half a pixel) measured, where the exact terraces give
+  // 0.003 m; the noise and the smoothing cost the rest.
+  CHECK(error < 0.02);
+  CHECK(shading.report.translation_applied);
+  for (const auto& v : shading.report.views) {
+    INFO(v.name << ": shift " << v.shift_px.transpose() << ", z " << v.peak_z << ", disagreement " << v.disagreement_px);
+    CHECK(v.search == "shading");
+    CHECK_FALSE(v.weak_peak);
+    CHECK(v.disagreement_px < 0.5);
+    CHECK(v.match_after_translation > v.match_before);
+  }
+  // The moved model's every vertex is the given one moved by the translation.
+  CHECK((shading.moved.vertices[0] - model.vertices[0] - shading.report.model_translation).norm() < 1e-9);
+  // The predicted shading's edges on the same model (contours of its noise, and its holes' rims): a weaker
+  // peak and a larger error (0.021 m measured), flagged and not applied; the model is written as given.
+  options.search = registration::SearchScore::Edges;
+  const auto edges = registration::register_views(views, photos, model, std::nullopt, options);
+  INFO("edges: translation " << edges.report.model_translation.transpose());
+  CHECK((edges.report.model_translation - truth).norm() > error);
+  CHECK(edges.report.absolute_poorly_determined);
+  CHECK_FALSE(edges.report.translation_applied);
+  CHECK((edges.moved.vertices[0] - model.vertices[0]).norm() == 0);
+}
+
 TEST_CASE("a pyramid under a low sun: a barely distinct peak leaves the absolute shift poorly determined, and the "
           "report says so", "[register]") {
   mesh::PyramidShape shape;
@@ -146,8 +220,9 @@ TEST_CASE("a pyramid under a low sun: a barely distinct peak leaves the absolute
   std::vector<Image<float>> moved_photos;
   for (const auto& v : views) moved_photos.push_back(sunlit_photo(moved, v, sun));
   const auto free = registration::register_views(views, moved_photos, model, std::nullopt, options);
-  // A weak view weighs as a 3 px sigma (about 0.12 m here): a prior of 0.03 m holds the translation near 0.
-  options.bias_sigma_m = 0.03;
+  // The shading search finds each view's shift to about 0.1 px here (0.004 m): a prior of 0.001 m outweighs
+  // the views and holds the translation near 0.
+  options.bias_sigma_m = 0.001;
   options.bias_prior = registration::BiasPrior::Always;
   const auto held = registration::register_views(views, moved_photos, model, std::nullopt, options);
   options.bias_prior = registration::BiasPrior::Never;
