@@ -169,6 +169,11 @@ void check_ply(const std::string& path, std::uintmax_t file_size) {
           fail(path, "header", std::string("vertex property ") + axis + " is " + t + "; expected float or double");
       }
   const std::uintmax_t body = file_size - std::uintmax_t(in.tellg());
+  // An element without properties takes no bytes, and a count of 10^10 of them kept a reader looping for
+  // minutes on a 73-byte file (fuzz_mesh): a record needs a property.
+  for (const auto& e : elements)
+    if (e.properties.empty() && e.count > 0)
+      fail(path, "header", "element " + e.name + " declares " + std::to_string(e.count) + " records but no property");
   // Each element takes at least its bytes in binary, and at least two characters a property in ASCII.
   long double least = 0;
   for (const auto& e : elements)

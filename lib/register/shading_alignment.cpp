@@ -216,6 +216,36 @@ Samples checked_samples(const Level& level, int margin) {
 
 namespace {
 
+// The rival of the peak at (bx, by) on a (2 r + 1)² surface: the best other local maximum at least `apart`
+// cells from it, a second candidate the photo might be matching, or where the surface has none, the best shift
+// on the window's edge. A peak's own shoulder is no rival: its breadth is the sigma's business. -1: none.
+int rival_of(const std::vector<double>& whole, int r, int bx, int by, int apart) {
+  const int side = 2 * r + 1;
+  auto value = [&](int x, int y) { return whole[std::size_t((y + r) * side + x + r)]; };
+  int rival = -1;
+  auto consider = [&](int cell) {
+    if (rival < 0 || whole[std::size_t(cell)] > whole[std::size_t(rival)]) rival = cell;
+  };
+  for (int cell = 0; cell < side * side; ++cell) {
+    const int x = cell % side - r, y = cell / side - r;
+    if (std::max(std::abs(x - bx), std::abs(y - by)) < apart || std::max(std::abs(x), std::abs(y)) == r) continue;
+    bool local_max = true;
+    for (int j = -1; j <= 1 && local_max; ++j)
+      for (int i = -1; i <= 1; ++i)
+        if ((i || j) && value(x + i, y + j) > value(x, y)) {
+          local_max = false;
+          break;
+        }
+    if (local_max) consider(cell);
+  }
+  if (rival >= 0) return rival;
+  for (int cell = 0; cell < side * side; ++cell) {
+    const int x = cell % side - r, y = cell / side - r;
+    if (std::max(std::abs(x), std::abs(y)) == r && std::max(std::abs(x - bx), std::abs(y - by)) >= apart) consider(cell);
+  }
+  return rival;
+}
+
 ShadingAlignment align_at(const Image<float>& photo, const Image<float>& prediction, int radius,
                           const Image<std::uint8_t>* left_out, int smoothing) {
   std::vector<Level> levels{level_of(photo, prediction, left_out, smoothing)};
@@ -234,33 +264,8 @@ ShadingAlignment align_at(const Image<float>& photo, const Image<float>& predict
   const int side = 2 * coarse_r + 1;
   const auto best_cell = int(std::max_element(whole.begin(), whole.end()) - whole.begin());
   int bx = best_cell % side - coarse_r, by = best_cell / side - coarse_r;
-  // The rival: the best other local maximum at least 3 px (full resolution) from the peak, a second candidate
-  // the photo might be matching, or where the surface has none, the best shift on the window's edge. A peak's
-  // own shoulder is no rival: its breadth is the sigma's business.
   const int apart = std::max(1, (3 + (1 << top) - 1) >> top);
-  auto value = [&](int x, int y) { return whole[std::size_t((y + coarse_r) * side + x + coarse_r)]; };
-  int rival_cell = -1;
-  auto consider = [&](int cell) {
-    if (rival_cell < 0 || whole[std::size_t(cell)] > whole[std::size_t(rival_cell)]) rival_cell = cell;
-  };
-  for (int cell = 0; cell < side * side; ++cell) {
-    const int x = cell % side - coarse_r, y = cell / side - coarse_r;
-    if (std::max(std::abs(x - bx), std::abs(y - by)) < apart) continue;
-    bool local_max = true;
-    for (int j = -1; j <= 1 && local_max; ++j)
-      for (int i = -1; i <= 1; ++i)
-        if ((i || j) && std::abs(x + i) <= coarse_r && std::abs(y + j) <= coarse_r && value(x + i, y + j) > value(x, y)) {
-          local_max = false;
-          break;
-        }
-    const bool on_edge = std::max(std::abs(x), std::abs(y)) == coarse_r;
-    if (local_max && !on_edge) consider(cell);
-  }
-  if (rival_cell < 0)
-    for (int cell = 0; cell < side * side; ++cell) {
-      const int x = cell % side - coarse_r, y = cell / side - coarse_r;
-      if (std::max(std::abs(x), std::abs(y)) == coarse_r && std::max(std::abs(x - bx), std::abs(y - by)) >= apart) consider(cell);
-    }
+  const int rival_cell = rival_of(whole, coarse_r, bx, by, apart);
 
   // Finer levels: ±2 around the doubled estimate, within the window.
   for (int l = top - 1; l >= 0; --l) {
