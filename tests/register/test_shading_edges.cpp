@@ -133,7 +133,7 @@ TEST_CASE("terraces under a low sun: shading edges register a DSM whose breaks a
   }
 }
 
-TEST_CASE("a stereo DSM (0.5 m cells, smoothed, noisy, holed) registers by its shading; its edges are refused",
+TEST_CASE("a stereo DSM (breaks smoothed, noisy, holed) registers by its shading; its edges are refused",
           "[register]") {
   const mesh::TriangleMesh surface = terraces();
   const mesh::TriangleMesh model = stereo_dsm_of_terraces();
