@@ -56,8 +56,8 @@ int main(int argc, char** argv) {
                  "whose RPCs state none")
       ->check(cli::PositiveNumber);
   app.add_flag("--full-renders", options.full_renders,
-               "cast every pixel of every render (the refinements and residuals otherwise cast only the band\n"
-               "where the model's edges can be, for the same report): a check, several times slower");
+               "cast every pixel of the residual renders (they otherwise cast only the band where the model's\n"
+               "edges can be, for the same report): a check, slower");
   app.add_option("-o,--output", output, "views with each RPC view's image shift set ('-' for stdout)");
   app.add_option("--mesh-out", mesh_out, "the model moved by the common translation");
   app.add_option("--report", report_path, "registration report (JSON; default stderr)");

@@ -298,7 +298,6 @@ MultiViewResult register_views(const std::vector<io::View>& views, const std::ve
   mesh::TriangleMesh moved = mesh;
   for (auto& p : moved.vertices) p += report.model_translation;
   const raycast::Scene moved_scene(moved);
-  const std::vector<bool> moved_border = mesh::faces_at_open_border(moved);
   const Eigen::Vector3d up = frame ? frame->up() : Eigen::Vector3d::UnitZ();
   for (std::size_t i = 0; i < views.size(); ++i) {
     ViewShift& v = report.views[i];
@@ -307,7 +306,8 @@ MultiViewResult register_views(const std::vector<io::View>& views, const std::ve
     v.disagreement_px = v.relative_px.norm();
     const auto sun = sun_for_edges(views[i], frame, options.edges, options.toward_sun);
     v.match_after_translation =
-        detail::match_score(moved_scene, moved, moved_border, *sensors[i], photos[i], gradients[i], sun, options, v.smoothing_px);
+        detail::match_score(moved_scene, moved, border_faces, *sensors[i], photos[i], gradients[i], sun, options,
+                            v.smoothing_px);  // a translation keeps the open border's faces
     decide_shift(views[i], options, v);
     if (!v.shift_applied) continue;
     v.applied_shift_px = report.bias_prior_applied ? held_shift(v, *report.bias_sigma, up) : v.shift_px;

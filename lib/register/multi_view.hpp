@@ -46,8 +46,8 @@ struct MultiViewOptions {
   bool force = false;
   BiasPrior bias_prior = BiasPrior::WhenWeak;
   std::optional<double> bias_sigma_m;  // the prior's sigma (frame units); else the mean ERR_BIAS of the RPC views
-  // The refinement and residual renders cast only the band where the model's edges can be (the same report as
-  // full renders, for a fraction of the rays); true casts every pixel of every render: the bands' check.
+  // The residual renders cast only the band where the model's edges can be (the same report as full renders,
+  // for a fraction of the rays); true casts every pixel of them: the bands' check.
   bool full_renders = false;
 };
 

@@ -260,7 +260,8 @@ ShadingAlignment align_at(const Image<float>& photo, const Image<float>& predict
   const int top = int(levels.size()) - 1;
   const int coarse_r = (radius + (1 << top) - 1) >> top;
   const Level& coarsest = levels[std::size_t(top)];
-  const std::vector<double> whole = surface_around(coarsest, checked_samples(coarsest, coarse_r + 1), 0, 0, coarse_r);
+  const Samples coarse = checked_samples(coarsest, coarse_r + 1);
+  const std::vector<double> whole = surface_around(coarsest, coarse, 0, 0, coarse_r);
   const int side = 2 * coarse_r + 1;
   const auto best_cell = int(std::max_element(whole.begin(), whole.end()) - whole.begin());
   int bx = best_cell % side - coarse_r, by = best_cell / side - coarse_r;
@@ -279,7 +280,7 @@ ShadingAlignment align_at(const Image<float>& photo, const Image<float>& predict
   }
 
   const Level& fine = levels[0];
-  const Samples full = checked_samples(fine, radius + 1);
+  const Samples full = top == 0 ? coarse : checked_samples(fine, radius + 1);  // one level: the same samples
   out.pixels = full.x.size();
   out.best_score = score_at(fine, full, bx, by);
   out.score_at_zero = score_at(fine, full, 0, 0);
