@@ -54,6 +54,10 @@ reference:
 	$(BIN)/samples/umbra-make-light-scene $(OUT)/reference-scene --renders $(abspath $(REF))
 	blender -b --factory-startup -noaudio --python $(BLENDER_SCRIPT) -- $(OUT)/reference-scene $(REF)
 
+# The white level: WHITE=given, the scene's (below), or WHITE=fit, found by umbra-fit-light from the images as a
+# real photo's must be (models with bounces; the others keep the scene's, their albedo is a reflectance only with it).
+WHITE ?= given
+white_arg = $(if $(and $(filter fit,$(WHITE)),$(findstring bounce,$(1))),fit,$(call white,$(2)))
 # The white level of a sun: a white horizontal surface in the open, (E·sin(elevation) + π·L) / π per channel.
 white = $$(jq -r --arg s $(1) '.sun_irradiance as $$e | (.suns[] | select(.name == $$s) | .elevation_deg) as $$h \
   | [.sky_radiance[] | ($$e * ($$h * 3.141592653589793 / 180 | sin) + 3.141592653589793 * .) / 3.141592653589793] | map(tostring) | join(" ")' $(SCENE)/scene.json)
@@ -64,7 +68,7 @@ $(OUT)/%/light.json $(OUT)/%/albedo.jsonl: $(SCENE)/scene.json
 	model=$(word 1,$(subst /, ,$*)); sun=$(word 2,$(subst /, ,$*)); views="$(SOURCES:%=--view %)"; \
 	t0=$$(date +%s.%N); \
 	$(BIN)/tools/umbra-fit-light --views $(SCENE)/sources.$$sun.jsonl $$views --mesh $(SCENE)/mesh.obj \
-	  --sun $(SCENE)/$$sun.sun.json $(FIT_ARGS) $(SKY_CACHE) $(TERMS_$(word 1,$(subst /, ,$*))) --white $(call white,$(word 2,$(subst /, ,$*))) \
+	  --sun $(SCENE)/$$sun.sun.json $(FIT_ARGS) $(SKY_CACHE) $(TERMS_$(word 1,$(subst /, ,$*))) --white $(call white_arg,$(word 1,$(subst /, ,$*)),$(word 2,$(subst /, ,$*))) \
 	  -o $(OUT)/$*/light.json.tmp -q; \
 	t1=$$(date +%s.%N); \
 	$(BIN)/tools/umbra-albedo --views $(SCENE)/sources.$$sun.jsonl $$views --mesh $(SCENE)/mesh.obj --sun $(SCENE)/$$sun.sun.json \

@@ -31,7 +31,7 @@ umbra_test(test_ortho SOURCES ortho/test_ortho.cpp DEPS umbra_ortho)
 umbra_test(test_dsm SOURCES dsm/test_grid_mesh.cpp dsm/test_simplify.cpp dsm/test_import_dsm.cpp DEPS umbra_dsm umbra_ortho)
 umbra_test(test_sun SOURCES sun/test_sun.cpp sun/test_acquisition_time.cpp DEPS umbra_sun umbra_geo)
 umbra_test(test_shadow_buffer SOURCES shadow/test_shadow_buffer.cpp DEPS umbra_shadow)
-umbra_test(test_light SOURCES light/test_light.cpp light/test_sky_field.cpp DEPS umbra_light)
+umbra_test(test_light SOURCES light/test_light.cpp light/test_sky_field.cpp light/test_white_level.cpp DEPS umbra_light)
 # The light model against Blender's path tracer (tests/data/light-reference, rendered by
 # scripts/blender/render_light_reference.py from the scene umbra-make-light-scene writes).
 add_test(NAME light_reference

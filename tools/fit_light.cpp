@@ -21,7 +21,9 @@ int main(int argc, char** argv) {
                    "and b = (1 - a) / cos(theta1) from sunlit/shady pairs of horizontal surfaces, u and v of the shady model\n"
                    "I_shadow = u + v·A from pairs of different albedo. Pairs come from the image's item and shadow buffers\n"
                    "(per near-horizontal face: its shady pixels and its sunlit pixels next to them, away from shadow edges), or\n"
-                   "from regions you give (--sunlit/--shady, one pair each; two pairs of different albedo also fit u and v).");
+                   "from regions you give (--sunlit/--shady, one pair each; two pairs of different albedo also fit u and v).\n"
+                   "With --bounces the white level is found from the images unless given (--white; docs/light.md): the light\n"
+                   "file's white_fit holds it, its uncertainty per channel, and whether the pairs determine it.");
   app.example("umbra-fit-light --views demo-out/views.jsonl --view view2.png --mesh demo-out/mesh.ply \\\n"
               "      --sun demo-out/scene/sun.json --block 12 --min-pixels 8 --gap 2 -o demo-out/light.json");
   std::string encoding = "auto";
@@ -55,17 +57,18 @@ int main(int argc, char** argv) {
   auto& terms = scene_fit.terms;
   app.add_option("--sky", terms.sky, "the sky a point sees: none (the paper), up ((1 + n·up)/2) or rays (ray cast)")
       ->check(cli::IsMember({"none", "up", "rays"}));
-  auto* bounces = app.add_option("--bounces", terms.bounces, "bounces of light off the model (0: none); needs --white")
-      ->check(cli::Range(0, 64));
+  app.add_option("--bounces", terms.bounces, "bounces of light off the model (0: none)")->check(cli::Range(0, 64));
   app.add_option("--sky-rays", terms.rays, "rays per surface sample where the sky is partly hidden")->check(cli::Range(1, 65536));
   app.add_option("--sky-spacing", terms.spacing, "surface samples this far apart (scene units; 0: about --sky-samples of them)")
       ->check(cli::NonNegativeNumber);
   app.add_option("--sky-samples", terms.target_samples, "surface samples over the model when --sky-spacing is 0")
       ->check(cli::Range(1, 100000000));
-  auto* white = app.add_option("--white", terms.white,
-                               "image value of a white surface lit as sunlit open flat ground, one or per channel:\n"
-                               "(E_sun·cosθ1 + E_sky)/π times the camera's gain; the albedo is then a reflectance");
-  bounces->needs(white);
+  std::vector<std::string> white;
+  app.add_option("--white", white,
+                 "the white level: the image value of a white surface lit as sunlit open flat ground, (E_sun·cosθ1 + E_sky)/π\n"
+                 "times the camera's gain; the albedo is then a reflectance. One number or one per channel; or fit (from the\n"
+                 "bounced light: the default with --bounces), ground:R (the sunlit ground's median is reflectance R) or\n"
+                 "region:VIEW:x0,y0,x1,y1:R (that region of VIEW is)");
   cli::add_sun_disc(app, terms.sun_disc);
   cli::add_sky_cache(app, scene_fit.sky_cache);
   app.add_option("--rounds", scene_fit.rounds, "bounces: fits with bounced light after the first")->check(cli::Range(0, 20));
@@ -74,6 +77,10 @@ int main(int argc, char** argv) {
   return app.run(argc, argv, [&] {
     if (sunlit.size() != shady.size()) throw UsageError("give one --shady region for each --sunlit region");
     options.pairing = pairing == "edge" ? light::Pairing::Edge : light::Pairing::Region;
+    scene_fit.white = light::WhiteSource::parse(white);
+    terms.white = scene_fit.white.given;
+    if (scene_fit.white.kind != light::WhiteSource::Kind::Given && terms.bounces == 0)
+      throw UsageError("--white " + white.front() + ": only bounced light (--bounces) needs the white level found");
     if (terms.bounces > 0 && terms.sky == "none") terms.sky = "rays";  // bounced light without a sky would count it twice
     const auto frame = scene.read_frame();
     const std::vector<io::View> views = scene.read_views();
@@ -103,7 +110,7 @@ int main(int argc, char** argv) {
       j["pairs_from"] = "regions";
     } else {
       std::vector<light::FitImage> fit_images;
-      for (std::size_t k = 0; k < images.size(); ++k) fit_images.push_back({&images[k], sensors[k].get()});
+      for (std::size_t k = 0; k < images.size(); ++k) fit_images.push_back({&images[k], sensors[k].get(), views[k].name});
       scene_fit.fit = options;
       const auto fit = light::fit_light_in_scene(*loaded->scene, fit_images, toward_sun, up, scene_fit);
       pairs = fit.pairs;
@@ -111,6 +118,7 @@ int main(int argc, char** argv) {
       j["pairs_from"] = "item and shadow buffers";
       j["rounds"] = fit.rounds;
       j["environment"] = fit.environment;
+      if (!fit.white.is_null()) j["white_fit"] = fit.white;
     }
     j["view"] = views.front().name;
     nlohmann::json names = nlohmann::json::array();

@@ -2,6 +2,7 @@
 
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <map>
 
 #include "core/error.hpp"
@@ -50,6 +51,14 @@ void Environment::set_sun(const Eigen::Vector3d& toward_sun) {
   bounce_ = compute_bounce(scene_, *sky_, albedo_, channels_, toward_sun.normalized(), terms_.bounces, terms_.sun_disc);
 }
 
+void Environment::scale_reflectance(const std::vector<double>& factor, const std::vector<double>& white) {
+  terms_.white = white;
+  if (bounce_) bounce_->scale_reflectance(factor);
+  if (factor.size() != std::size_t(std::max(channels_, 1))) throw Error("light: one reflectance factor per channel expected");
+  for (std::size_t i = 0; i < albedo_.size(); ++i)
+    albedo_[i] = float(std::clamp(double(albedo_[i]) * factor[i % factor.size()], 0.0, 1.0));
+}
+
 double Environment::visibility(std::uint32_t face, const Eigen::Vector3d& point, const Eigen::Vector3d& normal) const {
   if (terms_.sky == "up") return (1 + normal.dot(up_)) / 2;
   if (terms_.sky != "rays" || !sky_) return 1.0;
@@ -70,7 +79,7 @@ void Environment::bounced(std::uint32_t face, const Eigen::Vector3d& point, floa
   }
 }
 
-PixelTerms Environment::pixel_terms(const sensor::Sensor& sensor, const shadow::ShadowBuffer& shadow) const {
+PixelTerms Environment::pixel_terms(const sensor::Sensor& sensor, const shadow::ShadowBuffer& shadow, bool orders) const {
   PixelTerms out;
   const int w = shadow.ids.width, h = shadow.ids.height;
   if (terms_.sky == "none" && !bounce_) return out;
@@ -78,6 +87,10 @@ PixelTerms Environment::pixel_terms(const sensor::Sensor& sensor, const shadow::
   if (bounce_) {
     out.from_sky = Image<float>(w, h, channels_, 0.0f);
     out.from_sun = Image<float>(w, h, channels_, 0.0f);
+    if (orders) {
+      out.sky_orders.assign(bounce_->sky_orders.size(), Image<float>(w, h, channels_, 0.0f));
+      out.sun_orders.assign(bounce_->sun_orders.size(), Image<float>(w, h, channels_, 0.0f));
+    }
   }
   const auto& mesh = scene_.mesh();
   tbb::parallel_for(0, h, [&](int y) {
@@ -97,6 +110,14 @@ PixelTerms Environment::pixel_terms(const sensor::Sensor& sensor, const shadow::
         out.from_sky.at(x, y, c) = sky[std::size_t(c)];
         out.from_sun.at(x, y, c) = sun[std::size_t(c)];
       }
+      if (out.sky_orders.empty()) continue;
+      const Eigen::Vector2d b = barycentric(mesh, id - 1, p);
+      const auto weights = sky_->grid.weights(id - 1, b.x(), b.y());
+      for (std::size_t k = 0; k < out.sky_orders.size(); ++k)
+        for (int c = 0; c < channels_; ++c) {
+          out.sky_orders[k].at(x, y, c) = bounce_->at(bounce_->sky_orders[k], weights, c);
+          out.sun_orders[k].at(x, y, c) = bounce_->at(bounce_->sun_orders[k], weights, c);
+        }
     }
   });
   return out;

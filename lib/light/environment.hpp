@@ -34,6 +34,9 @@ class Environment {
   const std::vector<float>& albedo() const { return albedo_; }
   // The bounced light under this sun, from the albedo set before (does nothing without bounces).
   void set_sun(const Eigen::Vector3d& toward_sun);
+  // The bounced light as it would be with every reflectance times factor[c] (a white level W' for the W the
+  // albedo was made with: W / W'), and the white level the terms now state.
+  void scale_reflectance(const std::vector<double>& factor, const std::vector<double>& white);
 
   // V at a point of a face, seen from the side of `normal` (unit).
   double visibility(std::uint32_t face, const Eigen::Vector3d& point, const Eigen::Vector3d& normal) const;
@@ -41,8 +44,9 @@ class Environment {
   void bounced(std::uint32_t face, const Eigen::Vector3d& point, float* from_sky, float* from_sun) const;
   int channels() const { return channels_; }
 
-  // The same per pixel of an image, at the points its shadow buffer's rays hit.
-  PixelTerms pixel_terms(const sensor::Sensor& sensor, const shadow::ShadowBuffer& shadow) const;
+  // The same per pixel of an image, at the points its shadow buffer's rays hit; with `orders`, each bounce's
+  // share apart too (PixelTerms::sky_orders, sun_orders).
+  PixelTerms pixel_terms(const sensor::Sensor& sensor, const shadow::ShadowBuffer& shadow, bool orders = false) const;
 
   nlohmann::json report() const;
 

@@ -20,6 +20,7 @@ enum State : std::uint8_t { kOther = 0, kSunHorizontal = 1, kShadeHorizontal = 2
 // The pixels of one side of one pair: the image's values and the terms' at them.
 struct Side {
   std::vector<std::vector<double>> value, from_sky, from_sun;
+  std::vector<std::vector<std::vector<double>>> sky_orders, sun_orders;  // [order][channel][pixel]
   std::vector<double> visibility, cos;
   void add(const Image<float>& image, const shadow::ShadowBuffer& shadow, const PixelTerms* terms, int x, int y) {
     const int channels = image.channels;
@@ -33,6 +34,14 @@ struct Side {
       from_sky[std::size_t(c)].push_back(terms->from_sky.at(x, y, c));
       from_sun[std::size_t(c)].push_back(terms->from_sun.at(x, y, c));
     }
+    if (terms->sky_orders.empty()) return;
+    sky_orders.resize(terms->sky_orders.size(), std::vector<std::vector<double>>(std::size_t(channels)));
+    sun_orders.resize(terms->sun_orders.size(), std::vector<std::vector<double>>(std::size_t(channels)));
+    for (std::size_t k = 0; k < sky_orders.size(); ++k)
+      for (int c = 0; c < channels; ++c) {
+        sky_orders[k][std::size_t(c)].push_back(terms->sky_orders[k].at(x, y, c));
+        sun_orders[k][std::size_t(c)].push_back(terms->sun_orders[k].at(x, y, c));
+      }
   }
   std::size_t size() const { return value.empty() ? 0 : value[0].size(); }
 };
@@ -194,24 +203,33 @@ std::vector<SamplePair> sample_pairs(const Image<float>& image, const mesh::Tria
     p.sun_from_sun = medians(f.sun.from_sun);
     p.shade_from_sky = medians(f.shade.from_sky);
     p.shade_from_sun = medians(f.shade.from_sun);
+    for (const auto& o : f.sun.sky_orders) p.sun_sky_orders.push_back(medians(o));
+    for (const auto& o : f.sun.sun_orders) p.sun_sun_orders.push_back(medians(o));
+    for (const auto& o : f.shade.sky_orders) p.shade_sky_orders.push_back(medians(o));
+    for (const auto& o : f.shade.sun_orders) p.shade_sun_orders.push_back(medians(o));
     pairs.push_back(p);
   }
   return pairs;
 }
 
-namespace {
-
-// What one pair says of a, with b = (1 - a) / cosθ1: shade / sun = (a·Vs + a·Ss + b·Ts) / (a·Vl + b·cos + a·Sl + b·Tl),
-// solved for a (S, T: the bounced light per unit a and b on each side; without terms a = shade / sun).
-double pair_a(const SamplePair& p, std::size_t c, double cos_theta1) {
+double pair_ambient(const SamplePair& p, std::size_t c, double cos_theta1, const PairBounce& bounce) {
   const double r = p.shade[c] / p.sun[c];
   const double cos_l = std::isfinite(p.sun_cos) ? p.sun_cos : cos_theta1;
-  const bool bounce = !p.sun_from_sky.empty();
-  const double ss = bounce ? p.shade_from_sky[c] : 0, ts = bounce ? p.shade_from_sun[c] : 0;
-  const double sl = bounce ? p.sun_from_sky[c] : 0, tl = bounce ? p.sun_from_sun[c] : 0;
-  const double numerator = r * (cos_l + tl) - ts;
-  const double denominator = cos_theta1 * (p.shade_visibility + ss - r * (p.sun_visibility + sl)) + r * (cos_l + tl) - ts;
+  const double numerator = r * (cos_l + bounce.sun_from_sun) - bounce.shade_from_sun;
+  const double denominator = cos_theta1 * (p.shade_visibility + bounce.shade_from_sky - r * (p.sun_visibility + bounce.sun_from_sky)) +
+                             numerator;
   return numerator / denominator;
+}
+
+PairBounce PairBounce::of(const SamplePair& p, std::size_t c) {
+  if (p.sun_from_sky.empty()) return {};
+  return {p.sun_from_sky[c], p.sun_from_sun[c], p.shade_from_sky[c], p.shade_from_sun[c]};
+}
+
+namespace {
+
+double pair_a(const SamplePair& p, std::size_t c, double cos_theta1) {
+  return pair_ambient(p, c, cos_theta1, PairBounce::of(p, c));
 }
 
 // The points of the shady line shade - A·Bs = u + v·(Vs·A), A the sunlit side's albedo under (a, b): x = Vs·A,

@@ -167,20 +167,39 @@ BounceField compute_bounce(const raycast::Scene& scene, const SkyField& sky, con
     rays += cast;
   });
   field.shadow_rays = rays;
-  // Per part: outgoing = ρ·(direct + bounced so far), gathered `bounces` times.
-  auto solve = [&](const std::vector<float>& direct) {
-    std::vector<float> bounced(n * k, 0.0f), outgoing(n * k);
+  // Per part, order by order: the light bounced once is gathered from ρ·direct, each next one from ρ·(the last).
+  auto solve = [&](const std::vector<float>& direct, std::vector<std::vector<float>>& orders) {
+    std::vector<float> outgoing(n * k);
+    for (std::size_t s = 0; s < n; ++s)
+      for (std::size_t c = 0; c < k; ++c) outgoing[s * k + c] = albedo[s * k + c] * direct[s];
     for (int b = 0; b < bounces; ++b) {
-      for (std::size_t s = 0; s < n; ++s)
-        for (std::size_t c = 0; c < k; ++c) outgoing[s * k + c] = albedo[s * k + c] * (direct[s] + bounced[s * k + c]);
-      bounced = gather(sky, outgoing, channels);
+      orders.push_back(gather(sky, outgoing, channels));
+      for (std::size_t i = 0; i < n * k; ++i) outgoing[i] = albedo[i] * orders.back()[i];
     }
-    return bounced;
   };
-  field.from_sky = solve(sky.visibility);
-  field.from_sun = solve(sun_direct);
+  solve(sky.visibility, field.sky_orders);
+  solve(sun_direct, field.sun_orders);
+  field.scale_reflectance(std::vector<double>(k, 1.0));
   field.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return field;
+}
+
+void BounceField::scale_reflectance(const std::vector<double>& factor) {
+  const auto k = std::size_t(channels);
+  if (factor.size() != k) throw Error("interreflection: one reflectance factor per channel expected");
+  const std::size_t values = sky_orders.empty() ? 0 : sky_orders.front().size();
+  from_sky.assign(values, 0.0f);
+  from_sun.assign(values, 0.0f);
+  for (std::size_t order = 0; order < sky_orders.size(); ++order) {
+    std::vector<float> power(k);
+    for (std::size_t c = 0; c < k; ++c) power[c] = float(std::pow(factor[c], double(order + 1)));
+    for (std::size_t i = 0; i < values; ++i) {
+      sky_orders[order][i] *= power[i % k];
+      sun_orders[order][i] *= power[i % k];
+      from_sky[i] += sky_orders[order][i];
+      from_sun[i] += sun_orders[order][i];
+    }
+  }
 }
 
 }  // namespace umbra::light

@@ -35,6 +35,10 @@ std::vector<float> albedo_on_grid(const SurfaceGrid& grid, const mesh::TriangleM
 struct BounceField {
   int channels = 0, bounces = 0;
   std::vector<float> from_sky, from_sun;  // samples × channels, per unit a and unit b
+  // Each bounce's own share of them (order k-1: light bounced k times), which sum to from_sky and from_sun. The
+  // k-th bounce is of degree k in the reflectance, so a white level W' in place of the W the albedo came from
+  // scales it by (W / W')^k: the fit of the white level (white_level.hpp) needs no gather per trial.
+  std::vector<std::vector<float>> sky_orders, sun_orders;
   std::vector<std::uint8_t> sunlit;       // δ per sample: 1 where the sample sees the sun
   std::size_t shadow_rays = 0;
   double seconds = 0;
@@ -43,6 +47,8 @@ struct BounceField {
     return w.weight[0] * part[w.sample[0] * k + std::size_t(c)] + w.weight[1] * part[w.sample[1] * k + std::size_t(c)] +
            w.weight[2] * part[w.sample[2] * k + std::size_t(c)];
   }
+  // The field as it would be with every reflectance times factor[c] (one per channel): order k times factor^k.
+  void scale_reflectance(const std::vector<double>& factor);
 };
 
 // `bounces` >= 1 gathers; each samples the gather hits' outgoing light ρ·(direct + bounced so far).

@@ -57,6 +57,7 @@ struct LightModel {
 struct PixelTerms {
   Image<float> visibility;
   Image<float> from_sky, from_sun;
+  std::vector<Image<float>> sky_orders, sun_orders;  // each bounce's share of them, where asked for (else empty)
   double visibility_at(int x, int y) const { return visibility.pixels.empty() ? 1.0 : double(visibility.at(x, y)); }
   double bounce_at(int x, int y, int c, const ChannelLight& l) const {
     return from_sky.pixels.empty() ? 0.0 : l.a * from_sky.at(x, y, c) + l.b * from_sun.at(x, y, c);
@@ -71,7 +72,19 @@ struct SamplePair {
   double sun_visibility = 1, shade_visibility = 1;
   double sun_cos = NAN;            // the sunlit side's cosθ; NaN: cosθ1 (horizontal)
   std::vector<double> sun_from_sky, sun_from_sun, shade_from_sky, shade_from_sun;  // per channel; empty: none
+  // The medians of each bounce's share, [order][channel], where the terms have them (the white level's fit).
+  std::vector<std::vector<double>> sun_sky_orders, sun_sun_orders, shade_sky_orders, shade_sun_orders;
 };
+
+// The bounced light on the two sides of a pair, per unit a and unit b, in one channel (0 without the term).
+struct PairBounce {
+  double sun_from_sky = 0, sun_from_sun = 0, shade_from_sky = 0, shade_from_sun = 0;
+  static PairBounce of(const SamplePair& p, std::size_t channel);
+};
+
+// What one pair says of a, with b = (1 - a) / cosθ1: shade / sun = (a·Vs + a·Ss + b·Ts) / (a·Vl + b·cos + a·Sl + b·Tl),
+// solved for a (S, T: the bounced light per unit a and b on each side; without terms a = shade / sun).
+double pair_ambient(const SamplePair& p, std::size_t channel, double cos_theta1, const PairBounce& bounce);
 
 // How sunlit and shady pixels of one surface are paired: Region, the paper's (a face's shady pixels against its
 // sunlit pixels near them: for surfaces of one albedo, and blurred images whose shade brightens near its edge),

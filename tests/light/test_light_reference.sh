@@ -55,9 +55,41 @@ expect_error() {  # WHAT EXIT PATTERN COMMAND...
   set +e; "$@" > "$scratch/err.out" 2> "$scratch/err.txt"; local rc=$?; set -e
   [ $rc -eq "$expected" ] && grep -q "$pattern" "$scratch/err.txt" || fail "$what: exit $rc, $(head -3 "$scratch/err.txt")"
 }
-expect_error "bounces without a white level" 2 "white" "$bin/tools/umbra-fit-light" --views "$sc/sources.sun60.jsonl" $views \
-  --mesh "$sc/mesh.obj" --sun "$sc/sun60.sun.json" --sky rays --bounces 2 -o "$scratch/no-white.json"
-[ ! -e "$scratch/no-white.json" ] || fail "a refused fit left a light file"
+# The white level withheld, as a real photo states none: umbra-fit-light finds it from the bounced light. Under
+# the 30-degree sun (its worst of the three suns, docs/light.md) within 7% per channel, every channel determined,
+# and both new views relit from it under every sun within 1 dB of those relit with the level given.
+truth_white() { jq -c --arg s "$1" '.sun_irradiance as $e | (.suns[] | select(.name == $s) | .elevation_deg * 3.141592653589793 / 180 | sin) as $h
+  | [.sky_radiance[] | ($e * $h + 3.141592653589793 * .) / 3.141592653589793]' "$scratch/scene/scene.json"; }
+mkdir -p "$scratch/fit" && ln -s ../sky-cache "$scratch/fit/sky-cache"
+make -s -C "$src" -f pipelines/light-reference.mk BIN="$bin" OUT="$scratch/fit" WHITE=fit "$scratch/fit/bounces4/sun30/light.json" "$scratch/fit/bounces4/sun30/relight.jsonl" \
+  > "$scratch/fit.log" 2>&1 || { tail -20 "$scratch/fit.log"; fail "the light reference pipeline with the white level withheld"; }
+fitted=$scratch/fit/bounces4/sun30/light.json
+echo "white level under sun30: fitted $(jq -c '.white_fit.value' "$fitted"), true $(truth_white sun30)"
+jq -e --argjson truth "$(truth_white sun30)" '[range(0; 3) as $c | (.white_fit.value[$c] / $truth[$c] - 1) | fabs] | max < 0.07' "$fitted" > /dev/null \
+  || fail "the fitted white level $(jq -c .white_fit.value "$fitted") is more than 7% from $(truth_white sun30)"
+jq -e '[.white_fit.channels[].determined] | all' "$fitted" > /dev/null || fail "the fitted white level is not determined in every channel"
+for class in sunlit sunlit_was_shade shade; do
+  worst_of() { jq -s "map(.$class | select(.pixels >= 200) | .psnr_db) | min" "$1"; }
+  given=$(worst_of "$scratch/bounces4/sun30/relight.jsonl"); found=$(worst_of "$scratch/fit/bounces4/sun30/relight.jsonl")
+  echo "relit from sun30, $class: worst $found dB with the white level found, $given dB with it given"
+  awk -v f="$found" -v g="$given" 'BEGIN { exit !(f >= g - 1) }' || fail "relit $class with the white level found: $found dB, given $given dB"
+done
+# The fallbacks the user can name: a region of known reflectance (block-c's wall in src-ne) within 2%; the sunlit
+# ground's median, finite.
+"$bin/tools/umbra-fit-light" --views "$sc/sources.sun30.jsonl" $(printf -- '--view %s ' src-ne src-se src-sw src-nw src-top) \
+  --mesh "$sc/mesh.obj" --sun "$sc/sun30.sun.json" --pairs edge --block 12 --min-pixels 8 --gap 2 --sun-disc 0.53 --sky rays --bounces 4 \
+  --sky-cache "$scratch/sky-cache" --white region:src-ne:148,108,168,128:0.7,0.68,0.64 -q -o "$scratch/region.json" || fail "the white level from a region"
+jq -e --argjson truth "$(truth_white sun30)" '[range(0; 3) as $c | (.white_fit.value[$c] / $truth[$c] - 1) | fabs] | max < 0.02' \
+  "$scratch/region.json" > /dev/null || fail "the white level from a region: $(jq -c .white_fit.value "$scratch/region.json")"
+"$bin/tools/umbra-fit-light" --views "$sc/sources.sun30.jsonl" --view src-ne --view src-top --mesh "$sc/mesh.obj" \
+  --sun "$sc/sun30.sun.json" --sky rays --bounces 2 --sky-cache "$scratch/sky-cache" --white ground:0.15 -q -o "$scratch/ground.json" \
+  || fail "the white level from the ground"
+jq -e '.white_fit.value | length == 3 and all(isfinite and . > 0)' "$scratch/ground.json" > /dev/null || fail "the white level from the ground"
+expect_error "a white level to find without bounces" 2 "only bounced light" "$bin/tools/umbra-fit-light" --views "$sc/sources.sun60.jsonl" \
+  $views --mesh "$sc/mesh.obj" --sun "$sc/sun60.sun.json" --white fit -o "$scratch/no-bounce.json"
+expect_error "a region of a view not fitted" 1 "no view named" "$bin/tools/umbra-fit-light" --views "$sc/sources.sun60.jsonl" \
+  $views --mesh "$sc/mesh.obj" --sun "$sc/sun60.sun.json" --sky rays --bounces 1 --white region:src-sw:0,0,10,10:0.5 -o "$scratch/no-view.json"
+[ ! -e "$scratch/no-bounce.json" ] && [ ! -e "$scratch/no-view.json" ] || fail "a refused fit left a light file"
 jq 'del(.terms.white)' "$scratch/bounces4/sun60/light.json" > "$scratch/light-no-white.json"
 expect_error "a light file with bounces and no white level" 1 "terms.white" "$bin/tools/umbra-albedo" --views "$sc/sources.sun60.jsonl" \
   $views --mesh "$sc/mesh.obj" --sun "$sc/sun60.sun.json" --light "$scratch/light-no-white.json" --out-dir "$scratch/refused-albedo"

@@ -1,0 +1,98 @@
+#pragma once
+// The white level W from the images themselves, where no photo states it (docs/light.md). A surface sends on the
+// share ρ = A/W of the light it gets, so the light bounced k times scales as W^-k. Pairs lit unequally by their
+// surroundings (a street's floor in shade, open ground beside a wall) agree on one ambient term a only at the right
+// W: too high a W leaves the street's shade too dark for the a the open ground gives, too low a W too bright. The
+// fit profiles the pairs' agreement over W, per channel, with a fitted as the light fit takes it at each W.
+//
+// Where the images hold no such pairs (open ground only, one wall), the profile is flat and the level is not
+// determined; two fallbacks the user can name instead: the sunlit ground's median is of a known reflectance, or a
+// region of one image is.
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "light/light.hpp"
+
+namespace umbra::light {
+
+// The walls of one object in one image, sunlit against shaded (attached or cast shadow). A building's walls share a
+// material, and a shaded wall gets much of its light from the sunlit ground: their albedos in sun and in shade
+// agree only under the right white level. Per pixel (an even sample of each side): the image's value, V, δ·cosθ
+// and each bounce's share ([order · channels + channel]) at the white level the terms were made at.
+struct WallPixel {
+  std::vector<float> value, sky_orders, sun_orders;
+  float visibility = 1, cos = 0;
+};
+struct WallPair {
+  std::uint32_t object = 0;
+  std::vector<WallPixel> sun, shade;
+};
+
+// The wall pairs of one image: faces within `vertical_deg` of vertical, clean pixels (`options.boundary_gap`
+// around them on the same face and in the same light), unsaturated, sunlit ones with δ·cosθ >= 0.1; at least
+// max(options.min_pixels, 20) a side, at most `most` kept. Needs terms with the bounce orders.
+std::vector<WallPair> wall_pairs(const Image<float>& image, const mesh::TriangleMesh& mesh, const shadow::ShadowBuffer& shadow,
+                                 const Eigen::Vector3d& up, const FitOptions& options, const PixelTerms& terms,
+                                 double vertical_deg = 10, std::size_t most = 256);
+
+struct WhiteLevelOptions {
+  int grid = 33;                   // trial levels over the bracket, evenly in log W
+  int refine_iterations = 40;      // golden-section steps around the best trial (bounded)
+  double tolerance = 1e-4;         // of log W: the refinement stops when its interval is this narrow
+  int bootstrap = 100;             // resamples of the pairs for the uncertainty (0: none)
+  double max_relative_sigma = 0.1; // a level less certain than this is "not determined"
+  std::uint64_t seed = 1;          // of the resamples (the same pairs give the same uncertainty)
+};
+
+struct ChannelWhite {
+  double white = 0;                // the level that fits the pairs best
+  double relative_sigma = NAN;     // its standard error over itself (from the resamples; NaN without them)
+  double low = NAN, high = NAN;    // the resamples' 16th and 84th percentiles
+  double bracket_low = 0, bracket_high = 0;
+  bool at_bracket_edge = false;    // the best level is the bracket's end: the pairs want more (or less) than it allows
+  bool converged = false;          // the golden-section refinement reached its tolerance
+  bool determined = false;         // converged, inside the bracket, and within max_relative_sigma
+  double ambient = NAN;            // a at the best level
+  double cost = NAN;               // the pairs' Cauchy cost there, and at the bracket's ends
+  double cost_at_low = NAN, cost_at_high = NAN;
+  double residual_scale = NAN;     // the robust sigma of the pairs' log shade/sun ratios the cost is scaled by
+  std::size_t pairs = 0;           // with bounced light
+  std::size_t wall_pairs = 0;
+  double wall_residual_scale = NAN;
+  std::vector<std::array<double, 2>> profile;  // (W, cost) at the trials
+  nlohmann::json to_json() const;
+};
+
+// Pairs with each bounce's share (SamplePair::*_orders, made at the white level `reference`), one channel: the
+// level within [low, high] whose ambient term (from the ground pairs, as the light fit takes it) leaves the ground
+// pairs' shade/sun ratios and the walls' shade/sun albedo ratios agreeing best with the model. Throws umbra::Error
+// when no pair has the bounce orders or the bracket is empty.
+ChannelWhite fit_white_level(const std::vector<SamplePair>& pairs, const std::vector<WallPair>& walls, std::size_t channel,
+                             double cos_theta1, double reference, double low, double high,
+                             const WhiteLevelOptions& options = {});
+
+// The bounced light of one pair, one channel, at the white level `white` for terms made at `reference`.
+PairBounce bounce_at_white(const SamplePair& p, std::size_t channel, double reference, double white);
+
+// Where the white level comes from: given (the numbers), fitted from the pairs, or one of the fallbacks: the
+// sunlit near-horizontal model's median is of reflectance `reflectance` (Ground), or a region of one image is
+// (Region, "x0,y0,x1,y1" in pixels, x1 and y1 excluded). A reflectance is one value or one per channel.
+struct WhiteSource {
+  enum class Kind { Given, Fit, Ground, Region } kind = Kind::Given;
+  std::vector<double> given;
+  std::vector<double> reflectance;
+  double reflectance_of(std::size_t c) const { return reflectance[reflectance.size() == 1 ? 0 : c]; }
+  std::string view;                // Region: the view's name
+  std::array<int, 4> region{};
+  // "fit", "ground:R", "region:VIEW:x0,y0,x1,y1:R" (R: "0.6" or "0.62,0.55,0.45"), or one number or one per
+  // channel. Throws umbra::UsageError
+  // naming the part that is wrong.
+  static WhiteSource parse(const std::vector<std::string>& words);
+  std::string describe() const;
+};
+
+}  // namespace umbra::light
