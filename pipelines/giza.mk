@@ -31,7 +31,7 @@ all: $(OUT)/itembuf.jsonl $(OUT)/dsm.tif $(OUT)/ortho-img1.tif $(OUT)/ortho-img2
      $(OUT)/albedo-img1.json $(OUT)/albedo-img2.json $(OUT)/render/img2-from-img1.json \
      $(OUT)/render/img1-relit-from-img1.json $(OUT)/render/img1-relit-from-img2.json \
      $(OUT)/render/img1-west.json $(OUT)/render/img1-grazing.json \
-     $(OUT)/registration.json $(OUT)/dsm.json
+     $(OUT)/registration.json $(OUT)/dsm.json $(OUT)/render/img1-relit-terms-from-img2.json
 
 $(OUT)/views.jsonl:
 	mkdir -p $(OUT)
@@ -90,6 +90,30 @@ $(OUT)/light-%.json: $(OUT)/registered.jsonl $(OUT)/pyramid.ply $(OUT)/frame.jso
 $(OUT)/albedo-%.json: $(OUT)/light-%.json $(OUT)/registered.jsonl $(OUT)/pyramid.ply $(OUT)/frame.json
 	$(BIN)/tools/umbra-albedo --views $(OUT)/registered.jsonl --view $*.tif --mesh $(OUT)/pyramid.ply --frame $(OUT)/frame.json \
 	  --light $< --out-dir $(OUT)/albedo --check --sky-view > $@.tmp
+	mv $@.tmp $@
+
+# The light beyond the paper's on the real photos (docs/light.md): sky visibility and two bounces. The products
+# state no white level and the pyramid has no wall to pin it: `--white fit` finds no evidence of bounced light
+# there (its best level is the bracket's end) and says so. The fallback names the sunlit sand's reflectance
+# instead, an assumption (SAND_REFLECTANCE; desert sand and limestone rubble are 0.3-0.4). View 1 relit under its
+# own sun from view 2's pseudo-albedo, scored in sun and in shade (compare.light_classes), beside the paper's model with
+# the "up" sky term (render/img1-relit-from-img2.json).
+SAND_REFLECTANCE ?= 0.35
+WHITE ?= ground:$(SAND_REFLECTANCE)
+LIGHT_TERMS ?= --sky rays --bounces 2
+SCENE_ARGS = --mesh $(OUT)/pyramid.ply --frame $(OUT)/frame.json --sky-cache $(OUT)/sky-cache
+$(OUT)/light-terms-%.json: $(OUT)/registered.jsonl $(OUT)/pyramid.ply $(OUT)/frame.json
+	$(BIN)/tools/umbra-fit-light --views $< --view $*.tif $(SCENE_ARGS) $(LIGHT_TERMS) --white $(WHITE) -o $@.tmp
+	mv $@.tmp $@
+$(OUT)/albedo-terms-%.json: $(OUT)/light-terms-%.json $(OUT)/registered.jsonl
+	$(BIN)/tools/umbra-albedo --views $(OUT)/registered.jsonl --view $*.tif $(SCENE_ARGS) --light $< --out-dir $(OUT)/albedo-terms \
+	  --check > $@.tmp
+	mv $@.tmp $@
+$(OUT)/render/img1-relit-terms-from-%.json: $(OUT)/albedo-terms-img1.json $(OUT)/albedo-terms-img2.json
+	mkdir -p $(OUT)/render
+	$(BIN)/tools/umbra-render --views $(OUT)/registered.jsonl $(SCENE_ARGS) --like img1.tif --only $*.tif \
+	  --albedo-dir $(OUT)/albedo-terms --light $(OUT)/light-terms-img1.json -o $(OUT)/render/img1-relit-terms-from-$*.tif \
+	  --compare img1.tif --truth shading,mask --previews --stats > $@.tmp
 	mv $@.tmp $@
 
 # New views (umbra-render): view 2's RPC camera textured from view 1 alone, compared with the real view 2 (same

@@ -344,6 +344,38 @@ std::optional<WarpedBaseline> warped_baseline(const raycast::Scene& scene, const
 
 }  // namespace
 
+namespace {
+
+// The agreement in sun and in shade under the render's sun (its shadow mask), pixels whose 8 neighbours are all of
+// their class: a relit view's self-check, where the old shadows show as the shade's error.
+nlohmann::json light_class_agreement(const Image<float>& rendered, const Image<float>& real, const Image<std::uint8_t>& use,
+                                     const Image<std::uint8_t>& shadow, int bits) {
+  const int w = use.width, h = use.height;
+  auto class_of = [&](int x, int y) {
+    const auto m = shadow.at(x, y);
+    return m == shadow::kLit ? 1 : m == shadow::kAttached || m == shadow::kCast ? 2 : 0;
+  };
+  Image<std::uint8_t> sunlit(w, h, 1, 0), shade(w, h, 1, 0);
+  for (int y = 1; y + 1 < h; ++y)
+    for (int x = 1; x + 1 < w; ++x) {
+      const int c = class_of(x, y);
+      if (!c || !use.at(x, y)) continue;
+      bool interior = true;
+      for (int dy = -1; dy <= 1 && interior; ++dy)
+        for (int dx = -1; dx <= 1 && interior; ++dx) interior = class_of(x + dx, y + dy) == c && use.at(x + dx, y + dy);
+      if (interior) (c == 1 ? sunlit : shade).at(x, y) = 1;
+    }
+  nlohmann::json out = nlohmann::json::object();
+  for (const auto& [name, m] : {std::pair{"sunlit", &sunlit}, std::pair{"shade", &shade}}) {
+    std::size_t n = 0;
+    for (const auto v : m->pixels) n += v;
+    out[name] = n >= 2 ? agreement_json(compare_images(rendered, real, *m, bits)) : nlohmann::json(nullptr);
+  }
+  return out;
+}
+
+}  // namespace
+
 nlohmann::json compare_with_view(const RenderResult& r, const io::View& view, const SourceSet& sources,
                                  const sensor::Sensor& target, const raycast::Scene& scene, bool srgb,
                                  const std::function<std::string(const std::string&)>& photo_path) {
@@ -411,6 +443,7 @@ nlohmann::json compare_with_view(const RenderResult& r, const io::View& view, co
     objects[std::to_string(id)] = o;
   }
   out["objects"] = objects;
+  if (!r.shadow_mask.pixels.empty()) out["light_classes"] = light_class_agreement(rendered, real, use, r.shadow_mask, bits);
   return out;
 }
 

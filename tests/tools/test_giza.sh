@@ -78,6 +78,16 @@ for v in img1 img2; do
   jq -e '.compare.render.ncc >= 0.95' "$out/render/img1-relit-from-$v.json" > /dev/null \
     || fail "view 1 relit from $v: $(jq -c '.compare.render' "$out/render/img1-relit-from-$v.json")"
 done
+# The light beyond the paper's (sky visibility and two bounces, the white level from the sand's assumed
+# reflectance; docs/light.md): view 1 relit from view 2's pseudo-albedo scores better in sun than the paper's
+# model (33.0 against 31.8 dB), and stays near it in shade (NCC 0.952 against 0.960; 33.5 against 36.4 dB).
+paper=$out/render/img1-relit-from-img2.json terms=$out/render/img1-relit-terms-from-img2.json
+echo "view 1 relit from view 2, paper: $(jq -c '.compare.light_classes | map_values({ncc, psnr_db})' "$paper")"
+echo "view 1 relit from view 2, sky and bounces: $(jq -c '.compare.light_classes | map_values({ncc, psnr_db})' "$terms")"
+jq -e --slurpfile p "$paper" '.compare as $t | $p[0].compare as $q
+  | $t.light_classes.sunlit.psnr_db >= $q.light_classes.sunlit.psnr_db + 0.5 and $t.light_classes.shade.ncc >= 0.94
+    and $t.render.ncc >= $q.render.ncc' "$terms" > /dev/null || fail "view 1 relit with the new terms against the paper's model"
+jq -e '.white_fit.source | test("reflectance 0.35")' "$out/light-terms-img1.json" > /dev/null || fail "the Giza white level's source"
 gdalinfo "$out/render/img2-from-img1.tif" | grep -q "RPC Metadata" || fail "the RPC render lost its RPC"
 # A sun from the west changes which faces and which ground are in shade.
 oiiotool "$out/render/img1-relit-from-img1.shadow.png" "$out/render/img1-west.shadow.png" --sub --abs --printstats \
