@@ -36,7 +36,8 @@ umbra_test(test_light SOURCES light/test_light.cpp light/test_sky_field.cpp ligh
 # scripts/blender/render_light_reference.py from the scene umbra-make-light-scene writes).
 add_test(NAME light_reference
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/light/test_light_reference.sh ${CMAKE_BINARY_DIR}
-                 ${CMAKE_BINARY_DIR}/test-scratch/light-reference ${CMAKE_SOURCE_DIR})
+                 ${CMAKE_BINARY_DIR}/test-scratch/light-reference ${CMAKE_SOURCE_DIR}
+                 ${CMAKE_BINARY_DIR}/test-scratch/examples/root/demo-out/light)
 add_test(NAME giza_pipeline
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_giza.sh ${CMAKE_BINARY_DIR} ${UMBRA_DATA_DIR}
                  ${CMAKE_BINARY_DIR}/test-scratch/giza ${CMAKE_SOURCE_DIR})
@@ -60,6 +61,10 @@ umbra_test(test_json_reader SOURCES core/test_json_reader.cpp core/test_pixel_al
 add_test(NAME tool_examples
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_examples.sh ${CMAKE_BINARY_DIR} ${CMAKE_BINARY_DIR}/test-scratch/examples
                  ${CMAKE_SOURCE_DIR} ${UMBRA_DATA_DIR})
+# The demo tool_examples runs holds the light reference's pipeline at the same settings: light_reference reads
+# it instead of running it again (a minute of CPU).
+set_tests_properties(tool_examples PROPERTIES FIXTURES_SETUP demo_outputs)
+set_tests_properties(light_reference PROPERTIES FIXTURES_REQUIRED demo_outputs)
 umbra_test(test_trajectory SOURCES platform/test_trajectory.cpp DEPS umbra_platform)
 umbra_test(test_platform_sensor SOURCES sensor/test_platform_sensor.cpp DEPS umbra_sensor)
 umbra_test(test_pushbroom_fit SOURCES calibration/test_pushbroom_fit.cpp DEPS umbra_calibration)

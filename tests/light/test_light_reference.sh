@@ -4,15 +4,17 @@
 # sun and relit under every sun. Checks what the issue asks of the model (issue 14) where it is met, and that
 # the terms beyond the paper's improve on it where it is not yet: numbers in docs/light.md.
 set -euo pipefail
-bin=$1; scratch=$2; src=$3
+# LIGHT: the pipeline's output folder; by default the demo's (ctest runs tool_examples, whose demo makes it,
+# first), where make finds everything made; else this test's own, made here.
+bin=$1; scratch=$2; src=$3; light=${4:-$2/pipeline}
 fail() { echo "FAILED: $*" >&2; exit 1; }
 rm -rf "$scratch"; mkdir -p "$scratch"
-make -s -C "$src" -f pipelines/light-reference.mk BIN="$bin" OUT="$scratch" MODELS="paper bounces4" > "$scratch/make.log" 2>&1 \
+make -s -C "$src" -f pipelines/light-reference.mk BIN="$bin" OUT="$light" MODELS="paper bounces4" > "$scratch/make.log" 2>&1 \
   || { tail -20 "$scratch/make.log"; fail "the light reference pipeline"; }
-s=$scratch/summary.jsonl
+s=$light/summary.jsonl
 # jq over the lines of one model and kind: the worst (min or max) of a class's number, classes of 200 pixels or more.
 worst() { jq -s --arg m "$1" --arg k "$2" "map(select(.model == \$m and .kind == \$k) | $3 | select(.pixels >= 200) | $4) | $5" "$s"; }
-cat "$scratch/summary.md" "$scratch/cost.md"
+cat "$light/summary.md" "$light/cost.md"
 relit_sunlit=$(worst bounces4 relight .sunlit .psnr_db min)
 relit_was_shade=$(worst bounces4 relight .sunlit_was_shade .psnr_db min)
 paper_was_shade=$(worst paper relight .sunlit_was_shade .psnr_db min)
@@ -41,15 +43,15 @@ for class in sunlit sunlit_was_shade shade; do
 done
 # Every fit found the light within 4% of the reference's a = π·L / (E·sin(elevation) + π·L) per channel.
 for sun in sun60 sun30 sun8; do
-  jq -e --slurpfile scene "$scratch/scene/scene.json" --arg s "$sun" '
+  jq -e --slurpfile scene "$light/scene/scene.json" --arg s "$sun" '
     ($scene[0]) as $d | ($d.suns[] | select(.name == $s) | .elevation_deg * 3.141592653589793 / 180 | sin) as $h
     | [range(0; 3) as $c | (3.141592653589793 * $d.sky_radiance[$c]) / ($d.sun_irradiance * $h + 3.141592653589793 * $d.sky_radiance[$c])] as $truth
-    | [range(0; 3) as $c | (.channels[$c].a - $truth[$c]) / $truth[$c] | fabs] | max < 0.04' "$scratch/bounces4/$sun/light.json" > /dev/null \
-    || fail "the fit under $sun: a = $(jq -c '[.channels[].a]' "$scratch/bounces4/$sun/light.json"), more than 4% from the reference's"
+    | [range(0; 3) as $c | (.channels[$c].a - $truth[$c]) / $truth[$c] | fabs] | max < 0.04' "$light/bounces4/$sun/light.json" > /dev/null \
+    || fail "the fit under $sun: a = $(jq -c '[.channels[].a]' "$light/bounces4/$sun/light.json"), more than 4% from the reference's"
 done
 # Extreme cases through the tools, on the same scene: clear errors (exit 1 for bad input, 2 for a command line
 # that cannot be; the reason named, no output) or finite outputs.
-sc=$scratch/scene; views="--view src-ne --view src-top"
+sc=$light/scene; views="--view src-ne --view src-top"
 expect_error() {  # WHAT EXIT PATTERN COMMAND...
   local what=$1 expected=$2 pattern=$3; shift 3
   set +e; "$@" > "$scratch/err.out" 2> "$scratch/err.txt"; local rc=$?; set -e
@@ -59,8 +61,8 @@ expect_error() {  # WHAT EXIT PATTERN COMMAND...
 # the 30-degree sun (its worst of the three suns, docs/light.md) within 7% per channel, every channel determined,
 # and both new views relit from it under every sun within 1 dB of those relit with the level given.
 truth_white() { jq -c --arg s "$1" '.sun_irradiance as $e | (.suns[] | select(.name == $s) | .elevation_deg * 3.141592653589793 / 180 | sin) as $h
-  | [.sky_radiance[] | ($e * $h + 3.141592653589793 * .) / 3.141592653589793]' "$scratch/scene/scene.json"; }
-mkdir -p "$scratch/fit" && ln -s ../sky-cache "$scratch/fit/sky-cache"
+  | [.sky_radiance[] | ($e * $h + 3.141592653589793 * .) / 3.141592653589793]' "$light/scene/scene.json"; }
+mkdir -p "$scratch/fit" && ln -s "$light/sky-cache" "$scratch/fit/sky-cache"
 make -s -C "$src" -f pipelines/light-reference.mk BIN="$bin" OUT="$scratch/fit" WHITE=fit "$scratch/fit/bounces4/sun30/light.json" "$scratch/fit/bounces4/sun30/relight.jsonl" \
   > "$scratch/fit.log" 2>&1 || { tail -20 "$scratch/fit.log"; fail "the light reference pipeline with the white level withheld"; }
 fitted=$scratch/fit/bounces4/sun30/light.json
@@ -70,7 +72,7 @@ jq -e --argjson truth "$(truth_white sun30)" '[range(0; 3) as $c | (.white_fit.v
 jq -e '[.white_fit.channels[].determined] | all' "$fitted" > /dev/null || fail "the fitted white level is not determined in every channel"
 for class in sunlit sunlit_was_shade shade; do
   worst_of() { jq -s "map(.$class | select(.pixels >= 200) | .psnr_db) | min" "$1"; }
-  given=$(worst_of "$scratch/bounces4/sun30/relight.jsonl"); found=$(worst_of "$scratch/fit/bounces4/sun30/relight.jsonl")
+  given=$(worst_of "$light/bounces4/sun30/relight.jsonl"); found=$(worst_of "$scratch/fit/bounces4/sun30/relight.jsonl")
   echo "relit from sun30, $class: worst $found dB with the white level found, $given dB with it given"
   awk -v f="$found" -v g="$given" 'BEGIN { exit !(f >= g - 1) }' || fail "relit $class with the white level found: $found dB, given $given dB"
 done
@@ -78,11 +80,11 @@ done
 # ground's median, finite.
 "$bin/tools/umbra-fit-light" --views "$sc/sources.sun30.jsonl" $(printf -- '--view %s ' src-ne src-se src-sw src-nw src-top) \
   --mesh "$sc/mesh.obj" --sun "$sc/sun30.sun.json" --pairs edge --block 12 --min-pixels 8 --gap 2 --sun-disc 0.53 --sky rays --bounces 4 \
-  --sky-cache "$scratch/sky-cache" --white region:src-ne:148,108,168,128:0.7,0.68,0.64 -q -o "$scratch/region.json" || fail "the white level from a region"
+  --sky-cache "$light/sky-cache" --white region:src-ne:148,108,168,128:0.7,0.68,0.64 -q -o "$scratch/region.json" || fail "the white level from a region"
 jq -e --argjson truth "$(truth_white sun30)" '[range(0; 3) as $c | (.white_fit.value[$c] / $truth[$c] - 1) | fabs] | max < 0.02' \
   "$scratch/region.json" > /dev/null || fail "the white level from a region: $(jq -c .white_fit.value "$scratch/region.json")"
 "$bin/tools/umbra-fit-light" --views "$sc/sources.sun30.jsonl" --view src-ne --view src-top --mesh "$sc/mesh.obj" \
-  --sun "$sc/sun30.sun.json" --sky rays --bounces 2 --sky-cache "$scratch/sky-cache" --white ground:0.15 -q -o "$scratch/ground.json" \
+  --sun "$sc/sun30.sun.json" --sky rays --bounces 2 --sky-cache "$light/sky-cache" --white ground:0.15 -q -o "$scratch/ground.json" \
   || fail "the white level from the ground"
 jq -e '.white_fit.value | length == 3 and all(isfinite and . > 0)' "$scratch/ground.json" > /dev/null || fail "the white level from the ground"
 expect_error "a white level to find without bounces" 2 "only bounced light" "$bin/tools/umbra-fit-light" --views "$sc/sources.sun60.jsonl" \
@@ -90,18 +92,18 @@ expect_error "a white level to find without bounces" 2 "only bounced light" "$bi
 expect_error "a region of a view not fitted" 1 "no view named" "$bin/tools/umbra-fit-light" --views "$sc/sources.sun60.jsonl" \
   $views --mesh "$sc/mesh.obj" --sun "$sc/sun60.sun.json" --sky rays --bounces 1 --white region:src-sw:0,0,10,10:0.5 -o "$scratch/no-view.json"
 [ ! -e "$scratch/no-bounce.json" ] && [ ! -e "$scratch/no-view.json" ] || fail "a refused fit left a light file"
-jq 'del(.terms.white)' "$scratch/bounces4/sun60/light.json" > "$scratch/light-no-white.json"
+jq 'del(.terms.white)' "$light/bounces4/sun60/light.json" > "$scratch/light-no-white.json"
 expect_error "a light file with bounces and no white level" 1 "terms.white" "$bin/tools/umbra-albedo" --views "$sc/sources.sun60.jsonl" \
   $views --mesh "$sc/mesh.obj" --sun "$sc/sun60.sun.json" --light "$scratch/light-no-white.json" --out-dir "$scratch/refused-albedo"
 [ ! -e "$scratch/refused-albedo" ] || fail "a refused albedo left its folder"
 expect_error "a sun 1 degree up" 1 "grazing sun" "$bin/tools/umbra-fit-light" --views "$sc/sources.sun60.jsonl" $views --mesh "$sc/mesh.obj" \
   --toward-sun 0.9998 0 0.01745 -o "$scratch/grazing.json"
 expect_error "a sun below the horizon" 1 "below the horizon" "$bin/tools/umbra-albedo" --views "$sc/sources.sun60.jsonl" $views \
-  --mesh "$sc/mesh.obj" --toward-sun 0.3 0.3 -0.9055 --light "$scratch/bounces4/sun60/light.json" --out-dir "$scratch/below"
+  --mesh "$sc/mesh.obj" --toward-sun 0.3 0.3 -0.9055 --light "$light/bounces4/sun60/light.json" --out-dir "$scratch/below"
 [ ! -e "$scratch/below" ] || fail "a refused albedo left its folder"
 # A sun 2 degrees up with the bounces: every albedo finite (black and saturated pixels are in the images too).
 "$bin/tools/umbra-albedo" --views "$sc/sources.sun60.jsonl" $views --mesh "$sc/mesh.obj" --toward-sun 0.9994 0 0.0349 \
-  --light "$scratch/bounces4/sun60/light.json" --out-dir "$scratch/low" -q > /dev/null || fail "albedo under a sun 2 degrees up"
+  --light "$light/bounces4/sun60/light.json" --out-dir "$scratch/low" -q > /dev/null || fail "albedo under a sun 2 degrees up"
 for v in src-ne src-top; do
   oiiotool --stats "$scratch/low/$v.albedo.tif" | grep -q "InfCount: 0 0 0" || fail "$v: infinite albedo under a sun 2 degrees up"
 done
