@@ -57,7 +57,7 @@ umbra_library(shadow
   DEPS umbra_raycast)
 umbra_library(light
   SOURCES light/light.cpp light/fit.cpp light/surface_grid.cpp light/sky_field.cpp light/sky_field_cache.cpp light/interreflection.cpp
-          light/environment.cpp light/scene_fit.cpp light/white_level.cpp light/scene_albedo.cpp
+          light/environment.cpp light/scene_fit.cpp light/white_level.cpp light/wall_pairs.cpp light/scene_albedo.cpp
   DEPS umbra_shadow)
 umbra_library(synth
   SOURCES synth/sources.cpp synth/source_image.cpp synth/selection.cpp synth/render.cpp synth/compare.cpp synth/outputs.cpp synth/render_job.cpp synth/ground_truth_points.cpp synth/pair_truth.cpp synth/sensor_noise.cpp

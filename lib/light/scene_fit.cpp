@@ -61,8 +61,13 @@ class SceneFitter {
     }
     return pairs;
   }
+  // From the ground's pairs; where the ground has no shadow, from the walls.
   LightModel fit(const std::vector<SamplePair>& pairs, const std::vector<double>& white) const {
-    LightModel m = fit_light(pairs, cos_theta1_, options_.fit);
+    // Before the first bounce, a wall in shade lacks the light the ground sends it: its scatter is not held to the
+    // bound there.
+    const double most_scatter = environment_.wants_bounce() && !environment_.bounce() ? INFINITY : kMostWallScatter;
+    LightModel m = pairs.empty() ? fit_light_from_walls(pooled_walls(), cos_theta1_, most_scatter)
+                                 : fit_light(pairs, cos_theta1_, options_.fit);
     m.terms = options_.terms;
     m.terms.white = white;
     return m;
@@ -79,7 +84,7 @@ class SceneFitter {
   std::vector<WallPair> pooled_walls() const {
     std::vector<WallPair> walls;
     for (std::size_t k = 0; k < images_.size(); ++k) {
-      auto w = wall_pairs(*images_[k].image, scene_.mesh(), shadows_[k], up_, options_.fit, pixel_terms_[k]);
+      auto w = wall_pairs(*images_[k].image, scene_.mesh(), shadows_[k], up_, options_.fit, &pixel_terms_[k]);
       walls.insert(walls.end(), w.begin(), w.end());
     }
     return walls;

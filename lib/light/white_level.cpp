@@ -5,7 +5,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
 #include <random>
 #include <sstream>
 
@@ -73,26 +72,9 @@ struct Profile {
     wall.resize(sample.walls.size());
     for (std::size_t i = 0; i < sample.walls.size(); ++i) {
       const auto& w = (*walls)[sample.walls[i]];
-      wall[i] = std::log(median_albedo(w.shade, a, b, white) / median_albedo(w.sun, a, b, white));
-      if (!std::isfinite(wall[i])) wall[i] = 1.0;
+      wall[i] = wall_log_ratio(w, c, a, b, reference / white);
     }
     return a;
-  }
-
-  double median_albedo(const std::vector<WallPixel>& side, double a, double b, double white) const {
-    const std::size_t channels = side.front().value.size(), orders = side.front().sky_orders.size() / channels;
-    const double q = reference / white;
-    std::vector<double> albedo;
-    albedo.reserve(side.size());
-    for (const auto& px : side) {
-      double light = a * px.visibility + b * px.cos, power = 1;
-      for (std::size_t k = 0; k < orders; ++k) {
-        power *= q;
-        light += power * (a * px.sky_orders[k * channels + c] + b * px.sun_orders[k * channels + c]);
-      }
-      if (light > 0) albedo.push_back(px.value[c] / light);
-    }
-    return median(albedo);
   }
 
   struct Scales {
@@ -168,7 +150,8 @@ ChannelWhite fit_white_level(const std::vector<SamplePair>& pairs, const std::ve
     profile.log_ratio.push_back(std::log(p.shade[c] / p.sun[c]));
   }
   if (profile.used.empty())
-    throw Error("white level: no sunlit/shady pair has the bounced light's orders (fit with bounces and its terms)");
+    throw Error("white level: no ground pair (shade against sun across a shadow's edge, with the bounced light's orders) "
+                "to find it from: name it (--white ground:R or region:VIEW:x0,y0,x1,y1:R) or give it");
   ChannelWhite out;
   out.pairs = profile.used.size();
   out.wall_pairs = walls.size();
@@ -220,66 +203,6 @@ ChannelWhite fit_white_level(const std::vector<SamplePair>& pairs, const std::ve
   }
   out.determined = out.converged && !out.at_bracket_edge &&
                    (options.bootstrap == 0 || out.relative_sigma <= options.max_relative_sigma);
-  return out;
-}
-
-std::vector<WallPair> wall_pairs(const Image<float>& image, const mesh::TriangleMesh& mesh, const shadow::ShadowBuffer& shadow,
-                                 const Eigen::Vector3d& up, const FitOptions& options, const PixelTerms& terms,
-                                 double vertical_deg, std::size_t most) {
-  const int w = image.width, h = image.height, g = options.boundary_gap;
-  if (terms.sky_orders.empty()) throw Error("white level: the wall pairs need the bounce orders");
-  const double vertical = std::sin(vertical_deg * M_PI / 180);
-  // 1: sunlit wall, 2: shaded wall, 0: anything else.
-  Image<std::uint8_t> state(w, h, 1, 0);
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      const auto id = shadow.ids.at(x, y);
-      if (id == 0 || std::abs(mesh.face_normal(id - 1).dot(up)) > vertical) continue;
-      bool saturated = false;
-      for (int c = 0; c < image.channels; ++c) saturated |= !(image.at(x, y, c) < options.saturation);
-      if (saturated) continue;
-      const auto m = shadow.mask.at(x, y);
-      if (m == shadow::kLit && shadow.delta_cos.at(x, y) >= 0.1) state.at(x, y) = 1;
-      if (m == shadow::kAttached || m == shadow::kCast) state.at(x, y) = 2;
-    }
-  std::map<std::uint32_t, std::array<std::vector<std::pair<int, int>>, 2>> sides;
-  for (int y = g; y < h - g; ++y)
-    for (int x = g; x < w - g; ++x) {
-      const auto s = state.at(x, y);
-      if (!s) continue;
-      bool clean = true;
-      for (int dy = -g; dy <= g && clean; ++dy)
-        for (int dx = -g; dx <= g && clean; ++dx)
-          clean = state.at(x + dx, y + dy) == s && shadow.ids.at(x + dx, y + dy) == shadow.ids.at(x, y);
-      if (!clean) continue;
-      const auto object = mesh.object_ids.empty() ? 0u : mesh.object_ids[shadow.ids.at(x, y) - 1];
-      sides[object][s - 1].push_back({x, y});
-    }
-  const std::size_t least = std::size_t(std::max(options.min_pixels, 20));
-  const std::size_t channels = std::size_t(image.channels), orders = terms.sky_orders.size();
-  auto take = [&](const std::vector<std::pair<int, int>>& at) {
-    std::vector<WallPixel> out;
-    const std::size_t n = std::min(most, at.size());
-    for (std::size_t i = 0; i < n; ++i) {
-      const auto [x, y] = at[i * at.size() / n];
-      WallPixel px;
-      for (std::size_t c = 0; c < channels; ++c) px.value.push_back(image.at(x, y, int(c)));
-      for (std::size_t k = 0; k < orders; ++k)
-        for (std::size_t c = 0; c < channels; ++c) {
-          px.sky_orders.push_back(terms.sky_orders[k].at(x, y, int(c)));
-          px.sun_orders.push_back(terms.sun_orders[k].at(x, y, int(c)));
-        }
-      px.visibility = float(terms.visibility_at(x, y));
-      px.cos = shadow.delta_cos.at(x, y);
-      out.push_back(px);
-    }
-    return out;
-  };
-  std::vector<WallPair> out;
-  for (const auto& [object, side] : sides) {
-    if (side[0].size() < least || side[1].size() < least) continue;
-    out.push_back({object, take(side[0]), take(side[1])});
-  }
   return out;
 }
 

@@ -16,28 +16,9 @@
 #include <nlohmann/json.hpp>
 
 #include "light/light.hpp"
+#include "light/wall_pairs.hpp"
 
 namespace umbra::light {
-
-// The walls of one object in one image, sunlit against shaded (attached or cast shadow). A building's walls share a
-// material, and a shaded wall gets much of its light from the sunlit ground: their albedos in sun and in shade
-// agree only under the right white level. Per pixel (an even sample of each side): the image's value, V, δ·cosθ
-// and each bounce's share ([order · channels + channel]) at the white level the terms were made at.
-struct WallPixel {
-  std::vector<float> value, sky_orders, sun_orders;
-  float visibility = 1, cos = 0;
-};
-struct WallPair {
-  std::uint32_t object = 0;
-  std::vector<WallPixel> sun, shade;
-};
-
-// The wall pairs of one image: faces within `vertical_deg` of vertical, clean pixels (`options.boundary_gap`
-// around them on the same face and in the same light), unsaturated, sunlit ones with δ·cosθ >= 0.1; at least
-// max(options.min_pixels, 20) a side, at most `most` kept. Needs terms with the bounce orders.
-std::vector<WallPair> wall_pairs(const Image<float>& image, const mesh::TriangleMesh& mesh, const shadow::ShadowBuffer& shadow,
-                                 const Eigen::Vector3d& up, const FitOptions& options, const PixelTerms& terms,
-                                 double vertical_deg = 10, std::size_t most = 256);
 
 struct WhiteLevelOptions {
   int grid = 33;                   // trial levels over the bracket, evenly in log W

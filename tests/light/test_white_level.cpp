@@ -169,6 +169,38 @@ TEST_CASE("white level: pairs from a known light give its level back; pairs blin
   CHECK_THROWS_WITH(light::fit_white_level(bare, {}, 0, t.cos_theta1, t.reference, 0.3, 10, options), Catch::Contains("orders"));
 }
 
+TEST_CASE("light from walls: a known a from sunlit and shaded walls; too few or disagreeing walls are refused", "[light]") {
+  const double a = 0.35, cos_theta1 = 0.6, b = (1 - a) / cos_theta1;
+  std::mt19937_64 engine(3);
+  std::normal_distribution<double> noise(0, 0.02);
+  std::uniform_real_distribution<double> unit(0, 1);
+  auto wall_of = [&](double albedo, double shade_factor) {
+    light::WallPair wall;
+    for (int side = 0; side < 2; ++side)
+      for (int k = 0; k < 60; ++k) {
+        light::WallPixel px;
+        px.visibility = float(0.4 + 0.2 * unit(engine));
+        px.cos = side == 0 ? float(0.2 + 0.6 * unit(engine)) : 0.0f;
+        const double lit = a * px.visibility + b * px.cos;
+        px.value = {float(albedo * lit * (side == 1 ? shade_factor : 1.0) * std::exp(noise(engine)))};
+        (side == 0 ? wall.sun : wall.shade).push_back(px);
+      }
+    return wall;
+  };
+  std::vector<light::WallPair> walls;
+  for (int w = 0; w < 5; ++w) walls.push_back(wall_of(0.2 + 0.15 * w, 1.0));
+  const auto model = light::fit_light_from_walls(walls, cos_theta1);
+  CHECK(model.channels[0].a == Approx(a).epsilon(0.01));
+  CHECK(model.channels[0].b == Approx(b).epsilon(0.01));
+  CHECK(model.channels[0].pairs == 5);
+  CHECK_FALSE(model.notes.empty());
+  CHECK_THROWS_WITH(light::fit_light_from_walls({walls[0], walls[1]}, cos_theta1), Catch::Contains("3 needed"));
+  // Walls whose shade says three different things: no one light explains them.
+  const std::vector<light::WallPair> disagreeing = {wall_of(0.3, 0.4), wall_of(0.3, 1.0), wall_of(0.3, 2.5)};
+  CHECK_THROWS_WITH(light::fit_light_from_walls(disagreeing, cos_theta1), Catch::Contains("do not agree"));
+  CHECK_THROWS_WITH(light::fit_light_from_walls(walls, 0.01), Catch::Contains("grazing"));
+}
+
 TEST_CASE("white level: the option's words", "[light]") {
   using Kind = light::WhiteSource::Kind;
   CHECK(light::WhiteSource::parse({}).kind == Kind::Given);
