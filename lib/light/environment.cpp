@@ -52,9 +52,9 @@ void Environment::set_sun(const Eigen::Vector3d& toward_sun) {
 }
 
 void Environment::scale_reflectance(const std::vector<double>& factor, const std::vector<double>& white) {
+  if (factor.size() != std::size_t(std::max(channels_, 1))) throw Error("light: one reflectance factor per channel expected");
   terms_.white = white;
   if (bounce_) bounce_->scale_reflectance(factor);
-  if (factor.size() != std::size_t(std::max(channels_, 1))) throw Error("light: one reflectance factor per channel expected");
   for (std::size_t i = 0; i < albedo_.size(); ++i)
     albedo_[i] = float(std::clamp(double(albedo_[i]) * factor[i % factor.size()], 0.0, 1.0));
 }

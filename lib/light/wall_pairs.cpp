@@ -6,6 +6,7 @@
 #include <map>
 
 #include "core/error.hpp"
+#include "core/golden_section.hpp"
 #include "core/robust.hpp"
 #include "core/statistics.hpp"
 
@@ -137,18 +138,10 @@ LightModel fit_light_from_walls(const std::vector<WallPair>& walls, double cos_t
       for (const double e : residuals(a)) total += std::log1p(std::pow(e / (kCauchyScale * scale), 2));
       return total;
     };
-    const double ratio = (std::sqrt(5.0) - 1) / 2;
-    double lo = std::max(best - 1.0 / kGrid, 0.0), hi = std::min(best + 1.0 / kGrid, 0.999);
-    double x1 = hi - ratio * (hi - lo), x2 = lo + ratio * (hi - lo), f1 = cost(x1), f2 = cost(x2);
-    for (int iteration = 0; iteration < 40 && hi - lo > 1e-5; ++iteration) {
-      if (f1 < f2) {
-        hi = x2, x2 = x1, f2 = f1, x1 = hi - ratio * (hi - lo), f1 = cost(x1);
-      } else {
-        lo = x1, x1 = x2, f1 = f2, x2 = lo + ratio * (hi - lo), f2 = cost(x2);
-      }
-    }
+    const auto refined =
+        golden_section_minimum(cost, std::max(best - 1.0 / kGrid, 0.0), std::min(best + 1.0 / kGrid, 0.999), 1e-5, 40);
     ChannelLight l;
-    l.a = f1 < f2 ? x1 : x2;
+    l.a = refined.x;
     l.b = (1 - l.a) / cos_theta1;
     l.u = 0;
     l.v = l.a;

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/golden_section.hpp"
 #include "core/robust.hpp"
 #include "core/statistics.hpp"
 
@@ -111,27 +112,12 @@ Optimum minimise(const Profile& profile, const Sample& sample, const Profile::Sc
   }
   Optimum o;
   o.at_edge = best == 0 || best == n - 1;
-  double lo = log_low + step * std::max(best - 1, 0), hi = log_low + step * std::min(best + 1, n - 1);
-  const double ratio = (std::sqrt(5.0) - 1) / 2;
-  double x1 = hi - ratio * (hi - lo), x2 = lo + ratio * (hi - lo);
-  double f1 = profile.cost(std::exp(x1), sample, scale), f2 = profile.cost(std::exp(x2), sample, scale);
-  for (int iteration = 0; iteration < options.refine_iterations; ++iteration) {
-    if (hi - lo < options.tolerance) {
-      o.converged = true;
-      break;
-    }
-    if (f1 < f2) {
-      hi = x2, x2 = x1, f2 = f1;
-      x1 = hi - ratio * (hi - lo);
-      f1 = profile.cost(std::exp(x1), sample, scale);
-    } else {
-      lo = x1, x1 = x2, f1 = f2;
-      x2 = lo + ratio * (hi - lo);
-      f2 = profile.cost(std::exp(x2), sample, scale);
-    }
-  }
-  o.log_white = f1 < f2 ? x1 : x2;
-  o.cost = std::min(f1, f2);
+  const double lo = log_low + step * std::max(best - 1, 0), hi = log_low + step * std::min(best + 1, n - 1);
+  const auto refined = golden_section_minimum([&](double x) { return profile.cost(std::exp(x), sample, scale); }, lo, hi,
+                                              options.tolerance, options.refine_iterations);
+  o.converged = refined.converged;
+  o.log_white = refined.x;
+  o.cost = refined.value;
   if (costs[std::size_t(best)] < o.cost) o.log_white = log_low + step * best, o.cost = costs[std::size_t(best)];
   return o;
 }
