@@ -13,11 +13,23 @@ include $(dir $(lastword $(MAKEFILE_LIST)))common.mk
 
 BIN ?= build
 OUT ?= light-out
-REF ?= tests/data/light-reference
+# FAMILY=SEED: a scene of the family (umbra-make-light-scene --family; pipelines/light-family.mk runs them all and
+# splits them into scenes tuned on and scenes only reported on); empty: the classic scene.
+FAMILY ?=
+REF ?= $(if $(FAMILY),tests/data/light-family/$(FAMILY),tests/data/light-reference)
+SCENE_ARGS := $(if $(FAMILY),--family $(FAMILY))
+SCENE_NAME := $(if $(FAMILY),family-$(FAMILY),classic)
 MODELS ?= paper sky bounce1 bounces2 bounces3 bounces4 bounces6
-SUNS := sun60 sun30 sun8
-NOVEL := new-n new-ssw
-SOURCES := src-ne src-se src-sw src-nw src-top
+# The suns and cameras are the reference's, as its scene file names them.
+SUNS := $(shell jq -r '.suns[].name' $(REF)/scene.json 2> /dev/null)
+NOVEL := $(shell jq -r '.cameras[] | select(.role == "novel") | .name' $(REF)/scene.json 2> /dev/null)
+SOURCES := $(shell jq -r '.cameras[] | select(.role == "source") | .name' $(REF)/scene.json 2> /dev/null)
+ifeq ($(filter reference,$(MAKECMDGOALS)),)
+$(if $(SUNS),,$(error $(REF)/scene.json: no suns; render the reference first (make -f $(firstword $(MAKEFILE_LIST)) reference)))
+endif
+# The relit views' PSNR peak: the family's, a white sunlit open surface under the new sun (its brightest channel),
+# so that scenes of any sun strength compare; the classic scene's, 1 (its tables in docs/light.md).
+PEAK ?= $(if $(FAMILY),white,1)
 # The renders blend the two best sources: on the textured ground their different pixel grids average out (the
 # worst was-in-shade pair 30.5 -> 34.2 dB against the best source alone; docs/light.md).
 RENDER_ARGS ?= --blend 2
@@ -47,11 +59,11 @@ all: $(OUT)/summary.md $(OUT)/relit.png
 
 # The scene, its views files naming REF's renders. A reference rendered from another scene is refused.
 $(SCENE)/scene.json:
-	$(BIN)/samples/umbra-make-light-scene $(SCENE) --renders $(abspath $(REF))
+	$(BIN)/samples/umbra-make-light-scene $(SCENE) $(SCENE_ARGS) --renders $(abspath $(REF))
 	@cmp -s $@ $(REF)/scene.json || { echo "$(REF) was rendered from another scene: make -f $(firstword $(MAKEFILE_LIST)) reference" >&2; rm -f $@; exit 1; }
 
 reference:
-	$(BIN)/samples/umbra-make-light-scene $(OUT)/reference-scene --renders $(abspath $(REF))
+	$(BIN)/samples/umbra-make-light-scene $(OUT)/reference-scene $(SCENE_ARGS) --renders $(abspath $(REF))
 	blender -b --factory-startup -noaudio --python $(BLENDER_SCRIPT) -- $(OUT)/reference-scene $(REF)
 
 # The white level: WHITE=given, the scene's (below), or WHITE=fit, found by umbra-fit-light from the images as a
@@ -76,9 +88,9 @@ $(OUT)/%/light.json $(OUT)/%/albedo.jsonl: $(SCENE)/scene.json
 	t2=$$(date +%s.%N); \
 	$(BIN)/tools/umbra-eval-light --views $(SCENE)/sources.$$sun.jsonl --mesh $(SCENE)/mesh.obj --sun $(SCENE)/$$sun.sun.json \
 	  $(foreach v,$(SOURCES),--view $(v) --image $(OUT)/$*/albedo/$(v).albedo.tif --reference $(REF)/$(v).albedo.exr) -q \
-	| jq -c --arg m $$model --arg s $$sun --argjson fit "$$(awk -v a=$$t0 -v b=$$t1 'BEGIN{print b-a}')" \
+	| jq -c --arg m $$model --arg s $$sun --arg scene $(SCENE_NAME) --argjson fit "$$(awk -v a=$$t0 -v b=$$t1 'BEGIN{print b-a}')" \
 	    --argjson albedo "$$(awk -v a=$$t1 -v b=$$t2 'BEGIN{print b-a}')" \
-	    '{kind: "albedo", model: $$m, source_sun: $$s, view, sunlit, shade, fit_seconds: $$fit, albedo_seconds: $$albedo}' \
+	    '{kind: "albedo", scene: $$scene, model: $$m, source_sun: $$s, view, sunlit, shade, fit_seconds: $$fit, albedo_seconds: $$albedo}' \
 	  > $(OUT)/$*/albedo.jsonl.tmp
 	mv $(OUT)/$*/light.json.tmp $(OUT)/$*/light.json
 	mv $(OUT)/$*/albedo.jsonl.tmp $(OUT)/$*/albedo.jsonl
@@ -97,12 +109,14 @@ $(OUT)/%/relight.jsonl: $(OUT)/%/light.json
 	    t1=$$(date +%s.%N); \
 	    times=$$(jq -c --arg v $$v --argjson t "$$(awk -v a=$$t0 -v b=$$t1 'BEGIN{print b-a}')" '.[$$v] = $$t' <<< "$$times"); \
 	  done; \
+	  peak=$(if $(filter white,$(PEAK)),$$(jq -r --arg s $$new '.sun_irradiance as $$e | (.suns[] | select(.name == $$s) | .elevation_deg) as $$h \
+	    | [.sky_radiance[] | ($$e * ($$h * 3.141592653589793 / 180 | sin) + 3.141592653589793 * .) / 3.141592653589793] | max' $(SCENE)/scene.json),$(PEAK)); \
 	  $(BIN)/tools/umbra-eval-light --views $(SCENE)/novel.jsonl --mesh $(SCENE)/mesh.obj --sun $(SCENE)/$$new.sun.json \
-	    --source-sun $(SCENE)/$$sun.sun.json \
+	    --source-sun $(SCENE)/$$sun.sun.json --peak $$peak \
 	    $(foreach v,$(NOVEL),--view $(v) --image $(OUT)/$*/$(v).$$new.exr --mask $(OUT)/$*/$(v).$$new.mask.png \
 	      --reference $(REF)/$(v).$$new.exr --albedo-layer $(OUT)/$*/$(v).$$new.albedo.tif --reference-albedo $(REF)/$(v).albedo.exr) -q \
-	  | jq -c --arg m $$model --arg s $$sun --arg n $$new --argjson t "$$times" \
-	      '{kind: "relight", model: $$m, source_sun: $$s, new_sun: $$n, view, sunlit, shade, sunlit_was_shade, shade_was_sunlit, unmapped_pixels, light_only: (.light_only | {sunlit, sunlit_was_shade, shade}), albedo_only: (.albedo_only | {sunlit, sunlit_was_shade, shade}), render_seconds: $$t[.view]}'; \
+	  | jq -c --arg m $$model --arg s $$sun --arg n $$new --argjson t "$$times" --arg scene $(SCENE_NAME) --argjson peak $$peak \
+	      '{kind: "relight", scene: $$scene, peak: $$peak, model: $$m, source_sun: $$s, new_sun: $$n, view, sunlit, shade, sunlit_was_shade, shade_was_sunlit, unmapped_pixels, light_only: (.light_only | {sunlit, sunlit_was_shade, shade}), albedo_only: (.albedo_only | {sunlit, sunlit_was_shade, shade}), render_seconds: $$t[.view]}'; \
 	done > $@.tmp
 	mv $@.tmp $@
 
@@ -130,9 +144,9 @@ $(OUT)/summary.md $(OUT)/cost.md &: $(OUT)/summary.jsonl $(SUMMARY_JQ)
 
 # One new view relit by the first and the last of MODELS, between Cycles under the sources' sun and under the new
 # one (sRGB previews side by side): where the sources were in shade the paper's model leaves the old shadows.
-FIGURE_VIEW ?= new-ssw
-FIGURE_FROM ?= sun30
-FIGURE_TO ?= sun60
+FIGURE_VIEW ?= $(if $(FAMILY),new-grazing,new-ssw)
+FIGURE_FROM ?= $(if $(FAMILY),sun-low,sun30)
+FIGURE_TO ?= $(if $(FAMILY),sun-high,sun60)
 preview = --ch R,G,B --colorconvert linear sRGB
 $(OUT)/relit.png: $(OUT)/$(firstword $(MODELS))/$(FIGURE_FROM)/relight.jsonl $(OUT)/$(lastword $(MODELS))/$(FIGURE_FROM)/relight.jsonl
 	oiiotool $(REF)/$(FIGURE_VIEW).$(FIGURE_FROM).exr $(preview) \

@@ -23,7 +23,7 @@ std::string at(const std::vector<std::string>& paths, std::size_t k) { return pa
 // The view's scores by class (eval/light_score.hpp), and the error split where the albedo layers are given.
 nlohmann::json score_view(const raycast::Scene& model, const io::View& view, const std::optional<geo::Frame>& frame,
                           const cli::SceneOptions& scene, const std::string& old_sun_path, const ViewFiles& files,
-                          int edge_radius) {
+                          int edge_radius, double peak) {
   const Image<float> image = io::read_image_float(files.image);
   const Image<float> reference = io::read_image_float(files.reference);
   const auto sensor = sensor::make_sensor(view, frame);
@@ -40,13 +40,13 @@ nlohmann::json score_view(const raycast::Scene& model, const io::View& view, con
     classes.unmapped = io::read_image_u8(files.mask);
     for (auto& m : classes.unmapped.pixels) m = (m & (synth::kDefaultFilled | synth::kNoInformation)) != 0;
   }
-  nlohmann::json report = old_sun ? eval::score_relight(image, reference, classes, edge_radius).to_json()
+  nlohmann::json report = old_sun ? eval::score_relight(image, reference, classes, edge_radius, peak).to_json()
                                   : eval::score_albedo(image, reference, classes, edge_radius).to_json();
   if (!files.albedo_layer.empty()) {
     const auto parts = eval::split_relight(image, io::read_image_float(files.albedo_layer), reference,
                                            io::read_image_float(files.reference_albedo));
-    report["light_only"] = eval::score_relight(parts.light_only, reference, classes, edge_radius).to_json();
-    report["albedo_only"] = eval::score_relight(parts.albedo_only, reference, classes, edge_radius).to_json();
+    report["light_only"] = eval::score_relight(parts.light_only, reference, classes, edge_radius, peak).to_json();
+    report["albedo_only"] = eval::score_relight(parts.albedo_only, reference, classes, edge_radius, peak).to_json();
   }
   return report;
 }
@@ -57,7 +57,7 @@ int main(int argc, char** argv) {
   cli::ToolApp app("umbra-eval-light",
                    "Scores a relit view (umbra-render --light) or a pseudo-albedo (umbra-albedo) against a reference of\n"
                    "known light: a path tracer's render of the same camera and sun, or its albedo pass. Errors (RMSE, PSNR\n"
-                   "against a peak of 1, MAE, median ratio per channel) by class of pixel: sunlit or in shade under the\n"
+                   "against --peak, and as 8-bit sRGB; MAE, median ratio per channel) by class of pixel: sunlit or in shade under the\n"
                    "image's sun and, for a relit view, under the sources' sun (--source-sun), so that surfaces that were in\n"
                    "shadow in the sources are scored apart. Pixels next to a change of surface or shadow are left out.\n"
                    "Report on stdout (JSON).");
@@ -74,6 +74,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> image_paths, reference_paths, mask_paths, albedo_layer_paths, reference_albedo_paths;
   std::string old_sun_path, report_path;
   int edge_radius = 1;
+  double peak = 1;
   scene.add_views(app, true, "views file holding the scored views' cameras");
   scene.add_view(app, true, "a scored view (default: the file's only one); several: one --image, --reference (and --mask,\n"
                  "--albedo-layer, --reference-albedo where given) each, in the same order, and a JSON line each");
@@ -92,6 +93,8 @@ int main(int argc, char** argv) {
                                           "a relit view: the reference's albedo pass of the same camera")->needs(albedo_layer);
   albedo_layer->needs(reference_albedo);
   app.add_option("--edge-radius", edge_radius, "pixels left out around surface and shadow changes")->check(cli::Range(0, 16));
+  app.add_option("--peak", peak, "a relit view: the value of a white sunlit surface in the images, the PSNRs' peak (and\n"
+                 "255 in their 8-bit sRGB encoding, psnr_srgb8_db)")->check(cli::PositiveNumber);
   app.add_option("-o,--output", report_path, "report file (JSON; default stdout); one view only");
   app.outputs({"-o"});
   return app.run(argc, argv, [&] {
@@ -114,7 +117,7 @@ int main(int argc, char** argv) {
       nlohmann::json report = score_view(*loaded->scene, view, frame, scene, old_sun_path,
                                          {image_paths[k], reference_paths[k], at(mask_paths, k), at(albedo_layer_paths, k),
                                           at(reference_albedo_paths, k)},
-                                         edge_radius);
+                                         edge_radius, peak);
       report["view"] = view.name;
       report["image"] = image_paths[k];
       report["reference"] = reference_paths[k];

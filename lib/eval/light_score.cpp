@@ -7,6 +7,7 @@
 
 #include "core/error.hpp"
 #include "core/statistics.hpp"
+#include "io/image.hpp"
 #include "shadow/shadow_buffer.hpp"
 
 namespace umbra::eval {
@@ -16,8 +17,9 @@ namespace {
 // Accumulates one class's errors.
 struct Accumulator {
   int channels = 0;
+  double peak = 1;
   std::size_t pixels = 0;
-  double squared = 0, absolute = 0;
+  double squared = 0, absolute = 0, squared_srgb8 = 0;
   std::vector<std::vector<double>> ratios;
   void add(const Image<float>& a, const Image<float>& b, int x, int y) {
     if (ratios.empty()) ratios.resize(std::size_t(channels));
@@ -26,6 +28,8 @@ struct Accumulator {
       const double d = double(a.at(x, y, c)) - b.at(x, y, c);
       squared += d * d;
       absolute += std::abs(d);
+      const double e = encoded(a.at(x, y, c)) - encoded(b.at(x, y, c));
+      squared_srgb8 += e * e;
       if (b.at(x, y, c) > 1e-6) ratios[std::size_t(c)].push_back(a.at(x, y, c) / b.at(x, y, c));
     }
   }
@@ -35,11 +39,13 @@ struct Accumulator {
     if (!pixels) return s;
     const double n = double(pixels) * channels;
     s.rmse = std::sqrt(squared / n);
-    s.psnr_db = s.rmse > 0 ? 20 * std::log10(1 / s.rmse) : INFINITY;
+    s.psnr_db = s.rmse > 0 ? 20 * std::log10(peak / s.rmse) : INFINITY;
+    s.psnr_srgb8_db = squared_srgb8 > 0 ? 20 * std::log10(255 / std::sqrt(squared_srgb8 / n)) : INFINITY;
     s.mae = absolute / n;
     for (const auto& r : ratios) s.median_ratio.push_back(r.empty() ? NAN : median(r));
     return s;
   }
+  double encoded(float v) const { return std::round(255 * io::srgb_from_linear(float(v / peak))); }
 };
 
 void check_sizes(const Image<float>& a, const Image<float>& b, const ViewClasses& classes, const char* what) {
@@ -86,7 +92,7 @@ nlohmann::json ClassScore::to_json() const {
   nlohmann::json ratio = nlohmann::json::array();
   for (const double r : median_ratio) ratio.push_back(number(r));
   return {{"pixels", pixels}, {"rmse", number(rmse)}, {"psnr_db", number(psnr_db)}, {"mae", number(mae)},
-          {"median_ratio", ratio}};
+          {"psnr_srgb8_db", number(psnr_srgb8_db)}, {"median_ratio", ratio}};
 }
 
 nlohmann::json RelightScore::to_json() const {
@@ -126,7 +132,8 @@ ViewClasses view_classes(const raycast::Scene& scene, const sensor::Sensor& sens
 }
 
 RelightScore score_relight(const Image<float>& relit, const Image<float>& reference, const ViewClasses& classes,
-                           int edge_radius) {
+                           int edge_radius, double peak) {
+  if (!(peak > 0) || !std::isfinite(peak)) throw Error("relight score: the peak must be a positive number");
   check_sizes(relit, reference, classes, "relight score");
   if (classes.old_mask.width != relit.width || classes.old_mask.height != relit.height)
     throw Error("relight score: the shadow mask under the sources' sun differs in size");
@@ -134,7 +141,10 @@ RelightScore score_relight(const Image<float>& relit, const Image<float>& refere
     throw Error("relight score: the render's mask and the image differ in size");
   const auto edge = edges(classes, edge_radius);
   std::vector<Accumulator> acc(7);
-  for (auto& a : acc) a.channels = relit.channels;
+  for (auto& a : acc) {
+    a.channels = relit.channels;
+    a.peak = peak;
+  }
   RelightScore out;
   for (int y = 0; y < relit.height; ++y)
     for (int x = 0; x < relit.width; ++x) {

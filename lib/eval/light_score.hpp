@@ -19,7 +19,10 @@ namespace umbra::eval {
 
 struct ClassScore {
   std::size_t pixels = 0;
-  double rmse = NAN, psnr_db = NAN, mae = NAN;  // over all channels; PSNR against a peak of 1 (linear values)
+  double rmse = NAN, psnr_db = NAN, mae = NAN;  // over all channels; PSNR against the peak (linear values)
+  // PSNR of both images as 8-bit sRGB, the peak (a white sunlit surface) at 255: the error a viewer sees, which
+  // weighs shade more than linear values do.
+  double psnr_srgb8_db = NAN;
   std::vector<double> median_ratio;            // per channel: median of scored / reference (1: no bias)
   nlohmann::json to_json() const;
 };
@@ -54,9 +57,10 @@ struct ViewClasses {
 ViewClasses view_classes(const raycast::Scene& scene, const sensor::Sensor& sensor, const Eigen::Vector3d& toward_sun,
                          const std::optional<Eigen::Vector3d>& old_sun);
 
-// Throws umbra::Error when sizes or channels differ.
+// Throws umbra::Error when sizes or channels differ. `peak`: the value of a white sunlit surface in both images
+// (the PSNRs' peak, and 255 in their 8-bit sRGB encoding).
 RelightScore score_relight(const Image<float>& relit, const Image<float>& reference, const ViewClasses& classes,
-                           int edge_radius = 1);
+                           int edge_radius = 1, double peak = 1);
 // A relit view's error split in two, where the reference has an albedo pass of the same camera and the render
 // its albedo layer (the pseudo-albedo it mapped): `light_only` is umbra's light on the reference's albedo
 // (relit / albedo layer x reference albedo), `albedo_only` umbra's mapped albedo under the reference's light

@@ -184,12 +184,14 @@ void srgb_to_linear(Image<float>& image) {
   for (auto& v : image.pixels) v = v <= 0.04045f ? v / 12.92f : std::pow((v + 0.055f) / 1.055f, 2.4f);
 }
 
+float srgb_from_linear(float linear) {
+  const float c = std::clamp(linear, 0.f, 1.f);
+  return c <= 0.0031308f ? 12.92f * c : 1.055f * std::pow(c, 1 / 2.4f) - 0.055f;
+}
+
 void linear_to_srgb(Image<float>& image) {
-  for (auto& v : image.pixels) {
-    if (!std::isfinite(v)) continue;
-    const float c = std::clamp(v, 0.f, 1.f);
-    v = c <= 0.0031308f ? 12.92f * c : 1.055f * std::pow(c, 1 / 2.4f) - 0.055f;
-  }
+  for (auto& v : image.pixels)
+    if (std::isfinite(v)) v = srgb_from_linear(v);
 }
 
 Image<float> read_image_linear(const std::string& path, const std::string& encoding, bool* decoded) {

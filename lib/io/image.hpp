@@ -50,5 +50,7 @@ void write_preview_image(const std::string& path, const Image<std::uint8_t>& ima
 void write_image(const std::string& path, const Image<float>& image, int bits);
 // The sRGB transfer function applied, in place (values in 0..1): linear light made ready for 8/16-bit display.
 void linear_to_srgb(Image<float>& image);
+// The same for one value, clamped to 0..1 first.
+float srgb_from_linear(float linear);
 
 }  // namespace umbra::io

@@ -68,6 +68,19 @@ class SceneFitter {
     const double most_scatter = environment_.wants_bounce() && !environment_.bounce() ? INFINITY : kMostWallScatter;
     LightModel m = pairs.empty() ? fit_light_from_walls(pooled_walls(), cos_theta1_, most_scatter)
                                  : fit_light(pairs, cos_theta1_, options_.fit);
+    if (!pairs.empty() && environment_.bounce() && options_.white_options.joint_ambient) {
+      // With the bounced light, the walls' sunlit/shaded albedo ratios hold a too: it is the a both kinds of pairs
+      // agree on (the ground's densest half alone leans 2-3% low under a 30-degree sun on the Cycles reference).
+      const auto walls = pooled_walls();
+      for (std::size_t c = 0; c < m.channels.size() && c < white.size(); ++c) {
+        const double a = joint_ambient(pairs, walls, c, cos_theta1_, white[c], white[c]);
+        if (!std::isfinite(a)) continue;
+        auto& l = m.channels[c];
+        l.a = a;
+        l.b = (1 - a) / cos_theta1_;
+        if (l.single_albedo) l.v = a;
+      }
+    }
     m.terms = options_.terms;
     m.terms.white = white;
     return m;

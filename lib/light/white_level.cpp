@@ -17,6 +17,10 @@ namespace umbra::light {
 
 PairBounce bounce_at_white(const SamplePair& p, std::size_t c, double reference, double white) {
   PairBounce b;
+  if (p.shade_sky_orders.empty()) {  // no orders: the bounce as it was made, at the reference level
+    if (!(white == reference)) throw Error("white level: a pair without bounce orders scaled to another white level");
+    return PairBounce::of(p, c);
+  }
   const double q = reference / white;
   double power = 1;
   for (std::size_t k = 0; k < p.shade_sky_orders.size(); ++k) {
@@ -45,11 +49,18 @@ struct Profile {
   std::vector<double> log_ratio;  // per used pair
   std::size_t c;
   double cos_theta1, reference;
+  bool joint_ambient;
+
+  struct Scales {
+    double ground = 1, wall = 1;
+  };
 
   // The ambient term at W as the light fit takes it (the densest half's median of the ground pairs' own a), and
   // each pair's log-ratio residual against the model with that a: the ground pairs' in `ground`, the walls' in
-  // `wall`.
-  double residuals(double white, const Sample& sample, std::vector<double>& ground, std::vector<double>& wall) const {
+  // `wall`. With `joint` (the kinds' scales) and wall pairs, a is then the one that minimises both kinds' cost
+  // near it: the walls hold a where the ground pairs' densest half leans (2-3% under a 30-degree sun).
+  double residuals(double white, const Sample& sample, std::vector<double>& ground, std::vector<double>& wall,
+                   const Scales* joint = nullptr) const {
     std::vector<double> as;
     as.reserve(sample.ground.size());
     std::vector<PairBounce> bounces(sample.ground.size());
@@ -59,7 +70,20 @@ struct Profile {
       const double a = pair_ambient(p, c, cos_theta1, bounces[i]);
       if (std::isfinite(a)) as.push_back(a);
     }
-    const double a = as.empty() ? 0.5 : std::clamp(shortest_half_median(as), 0.0, 0.999);
+    double a = as.empty() ? 0.5 : std::clamp(shortest_half_median(as), 0.0, 0.999);
+    if (joint && !sample.walls.empty() && a > 0) {
+      const auto cost_of = [&](double trial) {
+        at_ambient(trial, white, sample, bounces, ground, wall);
+        return total_cost(ground, wall, *joint);
+      };
+      a = golden_section_minimum(cost_of, 0.85 * a, std::min(1.15 * a, 0.999), 1e-4 * a, 40).x;
+    }
+    at_ambient(a, white, sample, bounces, ground, wall);
+    return a;
+  }
+
+  void at_ambient(double a, double white, const Sample& sample, const std::vector<PairBounce>& bounces,
+                  std::vector<double>& ground, std::vector<double>& wall) const {
     const double b = (1 - a) / cos_theta1;
     ground.resize(sample.ground.size());
     for (std::size_t i = 0; i < sample.ground.size(); ++i) {
@@ -71,24 +95,24 @@ struct Profile {
       ground[i] = shade > 0 && sun > 0 ? log_ratio[sample.ground[i]] - std::log(shade / sun) : 1.0;
     }
     wall.resize(sample.walls.size());
-    for (std::size_t i = 0; i < sample.walls.size(); ++i) {
-      const auto& w = (*walls)[sample.walls[i]];
-      wall[i] = wall_log_ratio(w, c, a, b, reference / white);
-    }
-    return a;
+    for (std::size_t i = 0; i < sample.walls.size(); ++i) wall[i] = wall_log_ratio((*walls)[sample.walls[i]], c, a, b, reference / white);
   }
 
-  struct Scales {
-    double ground = 1, wall = 1;
-  };
+  // Each kind's mean Cauchy loss: a kind counts the same however many pairs it has (a few walls' medians are
+  // surer than many single ground pairs), and the sum scaled back to the pairs' count.
+  static double total_cost(const std::vector<double>& ground, const std::vector<double>& wall, const Scales& scale) {
+    double g = 0, w = 0;
+    for (const double e : ground) g += std::log1p(std::pow(e / (kCauchyScale * scale.ground), 2));
+    for (const double e : wall) w += std::log1p(std::pow(e / (kCauchyScale * scale.wall), 2));
+    if (wall.empty() || ground.empty()) return g + w;
+    return 0.5 * double(ground.size() + wall.size()) * (g / double(ground.size()) + w / double(wall.size()));
+  }
+
   double cost(double white, const Sample& sample, const Scales& scale, double* ambient = nullptr) const {
     std::vector<double> ground, wall;
-    const double a = residuals(white, sample, ground, wall);
+    const double a = residuals(white, sample, ground, wall, joint_ambient ? &scale : nullptr);
     if (ambient) *ambient = a;
-    double total = 0;
-    for (const double e : ground) total += std::log1p(std::pow(e / (kCauchyScale * scale.ground), 2));
-    for (const double e : wall) total += std::log1p(std::pow(e / (kCauchyScale * scale.wall), 2));
-    return total;
+    return total_cost(ground, wall, scale);
   }
 };
 
@@ -124,17 +148,44 @@ Optimum minimise(const Profile& profile, const Sample& sample, const Profile::Sc
 
 }  // namespace
 
+namespace {
+
+// The pairs with bounced light (with each bounce's share where `orders`: the level is to be searched) and positive
+// values in channel c.
+Profile make_profile(const std::vector<SamplePair>& pairs, const std::vector<WallPair>& walls, std::size_t c,
+                     double cos_theta1, double reference, bool joint, bool orders) {
+  Profile profile{&pairs, &walls, {}, {}, c, cos_theta1, reference, joint};
+  for (std::size_t i = 0; i < pairs.size(); ++i) {
+    const auto& p = pairs[i];
+    if ((orders ? p.shade_sky_orders.empty() : p.shade_from_sky.empty()) || c >= p.sun.size() || !(p.sun[c] > 0) ||
+        !(p.shade[c] > 0))
+      continue;
+    profile.used.push_back(i);
+    profile.log_ratio.push_back(std::log(p.shade[c] / p.sun[c]));
+  }
+  return profile;
+}
+
+}  // namespace
+
+double joint_ambient(const std::vector<SamplePair>& pairs, const std::vector<WallPair>& walls, std::size_t c,
+                     double cos_theta1, double reference, double white) {
+  const Profile profile = make_profile(pairs, walls, c, cos_theta1, reference, true, white != reference);
+  if (profile.used.empty() || walls.empty() || !(white > 0)) return NAN;
+  Sample all;
+  for (std::size_t i = 0; i < profile.used.size(); ++i) all.ground.push_back(i);
+  for (std::size_t i = 0; i < walls.size(); ++i) all.walls.push_back(i);
+  std::vector<double> ground, wall;
+  profile.residuals(white, all, ground, wall);
+  const Profile::Scales scale{std::max(robust_sigma(ground), 1e-3), std::max(robust_sigma(wall), 1e-3)};
+  return profile.residuals(white, all, ground, wall, &scale);
+}
+
 ChannelWhite fit_white_level(const std::vector<SamplePair>& pairs, const std::vector<WallPair>& walls, std::size_t c,
                              double cos_theta1, double reference, double low, double high, const WhiteLevelOptions& options) {
   if (!(low > 0) || !(high > low)) throw Error("white level: the bracket [" + shown(low) + ", " + shown(high) + "] is empty");
   if (!(reference > 0)) throw Error("white level: the reference level must be positive");
-  Profile profile{&pairs, &walls, {}, {}, c, cos_theta1, reference};
-  for (std::size_t i = 0; i < pairs.size(); ++i) {
-    const auto& p = pairs[i];
-    if (p.shade_sky_orders.empty() || c >= p.sun.size() || !(p.sun[c] > 0) || !(p.shade[c] > 0)) continue;
-    profile.used.push_back(i);
-    profile.log_ratio.push_back(std::log(p.shade[c] / p.sun[c]));
-  }
+  const Profile profile = make_profile(pairs, walls, c, cos_theta1, reference, options.joint_ambient, true);
   if (profile.used.empty())
     throw Error("white level: no ground pair (shade against sun across a shadow's edge, with the bounced light's orders) "
                 "to find it from: name it (--white ground:R or region:VIEW:x0,y0,x1,y1:R) or give it");

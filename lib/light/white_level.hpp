@@ -27,6 +27,7 @@ struct WhiteLevelOptions {
   int bootstrap = 100;             // resamples of the pairs for the uncertainty (0: none)
   double max_relative_sigma = 0.1; // a level less certain than this is "not determined"
   std::uint64_t seed = 1;          // of the resamples (the same pairs give the same uncertainty)
+  bool joint_ambient = true;       // with wall pairs, a at each trial level from both kinds (else the ground's)
 };
 
 struct ChannelWhite {
@@ -55,6 +56,12 @@ struct ChannelWhite {
 ChannelWhite fit_white_level(const std::vector<SamplePair>& pairs, const std::vector<WallPair>& walls, std::size_t channel,
                              double cos_theta1, double reference, double low, double high,
                              const WhiteLevelOptions& options = {});
+
+// The ambient term a at the white level `white` (terms made at `reference`) that leaves the ground pairs' ratios
+// and the walls' albedo ratios agreeing best (each kind's residuals scaled by their robust sigma), searched within
+// 15% of the ground pairs' densest half; NaN without wall pairs or ground pairs with bounce orders.
+double joint_ambient(const std::vector<SamplePair>& pairs, const std::vector<WallPair>& walls, std::size_t channel,
+                     double cos_theta1, double reference, double white);
 
 // The bounced light of one pair, one channel, at the white level `white` for terms made at `reference`.
 PairBounce bounce_at_white(const SamplePair& p, std::size_t channel, double reference, double white);

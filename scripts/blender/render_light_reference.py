@@ -48,7 +48,7 @@ def read_obj(path):
     return vertices, groups
 
 
-def diffuse_material(name, colour=None, texture=None):
+def diffuse_material(name, colour=None, texture=None, wall_texture=None):
     m = bpy.data.materials.new(name)
     m.use_nodes = True
     nodes, links = m.node_tree.nodes, m.node_tree.links
@@ -65,6 +65,22 @@ def diffuse_material(name, colour=None, texture=None):
         tex.extension = "EXTEND"
         tex.interpolation = "Linear"
         links.new(tex.outputs["Color"], bsdf.inputs["Color"])
+    elif wall_texture:
+        # Fine texture on walls: the colour varies by +-contrast with 3D noise of features scale_m wide, in world
+        # coordinates so that every wall of a building gets its own pattern.
+        noise = nodes.new("ShaderNodeTexNoise")
+        noise.noise_dimensions = "3D"
+        noise.inputs["Scale"].default_value = 1.0 / wall_texture["scale_m"]
+        noise.inputs["Detail"].default_value = 2.0
+        geometry = nodes.new("ShaderNodeNewGeometry")
+        links.new(geometry.outputs["Position"], noise.inputs["Vector"])
+        mix = nodes.new("ShaderNodeMixRGB")
+        mix.blend_type = "MIX"
+        c = wall_texture["contrast"]
+        mix.inputs["Color1"].default_value = (*[x * (1 - c) for x in colour], 1.0)
+        mix.inputs["Color2"].default_value = (*[min(x * (1 + c), 0.95) for x in colour], 1.0)
+        links.new(noise.outputs["Fac"], mix.inputs["Fac"])
+        links.new(mix.outputs["Color"], bsdf.inputs["Color"])
     else:
         bsdf.inputs["Color"].default_value = (*colour, 1.0)
     return m
@@ -86,7 +102,8 @@ def add_object(name, vertices, triangles, description):
             co = mesh.vertices[loop.vertex_index].co
             uv.data[loop.index].uv = ((co.x - x0) / (x1 - x0), (co.y - y0) / (y1 - y0))
     else:
-        mesh.materials.append(diffuse_material(name + "-wall", colour=description["wall"]))
+        mesh.materials.append(diffuse_material(name + "-wall", colour=description["wall"],
+                                               wall_texture=description.get("wall_texture")))
         mesh.materials.append(diffuse_material(name + "-roof", colour=description["roof"]))
         for polygon in mesh.polygons:
             polygon.material_index = 1 if polygon.normal.z > 0.5 else 0
@@ -126,8 +143,10 @@ def set_up_render(scene, description, samples):
     cycles.glossy_bounces = cycles.transmission_bounces = cycles.volume_bounces = cycles.transparent_max_bounces = 0
     cycles.caustics_reflective = cycles.caustics_refractive = False
     cycles.sample_clamp_direct = cycles.sample_clamp_indirect = 0.0
-    cycles.pixel_filter_type = "BOX"  # as umbra's k x k supersampling
-    cycles.filter_width = 1.0
+    # The classic scene: a box filter, as umbra's k x k supersampling; the family: Cycles' default.
+    pixel_filter = description.get("pixel_filter", {"type": "BOX", "width_px": 1.0})
+    cycles.pixel_filter_type = pixel_filter["type"]
+    cycles.filter_width = pixel_filter["width_px"]
     scene.render.film_transparent = False
     scene.view_settings.view_transform = "Standard"
     cam = description["cameras"][0]

@@ -10,6 +10,7 @@
 #include "core/error.hpp"
 #include "light/interreflection.hpp"
 #include "light/sky_field.hpp"
+#include "core/statistics.hpp"
 #include "light/white_level.hpp"
 #include "raycast/scene.hpp"
 
@@ -167,6 +168,56 @@ TEST_CASE("white level: pairs from a known light give its level back; pairs blin
   std::vector<light::SamplePair> bare(3);
   for (auto& p : bare) p.sun = {0.5}, p.shade = {0.2};
   CHECK_THROWS_WITH(light::fit_white_level(bare, {}, 0, t.cos_theta1, t.reference, 0.3, 10, options), Catch::Contains("orders"));
+}
+
+// A wall of one material in sun and in shade under the true light, with bounce orders made at the reference level.
+static light::WallPair wall_of(const TrueLight& t, double albedo, std::mt19937_64& engine) {
+  std::normal_distribution<double> noise(0, 0.02);
+  std::uniform_real_distribution<double> unit(0, 1);
+  light::WallPair wall;
+  for (int side = 0; side < 2; ++side)
+    for (int k = 0; k < 40; ++k) {
+      light::WallPixel px;
+      px.visibility = 0.5f;
+      px.cos = side == 0 ? 0.5f : 0.0f;
+      const double depth = 0.5 + 0.5 * unit(engine);
+      for (const double o : {1.0, 0.3, 0.08}) {
+        px.sky_orders.push_back(float(0.3 * depth * o));
+        px.sun_orders.push_back(float(0.5 * depth * o));
+      }
+      double light = t.a * px.visibility + t.b() * px.cos, q = 1;
+      for (std::size_t i = 0; i < 3; ++i) {
+        q *= t.reference / t.white;
+        light += q * (t.a * px.sky_orders[i] + t.b() * px.sun_orders[i]);
+      }
+      px.value = {float(albedo * light * std::exp(noise(engine)))};
+      (side == 0 ? wall.sun : wall.shade).push_back(px);
+    }
+  return wall;
+}
+
+TEST_CASE("ambient term from ground and walls: the walls hold a where the ground's densest half leans", "[light]") {
+  const TrueLight t;
+  std::mt19937_64 engine(11);
+  std::normal_distribution<double> noise(0, 0.02);
+  std::uniform_real_distribution<double> unit(0, 1);
+  // 45% of the ground pairs straddle two textures, their shade side 10% darker than its sunlit partner's material.
+  std::vector<light::SamplePair> pairs;
+  for (int i = 0; i < 200; ++i)
+    pairs.push_back(pair_of(t, unit(engine), 0.3 * unit(engine), 0.1 + 0.4 * unit(engine), noise(engine) - (i % 20 < 9 ? 0.1 : 0)));
+  std::vector<double> own;
+  for (const auto& p : pairs) own.push_back(light::pair_ambient(p, 0, t.cos_theta1, light::bounce_at_white(p, 0, t.reference, t.white)));
+  const double ground_only = shortest_half_median(own);
+  std::vector<light::WallPair> walls;
+  for (int w = 0; w < 6; ++w) walls.push_back(wall_of(t, 0.3 + 0.1 * w, engine));
+  const double joint = light::joint_ambient(pairs, walls, 0, t.cos_theta1, t.reference, t.white);
+  CHECK(std::abs(joint - t.a) < 0.004);
+  CHECK(std::abs(joint - t.a) < 0.5 * std::abs(ground_only - t.a));
+  // Without walls, or without pairs that carry bounced light, there is nothing to hold it: NaN.
+  CHECK(std::isnan(light::joint_ambient(pairs, {}, 0, t.cos_theta1, t.reference, t.white)));
+  std::vector<light::SamplePair> bare(3);
+  for (auto& p : bare) p.sun = {0.5}, p.shade = {0.2};
+  CHECK(std::isnan(light::joint_ambient(bare, walls, 0, t.cos_theta1, t.reference, t.white)));
 }
 
 TEST_CASE("light from walls: a known a from sunlit and shaded walls; too few or disagreeing walls are refused", "[light]") {
