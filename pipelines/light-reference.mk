@@ -33,8 +33,9 @@ PEAK ?= $(if $(FAMILY),white,1)
 # The renders blend the two best sources: on the textured ground their different pixel grids average out (the
 # worst was-in-shade pair 30.5 -> 34.2 dB against the best source alone; docs/light.md).
 RENDER_ARGS ?= --blend 2
-# The sun's disc as Cycles renders it (scene.json's sun_angle_deg): soft shadow edges in the fit, albedo and renders.
-FIT_ARGS ?= --pairs edge --block 12 --min-pixels 8 --gap 2 --sun-disc $$(jq .sun_angle_deg $(SCENE)/scene.json)
+# The fit's own defaults (edge pairs, the gap as wide as each image's edges), and the sun's disc as Cycles renders
+# it (scene.json's sun_angle_deg): soft shadow edges in the fit, albedo and renders.
+FIT_ARGS ?= --sun-disc $$(jq .sun_angle_deg $(SCENE)/scene.json)
 # The terms of each model beyond the paper's; every model knows the white level, so that every albedo is a
 # reflectance and compares with Cycles' albedo pass.
 TERMS_paper :=

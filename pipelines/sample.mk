@@ -39,7 +39,7 @@ $(OUT)/shadows.jsonl: $(OUT)/views.jsonl $(OUT)/mesh.ply $(SUN_FILE)
 
 $(OUT)/light.json: $(OUT)/views.jsonl $(OUT)/mesh.ply $(SUN_FILE)
 	$(BIN)/tools/umbra-fit-light --views $(OUT)/views.jsonl --view view2.png --mesh $(OUT)/mesh.ply --sun $(SUN_FILE) \
-	  --block 12 --min-pixels 8 --gap 2 -o $@
+	  -o $@
 
 $(OUT)/albedo.jsonl: $(OUT)/light.json
 	$(BIN)/tools/umbra-albedo --views $(OUT)/views.jsonl --view view2.png --mesh $(OUT)/mesh.ply --sun $(SUN_FILE) \

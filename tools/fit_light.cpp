@@ -1,4 +1,5 @@
 // umbra-fit-light: the lighting coefficients a, b (sunlit) and u, v (shady) of a real image.
+#include <charconv>
 #include <iostream>
 
 #include "core/atomic_file.hpp"
@@ -15,6 +16,18 @@
 
 using namespace umbra;
 
+namespace {
+
+int gap_pixels(const std::string& text) {
+  int value = 0;
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (error != std::errc() || end != text.data() + text.size() || value < 0 || value > 32)
+    throw UsageError("--gap " + text + ": expected auto or a whole number of pixels in [0, 32]");
+  return value;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   cli::ToolApp app("umbra-fit-light",
                    "Fits the paper's lighting coefficients per channel and writes the light file (JSON): a = I_shadow / I_sun\n"
@@ -25,7 +38,7 @@ int main(int argc, char** argv) {
                    "With --bounces the white level is found from the images unless given (--white; docs/light.md): the light\n"
                    "file's white_fit holds it, its uncertainty per channel, and whether the pairs determine it.");
   app.example("umbra-fit-light --views demo-out/views.jsonl --view view2.png --mesh demo-out/mesh.ply \\\n"
-              "      --sun demo-out/scene/sun.json --block 12 --min-pixels 8 --gap 2 -o demo-out/light.json");
+              "      --sun demo-out/scene/sun.json -o demo-out/light.json");
   std::string encoding = "auto";
   std::string output = "-";
   cli::SceneOptions scene;
@@ -46,13 +59,15 @@ int main(int argc, char** argv) {
   app.add_option("--block", options.block, "one pair per face and image block of this size (textured surfaces); 0: per face")
       ->check(cli::Range(0, 1024));
   app.add_option("--min-pixels", options.min_pixels, "sunlit and shady pixels a pair needs, each")->check(cli::Range(1, 1000000));
-  std::string pairing = "region";
+  std::string pairing = "edge";
   app.add_option("--pairs", pairing, "region (a face's shady pixels against its sunlit pixels near them: one albedo per\n"
                  "surface) or edge (each shady pixel against the sunlit one nearest across the shadow's edge: textured ground)")
       ->check(cli::IsMember({"region", "edge"}));
   app.add_option("--band", options.band, "region: sunlit pixels this near the shade pair with it (0: 20); edge: the farthest\n"
                  "a shady pixel's sunlit partner may be (0: 2 x gap + 3)")->check(cli::Range(0, 500));
-  app.add_option("--gap", options.boundary_gap, "pixels left out either side of shadow edges")->check(cli::Range(0, 32));
+  std::string gap = "2";
+  app.add_option("--gap", gap, "pixels left out either side of shadow edges, or auto: as wide as each image's own edges are\n"
+                 "(the light file's shadow_edges)");
   light::SceneFitOptions scene_fit;
   auto& terms = scene_fit.terms;
   app.add_option("--sky", terms.sky, "the sky a point sees: none (the paper), up ((1 + n·up)/2) or rays (ray cast)")
@@ -77,6 +92,7 @@ int main(int argc, char** argv) {
   return app.run(argc, argv, [&] {
     if (sunlit.size() != shady.size()) throw UsageError("give one --shady region for each --sunlit region");
     options.pairing = pairing == "edge" ? light::Pairing::Edge : light::Pairing::Region;
+    options.boundary_gap = gap == "auto" ? light::kAutoGap : gap_pixels(gap);
     scene_fit.white = light::WhiteSource::parse(white);
     terms.white = scene_fit.white.given;
     if (scene_fit.white.kind != light::WhiteSource::Kind::Given && terms.bounces == 0)
@@ -119,6 +135,7 @@ int main(int argc, char** argv) {
       j["rounds"] = fit.rounds;
       j["environment"] = fit.environment;
       if (!fit.white.is_null()) j["white_fit"] = fit.white;
+      if (!fit.shadow_edges.empty()) j["shadow_edges"] = fit.shadow_edges;
     }
     j["view"] = views.front().name;
     nlohmann::json names = nlohmann::json::array();

@@ -144,9 +144,85 @@ void pair_regions(const Image<float>& image, const shadow::ShadowBuffer& shadow,
 
 }  // namespace
 
+nlohmann::json EdgeWidth::to_json() const {
+  nlohmann::json p = nlohmann::json::array();
+  for (const double v : profile) p.push_back(std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr));
+  return {{"gap_px", gap}, {"measured", measured}, {"lines", lines}, {"profile", p}};
+}
+
+EdgeWidth measure_edge_width(const Image<float>& image, const mesh::TriangleMesh& mesh, const shadow::ShadowBuffer& shadow,
+                             const Eigen::Vector3d& up, const FitOptions& options, int reach, double tolerance,
+                             std::size_t least_lines, int fallback) {
+  const int w = image.width, h = image.height;
+  const Image<std::uint8_t> state = horizontal_states(image, mesh, shadow, up, options);
+  auto object_of = [&](int x, int y) { return mesh.object_ids.empty() ? 0u : mesh.object_ids[shadow.ids.at(x, y) - 1]; };
+  auto luminance = [&](int x, int y) {
+    double v = 0;
+    for (int c = 0; c < image.channels; ++c) v += image.at(x, y, c);
+    return v / image.channels;
+  };
+  // offsets[i]: -reach..-1 then 1..reach; one log value per line.
+  std::vector<std::vector<double>> offsets(std::size_t(2 * reach));
+  EdgeWidth out;
+  out.gap = fallback;
+  static constexpr int kAxes[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
+  std::vector<double> line(std::size_t(2 * reach)), far;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      if (state.at(x, y) != kShadeHorizontal) continue;
+      for (const auto& d : kAxes) {
+        const int sx = x + d[0], sy = y + d[1];
+        if (sx < 0 || sy < 0 || sx >= w || sy >= h || state.at(sx, sy) != kSunHorizontal) continue;
+        const auto object = object_of(x, y);
+        bool whole = true;
+        for (int j = 0; j < reach && whole; ++j)
+          for (const int side : {-1, 1}) {
+            // side -1: the shade, from (x, y) away from the edge; side 1: the sun, from (sx, sy) on.
+            const int px = side < 0 ? x - j * d[0] : sx + j * d[0], py = side < 0 ? y - j * d[1] : sy + j * d[1];
+            if (px < 0 || py < 0 || px >= w || py >= h || state.at(px, py) != (side < 0 ? kShadeHorizontal : kSunHorizontal) ||
+                object_of(px, py) != object || !(luminance(px, py) > 0)) {
+              whole = false;
+              break;
+            }
+            line[std::size_t(side < 0 ? reach - 1 - j : reach + j)] = std::log(luminance(px, py));
+          }
+        if (!whole) continue;
+        far.assign(line.begin() + reach + reach / 2, line.end());
+        const double reference = median(far);
+        for (std::size_t i = 0; i < line.size(); ++i) offsets[i].push_back(line[i] - reference);
+        ++out.lines;
+      }
+    }
+  if (out.lines < least_lines) return out;
+  for (const auto& o : offsets) out.profile.push_back(median(o));
+  const std::vector<double> shade_far(out.profile.begin(), out.profile.begin() + reach / 2);
+  const std::vector<double> sun_far(out.profile.end() - reach / 2, out.profile.end());
+  const double shade_level = median(shade_far), sun_level = median(sun_far);
+  const double contrast = sun_level - shade_level;
+  if (!(contrast > 0)) return out;
+  // Each side's first offset from which the profile moves by at most `tolerance` of the contrast per pixel over
+  // the next two pixels: where the transition ends. Further on, the shade's own gradient (the sky hidden by the
+  // wall that casts it) and the texture's change are the light model's and the pairs' business, not the edge's.
+  auto settled = [&](int side) {
+    auto at = [&](int k) { return out.profile[std::size_t(side < 0 ? reach - k : reach + k - 1)]; };
+    for (int k = 1; k + 2 <= reach; ++k)
+      if (std::abs(at(k + 1) - at(k)) <= tolerance * contrast && std::abs(at(k + 2) - at(k + 1)) <= tolerance * contrast)
+        return k;
+    return reach / 2;
+  };
+  out.gap = std::clamp(std::max(settled(-1), settled(1)), 1, reach / 2);
+  out.measured = true;
+  return out;
+}
+
 std::vector<SamplePair> sample_pairs(const Image<float>& image, const mesh::TriangleMesh& mesh,
                                      const shadow::ShadowBuffer& shadow, const Eigen::Vector3d& up,
                                      const FitOptions& options, const PixelTerms* terms) {
+  if (options.boundary_gap < 0) {
+    FitOptions measured = options;
+    measured.boundary_gap = measure_edge_width(image, mesh, shadow, up, options).gap;
+    return sample_pairs(image, mesh, shadow, up, measured, terms);
+  }
   const int w = image.width, h = image.height;
   const auto& ids = shadow.ids;
   if (ids.width != w || ids.height != h || shadow.mask.width != w || shadow.mask.height != h)

@@ -91,22 +91,46 @@ double pair_ambient(const SamplePair& p, std::size_t channel, double cos_theta1,
 // or Edge (each shady pixel against the sunlit pixel nearest across the shadow's edge: textured ground).
 enum class Pairing { Region, Edge };
 
+constexpr int kAutoGap = -1;
+
+// The defaults are the settings that win on the light reference's scenes (docs/light.md): edge pairs in blocks of
+// 12 px, 8 pixels a side, 2 px from shadow edges.
 struct FitOptions {
-  Pairing pairing = Pairing::Region;
+  Pairing pairing = Pairing::Edge;
   double horizontal_deg = 10;  // faces within this of horizontal count as horizontal
   // Region: sunlit pixels within this many pixels of the shade pair with it (0: 20). Edge: a shady pixel pairs
   // with the nearest clean sunlit pixel across the edge within this many pixels (0: 2·boundary_gap + 3, the
   // nearest that clean pixels of both kinds can be, and 2 more).
   int band = 0;
-  int block = 0;               // 0: one pair per face; else one per face and image block of this size
-  int min_pixels = 50;         // of each kind on a face
-  int boundary_gap = 4;        // pixels dropped either side of a shadow edge (penumbra: 0.5 deg of sun over 200 m)
+  int block = 12;              // 0: one pair per face; else one per face and image block of this size
+  int min_pixels = 8;          // of each kind on a face
+  // Pixels dropped either side of a shadow edge (the penumbra, the image's blur, the model's misregistration);
+  // kAutoGap: as wide as the image's own edges are (measure_edge_width(); on the scene family it drops the pairs
+  // in narrow streets that hold a, docs/light.md).
+  int boundary_gap = 2;
   double saturation = INFINITY;  // image values at or above this are left out
   // u and v are fitted apart only when the pairs span albedos well apart (10-90% spread of the sunlit medians
   // over their median) and the slope comes out within 10%; otherwise u = 0 and v = a (one albedo).
   double min_albedo_spread = 0.5;
   double max_v_relative_error = 0.1;
 };
+
+// How wide the image's shadow edges are where the model predicts them: across every predicted edge on
+// near-horizontal ground with `reach` pixels of one state on both sides, the log intensity relative to the line's
+// own far sunlit end, its median per offset over the lines. Each side's transition ends at the first offset from
+// which the profile moves by at most `tolerance` of the contrast per pixel; the gap is the larger of the two (the
+// penumbra, the image's blur and the model's misregistration all widen it). Not measured (gap = fallback) with
+// fewer than `least_lines` lines.
+struct EdgeWidth {
+  int gap = 4;
+  bool measured = false;
+  std::size_t lines = 0;
+  std::vector<double> profile;  // offsets -reach..-1, 1..reach: the median log intensity over the sunlit end
+  nlohmann::json to_json() const;
+};
+EdgeWidth measure_edge_width(const Image<float>& image, const mesh::TriangleMesh& mesh, const shadow::ShadowBuffer& shadow,
+                             const Eigen::Vector3d& up, const FitOptions& options, int reach = 12, double tolerance = 0.05,
+                             std::size_t least_lines = 40, int fallback = 4);
 
 // Pairs from the image's item and shadow buffers: one per near-horizontal face with both cast-shadow pixels and
 // sunlit pixels next to them, away from shadow edges.

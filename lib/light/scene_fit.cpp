@@ -26,7 +26,16 @@ class SceneFitter {
     shadow::ShadowOptions shadow_options;
     shadow_options.up = up_;
     shadow_options.sun_disc = options.terms.sun_disc;
-    for (const auto& i : images) shadows_.push_back(shadow::render_shadow_buffer(scene, *i.sensor, toward_sun, shadow_options));
+    for (const auto& i : images) {
+      shadows_.push_back(shadow::render_shadow_buffer(scene, *i.sensor, toward_sun, shadow_options));
+      // Each image keeps its pairs as far from shadow edges as its own edges are wide, where asked.
+      FitOptions o = options.fit;
+      if (o.boundary_gap == kAutoGap) {
+        edge_widths_.push_back(measure_edge_width(*i.image, scene.mesh(), shadows_.back(), up_, o));
+        o.boundary_gap = edge_widths_.back().gap;
+      }
+      image_options_.push_back(o);
+    }
     with_terms_ = terms_.needs_field() || terms_.sky == "up";
     pixel_terms_.resize(images.size());
   }
@@ -56,7 +65,7 @@ class SceneFitter {
   std::vector<SamplePair> pooled_pairs() const {
     std::vector<SamplePair> pairs;
     for (std::size_t k = 0; k < images_.size(); ++k) {
-      auto p = sample_pairs(*images_[k].image, scene_.mesh(), shadows_[k], up_, options_.fit, with_terms_ ? &pixel_terms_[k] : nullptr);
+      auto p = sample_pairs(*images_[k].image, scene_.mesh(), shadows_[k], up_, image_options_[k], with_terms_ ? &pixel_terms_[k] : nullptr);
       pairs.insert(pairs.end(), p.begin(), p.end());
     }
     return pairs;
@@ -78,9 +87,16 @@ class SceneFitter {
         auto& l = m.channels[c];
         l.a = a;
         l.b = (1 - a) / cos_theta1_;
-        if (l.single_albedo) l.v = a;
       }
     }
+    if (environment_.wants_bounce())
+      for (auto& l : m.channels) {
+        // The shady line's offset u stands for light the paper's model lacks; the bounced light is that light, so
+        // the shade is lit as the sun side's ambient says (u = 0, v = a), not by a second estimate of it.
+        l.single_albedo = true;
+        l.u = 0;
+        l.v = l.a;
+      }
     m.terms = options_.terms;
     m.terms.white = white;
     return m;
@@ -97,12 +113,22 @@ class SceneFitter {
   std::vector<WallPair> pooled_walls() const {
     std::vector<WallPair> walls;
     for (std::size_t k = 0; k < images_.size(); ++k) {
-      auto w = wall_pairs(*images_[k].image, scene_.mesh(), shadows_[k], up_, options_.fit, &pixel_terms_[k]);
+      auto w = wall_pairs(*images_[k].image, scene_.mesh(), shadows_[k], up_, image_options_[k], &pixel_terms_[k]);
       walls.insert(walls.end(), w.begin(), w.end());
     }
     return walls;
   }
   void bracket_white(const std::vector<Image<float>>& relative_albedos);
+  // The shadow edges' widths in the report, and a note where one could not be measured.
+  void report_edges(SceneFit& out) const {
+    for (std::size_t k = 0; k < edge_widths_.size(); ++k) {
+      out.shadow_edges[images_[k].name.empty() ? std::to_string(k) : images_[k].name] = edge_widths_[k].to_json();
+      if (!edge_widths_[k].measured)
+        out.model.notes.push_back(images_[k].name + ": too few shadow edges (" + std::to_string(edge_widths_[k].lines) +
+                                  " lines) to measure how wide they are; pairs keep " + std::to_string(edge_widths_[k].gap) +
+                                  " px from them");
+    }
+  }
   nlohmann::json white_report(SceneFit& out, const std::vector<double>& white, bool from_pairs) const;
   void set_white(const std::vector<double>& from, const std::vector<double>& to) {
     std::vector<double> factor;
@@ -119,6 +145,8 @@ class SceneFitter {
   double cos_theta1_;
   Environment environment_;
   std::vector<shadow::ShadowBuffer> shadows_;
+  std::vector<FitOptions> image_options_;  // the fit's options per image, its shadow edges' gap resolved
+  std::vector<EdgeWidth> edge_widths_;     // where the gap was measured
   bool with_terms_ = false;
   std::vector<PixelTerms> pixel_terms_;
   std::vector<double> bracket_low_, bracket_high_;
@@ -240,6 +268,7 @@ SceneFit SceneFitter::run() {
   if (!environment_.wants_bounce()) {
     out.rounds.push_back(round_summary(out.model, out.pairs.size()));
     out.environment = environment_.report();
+    report_edges(out);
     return out;
   }
   const bool from_pairs = white_found() && source_.kind == Kind::Fit;
@@ -306,6 +335,7 @@ SceneFit SceneFitter::run() {
                               " rounds (a or the white level still moved by more than " + std::to_string(options_.converged) + ")");
   if (white_found()) out.white = white_report(out, white, from_pairs);
   out.environment = environment_.report();
+  report_edges(out);
   return out;
 }
 

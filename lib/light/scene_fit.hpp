@@ -39,6 +39,7 @@ struct SceneFit {
   nlohmann::json rounds = nlohmann::json::array();  // a per channel and pairs, per round
   nlohmann::json environment;     // the sky and bounce fields' sizes and times
   nlohmann::json white;           // how the white level was found, per channel (null where it was given)
+  nlohmann::json shadow_edges = nlohmann::json::object();  // per view: the gap its pairs keep from shadow edges
   bool converged = true;
 };
 

@@ -15,6 +15,11 @@ namespace umbra::light {
 std::vector<WallPair> wall_pairs(const Image<float>& image, const mesh::TriangleMesh& mesh, const shadow::ShadowBuffer& shadow,
                                  const Eigen::Vector3d& up, const FitOptions& options, const PixelTerms* terms,
                                  double vertical_deg, std::size_t most) {
+  if (options.boundary_gap < 0) {
+    FitOptions measured = options;
+    measured.boundary_gap = measure_edge_width(image, mesh, shadow, up, options).gap;
+    return wall_pairs(image, mesh, shadow, up, measured, terms, vertical_deg, most);
+  }
   const int w = image.width, h = image.height, g = options.boundary_gap;
   const double vertical = std::sin(vertical_deg * M_PI / 180);
   // 1: sunlit wall, 2: shaded wall, 0: anything else.

@@ -76,7 +76,10 @@ struct Profile {
         at_ambient(trial, white, sample, bounces, ground, wall);
         return total_cost(ground, wall, *joint);
       };
-      a = golden_section_minimum(cost_of, 0.85 * a, std::min(1.15 * a, 0.999), 1e-4 * a, 40).x;
+      const double low = 0.85 * a, high = std::min(1.15 * a, 0.999);
+      const double joint_a = golden_section_minimum(cost_of, low, high, 1e-4 * a, 40).x;
+      // At the window's end the kinds do not agree on one a near the ground's: the ground's stands.
+      if (joint_a > low + 0.02 * (high - low) && joint_a < high - 0.02 * (high - low)) a = joint_a;
     }
     at_ambient(a, white, sample, bounces, ground, wall);
     return a;

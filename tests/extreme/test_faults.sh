@@ -142,7 +142,7 @@ expect_refused "itembuf" "$bin/tools/umbra-itembuf" --views "$ref/views.jsonl" -
 expect_refused "render" "$bin/tools/umbra-render" --views "$ref/views.jsonl" --mesh "$ref/mesh.ply" --new "$ref/new.jsonl" \
   -o "$ro/new.png" --truth depth -q
 expect_refused "fit-light" "$bin/tools/umbra-fit-light" --views "$ref/views.jsonl" --view view2.png --mesh "$ref/mesh.ply" \
-  --sun "$ref/scene/sun.json" --block 12 --min-pixels 8 --gap 2 -o "$ro/light.json"
+  --sun "$ref/scene/sun.json" -o "$ro/light.json"
 chmod 755 "$ro"
 [ "$(checksums "$ref")" = "$inputs_before" ] || fail "an input of the read-only runs changed"
 echo "faults: a read-only folder refused by 4 tools with the path and the reason, nothing written; inputs untouched"

@@ -79,7 +79,7 @@ done
 # The fallbacks the user can name: a region of known reflectance (block-c's wall in src-ne) within 2%; the sunlit
 # ground's median, finite.
 "$bin/tools/umbra-fit-light" --views "$sc/sources.sun30.jsonl" $(printf -- '--view %s ' src-ne src-se src-sw src-nw src-top) \
-  --mesh "$sc/mesh.obj" --sun "$sc/sun30.sun.json" --pairs edge --block 12 --min-pixels 8 --gap 2 --sun-disc 0.53 --sky rays --bounces 4 \
+  --mesh "$sc/mesh.obj" --sun "$sc/sun30.sun.json" --sun-disc 0.53 --sky rays --bounces 4 \
   --sky-cache "$light/sky-cache" --white region:src-ne:148,108,168,128:0.7,0.68,0.64 -q -o "$scratch/region.json" || fail "the white level from a region"
 jq -e --argjson truth "$(truth_white sun30)" '[range(0; 3) as $c | (.white_fit.value[$c] / $truth[$c] - 1) | fabs] | max < 0.02' \
   "$scratch/region.json" > /dev/null || fail "the white level from a region: $(jq -c .white_fit.value "$scratch/region.json")"

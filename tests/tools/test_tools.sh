@@ -120,7 +120,7 @@ sun="-0.5 -0.7 0.6"
 "$bin/tools/umbra-shadowbuf" --views "$out/views.jsonl" --mesh "$out/mesh.ply" --toward-sun $sun --out-dir "$out/shadows" > "$out/shadows.jsonl"
 jq -e -s 'length == 4 and .[1].cast > 1000 and .[1].attached > 1000' "$out/shadows.jsonl" > /dev/null || fail "shadow buffers of the sample"
 "$bin/tools/umbra-fit-light" --views "$out/views.jsonl" --view view2.png --mesh "$out/mesh.ply" --toward-sun $sun \
-  --block 12 --min-pixels 8 --gap 2 -o "$out/light.json"
+  -o "$out/light.json"
 jq -e '.linearized_srgb and (.channels | length == 3) and all(.channels[]; ((.a - 0.4849) | fabs) < 0.015)' "$out/light.json" > /dev/null \
   || fail "light of the sample: $(jq -c '[.channels[].a]' "$out/light.json")"
 "$bin/tools/umbra-albedo" --views "$out/views.jsonl" --view view2.png --mesh "$out/mesh.ply" --toward-sun $sun \
