@@ -22,7 +22,7 @@ int gap_pixels(const std::string& text) {
   int value = 0;
   const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
   if (error != std::errc() || end != text.data() + text.size() || value < 0 || value > 32)
-    throw UsageError("--gap " + text + ": expected auto or a whole number of pixels in [0, 32]");
+    throw UsageError("--gap " + text + ": expected auto, measure or a whole number of pixels in [0, 32]");
   return value;
 }
 
@@ -56,18 +56,22 @@ int main(int argc, char** argv) {
   sunlit_opt->needs(shady_opt);
   shady_opt->needs(sunlit_opt);
   app.add_option("--saturation", options.saturation, "image values at or above this are left out");
-  app.add_option("--block", options.block, "one pair per face and image block of this size (textured surfaces); 0: per face")
-      ->check(cli::Range(0, 1024));
-  app.add_option("--min-pixels", options.min_pixels, "sunlit and shady pixels a pair needs, each")->check(cli::Range(1, 1000000));
-  std::string pairing = "edge";
+  auto* block_opt = app.add_option("--block", options.block, "one pair per face and image block of this size (textured\n"
+                                   "surfaces); 0: per face. Default: 12 for edge pairs, 0 for region pairs")
+                        ->check(cli::Range(0, 1024));
+  auto* min_pixels_opt = app.add_option("--min-pixels", options.min_pixels, "sunlit and shady pixels a pair needs, each.\n"
+                                        "Default: 8 for edge pairs, 50 for region pairs")->check(cli::Range(1, 1000000));
+  std::string pairing = "auto";
   app.add_option("--pairs", pairing, "region (a face's shady pixels against its sunlit pixels near them: one albedo per\n"
-                 "surface) or edge (each shady pixel against the sunlit one nearest across the shadow's edge: textured ground)")
-      ->check(cli::IsMember({"region", "edge"}));
+                 "surface), edge (each shady pixel against the sunlit one nearest across the shadow's edge: textured ground)\n"
+                 "or auto: edge where the light has sky or bounce terms (they light each pixel as it stands), region for\n"
+                 "the paper's model (one ambient term for the whole shade, which region pairs average over)")
+      ->check(cli::IsMember({"auto", "region", "edge"}));
   app.add_option("--band", options.band, "region: sunlit pixels this near the shade pair with it (0: 20); edge: the farthest\n"
                  "a shady pixel's sunlit partner may be (0: 2 x gap + 3)")->check(cli::Range(0, 500));
-  std::string gap = "2";
-  app.add_option("--gap", gap, "pixels left out either side of shadow edges, or auto: as wide as each image's own edges are\n"
-                 "(the light file's shadow_edges)");
+  std::string gap = "auto";
+  app.add_option("--gap", gap, "pixels left out either side of shadow edges; auto: 2 for edge pairs, 4 for region pairs;\n"
+                 "measure: as wide as each image's own edges are (the light file's shadow_edges)");
   light::SceneFitOptions scene_fit;
   auto& terms = scene_fit.terms;
   app.add_option("--sky", terms.sky, "the sky a point sees: none (the paper), up ((1 + n·up)/2) or rays (ray cast)")
@@ -91,8 +95,14 @@ int main(int argc, char** argv) {
   app.outputs({"-o"});
   return app.run(argc, argv, [&] {
     if (sunlit.size() != shady.size()) throw UsageError("give one --shady region for each --sunlit region");
-    options.pairing = pairing == "edge" ? light::Pairing::Edge : light::Pairing::Region;
-    options.boundary_gap = gap == "auto" ? light::kAutoGap : gap_pixels(gap);
+    const bool terms_light_pixels = terms.sky != "none" || terms.bounces > 0;
+    options.pairing = pairing == "edge" || (pairing == "auto" && terms_light_pixels) ? light::Pairing::Edge : light::Pairing::Region;
+    // Each pairing with the settings that win where it is the default (docs/light.md): edge pairs on the light
+    // reference's scenes, region pairs (the paper's) on Giza's photos.
+    const bool edge = options.pairing == light::Pairing::Edge;
+    options.boundary_gap = gap == "measure" ? light::kAutoGap : gap == "auto" ? (edge ? 2 : 4) : gap_pixels(gap);
+    if (!block_opt->count()) options.block = edge ? 12 : 0;
+    if (!min_pixels_opt->count()) options.min_pixels = edge ? 8 : 50;
     scene_fit.white = light::WhiteSource::parse(white);
     terms.white = scene_fit.white.given;
     if (scene_fit.white.kind != light::WhiteSource::Kind::Given && terms.bounces == 0)

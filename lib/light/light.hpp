@@ -93,8 +93,9 @@ enum class Pairing { Region, Edge };
 
 constexpr int kAutoGap = -1;
 
-// The defaults are the settings that win on the light reference's scenes (docs/light.md): edge pairs in blocks of
-// 12 px, 8 pixels a side, 2 px from shadow edges.
+// The defaults are the settings that win on the light reference's scenes with sky and bounce terms (docs/light.md):
+// edge pairs in blocks of 12 px, 8 pixels a side, 2 px from shadow edges. For the paper's model umbra-fit-light
+// takes region pairs 4 px from the edges (its one ambient term is the shade's average: Giza's check).
 struct FitOptions {
   Pairing pairing = Pairing::Edge;
   double horizontal_deg = 10;  // faces within this of horizontal count as horizontal

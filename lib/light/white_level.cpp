@@ -77,7 +77,7 @@ struct Profile {
         return total_cost(ground, wall, *joint);
       };
       const double low = 0.85 * a, high = std::min(1.15 * a, 0.999);
-      const double joint_a = golden_section_minimum(cost_of, low, high, 1e-4 * a, 40).x;
+      const double joint_a = golden_section_minimum(cost_of, low, high, 1e-3 * a, 40).x;
       // At the window's end the kinds do not agree on one a near the ground's: the ground's stands.
       if (joint_a > low + 0.02 * (high - low) && joint_a < high - 0.02 * (high - low)) a = joint_a;
     }

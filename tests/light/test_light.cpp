@@ -114,3 +114,44 @@ TEST_CASE("light files: round trip and clear errors", "[light]") {
                     Catch::Contains("l.json") && Catch::Contains("v"));
   CHECK_THROWS_WITH(light::LightModel::read("/nonexistent/light.json"), Catch::Contains("light.json"));
 }
+
+TEST_CASE("shadow edges: their width measured from the image, a blur of known reach gives its gap", "[light]") {
+  // One horizontal face, its left half in cast shadow; the image a step from 0.3 to 1.0 blurred over `blur`
+  // pixels each side of the edge, on a texture that changes along the edge only.
+  mesh::TriangleMesh mesh;
+  mesh.vertices = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+  mesh.faces = {{0, 1, 2}, {0, 2, 3}};
+  mesh.object_ids = {0, 0};
+  mesh.source_faces = {0, 1};
+  const int w = 60, h = 40, edge = 30;
+  auto measured = [&](int blur) {
+    shadow::ShadowBuffer buffer;
+    buffer.mask = Image<std::uint8_t>(w, h, 1, shadow::kLit);
+    buffer.ids = Image<std::uint32_t>(w, h, 1, 1);
+    buffer.delta_cos = Image<float>(w, h, 1, 0.8f);
+    Image<float> image(w, h, 1);
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        if (x < edge) buffer.mask.at(x, y) = shadow::kCast;
+        // Signed distance of the pixel's centre from the edge, the blurred step over [-blur, blur].
+        const double d = x + 0.5 - edge, t = blur == 0 ? (d > 0) : std::clamp(0.5 + d / (2.0 * blur), 0.0, 1.0);
+        image.at(x, y) = float((0.3 + 0.7 * t) * (1 + 0.2 * std::sin(y)));
+      }
+    return light::measure_edge_width(image, mesh, buffer, Eigen::Vector3d::UnitZ(), light::FitOptions{});
+  };
+  const auto sharp = measured(0), wide = measured(5);
+  CHECK(sharp.measured);
+  CHECK(sharp.lines == std::size_t(h));
+  CHECK(sharp.gap == 1);
+  CHECK(wide.measured);
+  CHECK(wide.gap >= 5);
+  CHECK(wide.gap <= 6);
+  // Too few edges to say: the fallback, not measured.
+  light::FitOptions options;
+  shadow::ShadowBuffer lit;
+  lit.mask = Image<std::uint8_t>(w, h, 1, shadow::kLit);
+  lit.ids = Image<std::uint32_t>(w, h, 1, 1);
+  const auto none = light::measure_edge_width(Image<float>(w, h, 1, 0.5f), mesh, lit, Eigen::Vector3d::UnitZ(), options);
+  CHECK_FALSE(none.measured);
+  CHECK(none.gap == 4);
+}
