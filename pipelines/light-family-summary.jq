@@ -2,16 +2,17 @@
 # relit pair (linear PSNR against the new sun's white level, and as 8-bit sRGB) per class and the worst
 # pseudo-albedo MAE; $table "where": which scene, view and suns each worst is. Classes of fewer than 200 pixels
 # are left out. Input: all summary lines (jq -s).
-def r2: . * 100 | round / 100;
-def r4: . * 10000 | round / 10000;
+def r2: if . == null then "-" else . * 100 | round / 100 end;
+def r4: if . == null then "-" else . * 10000 | round / 10000 end;
 def scored(class): map({line: ., score: class} | select(.score.pixels >= 200));
-def pair: "\(.scene) \(.view) \(.source_sun)" + (if .new_sun then " -> \(.new_sun)" else "" end);
+def pair: if . == null then "-" else "\(.scene) \(.view) \(.source_sun)" + (if .new_sun then " -> \(.new_sun)" else "" end) end;
 def lowest(class; key): scored(class) | min_by(.score[key]);
 def highest(class; key): scored(class) | max_by(.score[key]);
 map(select(.group == $g and .model == $m)) as $r
 | ($r | map(select(.kind == "relight"))) as $l
 | ($r | map(select(.kind == "albedo"))) as $a
-| if $table == "where" then
+| if ($r | length) == 0 then empty
+  elif $table == "where" then
     "| \($g) | \($m) | \($l | lowest(.sunlit; "psnr_db") | .line | pair) | \($l | lowest(.sunlit_was_shade; "psnr_db") | .line | pair) "
     + "| \($l | lowest(.shade; "psnr_db") | .line | pair) | \($a | highest(.sunlit; "mae") | .line | pair) "
     + "| \($a | highest(.shade; "mae") | .line | pair) |"

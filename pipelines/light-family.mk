@@ -12,8 +12,11 @@ include $(dir $(lastword $(MAKEFILE_LIST)))common.mk
 
 BIN ?= build
 OUT ?= family-out
+# Seeds are offsets into one stream of draws (samples/light_scene_family.cpp): seeds less than about 200 apart
+# share most of their draws (2 and 4 have the same suns and four of five wall colours), so the scenes reported on
+# are 1000 apart from each other and from those tuned on.
 TUNE ?= 1 2
-HELD_OUT ?= 3 4 5
+HELD_OUT ?= 1001 2001
 MODELS ?= paper bounces4
 WHITE ?= given
 SEEDS := $(TUNE) $(HELD_OUT)

@@ -1,6 +1,8 @@
 // The light reference's scene family (issue 33): one random city street per seed, drawn widely so that a light
 // model tuned on some scenes can be judged on others. Every draw comes from one counter-based generator, so a
-// seed is the same scene on every platform and library.
+// seed is the same scene on every platform and library. The seed is an offset into that generator's stream: a
+// scene takes about 130 draws, so seeds less than about 200 apart share draws (2 and 4 have the same suns); the
+// family's scenes are 1000 apart. Hashing the seed first would end that, at the price of new references.
 #include <algorithm>
 #include <cmath>
 

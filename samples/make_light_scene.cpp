@@ -142,12 +142,13 @@ int main(int argc, char** argv) {
                    "of flat and gable-roofed buildings 3-26 m high, albedos 0.05-0.8 with coloured, textured walls, a sky\n"
                    "from blue to grey, suns of 5-18, 22-42 and 48-70 degrees, new views from nadir to 10 degrees high).");
   app.example("umbra-make-light-scene demo-out/light-scene --renders tests/data/light-reference");
-  app.example("umbra-make-light-scene demo-out/family-3 --family 3 --renders tests/data/light-family/3");
+  app.example("umbra-make-light-scene demo-out/family-1001 --family 1001 --renders tests/data/light-family/1001");
   std::string out_dir, renders = "renders";
   std::uint64_t seed = 0;
   app.add_option("OUT_DIR", out_dir, "folder to write the scene into")->required();
   app.add_option("--renders", renders, "folder of the rendered images, as the views files name them (relative: to OUT_DIR)");
-  app.add_option("--family", seed, "a scene of the family, drawn from this seed (1 or more; 0: the classic scene)");
+  app.add_option("--family", seed, "a scene of the family, drawn from this seed (1 or more; 0: the classic scene). Seeds\n"
+                 "less than about 200 apart share draws: take them 1000 apart for scenes that owe each other nothing");
   return app.run(argc, argv, [&] {
     write_scene(seed == 0 ? samples::classic_light_scene() : samples::family_light_scene(seed), out_dir, renders);
   });

@@ -38,6 +38,10 @@ add_test(NAME light_reference
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/light/test_light_reference.sh ${CMAKE_BINARY_DIR}
                  ${CMAKE_BINARY_DIR}/test-scratch/light-reference ${CMAKE_SOURCE_DIR}
                  ${CMAKE_BINARY_DIR}/test-scratch/examples/root/demo-out/light)
+# The light model on a held-out scene of the family (tests/data/light-family/1001), with the tools' defaults.
+add_test(NAME light_family
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/light/test_light_family.sh ${CMAKE_BINARY_DIR}
+                 ${CMAKE_BINARY_DIR}/test-scratch/light-family ${CMAKE_SOURCE_DIR})
 add_test(NAME giza_pipeline
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_giza.sh ${CMAKE_BINARY_DIR} ${UMBRA_DATA_DIR}
                  ${CMAKE_BINARY_DIR}/test-scratch/giza ${CMAKE_SOURCE_DIR})

@@ -41,13 +41,13 @@ for class in sunlit sunlit_was_shade shade; do
   echo "bounces4: light only, $class >= $light_only dB"
   awk -v v="$light_only" 'BEGIN { exit !(v >= 40) }' || fail "the light model alone, $class: worst $light_only dB < 40"
 done
-# Every fit found the light within 4% of the reference's a = π·L / (E·sin(elevation) + π·L) per channel.
+# Every fit found the light within 1.5% of the reference's a = π·L / (E·sin(elevation) + π·L) per channel.
 for sun in sun60 sun30 sun8; do
   jq -e --slurpfile scene "$light/scene/scene.json" --arg s "$sun" '
     ($scene[0]) as $d | ($d.suns[] | select(.name == $s) | .elevation_deg * 3.141592653589793 / 180 | sin) as $h
     | [range(0; 3) as $c | (3.141592653589793 * $d.sky_radiance[$c]) / ($d.sun_irradiance * $h + 3.141592653589793 * $d.sky_radiance[$c])] as $truth
-    | [range(0; 3) as $c | (.channels[$c].a - $truth[$c]) / $truth[$c] | fabs] | max < 0.04' "$light/bounces4/$sun/light.json" > /dev/null \
-    || fail "the fit under $sun: a = $(jq -c '[.channels[].a]' "$light/bounces4/$sun/light.json"), more than 4% from the reference's"
+    | [range(0; 3) as $c | (.channels[$c].a - $truth[$c]) / $truth[$c] | fabs] | max < 0.015' "$light/bounces4/$sun/light.json" > /dev/null \
+    || fail "the fit under $sun: a = $(jq -c '[.channels[].a]' "$light/bounces4/$sun/light.json"), more than 1.5% from the reference's"
 done
 # Extreme cases through the tools, on the same scene: clear errors (exit 1 for bad input, 2 for a command line
 # that cannot be; the reason named, no output) or finite outputs.
@@ -58,7 +58,7 @@ expect_error() {  # WHAT EXIT PATTERN COMMAND...
   [ $rc -eq "$expected" ] && grep -q "$pattern" "$scratch/err.txt" || fail "$what: exit $rc, $(head -3 "$scratch/err.txt")"
 }
 # The white level withheld, as a real photo states none: umbra-fit-light finds it from the bounced light. Under
-# the 30-degree sun (its worst of the three suns, docs/light.md) within 7% per channel, every channel determined,
+# the 30-degree sun within 3% per channel (1.9% measured; the 8-degree sun's is 7.4%, docs/light.md), every channel determined,
 # and both new views relit from it under every sun within 1 dB of those relit with the level given.
 truth_white() { jq -c --arg s "$1" '.sun_irradiance as $e | (.suns[] | select(.name == $s) | .elevation_deg * 3.141592653589793 / 180 | sin) as $h
   | [.sky_radiance[] | ($e * $h + 3.141592653589793 * .) / 3.141592653589793]' "$light/scene/scene.json"; }
@@ -67,8 +67,8 @@ make -s -C "$src" -f pipelines/light-reference.mk BIN="$bin" OUT="$scratch/fit" 
   > "$scratch/fit.log" 2>&1 || { tail -20 "$scratch/fit.log"; fail "the light reference pipeline with the white level withheld"; }
 fitted=$scratch/fit/bounces4/sun30/light.json
 echo "white level under sun30: fitted $(jq -c '.white_fit.value' "$fitted"), true $(truth_white sun30)"
-jq -e --argjson truth "$(truth_white sun30)" '[range(0; 3) as $c | (.white_fit.value[$c] / $truth[$c] - 1) | fabs] | max < 0.07' "$fitted" > /dev/null \
-  || fail "the fitted white level $(jq -c .white_fit.value "$fitted") is more than 7% from $(truth_white sun30)"
+jq -e --argjson truth "$(truth_white sun30)" '[range(0; 3) as $c | (.white_fit.value[$c] / $truth[$c] - 1) | fabs] | max < 0.03' "$fitted" > /dev/null \
+  || fail "the fitted white level $(jq -c .white_fit.value "$fitted") is more than 3% from $(truth_white sun30)"
 jq -e '[.white_fit.channels[].determined] | all' "$fitted" > /dev/null || fail "the fitted white level is not determined in every channel"
 for class in sunlit sunlit_was_shade shade; do
   worst_of() { jq -s "map(.$class | select(.pixels >= 200) | .psnr_db) | min" "$1"; }
