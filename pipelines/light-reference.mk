@@ -71,9 +71,12 @@ reference:
 # real photo's must be (models with bounces; the others keep the scene's, their albedo is a reflectance only with it).
 WHITE ?= given
 white_arg = $(if $(and $(filter fit,$(WHITE)),$(findstring bounce,$(1))),fit,$(call white,$(2)))
-# The white level of a sun: a white horizontal surface in the open, (E·sin(elevation) + π·L) / π per channel.
-white = $$(jq -r --arg s $(1) '.sun_irradiance as $$e | (.suns[] | select(.name == $$s) | .elevation_deg) as $$h \
-  | [.sky_radiance[] | ($$e * ($$h * 3.141592653589793 / 180 | sin) + 3.141592653589793 * .) / 3.141592653589793] | map(tostring) | join(" ")' $(SCENE)/scene.json)
+# The white level of a sun: a white horizontal surface in the open, (E·sin(elevation) + π·L) / π per channel
+# (white_levels: jq's array of them, for sun $(1)); `white` the channels as words, `white_peak` the brightest.
+white_levels = $$(jq -r --arg s $(1) '.sun_irradiance as $$e | (.suns[] | select(.name == $$s) | .elevation_deg) as $$h \
+  | [.sky_radiance[] | ($$e * ($$h * 3.141592653589793 / 180 | sin) + 3.141592653589793 * .) / 3.141592653589793] | $(2)' $(SCENE)/scene.json)
+white = $(call white_levels,$(1),map(tostring) | join(" "))
+white_peak = $(call white_levels,$(1),max)
 
 # MODEL/SUN/light.json and the pseudo-albedo of the five sources, each scored against the albedo pass.
 $(OUT)/%/light.json $(OUT)/%/albedo.jsonl: $(SCENE)/scene.json
@@ -110,8 +113,7 @@ $(OUT)/%/relight.jsonl: $(OUT)/%/light.json
 	    t1=$$(date +%s.%N); \
 	    times=$$(jq -c --arg v $$v --argjson t "$$(awk -v a=$$t0 -v b=$$t1 'BEGIN{print b-a}')" '.[$$v] = $$t' <<< "$$times"); \
 	  done; \
-	  peak=$(if $(filter white,$(PEAK)),$$(jq -r --arg s $$new '.sun_irradiance as $$e | (.suns[] | select(.name == $$s) | .elevation_deg) as $$h \
-	    | [.sky_radiance[] | ($$e * ($$h * 3.141592653589793 / 180 | sin) + 3.141592653589793 * .) / 3.141592653589793] | max' $(SCENE)/scene.json),$(PEAK)); \
+	  peak=$(if $(filter white,$(PEAK)),$(call white_peak,$$new),$(PEAK)); \
 	  $(BIN)/tools/umbra-eval-light --views $(SCENE)/novel.jsonl --mesh $(SCENE)/mesh.obj --sun $(SCENE)/$$new.sun.json \
 	    --source-sun $(SCENE)/$$sun.sun.json --peak $$peak \
 	    $(foreach v,$(NOVEL),--view $(v) --image $(OUT)/$*/$(v).$$new.exr --mask $(OUT)/$*/$(v).$$new.mask.png \

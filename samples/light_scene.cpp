@@ -66,12 +66,6 @@ void add_gable_building(mesh::TriangleMesh& m, const LightBuilding& b, std::uint
   }
 }
 
-bool near_building(const LightScene& scene, double x, double y, double margin) {
-  for (const auto& b : scene.buildings)
-    if (x > b.lo.x() - margin && x < b.hi.x() + margin && y > b.lo.y() - margin && y < b.hi.y() + margin) return true;
-  return false;
-}
-
 // The classic ground: paving around the buildings, asphalt with dashed lines and a zebra crossing elsewhere, a
 // lawn; uniform asphalt toward the texture's border, so that the renderer's stretching of the border stays uniform.
 Vector3d classic_ground_albedo(const LightScene& scene, double x, double y) {
@@ -95,6 +89,12 @@ Vector3d classic_ground_albedo(const LightScene& scene, double x, double y) {
 }
 
 }  // namespace
+
+bool near_building(const LightScene& scene, double x, double y, double margin) {
+  for (const auto& b : scene.buildings)
+    if (x > b.lo.x() - margin && x < b.hi.x() + margin && y > b.lo.y() - margin && y < b.hi.y() + margin) return true;
+  return false;
+}
 
 mesh::TriangleMesh build_light_mesh(const LightScene& scene) {
   mesh::TriangleMesh m;

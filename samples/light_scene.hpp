@@ -73,6 +73,8 @@ mesh::TriangleMesh build_light_mesh(const LightScene& scene);
 // The ground's albedo (linear RGB) at (x, y).
 Eigen::Vector3d ground_albedo(const LightScene& scene, double x, double y);
 Eigen::Vector3d family_ground_albedo(const LightScene& scene, double x, double y);
+// Whether (x, y) lies within `margin` of a building's footprint.
+bool near_building(const LightScene& scene, double x, double y, double margin);
 // A reproducible value in [0, 1) per integer cell and seed, and smooth noise of cells `size` metres wide.
 double cell_random(long i, long j, std::uint64_t seed);
 double value_noise(double x, double y, double size, std::uint64_t seed);

@@ -117,12 +117,6 @@ void draw_cameras(Draw& draw, LightScene& s) {
   s.cameras.push_back({"new-mid", "novel", draw.uniform(25, 65), draw.uniform(0, 360), draw.uniform(40, 50)});
 }
 
-bool near_any(const LightScene& scene, double x, double y, double margin) {
-  for (const auto& b : scene.buildings)
-    if (x > b.lo.x() - margin && x < b.hi.x() + margin && y > b.lo.y() - margin && y < b.hi.y() + margin) return true;
-  return false;
-}
-
 }  // namespace
 
 LightScene family_light_scene(std::uint64_t seed) {
@@ -147,7 +141,7 @@ Vector3d family_ground_albedo(const LightScene& scene, double x, double y) {
   const double grain = value_noise(x, y, 0.3, scene.seed * 31 + 11) - 0.5;
   if (x > g.patch_box[0] && x < g.patch_box[2] && y > g.patch_box[1] && y < g.patch_box[3])
     return g.patch * (0.8 + 0.4 * value_noise(x, y, 0.8, scene.seed * 31 + 5));
-  if (near_any(scene, x, y, 2.5) && std::abs(y) > g.street_half_width) {
+  if (near_building(scene, x, y, 2.5) && std::abs(y) > g.street_half_width) {
     const long i = long(std::floor(x / 0.5)), j = long(std::floor(y / 0.5));
     const double fx = x / 0.5 - double(i), fy = y / 0.5 - double(j);
     if (fx < 0.06 || fy < 0.06) return g.paving * 0.6;  // grout

@@ -73,6 +73,32 @@ light::SamplePair pair_of(const TrueLight& t, double depth_shade, double depth_s
   return p;
 }
 
+// A wall of one material in sun and in shade under the true light, with bounce orders made at the reference level.
+light::WallPair wall_of(const TrueLight& t, double albedo, std::mt19937_64& engine) {
+  std::normal_distribution<double> noise(0, 0.02);
+  std::uniform_real_distribution<double> unit(0, 1);
+  light::WallPair wall;
+  for (int side = 0; side < 2; ++side)
+    for (int k = 0; k < 40; ++k) {
+      light::WallPixel px;
+      px.visibility = 0.5f;
+      px.cos = side == 0 ? 0.5f : 0.0f;
+      const double depth = 0.5 + 0.5 * unit(engine);
+      for (const double o : {1.0, 0.3, 0.08}) {
+        px.sky_orders.push_back(float(0.3 * depth * o));
+        px.sun_orders.push_back(float(0.5 * depth * o));
+      }
+      double light = t.a * px.visibility + t.b() * px.cos, q = 1;
+      for (std::size_t i = 0; i < 3; ++i) {
+        q *= t.reference / t.white;
+        light += q * (t.a * px.sky_orders[i] + t.b() * px.sun_orders[i]);
+      }
+      px.value = {float(albedo * light * std::exp(noise(engine)))};
+      (side == 0 ? wall.sun : wall.shade).push_back(px);
+    }
+  return wall;
+}
+
 }  // namespace
 
 TEST_CASE("bounced light: each bounce's share sums to the field and scales with the reflectance's power", "[light]") {
@@ -134,29 +160,7 @@ TEST_CASE("white level: pairs from a known light give its level back; pairs blin
     std::vector<light::SamplePair> few(pairs.begin(), pairs.begin() + 12);
     for (auto& p : few) p = pair_of(t, 0.05 * unit(engine), 0, 0.3, noise(engine));
     std::vector<light::WallPair> walls;
-    for (int w = 0; w < 6; ++w) {
-      light::WallPair wall;
-      const double albedo = 0.3 + 0.1 * w;
-      for (int side = 0; side < 2; ++side)
-        for (int k = 0; k < 40; ++k) {
-          light::WallPixel px;
-          px.visibility = 0.5f;
-          px.cos = side == 0 ? 0.5f : 0.0f;
-          const double depth = 0.5 + 0.5 * unit(engine);
-          for (const double o : {1.0, 0.3, 0.08}) {
-            px.sky_orders.push_back(float(0.3 * depth * o));
-            px.sun_orders.push_back(float(0.5 * depth * o));
-          }
-          double light = t.a * px.visibility + t.b() * px.cos, q = 1;
-          for (std::size_t i = 0; i < 3; ++i) {
-            q *= t.reference / t.white;
-            light += q * (t.a * px.sky_orders[i] + t.b() * px.sun_orders[i]);
-          }
-          px.value = {float(albedo * light * std::exp(noise(engine)))};
-          (side == 0 ? wall.sun : wall.shade).push_back(px);
-        }
-      walls.push_back(wall);
-    }
+    for (int w = 0; w < 6; ++w) walls.push_back(wall_of(t, 0.3 + 0.1 * w, engine));
     const auto without = light::fit_white_level(few, {}, 0, t.cos_theta1, t.reference, 0.3, 10, options);
     const auto with = light::fit_white_level(few, walls, 0, t.cos_theta1, t.reference, 0.3, 10, options);
     CHECK(with.white == Approx(t.white).epsilon(0.03));
@@ -168,32 +172,6 @@ TEST_CASE("white level: pairs from a known light give its level back; pairs blin
   std::vector<light::SamplePair> bare(3);
   for (auto& p : bare) p.sun = {0.5}, p.shade = {0.2};
   CHECK_THROWS_WITH(light::fit_white_level(bare, {}, 0, t.cos_theta1, t.reference, 0.3, 10, options), Catch::Contains("orders"));
-}
-
-// A wall of one material in sun and in shade under the true light, with bounce orders made at the reference level.
-static light::WallPair wall_of(const TrueLight& t, double albedo, std::mt19937_64& engine) {
-  std::normal_distribution<double> noise(0, 0.02);
-  std::uniform_real_distribution<double> unit(0, 1);
-  light::WallPair wall;
-  for (int side = 0; side < 2; ++side)
-    for (int k = 0; k < 40; ++k) {
-      light::WallPixel px;
-      px.visibility = 0.5f;
-      px.cos = side == 0 ? 0.5f : 0.0f;
-      const double depth = 0.5 + 0.5 * unit(engine);
-      for (const double o : {1.0, 0.3, 0.08}) {
-        px.sky_orders.push_back(float(0.3 * depth * o));
-        px.sun_orders.push_back(float(0.5 * depth * o));
-      }
-      double light = t.a * px.visibility + t.b() * px.cos, q = 1;
-      for (std::size_t i = 0; i < 3; ++i) {
-        q *= t.reference / t.white;
-        light += q * (t.a * px.sky_orders[i] + t.b() * px.sun_orders[i]);
-      }
-      px.value = {float(albedo * light * std::exp(noise(engine)))};
-      (side == 0 ? wall.sun : wall.shade).push_back(px);
-    }
-  return wall;
 }
 
 TEST_CASE("ambient term from ground and walls: the walls hold a where the ground's densest half leans", "[light]") {
@@ -225,7 +203,7 @@ TEST_CASE("light from walls: a known a from sunlit and shaded walls; too few or 
   std::mt19937_64 engine(3);
   std::normal_distribution<double> noise(0, 0.02);
   std::uniform_real_distribution<double> unit(0, 1);
-  auto wall_of = [&](double albedo, double shade_factor) {
+  auto wall_with = [&](double albedo, double shade_factor) {
     light::WallPair wall;
     for (int side = 0; side < 2; ++side)
       for (int k = 0; k < 60; ++k) {
@@ -239,7 +217,7 @@ TEST_CASE("light from walls: a known a from sunlit and shaded walls; too few or 
     return wall;
   };
   std::vector<light::WallPair> walls;
-  for (int w = 0; w < 5; ++w) walls.push_back(wall_of(0.2 + 0.15 * w, 1.0));
+  for (int w = 0; w < 5; ++w) walls.push_back(wall_with(0.2 + 0.15 * w, 1.0));
   const auto model = light::fit_light_from_walls(walls, cos_theta1);
   CHECK(model.channels[0].a == Approx(a).epsilon(0.01));
   CHECK(model.channels[0].b == Approx(b).epsilon(0.01));
@@ -247,7 +225,7 @@ TEST_CASE("light from walls: a known a from sunlit and shaded walls; too few or 
   CHECK_FALSE(model.notes.empty());
   CHECK_THROWS_WITH(light::fit_light_from_walls({walls[0], walls[1]}, cos_theta1), Catch::Contains("3 needed"));
   // Walls whose shade says three different things: no one light explains them.
-  const std::vector<light::WallPair> disagreeing = {wall_of(0.3, 0.4), wall_of(0.3, 1.0), wall_of(0.3, 2.5)};
+  const std::vector<light::WallPair> disagreeing = {wall_with(0.3, 0.4), wall_with(0.3, 1.0), wall_with(0.3, 2.5)};
   CHECK_THROWS_WITH(light::fit_light_from_walls(disagreeing, cos_theta1), Catch::Contains("do not agree"));
   CHECK_THROWS_WITH(light::fit_light_from_walls(walls, 0.01), Catch::Contains("grazing"));
 }
