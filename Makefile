@@ -62,11 +62,10 @@ sanitize: sanitize-build
 	cd $(SANITIZE_BUILD) && UBSAN_OPTIONS=$(UBSAN_OPTIONS) ctest --output-on-failure -j $(JOBS) -L unit
 	$(MAKE) tsan JOBS=$(JOBS)
 
-# The pre-stop share of it (CI has no time left for it since session 13; run before every stop): all but the unit tests that take over 40 s each under the sanitizers (Ceres and Eigen loops,
-# 25 to 50 times slower there: 1,200 of the suite's 1,390 CPU seconds).
-SANITIZE_SLOW := terraces under a low sun|a pyramid under a low sun|RPC view renders back|mesh bundle adjustment|pushbroom fitted to a known one|register_views finds|sun from shading|adaptive supersampling matches|a roll jitter shows|along-track pushbroom pair: rows are
+# CI's share: all but the unit tests tagged [slow] in their files, which take over 40 s each under the sanitizers
+# (Ceres and Eigen loops, 25 to 50 times slower there: 1,200 of the suite's 1,390 CPU seconds).
 sanitize-quick: sanitize-build
-	cd $(SANITIZE_BUILD) && UBSAN_OPTIONS=$(UBSAN_OPTIONS) ctest --output-on-failure -j $(JOBS) -L unit -E '$(SANITIZE_SLOW)'
+	cd $(SANITIZE_BUILD) && UBSAN_OPTIONS=$(UBSAN_OPTIONS) ctest --output-on-failure -j $(JOBS) -L unit -LE slow
 
 # ThreadSanitizer (build-tsan, clang; tests/tsan/README.md): the libraries, tools and unit tests instrumented for
 # data races, umbra's TBB calls over a shim TSan can follow. Runs the unit tests but the slowest (as
@@ -85,10 +84,10 @@ tsan-quick-build: deps
 	  -DUMBRA_PRECOMPILED_HEADERS=ON -DUMBRA_DATA_DIR=$(CURDIR)/$(TSAN_BUILD)/no-real-data
 	cmake --build $(TSAN_BUILD) -j $(JOBS) --target $(TSAN_QUICK_TARGETS)
 tsan-quick: tsan-quick-build tsan-run
-# A forked child of a threaded process is not supported by TSan: the signal test (it forks) is left to the others.
+# A forked child of a threaded process is not supported by TSan: the test tagged [fork] (a signal mid-write) is left out.
 tsan: tsan-build tsan-run
 tsan-run:
-	cd $(TSAN_BUILD) && $(TSAN_RUN) ctest --output-on-failure -j $(JOBS) -L unit -E '$(SANITIZE_SLOW)|a signal in the middle of a write'
+	cd $(TSAN_BUILD) && $(TSAN_RUN) ctest --output-on-failure -j $(JOBS) -L unit -LE 'slow|fork'
 	cd $(TSAN_BUILD) && $(TSAN_RUN) ctest --output-on-failure -R '^output_safety$$'
 
 # libFuzzer over every parser (tests/fuzz) in the same build, FUZZ_SECONDS each; FUZZ_MODE=fixed runs a fixed

@@ -25,8 +25,8 @@ add_test(NAME tools_end_to_end
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_tools.sh ${CMAKE_BINARY_DIR} ${CMAKE_BINARY_DIR}/test-scratch/tools)
 umbra_test(test_model_alignment SOURCES register/test_model_alignment.cpp DEPS umbra_register)
 umbra_test(test_mesh_bundle SOURCES register/test_mesh_bundle.cpp DEPS umbra_register)
-# The benchmark must keep running (its numbers are not checked here: timings belong to `make bench`).
-add_test(NAME benchmark_runs COMMAND umbra-bench --reference-k 2 --repeat 1)
+# The benchmarks must keep running: tool_examples runs their --help examples (umbra-bench --reference-k 2
+# --repeat 1 among them; the numbers are not checked there: timings belong to `make bench`).
 umbra_test(test_ortho SOURCES ortho/test_ortho.cpp DEPS umbra_ortho)
 umbra_test(test_dsm SOURCES dsm/test_grid_mesh.cpp dsm/test_simplify.cpp dsm/test_import_dsm.cpp DEPS umbra_dsm umbra_ortho)
 umbra_test(test_sun SOURCES sun/test_sun.cpp sun/test_acquisition_time.cpp DEPS umbra_sun umbra_geo)
@@ -126,7 +126,19 @@ if(UMBRA_PRECOMPILED_HEADERS)
   target_precompile_headers(umbra_tests PRIVATE <catch2/catch.hpp> <Eigen/Core> <Eigen/Geometry> <nlohmann/json.hpp>)
   set_source_files_properties(test_main.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)  # it defines Catch's main
 endif()
-catch_discover_tests(umbra_tests PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:" LABELS unit)
+# One CTest test per file of tests (unit:FILE), not per test case: each process start loads Debian's OpenImageIO
+# and the 250 libraries it needs (0.25 s; 0.4 s under a sanitizer), which was a third of the unit tests' time.
+# Catch2 names the failing cases in the output. A file whose cases are all left out fails (--warn NoTests). The
+# cases tagged [slow] (over 40 s each under the sanitizers) and [fork] (ThreadSanitizer cannot follow a fork)
+# stay one test each, labelled unit-slow and unit-fork so the sanitizer runs can leave them out (-LE). No
+# skip expression on the files: a file with one case needing the real data still runs all its others.
+foreach(source ${test_sources})
+  get_filename_component(stem ${source} NAME_WE)
+  add_test(NAME unit:${stem} COMMAND umbra_tests --filenames-as-tags --warn NoTests "[#${stem}]~[slow]~[fork]")
+  set_tests_properties(unit:${stem} PROPERTIES LABELS unit)
+endforeach()
+catch_discover_tests(umbra_tests TEST_SPEC "[slow]" PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:" LABELS unit-slow)
+catch_discover_tests(umbra_tests TEST_SPEC "[fork]" PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:" LABELS unit-fork)
 
 # Without a previous run's timings (a clean CI checkout) ctest starts tests in the order they are declared: the
 # real-data pipelines (5-6 min each) would start last and run alone. Their cost puts them first.

@@ -30,7 +30,7 @@ sensor::PlatformSensor known_sensor(const geo::Frame& frame) {
 }  // namespace
 
 TEST_CASE("a physical pushbroom fitted to a known one: sub-millipixel with its orbit, well under a pixel without",
-          "[calibration]") {
+          "[calibration][slow]") {
   const auto frame = geo::Frame::enu({29.97917, 31.13417, 60});
   const auto target = known_sensor(frame);
   calibration::PushbroomFitOptions options;

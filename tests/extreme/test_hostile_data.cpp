@@ -126,7 +126,7 @@ TEST_CASE("output claims: the same file reached by two spellings is one name", "
   CHECK_NOTHROW(names.claim("out/a/c.png", "view 'a/c.png'"));
 }
 
-TEST_CASE("a signal in the middle of a write removes the temporary and ends the process as the signal says", "[extreme]") {
+TEST_CASE("a signal in the middle of a write removes the temporary and ends the process as the signal says", "[extreme][fork]") {
   const auto dir = scratch_dir("hostile_signal");
   const fs::path target = dir / "half.txt";
   const pid_t child = ::fork();

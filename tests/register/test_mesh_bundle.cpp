@@ -63,7 +63,7 @@ io::ColmapModel miscalibrated_model(const raycast::Scene& scene, double noise_px
 }  // namespace
 
 TEST_CASE("mesh bundle adjustment recovers the calibration under which the mesh projects onto the keypoints",
-          "[register]") {
+          "[register][slow]") {
   const auto mesh = umbra::testing::town();
   const raycast::Scene scene(mesh);
   for (const double noise : {0.0, 0.3}) {
@@ -99,7 +99,7 @@ TEST_CASE("mesh bundle adjustment recovers the calibration under which the mesh 
   }
 }
 
-TEST_CASE("mesh bundle adjustment refines only the intrinsics it is given", "[register]") {
+TEST_CASE("mesh bundle adjustment refines only the intrinsics it is given", "[register][slow]") {
   const auto mesh = umbra::testing::town();
   const raycast::Scene scene(mesh);
   auto model = miscalibrated_model(scene, 0);
@@ -133,7 +133,7 @@ TEST_CASE("mesh bundle adjustment refines only the intrinsics it is given", "[re
   }
 }
 
-TEST_CASE("mesh bundle adjustment refuses what the mesh cannot determine", "[register]") {
+TEST_CASE("mesh bundle adjustment refuses what the mesh cannot determine", "[register][slow]") {
   const auto town_mesh = umbra::testing::town();
   const raycast::Scene town_scene(town_mesh);
   SECTION("a single plane leaves a slide along it free") {

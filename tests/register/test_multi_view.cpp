@@ -10,7 +10,7 @@ using namespace umbra;
 using testing::pinhole_view;
 using testing::shaded_photo;
 
-TEST_CASE("register_views finds the translation that moved the model", "[register]") {
+TEST_CASE("register_views finds the translation that moved the model", "[register][slow]") {
   const mesh::TriangleMesh model = testing::town();
   const Eigen::Vector3d truth(0.12, -0.08, 0.1);
   mesh::TriangleMesh moved = model;

@@ -91,7 +91,7 @@ Image<float> sunlit_photo(const mesh::TriangleMesh& mesh, const io::View& view, 
 
 }  // namespace
 
-TEST_CASE("terraces under a low sun: shading edges register a DSM whose breaks are rounded", "[register]") {
+TEST_CASE("terraces under a low sun: shading edges register a DSM whose breaks are rounded", "[register][slow]") {
   const mesh::TriangleMesh surface = terraces();  // what the images show
   // From the north, 36 degrees up, just below the risers' 38.7: those facing away are in their own shadow, which
   // reaches a little past their foot.
@@ -177,7 +177,7 @@ TEST_CASE("a stereo DSM (breaks smoothed, noisy, holed) registers by its shading
 }
 
 TEST_CASE("a pyramid under a low sun: a barely distinct peak leaves the absolute shift poorly determined, and the "
-          "report says so", "[register]") {
+          "report says so", "[register][slow]") {
   mesh::PyramidShape shape;
   shape.side = 12;
   shape.height = 7;

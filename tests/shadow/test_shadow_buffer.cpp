@@ -191,7 +191,7 @@ TEST_CASE("triangulation of a corner seen in several views", "[shadow][sensor]")
                     Catch::Contains("parallel"));
 }
 
-TEST_CASE("sun from shading: images lit by a known sun give it back", "[shadow]") {
+TEST_CASE("sun from shading: images lit by a known sun give it back", "[shadow][slow]") {
   const auto mesh = cube_on_ground(Vector3d::Zero());
   const raycast::Scene scene(mesh);
   const Vector3d toward_sun = Vector3d(0.4, -0.7, 0.6).normalized();

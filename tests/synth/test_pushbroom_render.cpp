@@ -42,7 +42,7 @@ synth::Source nadir_photo(const raycast::Scene& scene) {
 }  // namespace
 
 TEST_CASE("a roll jitter shows in the rendered image as the cross-track shift the displacement truth predicts",
-          "[synth][sensor]") {
+          "[synth][sensor][slow]") {
   const auto mesh = plane(20);
   const raycast::Scene scene(mesh);
   std::vector<synth::Source> sources;

@@ -132,7 +132,7 @@ double coarse_texture(const Vector3d& x) {
 
 }  // namespace
 
-TEST_CASE("render: an RPC view renders back to the known texture from another RPC view", "[synth][rpc]") {
+TEST_CASE("render: an RPC view renders back to the known texture from another RPC view", "[synth][rpc][slow]") {
   const auto mesh = block_on_ground();
   const raycast::Scene scene(mesh);
   std::vector<synth::Source> sources;
@@ -255,7 +255,7 @@ TEST_CASE("render: relighting pseudo-albedo sources follows the light model, cas
   CHECK(r.shadow_mask.at(int(q->x()), int(q->y())) == shadow::kLit);
 }
 
-TEST_CASE("render: adaptive supersampling matches a 16x16 reference with far fewer samples", "[synth]") {
+TEST_CASE("render: adaptive supersampling matches a 16x16 reference with far fewer samples", "[synth][slow]") {
   const auto mesh = box_on_ground();
   const raycast::Scene scene(mesh);
   // Sharp contrast at the box's silhouette and edges: the aliasing that supersampling is for.

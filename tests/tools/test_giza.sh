@@ -121,9 +121,11 @@ for x, y in [(100, 100), (400, 400), (700, 650)]:
 PY
 
 # The evaluation loop (pipelines/giza-stereo.mk) at 300 x 300 pixels of 2.5 m: OpenCV's SGBM on a rectified frame
-# pair and on along-track pushbroom pairs without and with jitter, scored against the model; then the study.
+# pair and on along-track pushbroom pairs without and with jitter, scored against the model; then the study, on
+# 9 of its 20 points (the pipeline's rules are the same for any list; a point costs 6 tool runs).
 S=$out/stereo
 make -s -C "$source_dir" -f pipelines/giza-stereo.mk BIN="$bin" GIZA="$out" OUT="$S" SIZE=300 GSD=2.5 CELL=2.5 -j2 \
+  BASE_TO_HEIGHT="0.2 0.5" SUN_ELEVATION="40 10" NOISE="0 20 80" JITTER_URAD="0 40" \
   all study >> "$out.log" 2>&1 || { tail -40 "$out.log"; fail "stereo pipeline"; }
 jq -e '.["disparity-score"].visible.mean_error_px < 0.2 and .["disparity-score"].visible.density > 0.8
        and .["dsm-score"].all.mae_m < 1 and .["dsm-score"].all.completeness["2m"] > 0.8' "$S/frame/summary.json" > /dev/null \
@@ -142,8 +144,8 @@ if [ $rc -eq 0 ]; then  # and the check sees a missing image
     && fail "a page with a missing image passed"
   grep -q "image not found: report/3.png" "$out.page.log" || fail "the missing image is not named: $(cat "$out.page.log")"
 fi
-# The study: 20 points, and the errors grow with the noise.
-[ "$(tail -n +2 "$S/study.tsv" | wc -l)" -eq 20 ] || fail "study table: $(cat "$S/study.tsv")"
+# The study: a row per point, and the errors grow with the noise.
+[ "$(tail -n +2 "$S/study.tsv" | wc -l)" -eq 9 ] || fail "study table: $(cat "$S/study.tsv")"
 awk -F'\t' '$1 == "noise" { if (NR > 1 && $6 + 0 < last) bad = 1; last = $6 } END { exit bad }' "$S/study.tsv" \
   || fail "the DSM error should grow with the noise: $(grep noise "$S/study.tsv")"
 [ -s "$S/study.png" ] || fail "no study plot"

@@ -87,7 +87,7 @@ TEST_CASE("the truth's disparity triangulates onto the model, its DSM is the mod
 }
 
 TEST_CASE("an along-track pushbroom pair: rows are its epipolar lines, jitter the algorithm is not told of moves "
-          "the points, and is undone when it is", "[triangulate][sensor]") {
+          "the points, and is undone when it is", "[triangulate][sensor][slow]") {
   const auto mesh = plane_and_box();
   const raycast::Scene scene(mesh);
   const auto jitter = nlohmann::json::parse(R"({"seed": 3, "roll": {"sinusoids": [{"amplitude_urad": 300, "frequency_hz": 2}]},
