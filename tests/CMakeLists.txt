@@ -56,7 +56,7 @@ add_test(NAME sceaux_registration
 set_tests_properties(sceaux_registration PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:")
 umbra_test(test_render SOURCES synth/test_render.cpp synth/test_source_image.cpp DEPS umbra_synth)
 umbra_test(test_compare SOURCES synth/test_compare.cpp DEPS umbra_synth)
-umbra_test(test_selection SOURCES synth/test_selection.cpp DEPS umbra_synth)
+umbra_test(test_selection SOURCES synth/test_selection.cpp synth/test_texture_filter.cpp DEPS umbra_synth)
 umbra_test(test_edges SOURCES register/test_edges.cpp DEPS umbra_register)
 umbra_test(test_multi_view SOURCES register/test_multi_view.cpp register/test_shading_edges.cpp DEPS umbra_register umbra_dsm umbra_shadow)
 umbra_test(test_view_score SOURCES register/test_view_score.cpp DEPS umbra_register)

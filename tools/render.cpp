@@ -36,7 +36,7 @@ int main(int argc, char** argv) {
               "      --out-dir demo-out/movie");
   cli::SceneOptions scene;
   synth::RenderJob job;
-  std::string new_path, new_view, like, albedo_dir, light_path, truth, visibility = "depth";
+  std::string new_path, new_view, like, albedo_dir, light_path, truth, visibility = "depth", texture_filter = "footprint";
   std::vector<double> ab;
   bool leave_one_out = false, sky_view = false;
   scene.add_views(app, true, "views file of the real images");
@@ -97,7 +97,7 @@ int main(int argc, char** argv) {
                  "(checked), cast and stored when not");
   app.add_option("--source-supersampling", job.source_buffers.supersampling, "k x k samples per pixel of the real images' item buffers")->check(cli::Range(1, 16));
   app.add_flag("--source-adaptive", job.source_buffers.adaptive, "the real images' item buffers: k x k only where faces meet");
-  cli::add_selection_options(app, job.render.selection, visibility);
+  cli::add_selection_options(app, job.render.selection, visibility, texture_filter);
   app.add_option("--normalise", job.normalisation, "histogram normalisation of the sources: none, gain, affine")
       ->check(cli::IsMember({"none", "gain", "affine"}));
   cli::add_sky_cache(app, job.sky_cache, "relight")->needs(light);
@@ -145,6 +145,7 @@ int main(int argc, char** argv) {
     if (depth_kind == "z" && !job.render.layers.depth) throw UsageError("--depth z is the depth layer's kind: ask for it with --truth depth");
     if (!job.compare_with.empty() || leave_one_out) job.render.layers.mask = job.render.layers.object = true;
     job.render.selection.visibility = visibility == "face" ? synth::Visibility::Face : synth::Visibility::FaceOrDepth;
+    job.render.selection.filter = synth::parse_texture_filter(texture_filter);
     if (albedo_dir.empty() != light_path.empty()) throw UsageError("relighting needs both --albedo-dir and --light");
     if (!light_path.empty()) {
       synth::Relight r;

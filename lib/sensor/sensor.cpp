@@ -14,6 +14,43 @@ std::optional<SightLine> Sensor::sight(const Eigen::Vector3d& x_world, const Eig
   return SightLine{-r->direction, (x_world - r->origin).dot(r->direction)};
 }
 
+Eigen::Matrix2d Sensor::footprint_on_plane(const Eigen::Vector2d& pixel, const Eigen::Vector3d& x, const Eigen::Vector3d&,
+                                           const Eigen::Vector3d& u, const Eigen::Vector3d& v, double range) const {
+  const Eigen::Matrix2d j = projection_on_plane(*this, x, pixel, u, v, range);
+  if (!j.allFinite() || !(std::abs(j.determinant()) > 1e-12 * j.squaredNorm())) return Eigen::Matrix2d::Constant(NAN);
+  return j.inverse();
+}
+
+Eigen::Matrix2d Sensor::footprint_from_rays(const Eigen::Vector2d& pixel, const Eigen::Vector3d& x,
+                                            const Eigen::Vector3d& normal, const Eigen::Vector3d& u,
+                                            const Eigen::Vector3d& v) const {
+  constexpr double step = 0.25;  // pixels: the footprint is smooth over a pixel
+  Eigen::Matrix2d f = Eigen::Matrix2d::Constant(NAN);
+  for (int k = 0; k < 2; ++k) {
+    const auto beside = ray(pixel + step * Eigen::Vector2d::Unit(k));
+    if (!beside) return Eigen::Matrix2d::Constant(NAN);
+    const double along = beside->direction.dot(normal);
+    if (!(std::abs(along) > 1e-12)) return Eigen::Matrix2d::Constant(NAN);
+    const Eigen::Vector3d moved = beside->origin + ((x - beside->origin).dot(normal) / along) * beside->direction - x;
+    f(0, k) = moved.dot(u) / step;
+    f(1, k) = moved.dot(v) / step;
+  }
+  return f;
+}
+
+Eigen::Matrix2d projection_on_plane(const Sensor& sensor, const Eigen::Vector3d& x, const Eigen::Vector2d& pixel,
+                                    const Eigen::Vector3d& u, const Eigen::Vector3d& v, double range) {
+  // A step of 1e-3 of the range: small against the scene, large against float noise.
+  const double step = 1e-3 * std::max(std::abs(range), 1e-9);
+  Eigen::Matrix2d j = Eigen::Matrix2d::Constant(NAN);
+  const auto along_u = sensor.project_near(x + step * u, pixel);
+  const auto along_v = sensor.project_near(x + step * v, pixel);
+  if (!along_u || !along_v) return j;
+  j.col(0) = (*along_u - pixel) / step;
+  j.col(1) = (*along_v - pixel) / step;
+  return j;
+}
+
 std::optional<FrontView> Sensor::front_view(const Eigen::Vector3d& x_world, const Eigen::Vector3d& normal) const {
   const auto p = project(x_world);
   if (!p) return std::nullopt;

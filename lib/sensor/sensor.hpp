@@ -59,7 +59,25 @@ class Sensor {
   // front_view() of the n points marked in `wanted` into out (nothing for the others): one call per ray packet.
   virtual void front_views(const Eigen::Vector3d* x_world, const Eigen::Vector3d* normal, const bool* wanted, int n,
                            std::optional<FrontView>* out) const;
+  // Where the pixel at `pixel` (which sees x, `range` away) lies on the plane through x with unit normal
+  // `normal`: per pixel step in x and in y (the columns), the move along the plane's axes u and v (the rows);
+  // NaN where there is none. By default the inverse of the projection's Jacobian on the plane (a lens's or an RPC's projection is
+  // direct, their rays are searches); a pushbroom, whose projection is the search, takes the rays beside the
+  // pixel instead (footprint_from_rays).
+  virtual Eigen::Matrix2d footprint_on_plane(const Eigen::Vector2d& pixel, const Eigen::Vector3d& x,
+                                             const Eigen::Vector3d& normal, const Eigen::Vector3d& u,
+                                             const Eigen::Vector3d& v, double range) const;
+
+ protected:
+  Eigen::Matrix2d footprint_from_rays(const Eigen::Vector2d& pixel, const Eigen::Vector3d& x,
+                                      const Eigen::Vector3d& normal, const Eigen::Vector3d& u,
+                                      const Eigen::Vector3d& v) const;
 };
+
+// A sensor's pixels per scene unit at x (imaged at `pixel`, `range` away) along the axes u and v (the columns),
+// from projecting x moved along each; NaN where a projection fails.
+Eigen::Matrix2d projection_on_plane(const Sensor& sensor, const Eigen::Vector3d& x, const Eigen::Vector2d& pixel,
+                                    const Eigen::Vector3d& u, const Eigen::Vector3d& v, double range);
 
 class CentralSensor final : public Sensor {
  public:

@@ -124,7 +124,7 @@ class Evaluator {
       for (std::size_t l = 0; l < lanes; ++l) {
         if (!hit[l]) continue;
         Sample& s = out[base + l];
-        next[l] = texture(s, scratch[l]);
+        next[l] = texture(s, points[l], scratch[l]);
         toward_sun[l] = next[l] == Next::SunRay;
         xs[l] = s.point, normals[l] = s.normal;
       }
@@ -148,20 +148,13 @@ class Evaluator {
     s.point = x;
     s.normal = hit.geometric_normal.dot(direction) > 0 ? -hit.geometric_normal : hit.geometric_normal;
     s.mask = 0;
-    const auto& sel = options_.selection;
-    SurfacePoint p;
-    p.x = x;
-    p.face = hit.face;
-    p.normal = s.normal;
-    p.toward_view = -direction;
-    if (sel.blend > 1 && sel.resolution_weight > 0) p.footprint = pixel_footprint(target_, x, pixel, -direction, hit.distance);
-    return p;
+    return surface_point(target_, x, hit.face, s.normal, -direction, pixel, hit.distance, options_.selection);
   }
 
-  // The mapped value of a sample from the sources that see it (`candidates`). Without a sun its colour is then
+  // The mapped value of a sample at `point` from the sources that see it (`candidates`). Without a sun its colour is then
   // its value (Done); with one it needs the light (Light), after a ray toward the sun where the face faces it
   // (SunRay).
-  Next texture(Sample& s, std::vector<Candidate>& candidates) const {
+  Next texture(Sample& s, const SurfacePoint& point, std::vector<Candidate>& candidates) const {
     const auto& sel = options_.selection;
     const Choice choice = choose(sources_, s.face, candidates, sel);
     s.mask = choice.mask;
@@ -170,7 +163,7 @@ class Evaluator {
       for (int k = 0; k < choice.count; ++k) {
         const auto& cand = candidates[choice.candidate[k]];
         std::array<float, kMaxChannels> value;
-        sources_[cand.source]->sample(cand.pixel, options_.interpolation, value.data());
+        read_candidate(*sources_[cand.source], cand, point, sel, options_.interpolation, value.data());
         for (int c = 0; c < channels_; ++c) v[c] += choice.weight[k] * value[c];
       }
       for (int c = 0; c < channels_; ++c) s.albedo[c] = float(v[c]);
@@ -493,7 +486,10 @@ RenderResult render_view(const raycast::Scene& scene, const sensor::Sensor& targ
                          const FaceDefaults& defaults, const RenderOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   check_options(defaults, options);
-  const Evaluator eval(scene, target, sources, defaults, options);
+  // Each of k x k samples covers 1/k of the pixel on a side: its footprint filter too.
+  RenderOptions per_sample = options;
+  per_sample.selection.filter_width /= options.supersampling;
+  const Evaluator eval(scene, target, sources, defaults, per_sample);
   const int w = target.width(), h = target.height(), channels = eval.channels();
   check_render_memory(w, h, channels);
   RenderResult out;

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numeric>
 
+#include "core/error.hpp"
+
 namespace umbra::synth {
 
 double pixel_footprint(const sensor::Sensor& sensor, const Eigen::Vector3d& x, const Eigen::Vector2d& pixel,
@@ -15,6 +17,31 @@ double pixel_footprint(const sensor::Sensor& sensor, const Eigen::Vector3d& x, c
   if (!q) return NAN;
   const double pixels = (*q - pixel).norm();
   return pixels > 0 ? step / pixels : NAN;
+}
+
+TextureFilter parse_texture_filter(const std::string& name) {
+  if (name == "point") return TextureFilter::Point;
+  if (name == "footprint") return TextureFilter::Footprint;
+  throw Error("unknown texture filter '" + name + "' (expected point or footprint)");
+}
+
+bool needs_footprints(const SelectionOptions& o) { return o.filter == TextureFilter::Footprint; }
+
+SurfacePoint surface_point(const sensor::Sensor& sensor, const Eigen::Vector3d& x, std::uint32_t face,
+                           const Eigen::Vector3d& normal, const Eigen::Vector3d& toward_view,
+                           const Eigen::Vector2d& pixel, double range, const SelectionOptions& options) {
+  SurfacePoint p;
+  p.x = x;
+  p.face = face;
+  p.normal = normal;
+  p.toward_view = toward_view;
+  if (needs_footprints(options)) {
+    p.axis_u = normal.unitOrthogonal();
+    p.axis_v = normal.cross(p.axis_u);
+    p.view_footprint = sensor.footprint_on_plane(pixel, x, normal, p.axis_u, p.axis_v, range);
+  }
+  if (options.blend > 1 && options.resolution_weight > 0) p.footprint = pixel_footprint(sensor, x, pixel, toward_view, range);
+  return p;
 }
 
 namespace {
@@ -79,6 +106,9 @@ void gather_candidates(const SourceSet& sources, const std::array<SurfacePoint, 
         c.neighbourhood_ok = neighbourhood_sees(source, px[l], py[l], point.face, line.range, options);
         c.neighbourhood_tested = true;
       }
+      // The blend's resolution penalty compares footprints across the sight lines (Buehler et al.): one that
+      // counted the surface's tilt too (the smallest singular value of to_source) doubled the orientation term
+      // and lost 0.9 dB on the classic scene's worst pair.
       if (options.blend > 1 && options.resolution_weight > 0 && point.footprint > 0) {
         const double own = pixel_footprint(*source.sensor, point.x, c.pixel, line.toward_sensor, line.range);
         c.resolution_penalty = std::isfinite(own) ? std::max(0.0, std::log(own / point.footprint)) : 0;
@@ -173,6 +203,49 @@ Choice choose(const SourceSet& sources, std::uint32_t face, std::vector<Candidat
   choice.count = n;
   if (candidates[choice.candidate[0]].cos_orientation < tangential) choice.mask |= kTangential;
   return choice;
+}
+
+namespace {
+
+// A source's values are already its own pixel's average: of a side of the new pixel's footprint `side` source
+// pixels long, only the length beyond one pixel is left to the taps (blurs add as variances).
+Eigen::Vector2d net_side(const Eigen::Vector2d& side) {
+  const double length = side.norm();
+  return length > 1 ? Eigen::Vector2d(side * (std::sqrt(length * length - 1) / length)) : Eigen::Vector2d::Zero();
+}
+
+}  // namespace
+
+void read_candidate(const Source& source, const Candidate& c, const SurfacePoint& point, const SelectionOptions& o,
+                    Interpolation how, float* values) {
+  const int channels = source.image.channels;
+  if (o.filter == TextureFilter::Point || !point.view_footprint.allFinite()) return source.sample(c.pixel, how, values);
+  // Source pixels per new-view pixel, asked of the chosen candidates only: the source's projection on the
+  // plane times the new view's footprint there.
+  const Eigen::Matrix2d to_source =
+      sensor::projection_on_plane(*source.sensor, point.x, c.pixel, point.axis_u, point.axis_v, c.range) * point.view_footprint;
+  if (!to_source.allFinite()) return source.sample(c.pixel, how, values);
+  // The new pixel's square (filter_width on a side) is a parallelogram in the source: taps on a grid over it,
+  // as many along each side as the source has pixels there (at least one, at most max_taps).
+  const Eigen::Vector2d side_x = net_side(o.filter_width * to_source.col(0));
+  const Eigen::Vector2d side_y = net_side(o.filter_width * to_source.col(1));
+  const int nx = int(std::clamp(std::ceil(side_x.norm()), 1.0, double(std::max(o.max_taps, 1))));
+  const int ny = int(std::clamp(std::ceil(side_y.norm()), 1.0, double(std::max(o.max_taps, 1))));
+  if (nx == 1 && ny == 1) return source.sample(c.pixel, how, values);
+  std::array<double, 4> sum{};
+  std::array<float, 4> tap{};
+  int used = 0;
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      const Eigen::Vector2d at = c.pixel + ((i + 0.5) / nx - 0.5) * side_x + ((j + 0.5) / ny - 0.5) * side_y;
+      // A tap over another face (an occluder, the surface's own outline) is left out: the point's face only.
+      if (!(at.x() >= 0 && at.y() >= 0) || !sees(source, int(at.x()), int(at.y()), point.face, c.range, o)) continue;
+      source.sample(at, how, tap.data());
+      for (int k = 0; k < channels; ++k) sum[k] += tap[k];
+      ++used;
+    }
+  if (used == 0) return source.sample(c.pixel, how, values);
+  for (int k = 0; k < channels; ++k) values[k] = float(sum[k] / used);
 }
 
 }  // namespace umbra::synth

@@ -2,7 +2,8 @@
 
 namespace umbra::cli {
 
-void add_selection_options(Command& app, synth::SelectionOptions& sel, std::string& visibility) {
+void add_selection_options(Command& app, synth::SelectionOptions& sel, std::string& visibility,
+                           std::string& texture_filter) {
   app.add_flag("--no-priority{false}", sel.priority, "selection: ignore the view direction");
   app.add_option("--priority-weight", sel.priority_weight, "selection: weight of the view direction");
   app.add_flag("--no-orientation{false}", sel.orientation, "selection: ignore how frontal the source sees the surface");
@@ -11,6 +12,10 @@ void add_selection_options(Command& app, synth::SelectionOptions& sel, std::stri
   app.add_flag("--no-defaults{false}", sel.defaults, "selection: unseen points stay empty instead of their face's mean");
   app.add_option("--blend", sel.blend, "1: best source; n: blend the n best (unstructured lumigraph)")->check(Range(1, 8));
   app.add_option("--resolution-weight", sel.resolution_weight, "blend: weight of the resolution penalty");
+  app.add_option("--texture-filter", texture_filter,
+                 "how a source is read: footprint (averaged over the new pixel's footprint in it, more taps along the axis "
+                 "it sees finer) or point (at the point, the paper's)")
+      ->check(IsMember({"footprint", "point"}));
   app.add_option("--visibility", visibility, "face (the paper's test) or depth (same face or same depth)")
       ->check(IsMember({"face", "depth"}));
   app.add_option("--depth-tolerance", sel.depth_tolerance, "depth visibility: relative tolerance");

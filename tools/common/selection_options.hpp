@@ -7,7 +7,8 @@
 
 namespace umbra::cli {
 
-// `visibility` receives "face" or "depth".
-void add_selection_options(Command& app, synth::SelectionOptions& selection, std::string& visibility);
+// `visibility` receives "face" or "depth", `texture_filter` "footprint" or "point".
+void add_selection_options(Command& app, synth::SelectionOptions& selection, std::string& visibility,
+                           std::string& texture_filter);
 
 }  // namespace umbra::cli
