@@ -132,11 +132,22 @@ endif()
 # cases tagged [slow] (over 40 s each under the sanitizers) and [fork] (ThreadSanitizer cannot follow a fork)
 # stay one test each, labelled unit-slow and unit-fork so the sanitizer runs can leave them out (-LE). No
 # skip expression on the files: a file with one case needing the real data still runs all its others.
+# Files whose cases take over a minute together under the sanitizers stay case by case: as one test each they
+# ran last and alone (test_sky_field 82 s, test_shading_edges 80 s under ASan on CI's 2 cores).
+set(UMBRA_TESTS_CASE_BY_CASE test_sky_field test_shading_edges test_render)
+set(case_by_case_spec)
 foreach(source ${test_sources})
   get_filename_component(stem ${source} NAME_WE)
+  if(stem IN_LIST UMBRA_TESTS_CASE_BY_CASE)
+    list(APPEND case_by_case_spec "[#${stem}]~[slow]~[fork]")
+    continue()
+  endif()
   add_test(NAME unit:${stem} COMMAND umbra_tests --filenames-as-tags --warn NoTests "[#${stem}]~[slow]~[fork]")
   set_tests_properties(unit:${stem} PROPERTIES LABELS unit)
 endforeach()
+string(JOIN "," case_by_case_spec ${case_by_case_spec})
+catch_discover_tests(umbra_tests TEST_SPEC --filenames-as-tags "${case_by_case_spec}"
+                     PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:" LABELS unit)
 catch_discover_tests(umbra_tests TEST_SPEC "[slow]" PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:" LABELS unit-slow)
 catch_discover_tests(umbra_tests TEST_SPEC "[fork]" PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:" LABELS unit-fork)
 

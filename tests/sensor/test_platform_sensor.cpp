@@ -354,3 +354,31 @@ TEST_CASE("GDAL's RPC transformer on a simulated satellite image agrees with the
       CHECK((Eigen::Vector2d(gx, gy) - pixel).norm() < fit.check_max_px + 1e-3);
     }
 }
+
+TEST_CASE("a pixel's footprint on a plane: a pushbroom's from its rays, a pinhole's from its projection", "[sensor]") {
+  const Eigen::Vector3d up = Eigen::Vector3d::UnitZ(), east = Eigen::Vector3d::UnitX(), north = Eigen::Vector3d::UnitY();
+  // The straight flight above: a column is 0.1 m of ground toward the west, a line 0.05 m toward the north.
+  const sensor::PlatformSensor s(line_sensor(), flight(), Rigid3{}, 800, -0.4);
+  const Eigen::Vector3d x(3, -195, 0);
+  const auto pixel = s.project(x);
+  REQUIRE(pixel);
+  const Eigen::Matrix2d footprint = s.footprint_on_plane(*pixel, x, up, east, north, 1000);
+  Eigen::Matrix2d expected;
+  expected << -0.1, 0, 0, 0.05;
+  CHECK((footprint - expected).norm() < 1e-9);
+  // The projection's Jacobian on the plane is its inverse.
+  const Eigen::Matrix2d jacobian = sensor::projection_on_plane(s, x, *pixel, east, north, 1000);
+  CHECK((jacobian * footprint - Eigen::Matrix2d::Identity()).norm() < 1e-6);
+  // A pinhole (500 px focal) 100 m from the origin, 30 degrees above the plane: at the principal point a pixel
+  // covers d² / (f² cos 60°) = 0.08 m², stretched 2 times along the line of sight's trace on the plane.
+  const Eigen::Vector3d eye(0, -100 * std::cos(M_PI / 6), 100 * std::sin(M_PI / 6));
+  const Eigen::Vector3d z = -eye.normalized(), right = z.cross(up).normalized(), down = z.cross(right);
+  Eigen::Matrix3d r;
+  r.row(0) = right, r.row(1) = down, r.row(2) = z;
+  const sensor::CentralSensor pinhole(camera::Camera(camera::Model::SimplePinhole, 640, 480, {500, 320, 240}),
+                                      Rigid3{Eigen::Quaterniond(r), -(r * eye)});
+  const Eigen::Matrix2d f = pinhole.footprint_on_plane({320, 240}, Eigen::Vector3d::Zero(), up, east, north, 100);
+  CHECK(std::abs(f.determinant()) == Approx(0.08).epsilon(2e-3));  // a forward difference of 0.5 px
+  CHECK(f.col(0).norm() == Approx(0.2).epsilon(2e-3));  // across the line of sight: d / f
+  CHECK(f.col(1).norm() == Approx(0.4).epsilon(2e-3));  // along it: d / (f sin 30°)
+}
