@@ -107,8 +107,8 @@ void gather_candidates(const SourceSet& sources, const std::array<SurfacePoint, 
         c.neighbourhood_tested = true;
       }
       // The blend's resolution penalty compares footprints across the sight lines (Buehler et al.): one that
-      // counted the surface's tilt too (the smallest singular value of to_source) doubled the orientation term
-      // and lost 0.9 dB on the classic scene's worst pair.
+      // counted the surface's tilt too (the smallest singular value of read_candidate's source-per-new-pixel
+      // map) doubled the orientation term and lost 0.9 dB on the classic scene's worst pair.
       if (options.blend > 1 && options.resolution_weight > 0 && point.footprint > 0) {
         const double own = pixel_footprint(*source.sensor, point.x, c.pixel, line.toward_sensor, line.range);
         c.resolution_penalty = std::isfinite(own) ? std::max(0.0, std::log(own / point.footprint)) : 0;
