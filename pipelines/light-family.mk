@@ -8,6 +8,7 @@
 #   make -f pipelines/light-family.mk BIN=build OUT=family-out WHITE=fit      # the white level found, as on photos
 # Render a scene's reference (Blender 3.4, about 10 min a scene on 2 cores):
 #   make -f pipelines/light-family.mk BIN=build reference-SEED
+#   make -f pipelines/light-family.mk BIN=build reference-SEED ONLY=src-low-a,src-low-b   # only these cameras
 include $(dir $(lastword $(MAKEFILE_LIST)))common.mk
 
 BIN ?= build
@@ -16,7 +17,7 @@ OUT ?= family-out
 # share most of their draws (2 and 4 have the same suns and four of five wall colours), so the scenes reported on
 # are 1000 apart from each other and from those tuned on.
 TUNE ?= 1 2
-HELD_OUT ?= 1001 2001
+HELD_OUT ?= 1001 2001 3001
 MODELS ?= paper bounces4
 WHITE ?= given
 SEEDS := $(TUNE) $(HELD_OUT)
@@ -33,7 +34,7 @@ $(OUT)/family-%/summary.jsonl:
 	  $(pass_fit_args) $@ $(OUT)/family-$*/relit.png
 
 reference-%:
-	$(MAKE) --no-print-directory -f $(SCENE_PIPELINE) BIN=$(BIN) FAMILY=$* OUT=$(OUT)/family-$* reference
+	$(MAKE) --no-print-directory -f $(SCENE_PIPELINE) BIN=$(BIN) FAMILY=$* OUT=$(OUT)/family-$* $(if $(ONLY),ONLY=$(ONLY)) reference
 
 # Every scene's lines, each tagged with its group.
 $(OUT)/summary.jsonl: $(foreach s,$(SEEDS),$(OUT)/family-$(s)/summary.jsonl)

@@ -9,6 +9,7 @@
 #   make -f pipelines/light-reference.mk BIN=build OUT=light-out error-vs-time   # bounces and rays swept, plotted
 # Re-render the reference after a change of the scene (Blender 3.4, about 5 min on 2 cores):
 #   make -f pipelines/light-reference.mk BIN=build reference
+# ONLY=CAMERA,... renders those cameras only and keeps the others' renders (a camera added to the scene).
 include $(dir $(lastword $(MAKEFILE_LIST)))common.mk
 
 BIN ?= build
@@ -30,12 +31,10 @@ endif
 # The relit views' PSNR peak: the family's, a white sunlit open surface under the new sun (its brightest channel),
 # so that scenes of any sun strength compare; the classic scene's, 1 (its tables in docs/light.md).
 PEAK ?= $(if $(FAMILY),white,1)
-# The renders blend the two best sources: on the textured ground their different pixel grids average out (the
-# worst was-in-shade pair 30.5 -> 34.2 dB against the best source alone; docs/light.md).
-RENDER_ARGS ?= --blend 2
-# The fit's own defaults (edge pairs, the gap as wide as each image's edges), and the sun's disc as Cycles renders
-# it (scene.json's sun_angle_deg): soft shadow edges in the fit, albedo and renders.
-FIT_ARGS ?= --sun-disc $$(jq .sun_angle_deg $(SCENE)/scene.json)
+# The tools' defaults throughout: the renders blend the two best pseudo-albedo sources and the fit takes the real
+# sun's 0.53-degree disc, as Cycles renders it (scene.json's sun_angle_deg). Options for every render and fit:
+RENDER_ARGS ?=
+FIT_ARGS ?=
 # The terms of each model beyond the paper's; every model knows the white level, so that every albedo is a
 # reflectance and compares with Cycles' albedo pass.
 TERMS_paper :=
@@ -65,7 +64,7 @@ $(SCENE)/scene.json:
 
 reference:
 	$(BIN)/samples/umbra-make-light-scene $(OUT)/reference-scene $(SCENE_ARGS) --renders $(abspath $(REF))
-	blender -b --factory-startup -noaudio --python $(BLENDER_SCRIPT) -- $(OUT)/reference-scene $(REF)
+	blender -b --factory-startup -noaudio --python $(BLENDER_SCRIPT) -- $(OUT)/reference-scene $(REF) $(if $(ONLY),--only $(ONLY))
 
 # The white level: WHITE=given, the scene's (below), or WHITE=fit, found by umbra-fit-light from the images as a
 # real photo's must be (models with bounces; the others keep the scene's, their albedo is a reflectance only with it).
@@ -78,7 +77,7 @@ white_levels = $$(jq -r --arg s $(1) '.sun_irradiance as $$e | (.suns[] | select
 white = $(call white_levels,$(1),map(tostring) | join(" "))
 white_peak = $(call white_levels,$(1),max)
 
-# MODEL/SUN/light.json and the pseudo-albedo of the five sources, each scored against the albedo pass.
+# MODEL/SUN/light.json and the pseudo-albedo of the sources, each scored against the albedo pass.
 $(OUT)/%/light.json $(OUT)/%/albedo.jsonl: $(SCENE)/scene.json
 	mkdir -p $(OUT)/$*
 	model=$(word 1,$(subst /, ,$*)); sun=$(word 2,$(subst /, ,$*)); views="$(SOURCES:%=--view %)"; \

@@ -33,6 +33,7 @@ struct LightCamera {
   std::string name;
   std::string role;  // "source" (a photo umbra takes as input) or "novel" (a view umbra renders)
   double elevation_deg, azimuth_deg, distance;
+  double resolution = 1;  // the image's size and focal length against kLightWidth x kLightHeight and kLightFocal
 };
 
 // The ground of a family scene: a street along x, paving along the buildings, a patch of lawn or sand.

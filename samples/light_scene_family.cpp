@@ -32,6 +32,8 @@ class Draw {
   std::uint64_t state_;
 };
 
+constexpr double kNovelResolution = 0.5;
+
 // A grey of this level tinted toward a hue: the channels stay within [0.03, 0.9].
 Vector3d tinted(double level, double hue, double saturation) {
   Vector3d c;
@@ -106,15 +108,29 @@ void draw_light(Draw& draw, LightScene& s) {
             {"sun-high", draw.uniform(48, 70), draw.uniform(0, 360)}};
 }
 
-void draw_cameras(Draw& draw, LightScene& s) {
+// Returns the azimuth the oblique sources are spread from.
+double draw_cameras(Draw& draw, LightScene& s) {
   const double base = draw.uniform(0, 90);
   const char* names[] = {"src-a", "src-b", "src-c", "src-d"};
   for (int k = 0; k < 4; ++k)
     s.cameras.push_back({names[k], "source", draw.uniform(38, 55), base + 90 * k + draw.uniform(-15, 15), draw.uniform(44, 54)});
   s.cameras.push_back({"src-top", "source", draw.uniform(72, 84), draw.uniform(0, 360), draw.uniform(50, 58)});
-  s.cameras.push_back({"new-nadir", "novel", 90, 0, draw.uniform(45, 55)});
-  s.cameras.push_back({"new-grazing", "novel", draw.uniform(10, 13), draw.uniform(0, 360), draw.uniform(40, 50)});
-  s.cameras.push_back({"new-mid", "novel", draw.uniform(25, 65), draw.uniform(0, 360), draw.uniform(40, 50)});
+  // The new views at half the photos' resolution: a view finer than every photo of a surface asks for texture
+  // none of them recorded (docs/light.md, "Texture finer than the photos"), which no light model gives back.
+  s.cameras.push_back({"new-nadir", "novel", 90, 0, draw.uniform(45, 55), kNovelResolution});
+  s.cameras.push_back({"new-grazing", "novel", draw.uniform(10, 13), draw.uniform(0, 360), draw.uniform(40, 50), kNovelResolution});
+  s.cameras.push_back({"new-mid", "novel", draw.uniform(25, 65), draw.uniform(0, 360), draw.uniform(40, 50), kNovelResolution});
+  return base;
+}
+
+// Street-level photos between the oblique ones: without them a wall a grazing new view faces was recorded only
+// from 40-55 degrees up and twice as far, 3-4 times coarser across it than the new view, so its texture was lost
+// whatever the selection and filter (scene 2001's grazing view: 24.4 dB). They are drawn after every other draw,
+// so the scenes drawn before them kept their streets, suns and cameras (and their renders).
+void draw_street_level_sources(Draw& draw, LightScene& s, double base) {
+  const char* names[] = {"src-low-a", "src-low-b", "src-low-c", "src-low-d"};
+  for (int k = 0; k < 4; ++k)
+    s.cameras.push_back({names[k], "source", draw.uniform(12, 22), base + 45 + 90 * k + draw.uniform(-15, 15), draw.uniform(42, 52)});
 }
 
 }  // namespace
@@ -126,7 +142,8 @@ LightScene family_light_scene(std::uint64_t seed) {
   draw_ground(draw, s);
   draw_buildings(draw, s);
   draw_light(draw, s);
-  draw_cameras(draw, s);
+  const double base = draw_cameras(draw, s);
+  draw_street_level_sources(draw, s, base);
   s.pixel_filter = "BLACKMAN_HARRIS";  // Cycles' default filter, 1.5 px wide
   s.filter_width = 1.5;
   return s;

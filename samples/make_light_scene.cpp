@@ -64,8 +64,8 @@ nlohmann::json scene_description(const LightScene& scene, const std::vector<io::
   for (std::size_t i = 0; i < cameras.size(); ++i) {
     const auto& v = cameras[i];
     const auto& q = v.cam_from_world.rotation;
-    cams.push_back({{"name", v.name}, {"role", scene.cameras[i].role}, {"width", samples::kLightWidth},
-                    {"height", samples::kLightHeight}, {"focal_px", samples::kLightFocal},
+    cams.push_back({{"name", v.name}, {"role", scene.cameras[i].role}, {"width", v.width()},
+                    {"height", v.height()}, {"focal_px", v.camera->params()[0]},
                     {"cam_from_world", {{"rotation", {q.w(), q.x(), q.y(), q.z()}}, {"translation", vec(v.cam_from_world.translation)}}}});
   }
   // Light in Cycles' units: a sun of this irradiance (W/m²) and a uniform sky of this radiance give a white
@@ -88,10 +88,11 @@ void write_views(const std::string& path, const std::vector<io::View>& views) {
 
 std::vector<io::View> place_cameras(const LightScene& scene) {
   using samples::kLightFocal, samples::kLightWidth, samples::kLightHeight;
-  const camera::Camera camera(camera::Model::SimplePinhole, kLightWidth, kLightHeight,
-                              {kLightFocal, kLightWidth / 2.0, kLightHeight / 2.0});
   std::vector<io::View> cameras;
   for (const auto& c : scene.cameras) {
+    const int width = int(std::lround(kLightWidth * c.resolution)), height = int(std::lround(kLightHeight * c.resolution));
+    const camera::Camera camera(camera::Model::SimplePinhole, width, height,
+                                {kLightFocal * c.resolution, width / 2.0, height / 2.0});
     const double e = c.elevation_deg * M_PI / 180, a = c.azimuth_deg * M_PI / 180;
     const Vector3d eye = kTarget + c.distance * Vector3d(std::cos(e) * std::sin(a), std::cos(e) * std::cos(a), std::sin(e));
     // Looking straight down, image up is north.

@@ -88,6 +88,9 @@ int main(int argc, char** argv) {
                  "times the camera's gain; the albedo is then a reflectance. One number or one per channel; or fit (from the\n"
                  "bounced light: the default with --bounces), ground:R (the sunlit ground's median is reflectance R) or\n"
                  "region:VIEW:x0,y0,x1,y1:R (that region of VIEW is)");
+  // The real sun's disc by default: its soft shadow edges won over the paper's point on the light reference's
+  // family, for every model (docs/light.md).
+  terms.sun_disc.diameter_deg = shadow::kRealSunDiameterDeg;
   cli::add_sun_disc(app, terms.sun_disc);
   cli::add_sky_cache(app, scene_fit.sky_cache);
   app.add_option("--rounds", scene_fit.rounds, "bounces: fits with bounced light after the first")->check(cli::Range(0, 20));

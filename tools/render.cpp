@@ -167,6 +167,7 @@ int main(int argc, char** argv) {
     } else if (truth.find("shading") == std::string::npos) {
       job.render.layers.shading = false;  // "all" under the sources' own light: there is no new sun to shade with
     }
+    cli::resolve_blend(job.render.selection, job.render.relight.has_value());
     const auto loaded = scene.read_mesh();
     const auto summary = synth::run_render_job(*loaded->scene, job, cli::print_line);
     if (!summary.is_null()) cli::print_line(summary);

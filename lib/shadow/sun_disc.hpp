@@ -9,6 +9,10 @@
 
 namespace umbra::shadow {
 
+// The real sun's angular diameter (it varies by 3% over the year): umbra-fit-light's default, carried by the
+// light file into umbra-albedo and umbra-render.
+constexpr double kRealSunDiameterDeg = 0.53;
+
 struct SunDisc {
   double diameter_deg = 0;  // angular diameter; 0 is the paper's point sun (one ray, δ 0 or 1)
   int rays = 32;            // over the disc, where its centre and rim disagree

@@ -245,6 +245,7 @@ nlohmann::json render_target(const raycast::Scene& scene, const RenderJob& job, 
   nlohmann::json report = render_report(result, target, view, used, unused, job.render.relight.has_value(), written);
   report["interpolation"] = job.interpolation;
   report["texture_filter"] = job.render.selection.filter == TextureFilter::Footprint ? "footprint" : "point";
+  report["blend"] = job.render.selection.blend;  // sources per pixel (1: the best alone)
   if (environment) report["light_terms"] = environment->report();
   report["output_encoding"] = out_options.srgb ? "srgb" : "as computed";
   if (rpc_fit) report["rpc_fit"] = rpc_fit->json();

@@ -26,7 +26,8 @@ def parse_arguments():
     p.add_argument("scene_dir")
     p.add_argument("out_dir")
     p.add_argument("--samples", type=int, default=0, help="samples per pixel (default: the scene file's)")
-    p.add_argument("--only", default="", help="render this camera only")
+    p.add_argument("--only", default="", help="render these cameras only (names, comma-separated): the others' renders and "
+                   "times are kept, so a camera added to a scene costs only its own renders")
     return p.parse_args(argv)
 
 
@@ -213,12 +214,20 @@ def main():
     sun_data.angle = math.radians(description["sun_angle_deg"])
     sun = bpy.data.objects.new("sun", sun_data)
     scene.collection.objects.link(sun)
-    cameras = [c for c in description["cameras"] if not args.only or c["name"] == args.only]
-    if not cameras:
-        sys.exit("render_light_reference.py: no camera named " + args.only)
+    only = [n for n in args.only.split(",") if n]
+    unknown = [n for n in only if n not in {c["name"] for c in description["cameras"]}]
+    if unknown:
+        sys.exit("render_light_reference.py: " + os.path.join(args.scene_dir, "scene.json") + " has no camera named "
+                 + ", ".join(unknown))
+    cameras = [c for c in description["cameras"] if not only or c["name"] in only]
     seconds = {}
+    previous = os.path.join(args.out_dir, "reference.json")
+    if only and os.path.exists(previous):
+        with open(previous) as f:
+            seconds = json.load(f)["seconds"]
     for c in cameras:
         scene.camera = camera_object(c)
+        scene.render.resolution_x, scene.render.resolution_y = c["width"], c["height"]
         for k, s in enumerate(description["suns"]):
             # The sun's light travels along its -z: point +z at the sun.
             sun.rotation_euler = Vector(s["toward_sun"]).to_track_quat("Z", "Y").to_euler()

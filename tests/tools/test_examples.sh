@@ -14,7 +14,9 @@ ln -s "$src/tests" "$root/tests"  # the light reference's renders (tests/data/li
 have_data=0
 if [ -d "$data" ]; then have_data=1; ln -s "$(cd "$data/.." && pwd)" "$scratch/shared"; fi
 export PATH="$bin/tools:$bin/samples:$bin/benchmarks:$bin/algorithms:$PATH"
+demo_start=$EPOCHREALTIME
 make -s -C "$src" -f pipelines/sample.mk BIN="$bin" OUT="$root/demo-out" > "$scratch/demo.log" 2>&1 || { cat "$scratch/demo.log"; fail "the demo"; }
+echo "the demo: $(awk -v a="$demo_start" -v b="$EPOCHREALTIME" 'BEGIN { printf "%.1f", b - a }') s"
 
 # The commands of a text: lines starting with "umbra-" or an algorithm under test's name (after indentation),
 # joined over trailing backslashes.
@@ -32,9 +34,11 @@ run_example() {
   if [ $have_data -eq 0 ] && [[ $cmd == *../shared/data* || $cmd == *demo-out/giza-* ]]; then
     echo "SKIPPED (no real data): $cmd"; skipped=$((skipped + 1)); return
   fi
-  echo "RUN ($where): $cmd"
+  local t0=$EPOCHREALTIME
   (cd "$root" && bash -o pipefail -c "$cmd" > "$scratch/last.out" 2> "$scratch/last.err") \
     || { tail -20 "$scratch/last.err"; fail "example of $where exits non-zero: $cmd"; }
+  # Each example's time, so that the slow ones show in the log (this test is CI's longest).
+  echo "RUN ($where, $(awk -v a="$t0" -v b="$EPOCHREALTIME" 'BEGIN { printf "%.2f", b - a }') s): $cmd"
   ran=$((ran + 1))
 }
 

@@ -78,6 +78,10 @@ Option* Option::allow_extra_args(bool value) {
   option_->allow_extra_args(value);
   return this;
 }
+Option* Option::default_text(const std::string& text) {
+  option_->default_str(text);
+  return this;
+}
 std::size_t Option::count() const { return option_->count(); }
 
 Command::~Command() = default;

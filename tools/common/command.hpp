@@ -50,6 +50,7 @@ class Option {
   Option* delimiter(char separator);
   Option* take_all();
   Option* allow_extra_args(bool value);
+  Option* default_text(const std::string& text);  // what --help shows as the default, where the value is resolved later
   std::size_t count() const;  // times given on the command line
   CLI::Option* raw() const { return option_; }
 

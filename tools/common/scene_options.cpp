@@ -117,9 +117,9 @@ Option* add_sun_disc(Command& app, shadow::SunDisc& disc, const std::string& pur
                                   prefix + "the sun's angular diameter in degrees, for soft shadow edges (the real sun's:\n"
                                   "0.53); 0: a point, the paper's hard edges")
                        ->check(cli::Range(0.0, 5.0));
-  app.add_option("--sun-rays", disc.rays, prefix + "shadow rays over the sun's disc where its centre and rim disagree")
-      ->check(cli::Range(4, 1024))
-      ->needs(diameter);
+  auto* rays = app.add_option("--sun-rays", disc.rays, prefix + "shadow rays over the sun's disc where its centre and rim disagree")
+                   ->check(cli::Range(4, 1024));
+  if (disc.is_point()) rays->needs(diameter);  // without a disc by default, rays alone would say nothing
   return diameter;
 }
 

@@ -11,4 +11,8 @@ namespace umbra::cli {
 void add_selection_options(Command& app, synth::SelectionOptions& selection, std::string& visibility,
                            std::string& texture_filter);
 
+// After parsing: --blend's default, 2 when the render relights pseudo-albedo sources, else 1 (measured on the
+// light reference's family: docs/light.md).
+void resolve_blend(synth::SelectionOptions& selection, bool relight);
+
 }  // namespace umbra::cli
