@@ -169,6 +169,39 @@ Profile make_profile(const std::vector<SamplePair>& pairs, const std::vector<Wal
   return profile;
 }
 
+// One scale per kind for every trial, so that costs compare: the tightest the residuals get over the bracket.
+Profile::Scales profile_scales(const Profile& profile, const Sample& sample, double log_low, double log_high,
+                               const WhiteLevelOptions& options) {
+  Profile::Scales scale{INFINITY, INFINITY};
+  const int n = std::max(options.grid, 3);
+  for (int i = 0; i < n; ++i) {
+    std::vector<double> ground, wall;
+    profile.residuals(std::exp(log_low + (log_high - log_low) * i / (n - 1)), sample, ground, wall);
+    scale.ground = std::min(scale.ground, robust_sigma(ground));
+    if (!wall.empty()) scale.wall = std::min(scale.wall, robust_sigma(wall));
+  }
+  scale.ground = std::max(scale.ground, 1e-3);
+  scale.wall = std::isfinite(scale.wall) ? std::max(scale.wall, 1e-3) : 1.0;
+  return scale;
+}
+
+// The sample without the wall pairs whose residual at `white` lies beyond kWallOutlierSigmas robust sigmas of
+// the others' median (at least 0.02 in log), while at least kLeastWallPairs stay.
+Sample walls_that_agree(const Profile& profile, const Sample& sample, double white) {
+  constexpr double kWallOutlierSigmas = 4, kLeastSpread = 0.02;
+  if (sample.walls.size() <= kLeastWallPairs) return sample;
+  std::vector<double> ground, wall;
+  profile.residuals(white, sample, ground, wall);
+  const double centre = median(wall);
+  std::vector<double> deviations;
+  for (const double e : wall) deviations.push_back(e - centre);
+  const double limit = std::max(kWallOutlierSigmas * robust_sigma(deviations), kLeastSpread);
+  Sample kept{sample.ground, {}};
+  for (std::size_t i = 0; i < wall.size(); ++i)
+    if (std::abs(wall[i] - centre) <= limit) kept.walls.push_back(sample.walls[i]);
+  return kept.walls.size() >= kLeastWallPairs ? kept : sample;
+}
+
 }  // namespace
 
 double joint_ambient(const std::vector<SamplePair>& pairs, const std::vector<WallPair>& walls, std::size_t c,
@@ -201,20 +234,20 @@ ChannelWhite fit_white_level(const std::vector<SamplePair>& pairs, const std::ve
   for (std::size_t i = 0; i < profile.used.size(); ++i) all.ground.push_back(i);
   for (std::size_t i = 0; i < walls.size(); ++i) all.walls.push_back(i);
   const double log_low = std::log(low), log_high = std::log(high);
-  // One scale per kind for every trial, so that costs compare: the tightest the residuals get over the bracket.
-  Profile::Scales scale{INFINITY, INFINITY};
-  const int n = std::max(options.grid, 3);
-  for (int i = 0; i < n; ++i) {
-    std::vector<double> ground, wall;
-    profile.residuals(std::exp(log_low + (log_high - log_low) * i / (n - 1)), all, ground, wall);
-    scale.ground = std::min(scale.ground, robust_sigma(ground));
-    if (!wall.empty()) scale.wall = std::min(scale.wall, robust_sigma(wall));
+  Profile::Scales scale = profile_scales(profile, all, log_low, log_high, options);
+  Optimum best = minimise(profile, all, scale, log_low, log_high, options, &out.profile);
+  // A wall pair far from the others at the best level is not of the model: on the Cycles reference under the 8°
+  // sun, one shaded wall seen through a 3 m gap past a brighter occluder came out 9-14% too bright and pulled W
+  // 4-7% low. Such pairs are left out and the level found again.
+  if (const auto kept = walls_that_agree(profile, all, std::exp(best.log_white)); kept.walls.size() < all.walls.size()) {
+    out.wall_pairs_left_out = all.walls.size() - kept.walls.size();
+    all = kept;
+    scale = profile_scales(profile, all, log_low, log_high, options);
+    out.profile.clear();
+    best = minimise(profile, all, scale, log_low, log_high, options, &out.profile);
   }
-  scale.ground = std::max(scale.ground, 1e-3);
-  scale.wall = std::isfinite(scale.wall) ? std::max(scale.wall, 1e-3) : 1.0;
   out.residual_scale = scale.ground;
-  if (!walls.empty()) out.wall_residual_scale = scale.wall;
-  const Optimum best = minimise(profile, all, scale, log_low, log_high, options, &out.profile);
+  if (!all.walls.empty()) out.wall_residual_scale = scale.wall;
   out.white = std::exp(best.log_white);
   out.cost = profile.cost(out.white, all, scale, &out.ambient);
   out.cost_at_low = out.profile.front()[1];
@@ -260,6 +293,7 @@ nlohmann::json ChannelWhite::to_json() const {
           {"ambient", number(ambient)},
           {"pairs", pairs},
           {"wall_pairs", wall_pairs},
+          {"wall_pairs_left_out", wall_pairs_left_out},
           {"residual_scale", number(residual_scale)},
           {"wall_residual_scale", number(wall_residual_scale)},
           {"cost", {{"best", number(cost)}, {"at_low", number(cost_at_low)}, {"at_high", number(cost_at_high)}}},

@@ -44,6 +44,7 @@ struct ChannelWhite {
   double residual_scale = NAN;     // the robust sigma of the pairs' log shade/sun ratios the cost is scaled by
   std::size_t pairs = 0;           // with bounced light
   std::size_t wall_pairs = 0;
+  std::size_t wall_pairs_left_out = 0;  // far from the others at the first best level (fit_white_level)
   double wall_residual_scale = NAN;
   std::vector<std::array<double, 2>> profile;  // (W, cost) at the trials
   nlohmann::json to_json() const;

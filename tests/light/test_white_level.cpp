@@ -167,6 +167,16 @@ TEST_CASE("white level: pairs from a known light give its level back; pairs blin
     CHECK(with.determined);
     CHECK(with.wall_pairs == 6);
     CHECK((!without.determined || without.relative_sigma > 2 * with.relative_sigma));
+    CHECK(with.wall_pairs_left_out == 0);
+
+    // One wall whose shade reads 12% too bright (as a shaded wall seen past a brighter occluder, its pixels
+    // mixed with it): left out, the others keep the level; kept, it would pull the level low.
+    auto outlier = walls;
+    for (auto& px : outlier[2].shade) px.value[0] *= 1.12f;
+    const auto trimmed = light::fit_white_level(few, outlier, 0, t.cos_theta1, t.reference, 0.3, 10, options);
+    CHECK(trimmed.wall_pairs_left_out == 1);
+    CHECK(trimmed.white == Approx(t.white).epsilon(0.03));
+    CHECK(trimmed.to_json()["wall_pairs_left_out"] == 1);
   }
   CHECK_THROWS_WITH(light::fit_white_level(pairs, {}, 0, t.cos_theta1, t.reference, 2, 1, options), Catch::Contains("bracket"));
   std::vector<light::SamplePair> bare(3);
