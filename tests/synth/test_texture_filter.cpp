@@ -1,3 +1,4 @@
+#include <array>
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -41,16 +42,32 @@ double pixel_mean(const sensor::Sensor& view, int x, int y) {
   return sum / 256;
 }
 
-double rms_against_pixel_means(const sensor::Sensor& view, const synth::RenderResult& r) {
+// Every third pixel's true mean, computed once for the renders it scores.
+struct PixelMeans {
+  std::vector<std::array<int, 2>> at;
+  std::vector<double> mean;
+};
+
+PixelMeans pixel_means(const sensor::Sensor& view) {
+  PixelMeans m;
+  for (int y = 0; y < view.height(); y += 3)
+    for (int x = 0; x < view.width(); x += 3) {
+      m.at.push_back({x, y});
+      m.mean.push_back(pixel_mean(view, x, y));
+    }
+  return m;
+}
+
+double rms_against(const PixelMeans& means, const synth::RenderResult& r) {
   double sum = 0;
   int n = 0;
-  for (int y = 0; y < r.image.height; y += 3)
-    for (int x = 0; x < r.image.width; x += 3) {
-      if (r.mask.at(x, y) & (synth::kDefaultFilled | synth::kNoInformation)) continue;
-      const double e = r.image.at(x, y) - pixel_mean(view, x, y);
-      sum += e * e;
-      ++n;
-    }
+  for (std::size_t i = 0; i < means.at.size(); ++i) {
+    const auto [x, y] = means.at[i];
+    if (r.mask.at(x, y) & (synth::kDefaultFilled | synth::kNoInformation)) continue;
+    const double e = r.image.at(x, y) - means.mean[i];
+    sum += e * e;
+    ++n;
+  }
   REQUIRE(n > 1000);
   return std::sqrt(sum / n);
 }
@@ -68,10 +85,11 @@ TEST_CASE("texture filter: a source finer than the new view is averaged over the
   options.layers = synth::Layers::parse("mask");
   // From 40 m a pixel is 0.13 m on the ground, 5 of the source's: read at its centre, the texture aliases.
   const auto far = nadir_camera(40);
+  const auto truth = pixel_means(*far);
   options.selection.filter = synth::TextureFilter::Point;
-  const double point = rms_against_pixel_means(*far, synth::render_view(scene, *far, set, defaults, options));
+  const double point = rms_against(truth, synth::render_view(scene, *far, set, defaults, options));
   options.selection.filter = synth::TextureFilter::Footprint;
-  const double footprint = rms_against_pixel_means(*far, synth::render_view(scene, *far, set, defaults, options));
+  const double footprint = rms_against(truth, synth::render_view(scene, *far, set, defaults, options));
   CAPTURE(point, footprint);
   CHECK(point > 0.1);       // the texture's amplitude is 0.3: point reads are its aliases
   CHECK(footprint < 0.01);  // the taps integrate it as the far camera's pixels do (measured 0.0024)
