@@ -62,6 +62,31 @@ std::optional<WorldRay> PlatformSensor::ray(const Eigen::Vector2d& pixel) const 
   return WorldRay{pose->translation, pose->rotation * focal_plane_.direction(focal_plane_.ideal(*point))};
 }
 
+Eigen::Matrix2d PlatformSensor::footprint_on_plane(const Eigen::Vector2d& pixel, const Eigen::Vector3d& x,
+                                                   const Eigen::Vector3d& normal, const Eigen::Vector3d& u,
+                                                   const Eigen::Vector3d& v, double) const {
+  constexpr double step = 0.25;  // pixels, as footprint_from_rays
+  const Eigen::Matrix2d none = Eigen::Matrix2d::Constant(NAN);
+  const Eigen::Vector2d below = pixel + Eigen::Vector2d(0, step), beside = below + Eigen::Vector2d(step, 0);
+  if (!(below.y() >= 0 && below.y() <= lines_)) return footprint_from_rays(pixel, x, normal, u, v);  // the last line
+  const auto pose = scene_from_sensor(time_of_row(below.y()));
+  const auto at_below = focal_plane_.detector_point(below), at_beside = focal_plane_.detector_point(beside);
+  if (!pose || !at_below || !at_beside) return none;
+  // Where a ray of that pose through the detector point meets the plane through x.
+  const auto on_plane = [&](const camera::FocalPlane::DetectorPoint& point) -> std::optional<Eigen::Vector3d> {
+    const Eigen::Vector3d direction = pose->rotation * focal_plane_.direction(focal_plane_.ideal(point));
+    const double along = direction.dot(normal);
+    if (!(std::abs(along) > 1e-12)) return std::nullopt;
+    return pose->translation + ((x - pose->translation).dot(normal) / along) * direction;
+  };
+  const auto hit_below = on_plane(*at_below), hit_beside = on_plane(*at_beside);
+  if (!hit_below || !hit_beside) return none;
+  const Eigen::Vector3d across = *hit_beside - *hit_below, down = *hit_below - x;
+  Eigen::Matrix2d f;
+  f << across.dot(u) / step, down.dot(u) / step, across.dot(v) / step, down.dot(v) / step;
+  return f;
+}
+
 PlatformSensor::Residual PlatformSensor::residual(const Eigen::Vector3d& x_world, int array,
                                                   const Eigen::Vector2d& pixel) const {
   const auto pose = scene_from_sensor(time_of_row(pixel.y()));

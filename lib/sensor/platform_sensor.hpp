@@ -40,11 +40,11 @@ class PlatformSensor final : public Sensor {
   // search only when that does not land on the guess's detector array inside the image.
   ProjectionReport project_report_near(const Eigen::Vector3d& x_world, const Eigen::Vector2d& guess) const;
   std::optional<Eigen::Vector2d> project_near(const Eigen::Vector3d& x_world, const Eigen::Vector2d& guess) const override;
-  // From the rays beside the pixel: a pushbroom's projection is the search, its rays are direct.
+  // From the rays beside the pixel: a pushbroom's projection is the search, its rays are direct. Both rays are
+  // taken a quarter line on, from one pose: the pose (trajectory and attitude) is most of a ray's cost, and the
+  // footprint is smooth over a pixel.
   Eigen::Matrix2d footprint_on_plane(const Eigen::Vector2d& pixel, const Eigen::Vector3d& x, const Eigen::Vector3d& normal,
-                                     const Eigen::Vector3d& u, const Eigen::Vector3d& v, double) const override {
-    return footprint_from_rays(pixel, x, normal, u, v);
-  }
+                                     const Eigen::Vector3d& u, const Eigen::Vector3d& v, double) const override;
   double time_of_row(double row) const { return start_time_s_ + focal_plane_.time_of_row(row); }
   double start_time_s() const { return start_time_s_; }
   const camera::FocalPlane& focal_plane() const { return focal_plane_; }
