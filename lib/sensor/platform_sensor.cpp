@@ -59,7 +59,7 @@ std::optional<WorldRay> PlatformSensor::ray(const Eigen::Vector2d& pixel) const 
   if (!point) return std::nullopt;
   const auto pose = scene_from_sensor(time_of_row(pixel.y()));
   if (!pose) return std::nullopt;
-  return WorldRay{pose->translation, pose->rotation * focal_plane_.direction(focal_plane_.ideal(*point))};
+  return ray_through(*pose, *point);
 }
 
 Eigen::Matrix2d PlatformSensor::footprint_on_plane(const Eigen::Vector2d& pixel, const Eigen::Vector3d& x,
@@ -68,18 +68,12 @@ Eigen::Matrix2d PlatformSensor::footprint_on_plane(const Eigen::Vector2d& pixel,
   constexpr double step = 0.25;  // pixels, as footprint_from_rays
   const Eigen::Matrix2d none = Eigen::Matrix2d::Constant(NAN);
   const Eigen::Vector2d below = pixel + Eigen::Vector2d(0, step), beside = below + Eigen::Vector2d(step, 0);
-  if (!(below.y() >= 0 && below.y() <= lines_)) return footprint_from_rays(pixel, x, normal, u, v);  // the last line
+  if (!(below.y() >= 0 && below.y() <= lines_)) return none;  // past the last line, as ray() there
   const auto pose = scene_from_sensor(time_of_row(below.y()));
   const auto at_below = focal_plane_.detector_point(below), at_beside = focal_plane_.detector_point(beside);
   if (!pose || !at_below || !at_beside) return none;
-  // Where a ray of that pose through the detector point meets the plane through x.
-  const auto on_plane = [&](const camera::FocalPlane::DetectorPoint& point) -> std::optional<Eigen::Vector3d> {
-    const Eigen::Vector3d direction = pose->rotation * focal_plane_.direction(focal_plane_.ideal(point));
-    const double along = direction.dot(normal);
-    if (!(std::abs(along) > 1e-12)) return std::nullopt;
-    return pose->translation + ((x - pose->translation).dot(normal) / along) * direction;
-  };
-  const auto hit_below = on_plane(*at_below), hit_beside = on_plane(*at_beside);
+  const auto hit_below = on_plane(ray_through(*pose, *at_below), x, normal);
+  const auto hit_beside = on_plane(ray_through(*pose, *at_beside), x, normal);
   if (!hit_below || !hit_beside) return none;
   const Eigen::Vector3d across = *hit_beside - *hit_below, down = *hit_below - x;
   Eigen::Matrix2d f;

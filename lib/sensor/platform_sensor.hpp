@@ -57,6 +57,10 @@ class PlatformSensor final : public Sensor {
     bool valid = false;
   };
   Residual residual(const Eigen::Vector3d& x_world, int array, const Eigen::Vector2d& pixel) const;
+  // The ray through a detector point from the sensor at this pose.
+  WorldRay ray_through(const Rigid3& scene_from_sensor, const camera::FocalPlane::DetectorPoint& point) const {
+    return {scene_from_sensor.translation, scene_from_sensor.rotation * focal_plane_.direction(focal_plane_.ideal(point))};
+  }
   ProjectionReport solve(const Eigen::Vector3d& x_world, int array, Eigen::Vector2d start) const;
   std::vector<double> along_track_roots(const Eigen::Vector3d& x_world, int array) const;
 

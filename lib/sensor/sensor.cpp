@@ -28,14 +28,19 @@ Eigen::Matrix2d Sensor::footprint_from_rays(const Eigen::Vector2d& pixel, const 
   Eigen::Matrix2d f = Eigen::Matrix2d::Constant(NAN);
   for (int k = 0; k < 2; ++k) {
     const auto beside = ray(pixel + step * Eigen::Vector2d::Unit(k));
-    if (!beside) return Eigen::Matrix2d::Constant(NAN);
-    const double along = beside->direction.dot(normal);
-    if (!(std::abs(along) > 1e-12)) return Eigen::Matrix2d::Constant(NAN);
-    const Eigen::Vector3d moved = beside->origin + ((x - beside->origin).dot(normal) / along) * beside->direction - x;
+    const auto hit = beside ? on_plane(*beside, x, normal) : std::nullopt;
+    if (!hit) return Eigen::Matrix2d::Constant(NAN);
+    const Eigen::Vector3d moved = *hit - x;
     f(0, k) = moved.dot(u) / step;
     f(1, k) = moved.dot(v) / step;
   }
   return f;
+}
+
+std::optional<Eigen::Vector3d> Sensor::on_plane(const WorldRay& ray, const Eigen::Vector3d& x, const Eigen::Vector3d& normal) {
+  const double along = ray.direction.dot(normal);
+  if (!(std::abs(along) > 1e-12)) return std::nullopt;
+  return ray.origin + ((x - ray.origin).dot(normal) / along) * ray.direction;
 }
 
 Eigen::Matrix2d projection_on_plane(const Sensor& sensor, const Eigen::Vector3d& x, const Eigen::Vector2d& pixel,

@@ -72,6 +72,8 @@ class Sensor {
   Eigen::Matrix2d footprint_from_rays(const Eigen::Vector2d& pixel, const Eigen::Vector3d& x,
                                       const Eigen::Vector3d& normal, const Eigen::Vector3d& u,
                                       const Eigen::Vector3d& v) const;
+  // Where the ray meets the plane through x with this normal; nothing where it runs along the plane.
+  static std::optional<Eigen::Vector3d> on_plane(const WorldRay& ray, const Eigen::Vector3d& x, const Eigen::Vector3d& normal);
 };
 
 // A sensor's pixels per scene unit at x (imaged at `pixel`, `range` away) along the axes u and v (the columns),

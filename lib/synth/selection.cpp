@@ -25,8 +25,6 @@ TextureFilter parse_texture_filter(const std::string& name) {
   throw Error("unknown texture filter '" + name + "' (expected point or footprint)");
 }
 
-bool needs_footprints(const SelectionOptions& o) { return o.filter == TextureFilter::Footprint; }
-
 SurfacePoint surface_point(const sensor::Sensor& sensor, const Eigen::Vector3d& x, std::uint32_t face,
                            const Eigen::Vector3d& normal, const Eigen::Vector3d& toward_view,
                            const Eigen::Vector2d& pixel, double range, const SelectionOptions& options) {
@@ -35,7 +33,7 @@ SurfacePoint surface_point(const sensor::Sensor& sensor, const Eigen::Vector3d& 
   p.face = face;
   p.normal = normal;
   p.toward_view = toward_view;
-  if (needs_footprints(options)) {
+  if (options.filter == TextureFilter::Footprint) {  // the filter needs the view's footprint on the surface
     p.axis_u = normal.unitOrthogonal();
     p.axis_v = normal.cross(p.axis_u);
     p.view_footprint = sensor.footprint_on_plane(pixel, x, normal, p.axis_u, p.axis_v, range);

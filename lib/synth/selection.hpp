@@ -43,9 +43,6 @@ struct SelectionOptions {
   int max_taps = 8;         // of the footprint filter, per axis
 };
 
-// Whether the selection needs the new view's and the sources' footprints on the surface (the filter's).
-bool needs_footprints(const SelectionOptions& options);
-
 enum MaskBit : std::uint8_t {
   kDefaultFilled = 1,        // the face's mean over the sources, no source sees the point
   kNeighbourhoodFailed = 2,  // the chosen source pixel has neighbours that see something else
